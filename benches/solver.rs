@@ -2,12 +2,15 @@
 //! BiCGStab vs faer's sparse LU, 256² … 4096² cells, with bytes moved and GB/s next to
 //! a memory-copy benchmark measured in the same run.
 //!
-//! Run: `cargo bench -p sfr-core --bench solver [-- 256 512 1024 2048 4096] [--lu]`.
+//! Run: `cargo bench -p sfr-core --bench solver [-- 256 512 1024 2048 4096] [--lu]`;
+//! `-- --transient [sizes] [--adi-only]` times transient steps (Peaceman–Rachford ADI and implicit
+//! Euler by multigrid and LU) against one residual evaluation of the same operator, in a
+//! 1-thread and a 2-thread pool.
 
 use sfr_core::multigrid::Hierarchy;
 use sfr_core::silo::{silo_problem, SiloParams};
 use sfr_core::spot::{solve_lu, SolverChoice, SpotProblem};
-use sfr_core::transient::Transient;
+use sfr_core::transient::{TimeScheme, Transient};
 use std::time::Instant;
 
 fn copy_bandwidth() -> f64 {
@@ -33,6 +36,14 @@ fn main() {
     }
     let bw = copy_bandwidth();
     println!("threads {}, memory copy {bw:.1} GB/s (read + write)", rayon::current_num_threads());
+    if args.iter().any(|a| a == "--transient") {
+        // the transient table only (sizes as given, default 1024 and 2048)
+        if args.iter().all(|a| a.parse::<usize>().is_err()) {
+            sizes = vec![1024, 2048];
+        }
+        transient_table(&sizes, bw, args.iter().any(|a| a == "--adi-only"));
+        return;
+    }
     println!(
         "{:>6} {:>10} {:>7} {:>6} {:>9} {:>9} {:>9} {:>10} {:>8} {:>8}",
         "n", "cells", "levels", "cycles", "setup s", "solve s", "total s", "residual", "GB/s", "LU s"
@@ -79,45 +90,6 @@ fn main() {
         );
         pts.push((g.len() as f64, total));
     }
-    if args.iter().any(|a| a == "--transient") {
-        for &n in &[1024usize, 2048] {
-            let p = SiloParams { width: n as f64 * 0.5, height: n as f64 * 0.5, cell: 0.5, ..Default::default() };
-            let (g, _, d, bcs) = silo_problem(&p).expect("valid silo");
-            let prob = SpotProblem { grid: &g, dx: &d.dx, dy: &d.dy, spot_size: p.spot_size, bcs: &bcs, scheme: p.scheme, mask: None };
-            let a = prob.stencil().expect("stencil");
-            let x = vec![1.0; g.len()];
-            let mut r = vec![0.0; g.len()];
-            let t = Instant::now();
-            for _ in 0..10 {
-                a.residual(&a.rhs, &x, &mut r);
-            }
-            let t_res = t.elapsed().as_secs_f64() / 10.0;
-            for (solver, name) in [(SolverChoice::Multigrid, "multigrid"), (SolverChoice::Direct, "direct")] {
-                if name == "direct" && n > 1024 {
-                    continue;
-                }
-                let t0 = Instant::now();
-                let mut tr = Transient::new(prob.clone(), 0.5, solver).expect("stepper");
-                let setup = t0.elapsed().as_secs_f64();
-                let t1 = Instant::now();
-                let first = tr.step().expect("step");
-                let t_first = t1.elapsed().as_secs_f64();
-                let t2 = Instant::now();
-                let mut iters = 0;
-                let steps = 10;
-                for _ in 0..steps {
-                    iters += tr.step().expect("step").iterations;
-                }
-                let per = t2.elapsed().as_secs_f64() / steps as f64;
-                println!(
-                    "transient {n}² dt = 0.5 dt_s, {name}: setup {setup:.3} s, first step {t_first:.3} s ({} it), later steps {per:.3} s ({:.1} it) = {:.1} residual evaluations ({t_res:.4} s each)",
-                    first.iterations,
-                    iters as f64 / steps as f64,
-                    per / t_res
-                );
-            }
-        }
-    }
     if pts.len() >= 2 {
         let n = pts.len() as f64;
         let (sx, sy) = pts.iter().fold((0.0, 0.0), |a, p| (a.0 + p.0.ln(), a.1 + p.1.ln()));
@@ -125,5 +97,90 @@ fn main() {
         let num: f64 = pts.iter().map(|p| (p.0.ln() - mx) * (p.1.ln() - my)).sum();
         let den: f64 = pts.iter().map(|p| (p.0.ln() - mx).powi(2)).sum();
         println!("fitted exponent of total time vs cells: {:.3}", num / den);
+    }
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    v[v.len() / 2]
+}
+
+/// Transient steps of the silo filling from empty (`dt = 0.5 dt_s`) against one residual
+/// evaluation `r = b - A x` of the same five-point operator (f64, the multigrid's), timed
+/// alternately (medians), in 1- and 2-thread pools.
+fn transient_table(sizes: &[usize], bw: f64, adi_only: bool) {
+    println!("transient steps of the filling silo, dt = 0.5 dt_s (medians; 'res' = one residual evaluation r = b - A x)");
+    println!(
+        "{:>6} {:>8} {:>10} {:>8} {:>9} {:>11} {:>11} {:>9} {:>7} {:>8}",
+        "n", "threads", "scheme", "setup s", "first s", "later s", "residual s", "step/res", "it", "GB/s"
+    );
+    for &n in sizes {
+        let p = SiloParams { width: n as f64 * 0.5, height: n as f64 * 0.5, cell: 0.5, ..Default::default() };
+        let (g, _, d, bcs) = silo_problem(&p).expect("valid silo");
+        let prob = SpotProblem { grid: &g, dx: &d.dx, dy: &d.dy, spot_size: p.spot_size, bcs: &bcs, scheme: p.scheme, mask: None };
+        for threads in [1usize, 2] {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool");
+            pool.install(|| {
+                let a = prob.stencil().expect("stencil");
+                let x = vec![1.0; g.len()];
+                let mut r = vec![0.0; g.len()];
+                let mut residual = || {
+                    let t = Instant::now();
+                    a.residual(&a.rhs, &x, &mut r);
+                    t.elapsed().as_secs_f64()
+                };
+                let mut t_res_all = Vec::new();
+                let cases: &[(TimeScheme, SolverChoice, &str)] = &[
+                    (TimeScheme::PeacemanRachford, SolverChoice::Auto, "adi"),
+                    (TimeScheme::ImplicitEuler, SolverChoice::Multigrid, "euler-mg"),
+                    (TimeScheme::ImplicitEuler, SolverChoice::Direct, "euler-lu"),
+                ];
+                for &(scheme, solver, name) in cases {
+                    if (name == "euler-lu" && n > 1024) || (name == "euler-mg" && n > 2048) || (name != "adi" && adi_only) {
+                        continue;
+                    }
+                    let t0 = Instant::now();
+                    let mut tr = Transient::new(prob.clone(), 0.5, solver, scheme).expect("stepper");
+                    let setup = t0.elapsed().as_secs_f64();
+                    let t1 = Instant::now();
+                    tr.step().expect("step");
+                    let t_first = t1.elapsed().as_secs_f64();
+                    // steps and residual evaluations alternate, so both see the same machine
+                    let reps = if name == "adi" { 21 } else { 5 };
+                    let (mut t_step, mut t_res) = (Vec::new(), Vec::new());
+                    let mut iters = 0;
+                    for _ in 0..reps {
+                        t_res.push(residual());
+                        let t = Instant::now();
+                        iters += tr.step().expect("step").iterations;
+                        t_step.push(t.elapsed().as_secs_f64());
+                    }
+                    t_res_all.extend_from_slice(&t_res);
+                    let (per, res) = (median(&mut t_step), median(&mut t_res));
+                    // bytes per cell per ADI step (model): the row sweep reads rho, s, n and
+                    // 3 factor arrays and writes rho*; the column sweep's forward pass reads
+                    // rho*, w, e and 2 factor arrays and writes rho, its backward pass reads
+                    // rho and a factor array and writes rho (writes counted twice: read for
+                    // ownership): 8 + 7 + 4 = 19 arrays of 8 B
+                    let gbs = if name == "adi" { 19.0 * 8.0 * g.len() as f64 / per / 1e9 } else { f64::NAN };
+                    println!(
+                        "{:>6} {:>8} {:>10} {:>8.3} {:>9.4} {:>11.5} {:>11.5} {:>9.2} {:>7.1} {:>8.1}",
+                        n,
+                        threads,
+                        name,
+                        setup,
+                        t_first,
+                        per,
+                        res,
+                        per / res,
+                        iters as f64 / reps as f64,
+                        gbs
+                    );
+                }
+                let t_res = median(&mut t_res_all);
+                let res_gbs = (7.0 + 2.0) * 8.0 * g.len() as f64 / t_res / 1e9;
+                println!("        residual evaluation: {res_gbs:.1} GB/s at 72 B/cell (copy {bw:.1} GB/s)");
+            });
+        }
     }
 }

@@ -40,7 +40,7 @@ use crate::error::{finite, positive, Result, SfrError};
 use crate::grid::Grid;
 use crate::spot::{solve_spot, Boundaries, FaceBc, FluxScheme, SolverChoice, SpotProblem};
 use crate::stress::{MohrCoulomb, StressField};
-use crate::transient::Transient;
+use crate::transient::{TimeScheme, Transient};
 use crate::velocity::FaceVelocity;
 use rayon::prelude::*;
 use std::time::Instant;
@@ -277,7 +277,7 @@ pub struct TransientRun {
     pub iterations: Vec<usize>,
     /// `(step index, rho)` snapshots.
     pub snapshots: Vec<(usize, Vec<f64>)>,
-    /// `"direct"` or `"multigrid"`.
+    /// `"direct"`, `"multigrid"` or `"adi"`.
     pub method: &'static str,
 }
 
@@ -657,10 +657,11 @@ pub fn solve_flow(domain: &Domain, stress: &StressField, params: &FlowParams, sh
 }
 
 /// The transient spot equation on a domain from `rho = 0` (the orifice opens at
-/// `t = 0`): `steps` implicit-Euler steps of `dt` (units of the spot step time), with a
+/// `t = 0`): `steps` steps of `dt` (units of the spot step time) of `time_scheme`, with a
 /// snapshot of `rho` every `every` steps (and after the last). Spot densities are raw
 /// (the source strengths of the boundaries, no normalisation). `shocks` as in
 /// [`solve_flow`].
+#[allow(clippy::too_many_arguments)]
 pub fn run_transient(
     domain: &Domain,
     stress: &StressField,
@@ -669,6 +670,7 @@ pub fn run_transient(
     steps: usize,
     every: usize,
     shocks: Option<&[bool]>,
+    time_scheme: TimeScheme,
 ) -> Result<TransientRun> {
     positive("dt", dt)?;
     if steps == 0 || steps > 1_000_000 {
@@ -681,7 +683,7 @@ pub fn run_transient(
     let g = &domain.grid;
     let (bcs, mask) = domain.spot_conditions();
     let prob = SpotProblem { grid: g, dx: &drift.dx, dy: &drift.dy, spot_size: params.spot_size, bcs: &bcs, scheme: params.scheme, mask: Some(&mask) };
-    let mut tr = Transient::new(prob, dt, params.solver)?;
+    let mut tr = Transient::new(prob, dt, params.solver, time_scheme)?;
     cancel::progress_start(steps as u64);
     let mut run = TransientRun {
         times: Vec::with_capacity(steps),
@@ -879,23 +881,25 @@ mod tests {
         let mat = MohrCoulomb::from_degrees(30.0).unwrap();
         let st = active_silo(&d.grid, &mat, p.height).unwrap();
         let fp = FlowParams { solver: SolverChoice::Direct, ..Default::default() };
-        let run = run_transient(&d, &st, &fp, 1.0, 80, 20, None).unwrap();
-        let mut worst = 0.0f64;
-        let mut prev = 0.0;
-        for s in 0..run.times.len() {
-            let bal = (run.totals[s] - prev) - (run.injected[s] - run.exited[s]);
-            worst = worst.max(bal.abs() / run.injected[s]);
-            prev = run.totals[s];
-        }
         let (bcs, mask) = d.spot_conditions();
         let dr = domain_drift(&d, &st, &fp, None).unwrap();
         let prob = SpotProblem { grid: &d.grid, dx: &dr.dx, dy: &dr.dy, spot_size: 3.0, bcs: &bcs, scheme: fp.scheme, mask: Some(&mask) };
         let steady = solve_spot(&prob, SolverChoice::Direct).unwrap().rho;
-        let last = &run.snapshots.last().unwrap().1;
-        let m = steady.iter().fold(0.0f64, |a, v| a.max(*v));
-        let err = last.iter().zip(&steady).fold(0.0f64, |a, (x, y)| a.max((x - y).abs())) / m;
-        eprintln!("transient (domain): spot balance {worst:e}, distance to steady after t = 80: {err:e}");
-        assert!(worst < 1e-11 && err < 1e-6, "{worst:e} {err:e}");
-        assert_eq!(run.snapshots.len(), 4);
+        for scheme in [TimeScheme::ImplicitEuler, TimeScheme::PeacemanRachford] {
+            let run = run_transient(&d, &st, &fp, 1.0, 80, 20, None, scheme).unwrap();
+            let mut worst = 0.0f64;
+            let mut prev = 0.0;
+            for s in 0..run.times.len() {
+                let bal = (run.totals[s] - prev) - (run.injected[s] - run.exited[s]);
+                worst = worst.max(bal.abs() / run.injected[s]);
+                prev = run.totals[s];
+            }
+            let last = &run.snapshots.last().unwrap().1;
+            let m = steady.iter().fold(0.0f64, |a, v| a.max(*v));
+            let err = last.iter().zip(&steady).fold(0.0f64, |a, (x, y)| a.max((x - y).abs())) / m;
+            eprintln!("transient (domain, {scheme:?}): spot balance {worst:e}, distance to steady after t = 80: {err:e}");
+            assert!(worst < 1e-11 && err < 1e-6, "{worst:e} {err:e}");
+            assert_eq!(run.snapshots.len(), 4);
+        }
     }
 }

@@ -393,6 +393,22 @@ impl<'a> SpotProblem<'a> {
         }
     }
 
+    /// `(diagonal, right-hand side)` contributions of one grid-edge face of a material
+    /// cell with condition `bc`, outward drift component `dn` (times the face length).
+    #[inline]
+    pub(crate) fn boundary_coeffs(&self, bc: FaceBc, dn: f64) -> (f64, f64) {
+        let h = self.grid.h;
+        match bc {
+            FaceBc::Wall => (0.0, 0.0),
+            FaceBc::Flux(q) => (0.0, q * h),
+            FaceBc::Dirichlet(rb) => {
+                let (own, other) = self.face_coeffs(dn, 0.5 * h);
+                (own * h, other * h * rb)
+            }
+            FaceBc::Outflow => (dn.max(0.0) * h, 0.0),
+        }
+    }
+
     /// Drift at the face between cells `k` and `m` (component `comp` 0 = x, 1 = y).
     #[inline]
     fn face_drift(&self, k: usize, m: usize, comp: usize) -> f64 {
@@ -459,15 +475,10 @@ impl<'a> SpotProblem<'a> {
                         no[i] = -other * h;
                     }
                     let mut b = 0.0;
-                    let mut boundary = |bc: FaceBc, dn: f64| match bc {
-                        FaceBc::Wall => {}
-                        FaceBc::Flux(q) => b += q * h,
-                        FaceBc::Dirichlet(rb) => {
-                            let (own, other) = self.face_coeffs(dn, 0.5 * h);
-                            dg += own * h;
-                            b += other * h * rb;
-                        }
-                        FaceBc::Outflow => dg += dn.max(0.0) * h,
+                    let mut boundary = |bc: FaceBc, dn: f64| {
+                        let (d, r) = self.boundary_coeffs(bc, dn);
+                        dg += d;
+                        b += r;
                     };
                     if j == 0 {
                         boundary(self.bcs.bottom[i], -self.dy[k]);

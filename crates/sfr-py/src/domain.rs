@@ -7,6 +7,7 @@ use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use sfr_core::transient::TimeScheme;
 use sfr_core::domain::{run_transient, solve_flow, Boundary, BoundaryKind, Domain, FlowParams, WallMotion};
 use sfr_core::drift::GradientRule;
 use sfr_core::grid::Grid;
@@ -193,7 +194,7 @@ pub fn flow_solve<'py>(
 
 /// The transient spot equation on a labelled domain from `rho = 0`.
 #[pyfunction]
-#[pyo3(signature = (region, left, right, bottom, top, boundaries, cell, origin, p, psi, phi, spot_size, dt, steps, every=1, body=(0.0, -1.0), scheme="sg", solver="auto", gradient="limited", progress=None, shocks=None))]
+#[pyo3(signature = (region, left, right, bottom, top, boundaries, cell, origin, p, psi, phi, spot_size, dt, steps, every=1, body=(0.0, -1.0), scheme="sg", solver="auto", gradient="limited", progress=None, shocks=None, time_scheme="adi"))]
 #[allow(clippy::too_many_arguments)]
 pub fn flow_transient<'py>(
     py: Python<'py>,
@@ -218,11 +219,13 @@ pub fn flow_transient<'py>(
     gradient: &str,
     progress: Option<Py<PyAny>>,
     shocks: Option<PyReadonlyArray2<'py, bool>>,
+    time_scheme: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let (dom, st) = build(&region, [&left, &right, &bottom, &top], &boundaries, cell, origin, &p, &psi)?;
     let fp = params(phi, spot_size, body, None, scheme, solver, gradient)?;
     let flags = shock_flags(shocks, &dom)?;
-    let run = crate::run_with_progress(py, progress, || run_transient(&dom, &st, &fp, dt, steps, every, flags.as_deref()))?;
+    let ts = time_scheme_choice(time_scheme)?;
+    let run = crate::run_with_progress(py, progress, || run_transient(&dom, &st, &fp, dt, steps, every, flags.as_deref(), ts))?;
     let g = &dom.grid;
     let (nx, ny) = (g.nx, g.ny);
     let d = crate::grid_dict(py, g)?;
@@ -240,6 +243,15 @@ pub fn flow_transient<'py>(
     d.set_item("snapshots", snaps.into_pyarray(py))?;
     d.set_item("method", run.method)?;
     Ok(d)
+}
+
+/// `"adi"` (Peaceman–Rachford) or `"euler"` (implicit Euler).
+fn time_scheme_choice(name: &str) -> PyResult<TimeScheme> {
+    match name {
+        "adi" => Ok(TimeScheme::PeacemanRachford),
+        "euler" => Ok(TimeScheme::ImplicitEuler),
+        other => Err(PyValueError::new_err(format!("time_scheme must be 'adi' or 'euler', got {other:?}"))),
+    }
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -1,0 +1,308 @@
+//! The transient spot equation (the paper's eq. `spotfp`, spec §4):
+//! `d(rho)/dt + div(|D1| d rho) = lap(D2 rho)`, `|D1| = L_s/dt_s`, `D2 = L_s²/(2 dt_s)`.
+//!
+//! Time is measured in units of the spot step time `dt_s`, so the equation reads
+//! `d(rho)/dt = -L_s div J` with the steady problem's flux `J = d rho - (L_s/2) grad rho`.
+//! With the finite-volume operator `A` of [`crate::spot`] (row = net outward flux of a
+//! cell times the face length, right-hand side `b` = injected flux), the semi-discrete
+//! equation is `d(rho)/dt = -(L_s/h²)(A rho - b)`. Two time schemes ([`TimeScheme`]):
+//!
+//! - Peaceman–Rachford ADI (the default, [`adi`]): second order; each step is a set of
+//!   tridiagonal row solves and column solves whose factors are computed once. A step
+//!   after the first moves about as many bytes as two residual evaluations of `A`
+//!   (benchmark: `cargo bench -p sfr-core --bench solver -- --transient`). The first step
+//!   is split implicit Euler with the same factors (Rannacher's start, damping what a
+//!   suddenly opened orifice excites).
+//! - Implicit Euler: `(A + c h² I) rho^{n+1} = b + c h² rho^n` with `c = 1/(L_s Δt)`;
+//!   first order, L-stable. The matrix is fixed, so it is factorised (direct) or its
+//!   multigrid hierarchy is built (multigrid) once and reused by every step; multigrid
+//!   steps start from the linear extrapolation of the two previous densities.
+//!
+//! Spot balance: with `N = sum rho h²`, each step satisfies
+//! `N^{n+1} - N^n = injected - exited` exactly in exact arithmetic, where the exited
+//! number is the outward flux through the sink faces over the step (implicit Euler: at
+//! `rho^{n+1}`; ADI: the trapezoidal sum over the step's stages); [`Transient::step`]
+//! returns both terms so callers can check it to round-off.
+
+use crate::error::{positive, Result, SfrError};
+use crate::multigrid::{norm, Hierarchy};
+use crate::spot::{factor_lu, lu_solve_in_place, SolverChoice, SpotProblem, Stencil5, ITERATIVE_TOL};
+
+pub mod adi;
+pub use adi::Adi;
+
+/// Time discretisation of the transient spot equation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum TimeScheme {
+    /// Implicit Euler: first order, L-stable; one sparse solve per step (LU or multigrid
+    /// per [`SolverChoice`]).
+    ImplicitEuler,
+    /// Peaceman–Rachford ADI ([`adi`]): second order; tridiagonal row and column solves
+    /// with factors reused by every step. The first [`ADI_STARTUP_STEPS`] steps are split
+    /// implicit Euler (Rannacher's start: damps what a sudden source excites).
+    #[default]
+    PeacemanRachford,
+}
+
+/// Steps of a Peaceman–Rachford run taken as split implicit Euler (Rannacher's start).
+/// One is the most accurate of 0, 1, 2, 4 on the filling silo (errors against a
+/// `dt = 1/128` reference at t = 1, 4, 16: 3.5e-2, 2.5e-3, 5.9e-5 at dt = 0.5 with one
+/// start step, 5.5e-2, 6.0e-3, 1.8e-4 with none, 1.5e-1, 4.4e-3, 2.1e-4 with two).
+pub const ADI_STARTUP_STEPS: usize = 1;
+
+#[allow(clippy::large_enum_variant)]
+enum Solver {
+    Direct(faer::sparse::linalg::solvers::Lu<usize, f64>),
+    Multigrid(Box<Hierarchy>),
+}
+
+#[allow(clippy::large_enum_variant)]
+enum Backend {
+    /// Implicit Euler with the unshifted operator (for the exit flux and the balance).
+    Euler { a: Stencil5, solver: Solver },
+    Adi(Box<Adi>),
+}
+
+/// One step's bookkeeping.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepReport {
+    /// Spot number `sum rho h²` after the step.
+    pub total: f64,
+    /// Spots injected during the step, `Δt L_s (sum of source fluxes × face length)`.
+    pub injected: f64,
+    /// Spots that left during the step (sink faces, at the new density).
+    pub exited: f64,
+    /// Multigrid iterations (0 for direct).
+    pub iterations: usize,
+    /// Relative residual of the step's linear solve.
+    pub residual: f64,
+}
+
+/// Time stepper for one spot problem and one time step.
+pub struct Transient<'a> {
+    problem: SpotProblem<'a>,
+    /// `c h²` on the fine level.
+    mass: f64,
+    dt: f64,
+    backend: Backend,
+    /// Density at the current time.
+    pub rho: Vec<f64>,
+    /// Time reached (units of `dt_s`).
+    pub time: f64,
+    /// Density one step back (multigrid predictor).
+    previous: Option<Vec<f64>>,
+    /// Steps taken.
+    steps: usize,
+    /// Peaceman–Rachford runs: how many first steps are split implicit Euler
+    /// (default [`ADI_STARTUP_STEPS`]).
+    pub startup: usize,
+}
+
+impl<'a> Transient<'a> {
+    /// Prepares the stepper from `rho = 0` (an empty silo, orifice just opened) with
+    /// time step `dt` (units of the spot step time `dt_s`, > 0). `solver` chooses the
+    /// linear solver of implicit-Euler steps; Peaceman–Rachford steps need none.
+    pub fn new(problem: SpotProblem<'a>, dt: f64, solver: SolverChoice, scheme: TimeScheme) -> Result<Self> {
+        positive("dt", dt)?;
+        problem.validate()?;
+        let g = problem.grid;
+        let a = problem.stencil()?;
+        let c = 1.0 / (problem.spot_size * dt);
+        let mass = c * g.h * g.h;
+        let backend = match scheme {
+            TimeScheme::PeacemanRachford => Backend::Adi(Box::new(Adi::new(&problem, a, dt))),
+            TimeScheme::ImplicitEuler => {
+                let mg_ok = crate::multigrid::plan_levels(g.nx, g.ny, crate::multigrid::COARSEST_MAX).is_some();
+                let use_mg = match solver {
+                    SolverChoice::Direct => false,
+                    SolverChoice::Multigrid if !mg_ok => {
+                        return Err(SfrError::invalid("solver", "'multigrid'", "'direct' or 'auto' for a grid that does not halve"))
+                    }
+                    SolverChoice::Multigrid => true,
+                    SolverChoice::Auto => mg_ok && g.len() > crate::spot::AUTO_MULTIGRID_CELLS,
+                };
+                let solver = if use_mg {
+                    Solver::Multigrid(Box::new(Hierarchy::with_shift(&problem, c)?))
+                } else {
+                    let mut m = a.clone();
+                    m.add_to_diagonal(mass);
+                    Solver::Direct(factor_lu(&m.to_csc())?)
+                };
+                Backend::Euler { a, solver }
+            }
+        };
+        Ok(Transient { rho: vec![0.0; g.len()], time: 0.0, problem, mass, dt, backend, previous: None, steps: 0, startup: ADI_STARTUP_STEPS })
+    }
+
+    /// `"direct"`, `"multigrid"` (implicit Euler) or `"adi"` (Peaceman–Rachford): the
+    /// backend the steps reuse.
+    pub fn method(&self) -> &'static str {
+        match self.backend {
+            Backend::Euler { solver: Solver::Direct(_), .. } => "direct",
+            Backend::Euler { solver: Solver::Multigrid(_), .. } => "multigrid",
+            Backend::Adi(_) => "adi",
+        }
+    }
+
+    /// Time step (units of `dt_s`).
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Spot number `sum rho h²`.
+    pub fn total(&self) -> f64 {
+        let h2 = self.problem.grid.h * self.problem.grid.h;
+        self.rho.iter().sum::<f64>() * h2
+    }
+
+    /// Advances one step.
+    pub fn step(&mut self) -> Result<StepReport> {
+        crate::cancel::check()?;
+        let h2 = self.problem.grid.h * self.problem.grid.h;
+        let ls = self.problem.spot_size;
+        let injected = ls * self.dt * self.problem.injected_rate();
+        let non_finite = || SfrError::Singular("non-finite density after a time step".into());
+        let (a, solver) = match &mut self.backend {
+            Backend::Adi(adi) => {
+                let bal = if self.steps < self.startup { adi.lie_step(&mut self.rho) } else { adi.step(&mut self.rho) };
+                // the sum of rho is finite iff every value is (and no overflow)
+                if !bal.sum.is_finite() {
+                    return Err(non_finite());
+                }
+                self.steps += 1;
+                self.time += self.dt;
+                // exited: the injected spots minus what the edge-face fluxes of the
+                // step's stages added (the inflow also holds the Dirichlet data)
+                let exited = injected - h2 * (bal.inflow - bal.outflow);
+                return Ok(StepReport { total: bal.sum * h2, injected, exited, iterations: 0, residual: 0.0 });
+            }
+            Backend::Euler { a, solver } => (a, solver),
+        };
+        let n = self.rho.len();
+        let rhs: Vec<f64> = a.rhs.iter().zip(&self.rho).map(|(b, r)| b + self.mass * r).collect();
+        let (iterations, residual) = match solver {
+            Solver::Direct(lu) => {
+                let mut x = rhs.clone();
+                lu_solve_in_place(lu, &mut x);
+                if x.iter().any(|v| !v.is_finite()) {
+                    return Err(non_finite());
+                }
+                self.rho = x;
+                let mut r = vec![0.0; n];
+                let mut m = vec![0.0; n];
+                a.apply(&self.rho, &mut m);
+                r.iter_mut().zip(m.iter().zip(&self.rho)).zip(&rhs).for_each(|((ri, (mi, x)), b)| *ri = b - mi - self.mass * x);
+                (0, norm(&r) / norm(&rhs).max(f64::MIN_POSITIVE))
+            }
+            Solver::Multigrid(h) => {
+                // start from the linear extrapolation 2 rho^n - rho^(n-1): its error is
+                // O(dt²) instead of O(dt), so fewer cycles reach the same tolerance
+                let current = self.rho.clone();
+                if let Some(prev) = &self.previous {
+                    self.rho.iter_mut().zip(prev).for_each(|(r, p)| *r = 2.0 * *r - p);
+                }
+                let st = h.solve(&rhs, &mut self.rho, ITERATIVE_TOL, 200)?;
+                self.previous = Some(current);
+                (st.iterations, st.residual)
+            }
+        };
+        self.steps += 1;
+        self.time += self.dt;
+        // exited: the rest of the balance of the unshifted operator,
+        // sum(A rho) - sum(b) = net outflux
+        let mut arho = vec![0.0; n];
+        a.apply(&self.rho, &mut arho);
+        let net_out: f64 = arho.iter().sum::<f64>() - a.rhs.iter().sum::<f64>();
+        let exited = injected + ls * self.dt * net_out;
+        Ok(StepReport { total: self.total(), injected, exited, iterations, residual })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::silo::{silo_problem, SiloParams};
+    use crate::spot::solve_spot;
+
+    fn run(solver: SolverChoice, n: usize, dt: f64, steps: usize) -> (Vec<f64>, Vec<f64>, f64) {
+        run_scheme(solver, TimeScheme::ImplicitEuler, n, dt, steps)
+    }
+
+    fn run_scheme(solver: SolverChoice, scheme: TimeScheme, n: usize, dt: f64, steps: usize) -> (Vec<f64>, Vec<f64>, f64) {
+        let p = SiloParams { width: n as f64 * 0.5, height: n as f64 * 0.5, ..Default::default() };
+        let (g, _, d, bcs) = silo_problem(&p).unwrap();
+        let prob = SpotProblem { grid: &g, dx: &d.dx, dy: &d.dy, spot_size: p.spot_size, bcs: &bcs, scheme: p.scheme, mask: None };
+        let steady = solve_spot(&prob, SolverChoice::Direct).unwrap().rho;
+        let mut tr = Transient::new(prob.clone(), dt, solver, scheme).unwrap();
+        let mut worst = 0.0f64;
+        for _ in 0..steps {
+            let before = tr.total();
+            let rep = tr.step().unwrap();
+            let bal = (rep.total - before) - (rep.injected - rep.exited);
+            worst = worst.max(bal.abs() / rep.injected);
+        }
+        (tr.rho, steady, worst)
+    }
+
+    #[test]
+    fn converges_to_steady_and_balances_spots_direct() {
+        // drift speed 1 (L_s per dt_s): the front crosses H = 20 d (~7 L_s) in ~7 dt_s;
+        // 60 steps of 1 dt_s reach the steady state to 1e-6.
+        let (rho, steady, worst) = run(SolverChoice::Direct, 40, 1.0, 60);
+        assert!(worst < 1e-11, "spot balance {worst:e}");
+        let m = steady.iter().fold(0.0f64, |a, b| a.max(*b));
+        let err = rho.iter().zip(&steady).fold(0.0f64, |a, (x, y)| a.max((x - y).abs())) / m;
+        assert!(err < 1e-6, "{err:e}");
+    }
+
+    #[test]
+    fn multigrid_stepper_matches_direct_stepper() {
+        let (a, _, wa) = run(SolverChoice::Direct, 128, 0.5, 10);
+        let (b, _, wb) = run(SolverChoice::Multigrid, 128, 0.5, 10);
+        assert!(wa < 1e-11 && wb < 1e-7, "{wa:e} {wb:e}");
+        let m = a.iter().fold(0.0f64, |x, y| x.max(*y));
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x - y).abs() < 1e-8 * m);
+        }
+    }
+
+    #[test]
+    fn early_density_is_a_front_near_the_orifice() {
+        let (rho, _, _) = run(SolverChoice::Direct, 40, 0.25, 4);
+        // after t = 1 dt_s the spots have drifted L_s = 3 d and diffused sigma ~ 3 d:
+        // the density beyond 16 d (about 4 sigma past the front) is small
+        let nx = 40;
+        let low: f64 = rho[..nx * 8].iter().sum();
+        let high: f64 = rho[nx * 32..].iter().sum();
+        assert!(low > 0.0 && high < 1e-2 * low, "{low} {high}");
+    }
+
+    /// The silo filling from empty, density at `t = 4 dt_s` against a Peaceman–Rachford
+    /// reference at `dt = 1/64`: ADI errors fall 4× per halving of `dt` (implicit Euler's 2×),
+    /// and at a given `dt` ADI is much closer. Measured (40×40 cells): ADI 2.47e-3, 5.98e-4,
+    /// 1.47e-4; implicit Euler 2.86e-2, 1.53e-2, 7.91e-3 at dt = 0.5, 0.25, 0.125.
+    #[test]
+    fn adi_is_second_order_in_time_on_the_filling_silo() {
+        let p = SiloParams { width: 20.0, height: 20.0, ..Default::default() };
+        let (g, _, d, bcs) = silo_problem(&p).unwrap();
+        let prob = SpotProblem { grid: &g, dx: &d.dx, dy: &d.dy, spot_size: p.spot_size, bcs: &bcs, scheme: p.scheme, mask: None };
+        let at = |scheme: TimeScheme, dt: f64| -> Vec<f64> {
+            let mut tr = Transient::new(prob.clone(), dt, SolverChoice::Direct, scheme).unwrap();
+            while tr.time < 4.0 - 1e-9 {
+                tr.step().unwrap();
+            }
+            tr.rho
+        };
+        let reference = at(TimeScheme::PeacemanRachford, 1.0 / 64.0);
+        let m = reference.iter().fold(0.0f64, |a, v| a.max(*v));
+        let err = |x: &[f64]| x.iter().zip(&reference).fold(0.0f64, |a, (p, q)| a.max((p - q).abs())) / m;
+        let dts = [0.5, 0.25, 0.125];
+        let adi: Vec<f64> = dts.iter().map(|dt| err(&at(TimeScheme::PeacemanRachford, *dt))).collect();
+        let euler: Vec<f64> = dts.iter().map(|dt| err(&at(TimeScheme::ImplicitEuler, *dt))).collect();
+        let order = |e: &[f64]| -> Vec<f64> { e.windows(2).map(|w| (w[0] / w[1]).log2()).collect() };
+        eprintln!("filling silo at t = 4: ADI {adi:?} orders {:?}; implicit Euler {euler:?} orders {:?}", order(&adi), order(&euler));
+        assert!(order(&adi).iter().all(|o| (1.7..2.4).contains(o)), "{adi:?}");
+        assert!(order(&euler).iter().all(|o| (0.8..1.2).contains(o)), "{euler:?}");
+        assert!(adi.iter().zip(&euler).all(|(a, e)| *a < 0.2 * e), "{adi:?} {euler:?}");
+    }
+}
