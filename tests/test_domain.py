@@ -133,6 +133,32 @@ def test_transient_from_an_empty_domain():
     assert tr.totals[0] < tr.totals[10] < tr.totals[-1]
 
 
+def test_transient_time_schemes_agree_and_adi_is_second_order():
+    """ADI (default) and implicit Euler solve the same semi-discrete equation: at t = 4
+    both approach a fine-dt ADI reference, ADI at second order and far closer."""
+    d = silo_domain(16, 16, 4, 0.5)
+    st_ = active(d, 16)
+
+    def at4(dt: float, ts: str) -> np.ndarray:
+        tr = d.transient(st_, phi=30, spot_size=3, dt=dt, steps=round(4 / dt), every=round(4 / dt), time_scheme=ts)
+        assert tr.method == ("adi" if ts == "adi" else "direct")
+        assert tr.balance_error() < 1e-11
+        return tr.snapshots[-1]
+
+    ref = at4(1 / 64, "adi")
+    m = ref.max()
+    adi = [np.abs(at4(dt, "adi") - ref).max() / m for dt in (0.5, 0.25)]
+    euler = [np.abs(at4(dt, "euler") - ref).max() / m for dt in (0.5, 0.25)]
+    assert 3.0 < adi[0] / adi[1] < 5.0  # second order
+    assert 1.6 < euler[0] / euler[1] < 2.4  # first order
+    assert adi[1] < 0.2 * euler[1]
+    # auto: ADI while it damps the stiffest modes by 0.95 per step (dt <= 0.72 here)
+    for dt, method in ((0.5, "adi"), (1.0, "direct")):
+        assert d.transient(st_, phi=30, spot_size=3, dt=dt, steps=2).method == method
+    with pytest.raises(ValueError, match="time_scheme"):
+        d.transient(st_, phi=30, spot_size=3, dt=1.0, steps=2, time_scheme="crank")
+
+
 def test_domain_errors_name_the_problem():
     d = silo_domain(20, 10, 4, 0.5)
     stz = active(d, 10)

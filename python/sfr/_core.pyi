@@ -269,6 +269,7 @@ def flow_transient(
     gradient: str = "limited",
     progress: Any = None,
     shocks: NDArray[np.bool_] | None = None,
+    time_scheme: str = "auto",
 ) -> dict[str, Any]: ...
 def couette2d_solve(
     phi: float,

@@ -307,14 +307,24 @@ class Domain:
         gradient: str = "limited",
         progress: bool | None | Callable[[int, int], None] = None,
         shocks: Any = "auto",
+        time_scheme: str = "auto",
     ) -> "TransientFlow":
         """The transient spot equation (the paper's ``spotfp``) from an empty domain
-        (the sources open at ``t = 0``): ``steps`` implicit-Euler steps of ``dt`` (units
-        of the spot step time ``dt_s``; a spot moves ``L_s`` per ``dt_s``), reusing one
-        factorisation or multigrid hierarchy; ``rho`` is kept every ``every`` steps.
+        (the sources open at ``t = 0``): ``steps`` steps of ``dt`` (units of the spot
+        step time ``dt_s``; a spot moves ``L_s`` per ``dt_s``); ``rho`` is kept every
+        ``every`` steps. ``time_scheme``: ``"adi"`` (Peaceman–Rachford, second order in
+        ``dt``: tridiagonal row and column solves with factors computed once, a step
+        costing about two residual evaluations; the first step is split implicit Euler),
+        ``"euler"`` (implicit Euler, first order, L-stable: one sparse solve per step,
+        reusing one factorisation or multigrid hierarchy chosen by ``solver``), or
+        ``"auto"``: ADI while its stiffest modes decay by at least 0.95 per step (like
+        Crank–Nicolson it lets sharp features ring at large ``dt``; for the silo with
+        ``L_s = 3 d``, ``cell = 0.5 d`` that is ``dt <= 0.72``), else implicit Euler. The run's
+        ``method`` says which (``"adi"``, ``"direct"`` or ``"multigrid"``).
         ``progress``: ``True`` a progress bar (tqdm), ``None`` one when
         stderr is a terminal, or a callable ``f(done, total)``. ``shocks`` as in
         :meth:`flow`."""
+        choice("time_scheme", time_scheme, ("auto", "adi", "euler"))
         phi = friction(phi)
         spot_size = positive("spot_size", spot_size)
         dt = positive("dt", dt, "spot step times")
@@ -329,6 +339,7 @@ class Domain:
                 **self._args(), p=p, psi=psi, phi=phi, spot_size=spot_size, dt=dt, steps=int(steps), every=int(every),
                 body=(finite("body", body[0]), finite("body", body[1])),
                 scheme=scheme, solver=solver, gradient=gradient, progress=cb, shocks=shocks,
+                time_scheme=time_scheme,
             )
         finally:
             _close(cb)
@@ -426,8 +437,9 @@ class Flow(RawFields):
 @dataclass
 class TransientFlow(RawFields):
     """A transient run: ``times``, ``totals`` (spot number ``sum rho h²``), ``injected``
-    and ``exited`` (per step), ``residuals``, ``iterations``, ``snapshots`` ``(k, ny, nx)``
-    at ``snapshot_steps``."""
+    and ``exited`` (per step), ``residuals`` and ``iterations`` (of implicit-Euler
+    solves; 0 for ADI's direct tridiagonal solves), ``snapshots`` ``(k, ny, nx)`` at
+    ``snapshot_steps``, ``method`` (``"adi"``, ``"direct"`` or ``"multigrid"``)."""
 
     domain: Domain
     dt: float

@@ -194,7 +194,7 @@ pub fn flow_solve<'py>(
 
 /// The transient spot equation on a labelled domain from `rho = 0`.
 #[pyfunction]
-#[pyo3(signature = (region, left, right, bottom, top, boundaries, cell, origin, p, psi, phi, spot_size, dt, steps, every=1, body=(0.0, -1.0), scheme="sg", solver="auto", gradient="limited", progress=None, shocks=None, time_scheme="adi"))]
+#[pyo3(signature = (region, left, right, bottom, top, boundaries, cell, origin, p, psi, phi, spot_size, dt, steps, every=1, body=(0.0, -1.0), scheme="sg", solver="auto", gradient="limited", progress=None, shocks=None, time_scheme="auto"))]
 #[allow(clippy::too_many_arguments)]
 pub fn flow_transient<'py>(
     py: Python<'py>,
@@ -245,12 +245,13 @@ pub fn flow_transient<'py>(
     Ok(d)
 }
 
-/// `"adi"` (Peaceman–Rachford) or `"euler"` (implicit Euler).
+/// `"auto"`, `"adi"` (Peaceman–Rachford) or `"euler"` (implicit Euler).
 fn time_scheme_choice(name: &str) -> PyResult<TimeScheme> {
     match name {
         "adi" => Ok(TimeScheme::PeacemanRachford),
+        "auto" => Ok(TimeScheme::Auto),
         "euler" => Ok(TimeScheme::ImplicitEuler),
-        other => Err(PyValueError::new_err(format!("time_scheme must be 'adi' or 'euler', got {other:?}"))),
+        other => Err(PyValueError::new_err(format!("time_scheme must be 'auto', 'adi' or 'euler', got {other:?}"))),
     }
 }
 

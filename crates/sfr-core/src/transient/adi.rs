@@ -303,6 +303,21 @@ impl Adi {
         self.tk
     }
 
+    /// Largest `|r|` of the half-step amplification `r = (1 - a)/(1 + a)`, `a = tk lambda`,
+    /// over the eigenvalues `lambda` of `A_x` and `A_y`, bounded by Gershgorin's column
+    /// bound `lambda <= 2 max diag` (each column sums to its edge outflow). Near 1, the
+    /// stiffest modes (sharp features, in one direction) ring instead of decaying: a step
+    /// damps them by only this factor, where they should vanish at once.
+    pub fn stiff_amplification(&self) -> f64 {
+        let (nx, ny) = (self.nx, self.ny);
+        let lam = (0..ny)
+            .into_par_iter()
+            .map(|j| (0..nx).fold(0.0f64, |a, i| a.max(self.diag_x(i, j)).max(self.diag_y(i, j))))
+            .reduce(|| 0.0, f64::max);
+        let a = 2.0 * self.tk * lam;
+        ((a - 1.0) / (a + 1.0)).abs()
+    }
+
     /// Outflow through the left/right edge faces, `sum A_x v` (interior faces cancel).
     fn out_x(&self, v: &[f64]) -> f64 {
         let nx = self.nx;

@@ -34,15 +34,27 @@ pub use adi::Adi;
 /// Time discretisation of the transient spot equation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum TimeScheme {
+    /// Peaceman–Rachford where its stiffest modes decay by at least
+    /// [`ADI_MAX_STIFF_AMPLIFICATION`] per step, else implicit Euler.
+    #[default]
+    Auto,
     /// Implicit Euler: first order, L-stable; one sparse solve per step (LU or multigrid
     /// per [`SolverChoice`]).
     ImplicitEuler,
     /// Peaceman–Rachford ADI ([`adi`]): second order; tridiagonal row and column solves
     /// with factors reused by every step. The first [`ADI_STARTUP_STEPS`] steps are split
     /// implicit Euler (Rannacher's start: damps what a sudden source excites).
-    #[default]
     PeacemanRachford,
 }
+
+/// [`TimeScheme::Auto`] uses Peaceman–Rachford while the stiffest modes are damped by at
+/// least this factor per step (Gershgorin bound, [`Adi::stiff_amplification`]). Like
+/// Crank–Nicolson, ADI lets sharp one-directional features ring at large steps: on a
+/// marched (shocked) silo stress, 20 × 20 d, `h = 0.5 d`, `L_s = 3 d`, the distance to the
+/// steady density at `t = 120 dt_s` is 2.0e-15 with `dt = 0.5` (bound 0.929), 5.9e-9 with
+/// `dt = 1` (0.964) and 8.9e-5 with `dt = 2` (0.982), against 9.3e-15 for implicit Euler
+/// at `dt = 2`. For the default silo the bound admits `dt <= 0.72 dt_s`.
+pub const ADI_MAX_STIFF_AMPLIFICATION: f64 = 0.95;
 
 /// Steps of a Peaceman–Rachford run taken as split implicit Euler (Rannacher's start).
 /// One is the most accurate of 0, 1, 2, 4 on the filling silo (errors against a
@@ -109,9 +121,26 @@ impl<'a> Transient<'a> {
         let a = problem.stencil()?;
         let c = 1.0 / (problem.spot_size * dt);
         let mass = c * g.h * g.h;
-        let backend = match scheme {
-            TimeScheme::PeacemanRachford => Backend::Adi(Box::new(Adi::new(&problem, a, dt))),
-            TimeScheme::ImplicitEuler => {
+        let (adi, a) = match scheme {
+            TimeScheme::ImplicitEuler => (None, Some(a)),
+            TimeScheme::PeacemanRachford => (Some(Adi::new(&problem, a, dt)), None),
+            TimeScheme::Auto => {
+                let adi = Adi::new(&problem, a, dt);
+                if adi.stiff_amplification() <= ADI_MAX_STIFF_AMPLIFICATION {
+                    (Some(adi), None)
+                } else {
+                    (None, None)
+                }
+            }
+        };
+        let backend = match adi {
+            Some(adi) => Backend::Adi(Box::new(adi)),
+            None => {
+                // implicit Euler (re-assembled when ADI took the stencil and was too stiff)
+                let a = match a {
+                    Some(a) => a,
+                    None => problem.stencil()?,
+                };
                 let mg_ok = crate::multigrid::plan_levels(g.nx, g.ny, crate::multigrid::COARSEST_MAX).is_some();
                 let use_mg = match solver {
                     SolverChoice::Direct => false,
@@ -304,5 +333,19 @@ mod tests {
         assert!(order(&adi).iter().all(|o| (1.7..2.4).contains(o)), "{adi:?}");
         assert!(order(&euler).iter().all(|o| (0.8..1.2).contains(o)), "{euler:?}");
         assert!(adi.iter().zip(&euler).all(|(a, e)| *a < 0.2 * e), "{adi:?} {euler:?}");
+    }
+
+    #[test]
+    fn auto_takes_adi_while_it_damps_the_stiff_modes() {
+        let p = SiloParams { width: 20.0, height: 20.0, ..Default::default() };
+        let (g, _, d, bcs) = silo_problem(&p).unwrap();
+        let prob = SpotProblem { grid: &g, dx: &d.dx, dy: &d.dy, spot_size: p.spot_size, bcs: &bcs, scheme: p.scheme, mask: None };
+        let method = |dt: f64| Transient::new(prob.clone(), dt, SolverChoice::Direct, TimeScheme::Auto).unwrap().method();
+        assert_eq!(method(0.5), "adi");
+        assert_eq!(method(0.7), "adi");
+        assert_eq!(method(0.75), "direct");
+        assert_eq!(method(2.0), "direct");
+        let r = |dt: f64| Adi::new(&prob, prob.stencil().unwrap(), dt).stiff_amplification();
+        assert!((r(0.5) - 0.929).abs() < 1e-3 && (r(1.0) - 0.964).abs() < 1e-3 && (r(2.0) - 0.982).abs() < 1e-3, "{} {} {}", r(0.5), r(1.0), r(2.0));
     }
 }
