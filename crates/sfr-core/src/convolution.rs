@@ -104,12 +104,41 @@ pub fn fast_len(n: usize) -> usize {
     }
 }
 
-/// FFT convolution of fields of shape `(ny, nx)` with one kernel, reusing the plans
-/// and the kernel spectrum across fields. Output value at `(j, i)` is
-/// `sum_{a,b} w[a,b] f[j + a - m, i + b - m]`, with `f = 0` outside the array.
+/// Kernels of at most this many taps are applied directly (one multiply-add per tap
+/// and cell, vectorised along the rows): for the default disk (`L_s = 3 d`, `h = 0.5 d`:
+/// 7 × 7 taps) that is several times faster than the FFT and, needing no transposes,
+/// scales with the threads. Larger kernels (the Gaussian, fine grids) use the FFT.
+pub const DIRECT_MAX_TAPS: usize = 225;
+
+/// How a [`Convolver`] applies its kernel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ConvMethod {
+    /// [`DIRECT_MAX_TAPS`] decides.
+    Auto,
+    /// Tap by tap.
+    Direct,
+    /// By FFT.
+    Fft,
+}
+
+/// Convolution of fields of shape `(ny, nx)` with one kernel, directly for small
+/// kernels, else by FFT reusing the plans and the kernel spectrum across fields. Output
+/// value at `(j, i)` is `sum_{a,b} w[a,b] f[j + a - m, i + b - m]`, with `f = 0` outside
+/// the array.
 pub struct Convolver {
     nx: usize,
     ny: usize,
+    plan: Plan,
+}
+
+enum Plan {
+    Direct(DiscreteKernel),
+    Fft(Box<FftPlan>),
+}
+
+/// FFT plans and the kernel spectrum for one field shape.
+struct FftPlan {
+    nx: usize,
     fx: usize,
     fy: usize,
     nc: usize,
@@ -122,11 +151,50 @@ pub struct Convolver {
 }
 
 impl Convolver {
-    /// Plans the transforms for fields `(ny, nx)` and kernel `k`.
+    /// Plans the convolution of fields `(ny, nx)` with kernel `k` ([`ConvMethod::Auto`]).
     pub fn new(nx: usize, ny: usize, k: &DiscreteKernel) -> Result<Self> {
+        Self::with_method(nx, ny, k, ConvMethod::Auto)
+    }
+
+    /// As [`Convolver::new`], with the method forced.
+    pub fn with_method(nx: usize, ny: usize, k: &DiscreteKernel, method: ConvMethod) -> Result<Self> {
         if nx == 0 || ny == 0 {
             return Err(SfrError::Shape("empty field".into()));
         }
+        let n = 2 * k.m + 1;
+        if k.w.len() != n * n {
+            return Err(SfrError::Shape(format!("kernel has {} weights, expected {}", k.w.len(), n * n)));
+        }
+        let taps = k.w.iter().filter(|w| **w != 0.0).count();
+        if method == ConvMethod::Direct || (method == ConvMethod::Auto && taps <= DIRECT_MAX_TAPS) {
+            return Ok(Convolver { nx, ny, plan: Plan::Direct(k.clone()) });
+        }
+        Ok(Convolver { nx, ny, plan: Plan::Fft(Box::new(FftPlan::new(nx, ny, k)?)) })
+    }
+
+    /// Convolves one `(ny, nx)` field.
+    pub fn apply(&self, f: &[f64]) -> Result<Vec<f64>> {
+        let (nx, ny) = (self.nx, self.ny);
+        if f.len() != nx * ny {
+            return Err(SfrError::Shape(format!("field has {} values, expected {}", f.len(), nx * ny)));
+        }
+        match &self.plan {
+            Plan::Direct(k) => Ok(convolve_rows(nx, ny, f, k)),
+            Plan::Fft(p) => p.apply(f, ny),
+        }
+    }
+
+    /// `"direct"` or `"fft"`.
+    pub fn method(&self) -> &'static str {
+        match self.plan {
+            Plan::Direct(_) => "direct",
+            Plan::Fft(_) => "fft",
+        }
+    }
+}
+
+impl FftPlan {
+    fn new(nx: usize, ny: usize, k: &DiscreteKernel) -> Result<Self> {
         let m = k.m;
         let fx = fast_len(nx + m);
         let fy = fast_len(ny + m);
@@ -137,7 +205,7 @@ impl Convolver {
         let mut cp = FftPlanner::<f64>::new();
         let fwd = cp.plan_fft_forward(fy);
         let inv = cp.plan_fft_inverse(fy);
-        let mut me = Convolver { nx, ny, fx, fy, nc, spectrum: Vec::new(), r2c, c2r, fwd, inv };
+        let mut me = FftPlan { nx, fx, fy, nc, spectrum: Vec::new(), r2c, c2r, fwd, inv };
         // circularly centred kernel; the output at (j, i) is a correlation with w, which
         // equals the convolution for the symmetric kernels used here.
         let n = 2 * m + 1;
@@ -177,12 +245,8 @@ impl Convolver {
         Ok(t)
     }
 
-    /// Convolves one `(ny, nx)` field.
-    pub fn apply(&self, f: &[f64]) -> Result<Vec<f64>> {
-        let (nx, ny, fx, fy, nc) = (self.nx, self.ny, self.fx, self.fy, self.nc);
-        if f.len() != nx * ny {
-            return Err(SfrError::Shape(format!("field has {} values, expected {}", f.len(), nx * ny)));
-        }
+    fn apply(&self, f: &[f64], ny: usize) -> Result<Vec<f64>> {
+        let (nx, fx, fy, nc) = (self.nx, self.fx, self.fy, self.nc);
         let mut t = self.forward(f, nx)?;
         t.par_chunks_mut(fy).zip(self.spectrum.par_chunks(fy)).for_each(|(col, k)| {
             col.iter_mut().zip(k).for_each(|(a, b)| *a *= b);
@@ -208,6 +272,41 @@ impl Convolver {
         }
         Ok(out)
     }
+}
+
+/// Direct convolution, parallel over output rows: for each kernel tap, one multiply-add
+/// over a run of a row (vectorised), in column tiles that stay in the first-level cache.
+/// Each output value sums its taps in one fixed order, whatever the thread count.
+fn convolve_rows(nx: usize, ny: usize, f: &[f64], k: &DiscreteKernel) -> Vec<f64> {
+    const TILE: usize = 512;
+    let m = k.m;
+    let n = 2 * m + 1;
+    let mut out = vec![0.0; nx * ny];
+    out.par_chunks_mut(nx).enumerate().for_each(|(j, orow)| {
+        for t0 in (0..nx).step_by(TILE) {
+            let t1 = (t0 + TILE).min(nx);
+            for a in 0..n {
+                // input row j + a - m
+                let Some(jj) = (j + a).checked_sub(m).filter(|jj| *jj < ny) else { continue };
+                let frow = &f[jj * nx..(jj + 1) * nx];
+                for b in 0..n {
+                    let w = k.w[a * n + b];
+                    if w == 0.0 {
+                        continue;
+                    }
+                    // out[i] += w f[i + b - m] for i in the tile with 0 <= i + b - m < nx
+                    let lo = t0.max(m.saturating_sub(b));
+                    let hi = t1.min((nx + m).saturating_sub(b));
+                    if lo >= hi {
+                        continue;
+                    }
+                    let src = &frow[lo + b - m..hi + b - m];
+                    orow[lo..hi].iter_mut().zip(src).for_each(|(o, v)| *o += w * v);
+                }
+            }
+        }
+    });
+    out
 }
 
 fn transpose<T: Copy + Send + Sync + Default>(a: &[T], rows: usize, cols: usize) -> Vec<T> {
@@ -290,6 +389,37 @@ mod tests {
                 assert!((x - y).abs() < 1e-12, "{x} {y}");
             }
         }
+    }
+
+    #[test]
+    fn direct_and_fft_agree_and_direct_is_chosen_for_small_kernels() {
+        for (kind, ls, h) in [(Kernel::Disk, 3.0, 0.5), (Kernel::Disk, 3.0, 0.25), (Kernel::Gaussian, 3.0, 0.5), (Kernel::Disk, 1.0, 0.5)] {
+            let k = DiscreteKernel::new(kind, ls, h).unwrap();
+            for (nx, ny) in [(37, 23), (5, 9), (1, 4)] {
+                let f: Vec<f64> = (0..nx * ny).map(|q| ((q * 7919) % 101) as f64 / 101.0 - 0.3).collect();
+                let d = Convolver::with_method(nx, ny, &k, ConvMethod::Direct).unwrap();
+                let ff = Convolver::with_method(nx, ny, &k, ConvMethod::Fft).unwrap();
+                assert_eq!((d.method(), ff.method()), ("direct", "fft"));
+                let (a, b) = (d.apply(&f).unwrap(), ff.apply(&f).unwrap());
+                let r = convolve_direct(nx, ny, &f, &k);
+                for q in 0..nx * ny {
+                    assert!((a[q] - r[q]).abs() < 1e-14 && (b[q] - r[q]).abs() < 1e-12, "{kind:?} {nx}x{ny}: {} {} {}", a[q], b[q], r[q]);
+                }
+            }
+        }
+        let disk = DiscreteKernel::new(Kernel::Disk, 3.0, 0.5).unwrap();
+        assert_eq!(Convolver::new(64, 64, &disk).unwrap().method(), "direct");
+        let gauss = DiscreteKernel::new(Kernel::Gaussian, 3.0, 0.5).unwrap();
+        assert_eq!(Convolver::new(64, 64, &gauss).unwrap().method(), "fft");
+    }
+
+    #[test]
+    fn direct_is_bitwise_equal_for_any_thread_count() {
+        let k = DiscreteKernel::new(Kernel::Disk, 3.0, 0.5).unwrap();
+        let (nx, ny) = (1200, 40);
+        let f: Vec<f64> = (0..nx * ny).map(|q| ((q * 7919) % 101) as f64 / 101.0 - 0.3).collect();
+        let run = |t: usize| rayon::ThreadPoolBuilder::new().num_threads(t).build().unwrap().install(|| Convolver::new(nx, ny, &k).unwrap().apply(&f).unwrap());
+        assert_eq!(run(1), run(2));
     }
 
     #[test]

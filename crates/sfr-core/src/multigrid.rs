@@ -307,6 +307,8 @@ pub struct Hierarchy {
     pub stall_factor: f64,
     setup_seconds: f64,
     vcycles: usize,
+    /// Per coarse level: right-hand side and correction buffers of the V-cycle.
+    work: Vec<(Vec<f64>, Vec<f64>)>,
 }
 
 fn coarse_bcs(fine: &Boundaries, cnx: usize, cny: usize) -> Boundaries {
@@ -446,7 +448,8 @@ impl Hierarchy {
         }
         let coarse = coarse.ok_or_else(|| SfrError::Solver("multigrid with a single level".into()))?;
         let coarse_lu = crate::spot::factor_lu(&coarse)?;
-        Ok(Hierarchy { fine, levels, coarse_lu, sweeps: 2, stall_factor: STALL_FACTOR, setup_seconds: t0.elapsed().as_secs_f64(), vcycles: 0 })
+        let work = levels[1..].iter().map(|lv| (vec![0.0; lv.len()], vec![0.0; lv.len()])).collect();
+        Ok(Hierarchy { fine, levels, coarse_lu, sweeps: 2, stall_factor: STALL_FACTOR, setup_seconds: t0.elapsed().as_secs_f64(), vcycles: 0, work })
     }
 
     /// Number of levels.
@@ -459,27 +462,28 @@ impl Hierarchy {
         &self.fine
     }
 
-    /// One V-cycle for `A z = b` from `z = 0`, at level `l`.
-    fn vcycle(&self, l: usize, b: &[f64], z: &mut [f64]) {
-        z.iter_mut().for_each(|v| *v = 0.0);
+    /// One V-cycle for `A z = b` from `z = 0`, at level `l`; `work[0]` holds the
+    /// coarse right-hand side and correction of level `l + 1` (reused by every cycle:
+    /// no allocation, no page faults in the cycle).
+    fn vcycle(&self, l: usize, b: &[f64], z: &mut [f64], work: &mut [(Vec<f64>, Vec<f64>)]) {
         if l + 1 == self.levels.len() {
             z.copy_from_slice(b);
             crate::spot::lu_solve_in_place(&self.coarse_lu, z);
             return;
         }
+        z.par_chunks_mut(CHUNK).for_each(|c| c.fill(0.0));
         let a = self.levels[l].op();
         for _ in 0..self.sweeps {
             a.rbgs(b, z, false);
         }
         let (nx, ny) = (self.levels[l].nx, self.levels[l].ny);
         let (cnx, cny) = (nx / 2, ny / 2);
-        let mut rc = vec![0.0; cnx * cny];
-        a.restrict_residual(b, z, &mut rc);
-        let mut zc = vec![0.0; self.levels[l + 1].len()];
-        self.vcycle(l + 1, &rc, &mut zc);
+        let Some(((rc, zc), rest)) = work.split_first_mut() else { return };
+        a.restrict_residual(b, z, rc);
+        self.vcycle(l + 1, rc, zc, rest);
         // bilinear prolongation, replicated at the boundary
         {
-            let zc = &zc;
+            let zc = &*zc;
             z.par_chunks_mut(nx).enumerate().for_each(|(j, row)| {
                 let jc = j / 2;
                 let jn = if j % 2 == 0 { jc.saturating_sub(1) } else { (jc + 1).min(cny - 1) };
@@ -502,7 +506,9 @@ impl Hierarchy {
     /// Applies one V-cycle as a preconditioner: `z ≈ A⁻¹ r`.
     pub fn precondition(&mut self, r: &[f64], z: &mut [f64]) {
         self.vcycles += 1;
-        self.vcycle(0, r, z);
+        let mut work = std::mem::take(&mut self.work);
+        self.vcycle(0, r, z, &mut work);
+        self.work = work;
     }
 
     /// Solves `A x = b` to a relative residual `tol`, starting from `x` (pass zeros for
