@@ -333,21 +333,90 @@ pub fn convolve_masked(nx: usize, ny: usize, fields: &[&[f64]], chi: &[f64], k: 
     if chi.len() != nx * ny {
         return Err(SfrError::Shape(format!("chi has {} values, expected {}", chi.len(), nx * ny)));
     }
-    crate::error::all_finite("chi", chi)?;
-    let conv = Convolver::new(nx, ny, k)?;
-    let norm = conv.apply(chi)?;
-    let mut out = Vec::with_capacity(fields.len());
+    all_finite_par("chi", chi)?;
     for f in fields {
         if f.len() != nx * ny {
             return Err(SfrError::Shape(format!("field has {} values, expected {}", f.len(), nx * ny)));
         }
-        crate::error::all_finite("field", f)?;
+        all_finite_par("field", f)?;
+    }
+    let conv = Convolver::new(nx, ny, k)?;
+    if let Plan::Direct(k) = &conv.plan {
+        return Ok(masked_rows(nx, ny, fields, chi, k));
+    }
+    let norm = conv.apply(chi)?;
+    let mut out = Vec::with_capacity(fields.len());
+    for f in fields {
         let g: Vec<f64> = f.par_iter().zip(chi.par_iter()).map(|(a, c)| a * c).collect();
         let mut r = conv.apply(&g)?;
         r.par_iter_mut().zip(norm.par_iter()).for_each(|(v, n)| *v = if *n > 1e-9 { *v / n } else { 0.0 });
         out.push(r);
     }
     Ok(out)
+}
+
+/// Rejects non-finite values (in parallel: these arrays are whole extended grids).
+fn all_finite_par(name: &'static str, a: &[f64]) -> Result<()> {
+    if a.par_iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        crate::error::all_finite(name, a)
+    }
+}
+
+/// The direct form of [`convolve_masked`] in one pass: per output row, the taps
+/// accumulate `w * chi` and `w * chi * f` for every field together, then the ratio is
+/// taken; no intermediate arrays. Fixed summation order (thread-count independent).
+fn masked_rows(nx: usize, ny: usize, fields: &[&[f64]], chi: &[f64], k: &DiscreteKernel) -> Vec<Vec<f64>> {
+    const TILE: usize = 512;
+    let (m, nf) = (k.m, fields.len());
+    let n = 2 * m + 1;
+    let mut outs: Vec<Vec<f64>> = (0..nf).map(|_| vec![0.0; nx * ny]).collect();
+    let mut rows: Vec<Vec<&mut [f64]>> = (0..ny).map(|_| Vec::with_capacity(nf)).collect();
+    for o in outs.iter_mut() {
+        for (j, r) in o.chunks_mut(nx).enumerate() {
+            rows[j].push(r);
+        }
+    }
+    rows.into_par_iter().enumerate().for_each(|(j, mut out)| {
+        let mut den = [0.0; TILE];
+        let mut acc = vec![[0.0; TILE]; nf];
+        for t0 in (0..nx).step_by(TILE) {
+            let t1 = (t0 + TILE).min(nx);
+            let w_t = t1 - t0;
+            den[..w_t].fill(0.0);
+            acc.iter_mut().for_each(|a| a[..w_t].fill(0.0));
+            for a in 0..n {
+                let Some(jj) = (j + a).checked_sub(m).filter(|jj| *jj < ny) else { continue };
+                let row = jj * nx..(jj + 1) * nx;
+                let crow = &chi[row.clone()];
+                for b in 0..n {
+                    let w = k.w[a * n + b];
+                    if w == 0.0 {
+                        continue;
+                    }
+                    let lo = t0.max(m.saturating_sub(b));
+                    let hi = t1.min((nx + m).saturating_sub(b));
+                    if lo >= hi {
+                        continue;
+                    }
+                    let src = lo + b - m..hi + b - m;
+                    let c = &crow[src.clone()];
+                    den[lo - t0..hi - t0].iter_mut().zip(c).for_each(|(d, cv)| *d += w * cv);
+                    for (acc_f, f) in acc.iter_mut().zip(fields) {
+                        let fv = &f[row.clone()][src.clone()];
+                        acc_f[lo - t0..hi - t0].iter_mut().zip(c.iter().zip(fv)).for_each(|(s, (cv, v))| *s += w * (cv * v));
+                    }
+                }
+            }
+            for (o, acc_f) in out.iter_mut().zip(&acc) {
+                for i in 0..w_t {
+                    o[t0 + i] = if den[i] > 1e-9 { acc_f[i] / den[i] } else { 0.0 };
+                }
+            }
+        }
+    });
+    outs
 }
 
 /// Direct (O(N m²)) convolution, for tests and tiny kernels.
@@ -438,6 +507,27 @@ mod tests {
         }
         let exact = (ls / 2.0f64).powi(2) / 4.0 + h * h / 12.0;
         assert!((var - exact).abs() / exact < 2e-3, "{var} {exact}");
+    }
+
+    #[test]
+    fn masked_direct_pass_equals_the_fft_route() {
+        let k = DiscreteKernel::new(Kernel::Disk, 3.0, 0.5).unwrap();
+        let (nx, ny) = (41, 27);
+        let fx: Vec<f64> = (0..nx * ny).map(|q| ((q * 7919) % 101) as f64 / 101.0 - 0.3).collect();
+        let fy: Vec<f64> = (0..nx * ny).map(|q| ((q * 104729) % 97) as f64 / 97.0).collect();
+        let chi: Vec<f64> = (0..nx * ny).map(|q| if (q % nx) < 30 && q / nx > 3 { 1.0 } else { 0.0 }).collect();
+        let direct = convolve_masked(nx, ny, &[&fx, &fy], &chi, &k).unwrap();
+        // the FFT route, by hand
+        let c = Convolver::with_method(nx, ny, &k, ConvMethod::Fft).unwrap();
+        let norm = c.apply(&chi).unwrap();
+        for (f, d) in [&fx, &fy].iter().zip(&direct) {
+            let g: Vec<f64> = f.iter().zip(&chi).map(|(a, b)| a * b).collect();
+            let r = c.apply(&g).unwrap();
+            for q in 0..nx * ny {
+                let want = if norm[q] > 1e-9 { r[q] / norm[q] } else { 0.0 };
+                assert!((d[q] - want).abs() < 1e-12, "{q}: {} vs {want}", d[q]);
+            }
+        }
     }
 
     #[test]
