@@ -2,7 +2,8 @@
 //! components) at one size per process, with the peak resident memory.
 //!
 //! Run: `cargo bench -p sfr-core --bench pipeline -- 4096` (n x n cells of 0.5 d);
-//! `-- 2048 --threads` compares 1 and 2 threads on the solve and the convolution.
+//! `-- 2048 --threads [--reps 3]` compares 1 and 2 threads on the solve and the
+//! convolution (alternating, best of the repetitions).
 
 use sfr_core::silo::{solve_silo, SiloParams};
 use std::time::Instant;
@@ -17,20 +18,25 @@ fn peak_rss_bytes() -> Option<f64> {
 fn main() {
     let n: usize = std::env::args().skip(1).find_map(|a| a.parse().ok()).unwrap_or(1024);
     if std::env::args().any(|a| a == "--threads") {
-        // the same prediction in a 1-thread and a 2-thread pool, best of 2 each
+        // the same prediction in a 1-thread and a 2-thread pool, alternately (so both see
+        // the same machine), best of `--reps` (default 3) each
+        let reps: usize = std::env::args().skip_while(|a| a != "--reps").nth(1).and_then(|v| v.parse().ok()).unwrap_or(3);
         let p = SiloParams { width: n as f64 * 0.5, height: n as f64 * 0.5, cell: 0.5, ..Default::default() };
-        let mut best = [(f64::INFINITY, f64::INFINITY); 2];
-        for (slot, threads) in [1usize, 2].iter().enumerate() {
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(*threads).build().expect("thread pool");
-            for _ in 0..2 {
+        let pools: Vec<rayon::ThreadPool> =
+            [1usize, 2].iter().map(|t| rayon::ThreadPoolBuilder::new().num_threads(*t).build().expect("thread pool")).collect();
+        let mut best = [(f64::INFINITY, f64::INFINITY, f64::INFINITY); 2];
+        for _ in 0..reps {
+            for (slot, pool) in pools.iter().enumerate() {
                 let s = pool.install(|| solve_silo(&p)).expect("silo");
                 let t = s.timings;
                 best[slot].0 = best[slot].0.min(t.factor + t.solve);
                 best[slot].1 = best[slot].1.min(t.convolution);
+                best[slot].2 = best[slot].2.min(t.stress + t.drift + t.assembly + t.factor + t.solve + t.velocity + t.convolution);
             }
         }
         println!("{n} x {n} cells: solve (setup + iterations) 1 thread {:.3} s, 2 threads {:.3} s, speed-up {:.2}", best[0].0, best[1].0, best[0].0 / best[1].0);
         println!("{n} x {n} cells: convolution 1 thread {:.3} s, 2 threads {:.3} s, speed-up {:.2}", best[0].1, best[1].1, best[0].1 / best[1].1);
+        println!("{n} x {n} cells: whole prediction 1 thread {:.3} s, 2 threads {:.3} s, speed-up {:.2}", best[0].2, best[1].2, best[0].2 / best[1].2);
         return;
     }
     let p = SiloParams { width: n as f64 * 0.5, height: n as f64 * 0.5, cell: 0.5, ..Default::default() };

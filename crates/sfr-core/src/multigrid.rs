@@ -357,6 +357,7 @@ fn coarse_drift(g: &Grid, d: &[f64], mask: Option<&[bool]>, cnx: usize, cny: usi
 /// A coarse cell is material if any of its children is.
 fn coarse_mask(g: &Grid, m: &[bool], cnx: usize, cny: usize) -> Vec<bool> {
     (0..cnx * cny)
+        .into_par_iter()
         .map(|q| {
             let (ic, jc) = (q % cnx, q / cnx);
             let (i, j) = (2 * ic, 2 * jc);
@@ -415,8 +416,10 @@ impl Hierarchy {
         let mut fine = problem.stencil()?;
         fine.add_to_diagonal(shift * g0.h * g0.h);
         let mut levels = vec![Stencil32::new(&fine)];
-        let (mut g, mut dx, mut dy, mut bcs) = (g0, problem.dx.to_vec(), problem.dy.to_vec(), problem.bcs.clone());
-        let mut mask: Option<Vec<bool>> = problem.mask.map(|m| m.to_vec());
+        // the fine level's fields are borrowed, the coarse levels' owned
+        use std::borrow::Cow;
+        let (mut g, mut dx, mut dy, mut bcs) = (g0, Cow::Borrowed(problem.dx), Cow::Borrowed(problem.dy), problem.bcs.clone());
+        let mut mask: Option<Cow<[bool]>> = problem.mask.map(Cow::Borrowed);
         let mut coarse = None;
         for l in 1..nlev {
             let (cnx, cny) = (g.nx / 2, g.ny / 2);
@@ -441,10 +444,10 @@ impl Hierarchy {
             }
             levels.push(Stencil32::new(&a));
             g = cg;
-            dx = cdx;
-            dy = cdy;
+            dx = Cow::Owned(cdx);
+            dy = Cow::Owned(cdy);
             bcs = cb;
-            mask = cmask;
+            mask = cmask.map(Cow::Owned);
         }
         let coarse = coarse.ok_or_else(|| SfrError::Solver("multigrid with a single level".into()))?;
         let coarse_lu = crate::spot::factor_lu(&coarse)?;

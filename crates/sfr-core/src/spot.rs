@@ -41,8 +41,10 @@ pub struct Stencil5 {
 impl Stencil5 {
     /// All-zero stencil.
     pub fn zeros(nx: usize, ny: usize) -> Self {
-        let z = vec![0.0; nx * ny];
-        Stencil5 { nx, ny, diag: z.clone(), w: z.clone(), e: z.clone(), s: z.clone(), n: z.clone(), rhs: z }
+        // six fresh zeroed allocations (not clones of one): the pages are then first
+        // touched by the parallel assembly, not copied serially here
+        let z = || vec![0.0; nx * ny];
+        Stencil5 { nx, ny, diag: z(), w: z(), e: z(), s: z(), n: z(), rhs: z() }
     }
 
     /// Number of unknowns.
