@@ -158,11 +158,11 @@ fn transient_table(sizes: &[usize], bw: f64, adi_only: bool) {
                     t_res_all.extend_from_slice(&t_res);
                     let (per, res) = (median(&mut t_step), median(&mut t_res));
                     // bytes per cell per ADI step (model): the row sweep reads rho, s, n and
-                    // 3 factor arrays and writes rho*; the column sweep's forward pass reads
-                    // rho*, w, e and 2 factor arrays and writes rho, its backward pass reads
-                    // rho and a factor array and writes rho (writes counted twice: read for
-                    // ownership): 8 + 7 + 4 = 19 arrays of 8 B
-                    let gbs = if name == "adi" { 19.0 * 8.0 * g.len() as f64 / per / 1e9 } else { f64::NAN };
+                    // 3 factor arrays and streams rho* out; the column sweep's forward pass
+                    // reads rho*, w, e and 2 factor arrays and streams rho out, its backward
+                    // pass reads rho and a factor array and writes rho: 7 + 6 + 3 = 16
+                    // arrays of 8 B (the residual: 8 + 1 for the read for ownership)
+                    let gbs = if name == "adi" { 16.0 * 8.0 * g.len() as f64 / per / 1e9 } else { f64::NAN };
                     println!(
                         "{:>6} {:>8} {:>10} {:>8.3} {:>9.4} {:>11.5} {:>11.5} {:>9.2} {:>7.1} {:>8.1}",
                         n,

@@ -439,7 +439,9 @@ class TransientFlow(RawFields):
     """A transient run: ``times``, ``totals`` (spot number ``sum rho h²``), ``injected``
     and ``exited`` (per step), ``residuals`` and ``iterations`` (of implicit-Euler
     solves; 0 for ADI's direct tridiagonal solves), ``snapshots`` ``(k, ny, nx)`` at
-    ``snapshot_steps``, ``method`` (``"adi"``, ``"direct"`` or ``"multigrid"``)."""
+    ``snapshot_steps``, ``method`` (``"adi"``, ``"direct"`` or ``"multigrid"``),
+    ``setup_seconds`` and ``step_seconds`` (wall time of the preparation and of each
+    step)."""
 
     domain: Domain
     dt: float

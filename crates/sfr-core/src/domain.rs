@@ -279,6 +279,10 @@ pub struct TransientRun {
     pub snapshots: Vec<(usize, Vec<f64>)>,
     /// `"direct"`, `"multigrid"` or `"adi"`.
     pub method: &'static str,
+    /// Seconds to prepare the stepper (assembly, factorisation or hierarchy).
+    pub setup_seconds: f64,
+    /// Seconds of each step.
+    pub step_seconds: Vec<f64>,
 }
 
 impl Domain {
@@ -683,7 +687,9 @@ pub fn run_transient(
     let g = &domain.grid;
     let (bcs, mask) = domain.spot_conditions();
     let prob = SpotProblem { grid: g, dx: &drift.dx, dy: &drift.dy, spot_size: params.spot_size, bcs: &bcs, scheme: params.scheme, mask: Some(&mask) };
+    let t0 = std::time::Instant::now();
     let mut tr = Transient::new(prob, dt, params.solver, time_scheme)?;
+    let setup_seconds = t0.elapsed().as_secs_f64();
     cancel::progress_start(steps as u64);
     let mut run = TransientRun {
         times: Vec::with_capacity(steps),
@@ -694,9 +700,13 @@ pub fn run_transient(
         iterations: Vec::with_capacity(steps),
         snapshots: Vec::new(),
         method: tr.method(),
+        setup_seconds,
+        step_seconds: Vec::with_capacity(steps),
     };
     for s in 1..=steps {
+        let t = std::time::Instant::now();
         let rep = tr.step()?;
+        run.step_seconds.push(t.elapsed().as_secs_f64());
         cancel::progress_add(1);
         run.times.push(tr.time);
         run.totals.push(rep.total);

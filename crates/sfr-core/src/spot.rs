@@ -437,65 +437,85 @@ impl<'a> SpotProblem<'a> {
         let n = g.len();
         let mut st = Stencil5::zeros(nx, ny);
         {
-            let rows = st
+            // blocks of rows: inside a block, a row's north faces are the next row's south
+            // faces (roles swapped), so every face but one row per block is evaluated once
+            const ROWS: usize = 16;
+            let c = ROWS * nx;
+            let blocks = st
                 .diag
-                .par_chunks_mut(nx)
-                .zip(st.w.par_chunks_mut(nx))
-                .zip(st.e.par_chunks_mut(nx))
-                .zip(st.s.par_chunks_mut(nx))
-                .zip(st.n.par_chunks_mut(nx))
-                .zip(st.rhs.par_chunks_mut(nx))
+                .par_chunks_mut(c)
+                .zip(st.w.par_chunks_mut(c))
+                .zip(st.e.par_chunks_mut(c))
+                .zip(st.s.par_chunks_mut(c))
+                .zip(st.n.par_chunks_mut(c))
+                .zip(st.rhs.par_chunks_mut(c))
                 .enumerate();
-            rows.for_each(|(j, (((((diag, w), e), so), no), rhs))| {
-                for i in 0..nx {
-                    let k = g.idx(i, j);
-                    if !self.active(k) {
-                        diag[i] = 1.0; // rho = 0 outside the material
-                        continue;
+            blocks.for_each(|(blk, (((((diag, w), e), so), no), rhs))| {
+                // north faces of the row below, (own, other) for the direction up
+                let mut below: Vec<Option<(f64, f64)>> = vec![None; nx];
+                for r in 0..diag.len() / nx {
+                    let j = blk * ROWS + r;
+                    let o = r * nx;
+                    // the east face of cell i - 1, (own, other) for the direction i - 1 -> i:
+                    // the west face of cell i with the roles swapped (the two cells see
+                    // exactly opposite fluxes)
+                    let mut east: Option<(f64, f64)> = None;
+                    for i in 0..nx {
+                        let k = g.idx(i, j);
+                        let west = east.take();
+                        let south = if r > 0 { below[i].take() } else { None };
+                        if !self.active(k) {
+                            diag[o + i] = 1.0; // rho = 0 outside the material
+                            continue;
+                        }
+                        let mut dg = 0.0;
+                        // interior faces: (own, other) for the direction k -> neighbour;
+                        // a face to a non-material cell is a wall
+                        if let Some((other, own)) = south {
+                            dg += own * h;
+                            so[o + i] = -other * h;
+                        } else if r == 0 && j > 0 && self.active(k - nx) {
+                            let (own, other) = self.face_coeffs(-self.face_drift(k, k - nx, 1), h);
+                            dg += own * h;
+                            so[o + i] = -other * h;
+                        }
+                        if let Some((other, own)) = west {
+                            dg += own * h;
+                            w[o + i] = -other * h;
+                        }
+                        if i + 1 < nx && self.active(k + 1) {
+                            let (own, other) = self.face_coeffs(self.face_drift(k, k + 1, 0), h);
+                            dg += own * h;
+                            e[o + i] = -other * h;
+                            east = Some((own, other));
+                        }
+                        if j + 1 < ny && self.active(k + nx) {
+                            let (own, other) = self.face_coeffs(self.face_drift(k, k + nx, 1), h);
+                            dg += own * h;
+                            no[o + i] = -other * h;
+                            below[i] = Some((own, other));
+                        }
+                        let mut b = 0.0;
+                        let mut boundary = |bc: FaceBc, dn: f64| {
+                            let (d, r) = self.boundary_coeffs(bc, dn);
+                            dg += d;
+                            b += r;
+                        };
+                        if j == 0 {
+                            boundary(self.bcs.bottom[i], -self.dy[k]);
+                        }
+                        if i == 0 {
+                            boundary(self.bcs.left[j], -self.dx[k]);
+                        }
+                        if i + 1 == nx {
+                            boundary(self.bcs.right[j], self.dx[k]);
+                        }
+                        if j + 1 == ny {
+                            boundary(self.bcs.top[i], self.dy[k]);
+                        }
+                        diag[o + i] = dg;
+                        rhs[o + i] = b;
                     }
-                    let mut dg = 0.0;
-                    // interior faces: (own, other) for the direction k -> neighbour;
-                    // a face to a non-material cell is a wall
-                    if j > 0 && self.active(k - nx) {
-                        let (own, other) = self.face_coeffs(-self.face_drift(k, k - nx, 1), h);
-                        dg += own * h;
-                        so[i] = -other * h;
-                    }
-                    if i > 0 && self.active(k - 1) {
-                        let (own, other) = self.face_coeffs(-self.face_drift(k, k - 1, 0), h);
-                        dg += own * h;
-                        w[i] = -other * h;
-                    }
-                    if i + 1 < nx && self.active(k + 1) {
-                        let (own, other) = self.face_coeffs(self.face_drift(k, k + 1, 0), h);
-                        dg += own * h;
-                        e[i] = -other * h;
-                    }
-                    if j + 1 < ny && self.active(k + nx) {
-                        let (own, other) = self.face_coeffs(self.face_drift(k, k + nx, 1), h);
-                        dg += own * h;
-                        no[i] = -other * h;
-                    }
-                    let mut b = 0.0;
-                    let mut boundary = |bc: FaceBc, dn: f64| {
-                        let (d, r) = self.boundary_coeffs(bc, dn);
-                        dg += d;
-                        b += r;
-                    };
-                    if j == 0 {
-                        boundary(self.bcs.bottom[i], -self.dy[k]);
-                    }
-                    if i == 0 {
-                        boundary(self.bcs.left[j], -self.dx[k]);
-                    }
-                    if i + 1 == nx {
-                        boundary(self.bcs.right[j], self.dx[k]);
-                    }
-                    if j + 1 == ny {
-                        boundary(self.bcs.top[i], self.dy[k]);
-                    }
-                    diag[i] = dg;
-                    rhs[i] = b;
                 }
             });
         }

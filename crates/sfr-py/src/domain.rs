@@ -242,6 +242,8 @@ pub fn flow_transient<'py>(
     d.set_item("snapshot_steps", PyArray1::from_vec(py, steps_taken))?;
     d.set_item("snapshots", snaps.into_pyarray(py))?;
     d.set_item("method", run.method)?;
+    d.set_item("setup_seconds", run.setup_seconds)?;
+    d.set_item("step_seconds", PyArray1::from_vec(py, run.step_seconds))?;
     Ok(d)
 }
 

@@ -16,10 +16,12 @@
 //! half-steps: `rho* = rho`, then `(A_x + A_y) rho = b`). Each implicit half is a set of
 //! independent tridiagonal systems (rows, then columns) whose LU factors are computed once
 //! (the first step) and reused. A step after the first is three streaming passes: the row
-//! sweep (explicit `A_y` part fused into the forward recurrence, reading `rho`, `s`, `n`
-//! and three factor arrays), the column sweep's forward pass (`rho*`, `w`, `e`, two factor
-//! arrays) and its backward pass (the third factor array, in place): 14 arrays read or
-//! written, against 8 for one residual evaluation `b - A x` of the five-point operator.
+//! sweep (explicit `A_y` part fused into the forward recurrence: reads `rho`, `s`, `n` and
+//! three factor arrays, writes `rho*`), the column sweep's forward pass (reads `rho*`, `w`,
+//! `e` and two factor arrays, writes) and its backward pass (reads the third factor array
+//! and the partial result, writes it): 16 arrays read or written, the two first writes by
+//! streaming stores (no read for ownership), against 8 (+1 read for ownership) for one
+//! residual evaluation `b - A x` of the five-point operator.
 //! Rows and columns are independent, so the result is bitwise the same for any number of
 //! threads.
 //!
