@@ -123,6 +123,45 @@ fn column_forward(tk: f64, explicit: bool, row: &mut [f64], prev: &[f64], cur: &
     }
 }
 
+/// `out = cur - tk A_y cur` on one interior row (all slices of one length).
+#[inline(never)]
+#[allow(clippy::too_many_arguments)]
+fn row_explicit(tk: f64, out: &mut [f64], cur: &[f64], prev: &[f64], next: &[f64], s: &[f64], n: &[f64], n_prev: &[f64], s_next: &[f64]) {
+    let len = out.len();
+    let (cur, prev, next, s, n, n_prev, s_next) = (&cur[..len], &prev[..len], &next[..len], &s[..len], &n[..len], &n_prev[..len], &s_next[..len]);
+    for i in 0..len {
+        let c = cur[i];
+        out[i] = c - tk * (-(n_prev[i] + s_next[i]) * c + s[i] * prev[i] + n[i] * next[i]);
+    }
+}
+
+/// Rows interleaved in the row sweep's recurrences (independent chains hide the
+/// multiply-add latency).
+const PAIR: usize = 4;
+
+/// `R` consecutive rows' tridiagonal solves in place (Crout factors `il`, `m`, `u`, rows
+/// of `nx` one after another), the `R` recurrences interleaved.
+#[inline(never)]
+fn rows_solve<const R: usize>(y: &mut [f64], nx: usize, il: &[f64], m: &[f64], u: &[f64]) {
+    let (y, il, m, u) = (&mut y[..R * nx], &il[..R * nx], &m[..R * nx], &u[..R * nx]);
+    let mut p = [0.0; R];
+    for i in 0..nx {
+        for r in 0..R {
+            let k = r * nx + i;
+            p[r] = y[k] * il[k] - m[k] * p[r];
+            y[k] = p[r];
+        }
+    }
+    let mut x = [0.0; R];
+    for i in (0..nx).rev() {
+        for r in 0..R {
+            let k = r * nx + i;
+            x[r] = y[k] - u[k] * x[r];
+            y[k] = x[r];
+        }
+    }
+}
+
 /// Backward recurrence of the column sweep on one row of a strip, `row -= u * next`, and
 /// the per-column running sums.
 #[inline(never)]
@@ -420,33 +459,48 @@ impl Adi {
     #[inline(never)]
     fn sweep_interior_rows(&self, rho: &[f64], j0: usize, rows: &mut [f64], with_b: bool) {
         let (nx, tk, f) = (self.nx, self.tk, &self.fx);
-        // the recurrences run in a cache-resident scratch row; the final values are then
-        // streamed out (no read of the destination lines)
-        let mut work = vec![0.0; nx];
-        for (r, out) in rows.chunks_exact_mut(nx).enumerate() {
+        // per pair of rows: the explicit parts (vectorised) into two cache-resident
+        // scratch rows, then both rows' recurrences interleaved (two independent chains
+        // hide the multiply-add latency), then the final values streamed out
+        let mut work = vec![0.0; PAIR * nx];
+        let nr = rows.len() / nx;
+        let explicit_row = |r: usize, out: &mut [f64]| {
             let o = (j0 + r) * nx;
-            let (cur, prev, next) = (&rho[o..o + nx], &rho[o - nx..o], &rho[o + nx..o + 2 * nx]);
-            let (s, n, n_prev, s_next) = (&self.s[o..o + nx], &self.n[o..o + nx], &self.n[o - nx..o], &self.s[o + nx..o + 2 * nx]);
-            let (il, m, u) = (&f.il[o..o + nx], &f.m[o..o + nx], &f.u[o..o + nx]);
-            // edge-face sources enter at the first and last cell
-            let (b0, b1) = if with_b { (tk * self.b[o], tk * self.b[o + nx - 1]) } else { (0.0, 0.0) };
-            let v = |i: usize| {
-                let c = cur[i];
-                c - tk * (-(n_prev[i] + s_next[i]) * c + s[i] * prev[i] + n[i] * next[i])
-            };
-            let mut y = (v(0) + b0) * il[0];
-            work[0] = y;
-            for i in 1..nx - 1 {
-                y = v(i) * il[i] - m[i] * y;
-                work[i] = y;
+            row_explicit(
+                tk,
+                out,
+                &rho[o..o + nx],
+                &rho[o - nx..o],
+                &rho[o + nx..o + 2 * nx],
+                &self.s[o..o + nx],
+                &self.n[o..o + nx],
+                &self.n[o - nx..o],
+                &self.s[o + nx..o + 2 * nx],
+            );
+            if with_b {
+                // edge-face sources enter at the first and last cell
+                out[0] += tk * self.b[o];
+                out[nx - 1] += tk * self.b[o + nx - 1];
             }
-            work[nx - 1] = (v(nx - 1) + b1) * il[nx - 1] - m[nx - 1] * y;
-            let mut x = 0.0;
-            for i in (0..nx).rev() {
-                x = work[i] - u[i] * x;
-                work[i] = x;
+        };
+        let mut r = 0;
+        while r < nr {
+            let k = PAIR.min(nr - r);
+            for q in 0..k {
+                explicit_row(r + q, &mut work[q * nx..(q + 1) * nx]);
             }
-            stream_copy(out, &work);
+            let o = (j0 + r) * nx;
+            let span = o..o + k * nx;
+            if k == PAIR {
+                rows_solve::<PAIR>(&mut work, nx, &f.il[span.clone()], &f.m[span.clone()], &f.u[span]);
+            } else {
+                for q in 0..k {
+                    let oq = o + q * nx;
+                    rows_solve::<1>(&mut work[q * nx..(q + 1) * nx], nx, &f.il[oq..oq + nx], &f.m[oq..oq + nx], &f.u[oq..oq + nx]);
+                }
+            }
+            stream_copy(&mut rows[r * nx..(r + k) * nx], &work[..k * nx]);
+            r += k;
         }
         stream_fence();
     }
