@@ -16,8 +16,9 @@
 //! half-steps: `rho* = rho`, then `(A_x + A_y) rho = b`). Each implicit half is a set of
 //! independent tridiagonal systems (rows, then columns) whose LU factors are computed once
 //! (the first step) and reused. A step after the first is three streaming passes: the row
-//! sweep (explicit `A_y` part fused into the forward recurrence: reads `rho`, `s`, `n` and
-//! three factor arrays, writes `rho*`), the column sweep's forward pass (reads `rho*`, `w`,
+//! sweep (per block of rows, the explicit `A_y` part into cache-resident scratch rows, then
+//! four rows' recurrences interleaved: reads `rho`, `s`, `n` and three factor arrays,
+//! writes `rho*`), the column sweep's forward pass (reads `rho*`, `w`,
 //! `e` and two factor arrays, writes) and its backward pass (reads the third factor array
 //! and the partial result, writes it): 16 arrays read or written, the two first writes by
 //! streaming stores (no read for ownership), against 8 (+1 read for ownership) for one
@@ -123,7 +124,8 @@ fn column_forward(tk: f64, explicit: bool, row: &mut [f64], prev: &[f64], cur: &
     }
 }
 
-/// `out = cur - tk A_y cur` on one interior row (all slices of one length).
+/// `out = cur - tk A_y cur` on one row without its edge-face terms (all slices of one
+/// length; zeros for the missing neighbours of the bottom and top rows).
 #[inline(never)]
 #[allow(clippy::too_many_arguments)]
 fn row_explicit(tk: f64, out: &mut [f64], cur: &[f64], prev: &[f64], next: &[f64], s: &[f64], n: &[f64], n_prev: &[f64], s_next: &[f64]) {
@@ -142,6 +144,7 @@ const PAIR: usize = 4;
 /// `R` consecutive rows' tridiagonal solves in place (Crout factors `il`, `m`, `u`, rows
 /// of `nx` one after another), the `R` recurrences interleaved.
 #[inline(never)]
+#[allow(clippy::needless_range_loop)]
 fn rows_solve<const R: usize>(y: &mut [f64], nx: usize, il: &[f64], m: &[f64], u: &[f64]) {
     let (y, il, m, u) = (&mut y[..R * nx], &il[..R * nx], &m[..R * nx], &u[..R * nx]);
     let mut p = [0.0; R];
@@ -397,11 +400,7 @@ impl Adi {
             let z = &self.zeros[..];
             let (prev, n_prev) = if j > 0 { (&rho[o - nx..o], &self.n[o - nx..o]) } else { (z, z) };
             let (next, s_next) = if j + 1 < ny { (&rho[o + nx..o + 2 * nx], &self.s[o + nx..o + 2 * nx]) } else { (z, z) };
-            let (s, n) = (&self.s[o..o + nx], &self.n[o..o + nx]);
-            for i in 0..nx {
-                let d = -(n_prev[i] + s_next[i]);
-                out[i] = cur[i] - tk * (d * cur[i] + s[i] * prev[i] + n[i] * next[i]);
-            }
+            row_explicit(tk, out, cur, prev, next, &self.s[o..o + nx], &self.n[o..o + nx], n_prev, s_next);
             if j == 0 {
                 out.iter_mut().zip(cur).zip(&self.bottom).for_each(|((v, c), bb)| *v -= tk * bb * c);
             }
@@ -423,86 +422,37 @@ impl Adi {
         }
     }
 
-    /// Row sweep: `(I + tk A_x) out = rhs_row(rho)` for every row.
+    /// Row sweep: `(I + tk A_x) out = rhs_row(rho)` for every row. Per group of [`PAIR`]
+    /// rows: the right-hand sides (vectorised) into cache-resident scratch rows, the
+    /// recurrences interleaved, the results streamed out: one pass over memory.
     fn sweep_rows(&self, rho: &[f64], out: &mut [f64], explicit: bool, with_b: bool) {
         let nx = self.nx;
         let f = &self.fx;
         out.par_chunks_mut(ROWS * nx).enumerate().for_each(|(blk, rows)| {
             let j0 = blk * ROWS;
             let nr = rows.len() / nx;
-            if explicit && nx > 1 && j0 > 0 && j0 + nr < self.ny {
-                self.sweep_interior_rows(rho, j0, rows, with_b);
-                return;
-            }
-            for r in 0..nr {
-                self.rhs_row(rho, j0 + r, explicit, with_b, &mut rows[r * nx..(r + 1) * nx]);
-            }
-            let base = j0 * nx;
-            for r in 0..nr {
-                let (mut y, o) = (0.0, r * nx);
-                for i in 0..nx {
-                    y = rows[o + i] * f.il[base + o + i] - f.m[base + o + i] * y;
-                    rows[o + i] = y;
-                }
-                let mut x = 0.0;
-                for i in (0..nx).rev() {
-                    x = rows[o + i] - f.u[base + o + i] * x;
-                    rows[o + i] = x;
-                }
-            }
-        });
-    }
-
-    /// The row sweep of rows `j0..j0 + rows.len() / nx`, none on the bottom or top edge,
-    /// one row at a time with the explicit `A_y` part fused into the forward recurrence:
-    /// a single pass over memory with as few streams as the residual's.
-    #[inline(never)]
-    fn sweep_interior_rows(&self, rho: &[f64], j0: usize, rows: &mut [f64], with_b: bool) {
-        let (nx, tk, f) = (self.nx, self.tk, &self.fx);
-        // per pair of rows: the explicit parts (vectorised) into two cache-resident
-        // scratch rows, then both rows' recurrences interleaved (two independent chains
-        // hide the multiply-add latency), then the final values streamed out
-        let mut work = vec![0.0; PAIR * nx];
-        let nr = rows.len() / nx;
-        let explicit_row = |r: usize, out: &mut [f64]| {
-            let o = (j0 + r) * nx;
-            row_explicit(
-                tk,
-                out,
-                &rho[o..o + nx],
-                &rho[o - nx..o],
-                &rho[o + nx..o + 2 * nx],
-                &self.s[o..o + nx],
-                &self.n[o..o + nx],
-                &self.n[o - nx..o],
-                &self.s[o + nx..o + 2 * nx],
-            );
-            if with_b {
-                // edge-face sources enter at the first and last cell
-                out[0] += tk * self.b[o];
-                out[nx - 1] += tk * self.b[o + nx - 1];
-            }
-        };
-        let mut r = 0;
-        while r < nr {
-            let k = PAIR.min(nr - r);
-            for q in 0..k {
-                explicit_row(r + q, &mut work[q * nx..(q + 1) * nx]);
-            }
-            let o = (j0 + r) * nx;
-            let span = o..o + k * nx;
-            if k == PAIR {
-                rows_solve::<PAIR>(&mut work, nx, &f.il[span.clone()], &f.m[span.clone()], &f.u[span]);
-            } else {
+            let mut work = vec![0.0; PAIR * nx];
+            let mut r = 0;
+            while r < nr {
+                let k = PAIR.min(nr - r);
                 for q in 0..k {
-                    let oq = o + q * nx;
-                    rows_solve::<1>(&mut work[q * nx..(q + 1) * nx], nx, &f.il[oq..oq + nx], &f.m[oq..oq + nx], &f.u[oq..oq + nx]);
+                    self.rhs_row(rho, j0 + r + q, explicit, with_b, &mut work[q * nx..(q + 1) * nx]);
                 }
+                let o = (j0 + r) * nx;
+                if k == PAIR {
+                    let span = o..o + k * nx;
+                    rows_solve::<PAIR>(&mut work, nx, &f.il[span.clone()], &f.m[span.clone()], &f.u[span]);
+                } else {
+                    for q in 0..k {
+                        let oq = o + q * nx;
+                        rows_solve::<1>(&mut work[q * nx..(q + 1) * nx], nx, &f.il[oq..oq + nx], &f.m[oq..oq + nx], &f.u[oq..oq + nx]);
+                    }
+                }
+                stream_copy(&mut rows[r * nx..(r + k) * nx], &work[..k * nx]);
+                r += k;
             }
-            stream_copy(&mut rows[r * nx..(r + k) * nx], &work[..k * nx]);
-            r += k;
-        }
-        stream_fence();
+            stream_fence();
+        });
     }
 
     /// `rho - tk A_x rho` at cell `(i, j)` (any `i`).
