@@ -274,35 +274,32 @@ impl FftPlan {
     }
 }
 
+/// The non-zero taps of `k` that reach output row `j`, columns `t0..t1` of an `(ny, nx)`
+/// field: `(input row, weight, lo, hi, s0)` with `out[i] += w f[input row][s0 + i - lo]`
+/// for `i` in `lo..hi` (the columns whose input `i + b - m` lies inside the field).
+fn row_taps(k: &DiscreteKernel, j: usize, (nx, ny): (usize, usize), (t0, t1): (usize, usize)) -> impl Iterator<Item = (usize, f64, usize, usize, usize)> + '_ {
+    let (m, n) = (k.m, 2 * k.m + 1);
+    (0..n).filter_map(move |a| (j + a).checked_sub(m).filter(|jj| *jj < ny).map(|jj| (a, jj))).flat_map(move |(a, jj)| {
+        (0..n).filter_map(move |b| {
+            let w = k.w[a * n + b];
+            let lo = t0.max(m.saturating_sub(b));
+            let hi = t1.min((nx + m).saturating_sub(b));
+            (w != 0.0 && lo < hi).then(|| (jj, w, lo, hi, lo + b - m))
+        })
+    })
+}
+
 /// Direct convolution, parallel over output rows: for each kernel tap, one multiply-add
 /// over a run of a row (vectorised), in column tiles that stay in the first-level cache.
 /// Each output value sums its taps in one fixed order, whatever the thread count.
 fn convolve_rows(nx: usize, ny: usize, f: &[f64], k: &DiscreteKernel) -> Vec<f64> {
     const TILE: usize = 512;
-    let m = k.m;
-    let n = 2 * m + 1;
     let mut out = vec![0.0; nx * ny];
     out.par_chunks_mut(nx).enumerate().for_each(|(j, orow)| {
         for t0 in (0..nx).step_by(TILE) {
-            let t1 = (t0 + TILE).min(nx);
-            for a in 0..n {
-                // input row j + a - m
-                let Some(jj) = (j + a).checked_sub(m).filter(|jj| *jj < ny) else { continue };
-                let frow = &f[jj * nx..(jj + 1) * nx];
-                for b in 0..n {
-                    let w = k.w[a * n + b];
-                    if w == 0.0 {
-                        continue;
-                    }
-                    // out[i] += w f[i + b - m] for i in the tile with 0 <= i + b - m < nx
-                    let lo = t0.max(m.saturating_sub(b));
-                    let hi = t1.min((nx + m).saturating_sub(b));
-                    if lo >= hi {
-                        continue;
-                    }
-                    let src = &frow[lo + b - m..hi + b - m];
-                    orow[lo..hi].iter_mut().zip(src).for_each(|(o, v)| *o += w * v);
-                }
+            for (jj, w, lo, hi, s0) in row_taps(k, j, (nx, ny), (t0, (t0 + TILE).min(nx))) {
+                let src = &f[jj * nx + s0..jj * nx + s0 + (hi - lo)];
+                orow[lo..hi].iter_mut().zip(src).for_each(|(o, v)| *o += w * v);
             }
         }
     });
@@ -330,8 +327,30 @@ fn transpose<T: Copy + Send + Sync + Default>(a: &[T], rows: usize, cols: usize)
 /// Masked convolution on an extended grid: returns `w*(chi f) / w*chi` for each field
 /// (zero where `w*chi` vanishes). `chi` is 1 for material and wall baths, 0 for voids.
 pub fn convolve_masked(nx: usize, ny: usize, fields: &[&[f64]], chi: &[f64], k: &DiscreteKernel) -> Result<Vec<Vec<f64>>> {
+    convolve_masked_window(nx, ny, fields, chi, k, Window { i0: 0, j0: 0, nx, ny })
+}
+
+/// A rectangle of cells `i0..i0 + nx` × `j0..j0 + ny` of a larger array.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Window {
+    /// First column.
+    pub i0: usize,
+    /// First row.
+    pub j0: usize,
+    /// Columns.
+    pub nx: usize,
+    /// Rows.
+    pub ny: usize,
+}
+
+/// [`convolve_masked`] returning only the values in `win` (each output `win.nx * win.ny`,
+/// row-major): callers convolving an extended grid get the original grid back directly.
+pub fn convolve_masked_window(nx: usize, ny: usize, fields: &[&[f64]], chi: &[f64], k: &DiscreteKernel, win: Window) -> Result<Vec<Vec<f64>>> {
     if chi.len() != nx * ny {
         return Err(SfrError::Shape(format!("chi has {} values, expected {}", chi.len(), nx * ny)));
+    }
+    if win.nx == 0 || win.ny == 0 || win.i0 + win.nx > nx || win.j0 + win.ny > ny {
+        return Err(SfrError::Shape(format!("window {win:?} is not inside the {nx} x {ny} array")));
     }
     all_finite_par("chi", chi)?;
     for f in fields {
@@ -342,15 +361,22 @@ pub fn convolve_masked(nx: usize, ny: usize, fields: &[&[f64]], chi: &[f64], k: 
     }
     let conv = Convolver::new(nx, ny, k)?;
     if let Plan::Direct(k) = &conv.plan {
-        return Ok(masked_rows(nx, ny, fields, chi, k));
+        return Ok(masked_rows(nx, ny, fields, chi, k, win));
     }
     let norm = conv.apply(chi)?;
     let mut out = Vec::with_capacity(fields.len());
     for f in fields {
         let g: Vec<f64> = f.par_iter().zip(chi.par_iter()).map(|(a, c)| a * c).collect();
-        let mut r = conv.apply(&g)?;
-        r.par_iter_mut().zip(norm.par_iter()).for_each(|(v, n)| *v = if *n > 1e-9 { *v / n } else { 0.0 });
-        out.push(r);
+        let r = conv.apply(&g)?;
+        let mut o = vec![0.0; win.nx * win.ny];
+        o.par_chunks_mut(win.nx).enumerate().for_each(|(jw, row)| {
+            let q = (win.j0 + jw) * nx + win.i0;
+            for (i, v) in row.iter_mut().enumerate() {
+                let n = norm[q + i];
+                *v = if n > 1e-9 { r[q + i] / n } else { 0.0 };
+            }
+        });
+        out.push(o);
     }
     Ok(out)
 }
@@ -367,51 +393,38 @@ fn all_finite_par(name: &'static str, a: &[f64]) -> Result<()> {
 /// The direct form of [`convolve_masked`] in one pass: per output row, the taps
 /// accumulate `w * chi` and `w * chi * f` for every field together, then the ratio is
 /// taken; no intermediate arrays. Fixed summation order (thread-count independent).
-fn masked_rows(nx: usize, ny: usize, fields: &[&[f64]], chi: &[f64], k: &DiscreteKernel) -> Vec<Vec<f64>> {
+fn masked_rows(nx: usize, ny: usize, fields: &[&[f64]], chi: &[f64], k: &DiscreteKernel, win: Window) -> Vec<Vec<f64>> {
     const TILE: usize = 512;
-    let (m, nf) = (k.m, fields.len());
-    let n = 2 * m + 1;
-    let mut outs: Vec<Vec<f64>> = (0..nf).map(|_| vec![0.0; nx * ny]).collect();
-    let mut rows: Vec<Vec<&mut [f64]>> = (0..ny).map(|_| Vec::with_capacity(nf)).collect();
+    let nf = fields.len();
+    let mut outs: Vec<Vec<f64>> = (0..nf).map(|_| vec![0.0; win.nx * win.ny]).collect();
+    let mut rows: Vec<Vec<&mut [f64]>> = (0..win.ny).map(|_| Vec::with_capacity(nf)).collect();
     for o in outs.iter_mut() {
-        for (j, r) in o.chunks_mut(nx).enumerate() {
+        for (j, r) in o.chunks_mut(win.nx).enumerate() {
             rows[j].push(r);
         }
     }
-    rows.into_par_iter().enumerate().for_each(|(j, mut out)| {
+    let (c0, c1) = (win.i0, win.i0 + win.nx);
+    rows.into_par_iter().enumerate().for_each(|(jw, mut out)| {
+        let j = win.j0 + jw;
         let mut den = [0.0; TILE];
         let mut acc = vec![[0.0; TILE]; nf];
-        for t0 in (0..nx).step_by(TILE) {
-            let t1 = (t0 + TILE).min(nx);
+        for t0 in (c0..c1).step_by(TILE) {
+            let t1 = (t0 + TILE).min(c1);
             let w_t = t1 - t0;
             den[..w_t].fill(0.0);
             acc.iter_mut().for_each(|a| a[..w_t].fill(0.0));
-            for a in 0..n {
-                let Some(jj) = (j + a).checked_sub(m).filter(|jj| *jj < ny) else { continue };
-                let row = jj * nx..(jj + 1) * nx;
-                let crow = &chi[row.clone()];
-                for b in 0..n {
-                    let w = k.w[a * n + b];
-                    if w == 0.0 {
-                        continue;
-                    }
-                    let lo = t0.max(m.saturating_sub(b));
-                    let hi = t1.min((nx + m).saturating_sub(b));
-                    if lo >= hi {
-                        continue;
-                    }
-                    let src = lo + b - m..hi + b - m;
-                    let c = &crow[src.clone()];
-                    den[lo - t0..hi - t0].iter_mut().zip(c).for_each(|(d, cv)| *d += w * cv);
-                    for (acc_f, f) in acc.iter_mut().zip(fields) {
-                        let fv = &f[row.clone()][src.clone()];
-                        acc_f[lo - t0..hi - t0].iter_mut().zip(c.iter().zip(fv)).for_each(|(s, (cv, v))| *s += w * (cv * v));
-                    }
+            for (jj, w, lo, hi, s0) in row_taps(k, j, (nx, ny), (t0, t1)) {
+                let src = jj * nx + s0..jj * nx + s0 + (hi - lo);
+                let c = &chi[src.clone()];
+                den[lo - t0..hi - t0].iter_mut().zip(c).for_each(|(d, cv)| *d += w * cv);
+                for (acc_f, f) in acc.iter_mut().zip(fields) {
+                    let fv = &f[src.clone()];
+                    acc_f[lo - t0..hi - t0].iter_mut().zip(c.iter().zip(fv)).for_each(|(s, (cv, v))| *s += w * (cv * v));
                 }
             }
             for (o, acc_f) in out.iter_mut().zip(&acc) {
                 for i in 0..w_t {
-                    o[t0 + i] = if den[i] > 1e-9 { acc_f[i] / den[i] } else { 0.0 };
+                    o[t0 - c0 + i] = if den[i] > 1e-9 { acc_f[i] / den[i] } else { 0.0 };
                 }
             }
         }
@@ -528,6 +541,25 @@ mod tests {
                 assert!((d[q] - want).abs() < 1e-12, "{q}: {} vs {want}", d[q]);
             }
         }
+    }
+
+    #[test]
+    fn a_window_is_the_same_part_of_the_whole() {
+        let (nx, ny) = (41, 27);
+        let fx: Vec<f64> = (0..nx * ny).map(|q| ((q * 7919) % 101) as f64 / 101.0 - 0.3).collect();
+        let chi: Vec<f64> = (0..nx * ny).map(|q| if (q % nx) < 30 && q / nx > 3 { 1.0 } else { 0.0 }).collect();
+        let win = Window { i0: 3, j0: 5, nx: 30, ny: 17 };
+        for kind in [Kernel::Disk, Kernel::Gaussian] {
+            let k = DiscreteKernel::new(kind, 3.0, 0.5).unwrap();
+            let whole = convolve_masked(nx, ny, &[&fx], &chi, &k).unwrap();
+            let part = convolve_masked_window(nx, ny, &[&fx], &chi, &k, win).unwrap();
+            for jw in 0..win.ny {
+                for iw in 0..win.nx {
+                    assert_eq!(part[0][jw * win.nx + iw], whole[0][(jw + win.j0) * nx + iw + win.i0]);
+                }
+            }
+        }
+        assert!(convolve_masked_window(nx, ny, &[&fx], &chi, &DiscreteKernel::new(Kernel::Disk, 3.0, 0.5).unwrap(), Window { i0: 20, j0: 0, nx: 30, ny: 5 }).is_err());
     }
 
     #[test]

@@ -34,7 +34,7 @@
 //! Lengths are in grain diameters `d`, stresses in `f_g d`, body force in `f_g`.
 
 use crate::cancel;
-use crate::convolution::{convolve_masked, DiscreteKernel, Kernel};
+use crate::convolution::{convolve_masked_window, DiscreteKernel, Kernel, Window};
 use crate::drift::{drift_field_masked, DriftField, GradientRule};
 use crate::error::{finite, positive, Result, SfrError};
 use crate::grid::Grid;
@@ -509,16 +509,12 @@ impl Domain {
                 }
             },
         );
-        let r = convolve_masked(nxe, nye, &[&ex, &ey], &chi, &k)?;
-        let mut ux = vec![0.0; g.len()];
-        let mut uy = vec![0.0; g.len()];
-        ux.par_chunks_mut(g.nx).zip(uy.par_chunks_mut(g.nx)).enumerate().for_each(|(j, (xr, yr))| {
-            let q = (j + m) * nxe + m;
-            for i in 0..g.nx {
-                if self.region[j * g.nx + i] == 0 {
-                    xr[i] = r[0][q + i];
-                    yr[i] = r[1][q + i];
-                }
+        let mut r = convolve_masked_window(nxe, nye, &[&ex, &ey], &chi, &k, Window { i0: m, j0: m, nx: g.nx, ny: g.ny })?;
+        let (mut uy, mut ux) = (r.pop().unwrap_or_default(), r.pop().unwrap_or_default());
+        // 0 outside the material
+        ux.par_iter_mut().zip(uy.par_iter_mut()).zip(self.region.par_iter()).for_each(|((x, y), reg)| {
+            if *reg != 0 {
+                (*x, *y) = (0.0, 0.0);
             }
         });
         Ok((ux, uy))

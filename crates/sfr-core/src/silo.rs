@@ -22,7 +22,7 @@
 //! outflow rate (per unit thickness) equals `w_o`. Velocities are then in units of the
 //! mean orifice exit speed, and the spot density in units that make this so.
 
-use crate::convolution::{convolve_masked, DiscreteKernel, Kernel};
+use crate::convolution::{convolve_masked_window, DiscreteKernel, Kernel, Window};
 use crate::drift::{drift_field, DriftField};
 use crate::error::{finite, positive, Result, SfrError};
 use crate::grid::Grid;
@@ -337,14 +337,9 @@ pub fn convolve_silo(p: &SiloParams, g: &Grid, u_star: &(Vec<f64>, Vec<f64>)) ->
             }
         },
     );
-    let r = convolve_masked(nxe, nye, &[&ex, &ey], &chi, &k)?;
-    let mut ux = vec![0.0; g.len()];
-    let mut uy = vec![0.0; g.len()];
-    ux.par_chunks_mut(g.nx).zip(uy.par_chunks_mut(g.nx)).enumerate().for_each(|(j, (xr, yr))| {
-        let q = (j + m) * nxe + m;
-        xr.copy_from_slice(&r[0][q..q + g.nx]);
-        yr.copy_from_slice(&r[1][q..q + g.nx]);
-    });
+    let mut r = convolve_masked_window(nxe, nye, &[&ex, &ey], &chi, &k, Window { i0: m, j0: m, nx: g.nx, ny: g.ny })?;
+    let uy = r.pop().unwrap_or_default();
+    let ux = r.pop().unwrap_or_default();
     Ok((ux, uy))
 }
 
