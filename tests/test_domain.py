@@ -98,6 +98,25 @@ def test_property_mass_balance_and_mirror_symmetry_on_wedges(theta, orifice, hei
     assert np.abs(f.rho - f.rho[:, ::-1]).max() < 1e-10 * np.abs(f.rho).max()
 
 
+@settings(max_examples=15, deadline=None)
+@given(
+    theta=st.floats(5.0, 40.0),
+    orifice=st.sampled_from([4.0, 6.0]),
+    dt=st.sampled_from([0.25, 0.5, 2.0]),
+    time_scheme=st.sampled_from(["adi", "euler"]),
+)
+def test_property_transient_spot_balance_and_mirror_symmetry_on_wedges(theta, orifice, dt, time_scheme):
+    """Every time scheme conserves spots step by step (the density summed against the
+    step's own boundary fluxes) and keeps a symmetric wedge symmetric."""
+    d = wedge_domain(theta, orifice, 12.0, 0.5)
+    tr = d.transient(active(d, 12.0), phi=30, spot_size=3, dt=dt, steps=8, every=4, time_scheme=time_scheme)
+    assert tr.balance_error() < 1e-11
+    for snap in tr.snapshots:
+        assert np.abs(snap - snap[:, ::-1]).max() <= 1e-11 * np.abs(snap).max()
+        assert np.all(snap[~d.material] == 0.0)
+    assert tr.totals[-1] > tr.totals[0] > 0
+
+
 def test_rate_independence_on_a_domain():
     a = silo_domain(20, 20, 4, 0.5)
     b = silo_domain(20, 20, 4, 0.5, source=Source(flux=7.25))
