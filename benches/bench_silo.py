@@ -17,7 +17,9 @@ of 3 below 1024² and single runs above. Columns:
   of ``scipy.ndimage.correlate`` and ``scipy.signal.fftconvolve``, three calls (weight
   and two components) with the same kernel;
 - ``total``: the whole sfr silo prediction seen from Python.
-Ratios are baseline / sfr (> 1: sfr is faster). The last lines fit time ~ cells^k.
+``GB/s``: bytes streamed by the V-cycle iterations (the model of ``benches/solver.rs``,
+411 B per cell per iteration) over the iteration time. Ratios are baseline / sfr (> 1: sfr
+is faster). The last lines fit time ~ cells^k.
 
 ``--transient``: the silo filling from empty, ``dt = 0.5 dt_s``: sfr's time step after
 the first (``Domain.transient``, Peaceman–Rachford ADI) against SciPy's best equivalent
@@ -74,7 +76,7 @@ def main(sizes: list[int]) -> None:
         pyamg = None
     print(f"sfr {sfr.__version__}, scipy {scipy.__version__}, numpy {np.__version__}, "
           f"pyamg {getattr(pyamg, '__version__', 'not installed')}, rust threads {sfr._core.num_threads()}")
-    print(f"{'cells':>9} {'sfr MG':>8} {'it':>3} {'sfr LU':>8} {'splu':>8} {'splu/MG':>8} {'pyamg':>8} "
+    print(f"{'cells':>9} {'sfr MG':>8} {'it':>3} {'GB/s':>6} {'sfr LU':>8} {'splu':>8} {'splu/MG':>8} {'pyamg':>8} "
           f"{'amg/MG':>7} {'conv':>7} {'fftconv':>8} {'ratio':>6} {'total':>7}")
     rows = []
     for n in sizes:
@@ -107,7 +109,9 @@ def main(sizes: list[int]) -> None:
         t_nd, _ = best(lambda: scipy.ndimage.correlate(f, k, mode="constant"), reps)
         t_fft3 = 3 * min(t_fft, t_nd)
         rows.append((n * n, t_mg, t_tot, t_conv))
-        print(f"{n * n:>9} {t_mg:>8.3f} {res.iterations:>3} {t_lu:>8.3f} {t_splu:>8.3f} {t_splu / t_mg:>8.1f} "
+        # bytes the V-cycle iterations stream (model of benches/solver.rs: 411 B per cell each)
+        gbs = 411.0 * n * n * res.iterations / res.timings["solve"] / 1e9
+        print(f"{n * n:>9} {t_mg:>8.3f} {res.iterations:>3} {gbs:>6.1f} {t_lu:>8.3f} {t_splu:>8.3f} {t_splu / t_mg:>8.1f} "
               f"{t_amg:>8.3f} {t_amg / t_mg:>7.1f} {t_conv:>7.3f} {t_fft3:>8.3f} {t_fft3 / t_conv:>6.2f} {t_tot:>7.3f}",
               flush=True)
     if len(rows) >= 2:
@@ -122,7 +126,7 @@ def main(sizes: list[int]) -> None:
 
 def transient(sizes: list[int], dt: float = 0.5, steps: int = 12) -> None:
     print(f"transient, silo filling from empty, dt = {dt} dt_s, {steps} steps (medians of the steps after the first)")
-    print(f"{'cells':>9} {'sfr step':>9} {'method':>7} {'splu step':>10} {'ratio':>6} {'A@x-b':>8} {'step/res':>9} {'setup':>7} {'splu fac':>9}")
+    print(f"{'cells':>9} {'sfr step':>9} {'method':>7} {'GB/s':>6} {'splu step':>10} {'ratio':>6} {'A@x-b':>8} {'step/res':>9} {'setup':>7} {'splu fac':>9}")
     for n in sizes:
         # the wide silo as a domain, with the preset's stress (active state) and central
         # pressure gradients: the same spot operator as sfr.Silo's matrix
@@ -156,7 +160,8 @@ def transient(sizes: list[int], dt: float = 0.5, steps: int = 12) -> None:
             _ = rhs - Ar @ x
             tr.append(time.perf_counter() - t0)
         t_res = float(np.median(tr))
-        print(f"{N:>9} {t_step:>9.4f} {run.method:>7} {t_splu:>10.4f} {t_splu / t_step:>6.1f} {t_res:>8.4f} "
+        gbs = 16 * 8.0 * N / t_step / 1e9  # ADI step: 16 arrays of 8 B per cell (transient/adi.rs)
+        print(f"{N:>9} {t_step:>9.4f} {run.method:>7} {gbs:>6.1f} {t_splu:>10.4f} {t_splu / t_step:>6.1f} {t_res:>8.4f} "
               f"{t_step / t_res:>9.2f} {run.setup_seconds:>7.3f} {t_fac:>9.3f}", flush=True)
 
 
