@@ -352,12 +352,12 @@ pub fn convolve_masked_window(nx: usize, ny: usize, fields: &[&[f64]], chi: &[f6
     if win.nx == 0 || win.ny == 0 || win.i0 + win.nx > nx || win.j0 + win.ny > ny {
         return Err(SfrError::Shape(format!("window {win:?} is not inside the {nx} x {ny} array")));
     }
-    all_finite_par("chi", chi)?;
+    crate::error::all_finite("chi", chi)?;
     for f in fields {
         if f.len() != nx * ny {
             return Err(SfrError::Shape(format!("field has {} values, expected {}", f.len(), nx * ny)));
         }
-        all_finite_par("field", f)?;
+        crate::error::all_finite("field", f)?;
     }
     let conv = Convolver::new(nx, ny, k)?;
     if let Plan::Direct(k) = &conv.plan {
@@ -379,15 +379,6 @@ pub fn convolve_masked_window(nx: usize, ny: usize, fields: &[&[f64]], chi: &[f6
         out.push(o);
     }
     Ok(out)
-}
-
-/// Rejects non-finite values (in parallel: these arrays are whole extended grids).
-fn all_finite_par(name: &'static str, a: &[f64]) -> Result<()> {
-    if a.par_iter().all(|v| v.is_finite()) {
-        Ok(())
-    } else {
-        crate::error::all_finite(name, a)
-    }
 }
 
 /// The direct form of [`convolve_masked`] in one pass: per output row, the taps

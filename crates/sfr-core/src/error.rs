@@ -5,6 +5,7 @@
 //! the allowed range, so that the bindings can raise a clear Python exception.
 
 use std::fmt;
+use rayon::prelude::*;
 
 /// Everything that can go wrong in the core.
 #[derive(Debug, Clone, PartialEq)]
@@ -93,7 +94,8 @@ pub fn friction_angle(name: &'static str, deg: f64) -> Result<f64> {
 
 /// Every value of `a` finite, else an error naming the array.
 pub fn all_finite(name: &'static str, a: &[f64]) -> Result<()> {
-    match a.iter().position(|v| !v.is_finite()) {
+    // in parallel (the arrays are whole grids); the first offending index is reported
+    match a.par_iter().position_first(|v| !v.is_finite()) {
         None => Ok(()),
         Some(k) => Err(SfrError::invalid(
             name,

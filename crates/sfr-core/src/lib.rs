@@ -26,6 +26,7 @@ pub mod marching;
 pub mod multigrid;
 pub mod montecarlo;
 pub mod oned;
+mod par;
 pub mod polar;
 pub mod silo;
 pub mod spot;

@@ -23,6 +23,7 @@
 use crate::error::{Result, SfrError};
 use crate::grid::Grid;
 use crate::spot::{Boundaries, FaceBc, SpotProblem, Stencil5};
+use crate::par::SyncPtr;
 use rayon::prelude::*;
 
 /// Largest coarsest level (cells) factorised directly.
@@ -81,11 +82,6 @@ pub struct Op<'a, T: Coef> {
     n: &'a [T],
 }
 
-#[derive(Clone, Copy)]
-struct SyncPtr(*mut f64);
-// SAFETY: used only by the red-black sweep, where tasks write disjoint cells.
-unsafe impl Send for SyncPtr {}
-unsafe impl Sync for SyncPtr {}
 
 impl<'a, T: Coef> Op<'a, T> {
     /// `A x` at cell `(i, j)`.

@@ -132,7 +132,7 @@ impl Boundaries {
         }
     }
 
-    fn check(&self, grid: &Grid) -> Result<()> {
+    pub(crate) fn check(&self, grid: &Grid) -> Result<()> {
         for (name, v, n) in [
             ("left", &self.left, grid.ny),
             ("right", &self.right, grid.ny),

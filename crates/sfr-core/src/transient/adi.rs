@@ -34,17 +34,14 @@
 //! slowly at large `dt`; [`Adi::lie_step`] (first-order split implicit Euler with the same
 //! factors, strongly damping) starts a run from rough data (Rannacher's start).
 
+use crate::error::Result;
 use crate::spot::{SpotProblem, Stencil5};
+use crate::par::SyncPtr;
 use rayon::prelude::*;
 
 /// Rows per task of the row sweep.
 const ROWS: usize = 8;
 
-#[derive(Clone, Copy)]
-struct SyncPtr(*mut f64);
-// SAFETY: used only by the column sweep, where tasks write disjoint column strips.
-unsafe impl Send for SyncPtr {}
-unsafe impl Sync for SyncPtr {}
 
 /// Factors of one set of tridiagonal systems `sub x[-1] + diag x + sup x[+1] = r`
 /// (Crout form): `x = r * il - m * x[-1]` forward, `x -= u * x[+1]` backward.
@@ -139,7 +136,7 @@ fn row_explicit(tk: f64, out: &mut [f64], cur: &[f64], prev: &[f64], next: &[f64
 
 /// Rows interleaved in the row sweep's recurrences (independent chains hide the
 /// multiply-add latency).
-const PAIR: usize = 4;
+const INTERLEAVE: usize = 4;
 
 /// `R` consecutive rows' tridiagonal solves in place (Crout factors `il`, `m`, `u`, rows
 /// of `nx` one after another), the `R` recurrences interleaved.
@@ -214,11 +211,21 @@ pub struct AdiBalance {
 }
 
 impl Adi {
-    /// Splits the assembled operator `a` of `problem` and factorises both directions for
-    /// time step `dt` (units of `dt_s`).
-    pub fn new(problem: &SpotProblem<'_>, a: Stencil5, dt: f64) -> Self {
+    /// Splits the assembled operator `a` of `problem` (its [`SpotProblem::stencil`]) and
+    /// factorises both directions for time step `dt` (units of `dt_s`, > 0).
+    pub fn new(problem: &SpotProblem<'_>, a: Stencil5, dt: f64) -> Result<Self> {
+        crate::error::positive("dt", dt)?;
         let g = problem.grid;
+        g.check_field("drift x", problem.dx)?;
+        g.check_field("drift y", problem.dy)?;
+        problem.bcs.check(g)?;
+        if problem.mask.is_some_and(|m| m.len() != g.len()) {
+            return Err(crate::error::SfrError::Shape(format!("mask of the wrong length for {} cells", g.len())));
+        }
         let (nx, ny) = (g.nx, g.ny);
+        if (a.nx, a.ny) != (nx, ny) || [&a.w, &a.e, &a.s, &a.n, &a.rhs].iter().any(|v| v.len() != g.len()) {
+            return Err(crate::error::SfrError::Shape(format!("stencil of {} x {} cells for a {nx} x {ny} grid", a.nx, a.ny)));
+        }
         let tk = 0.5 * dt * problem.spot_size / (g.h * g.h);
         let mut left = vec![0.0; ny];
         let mut right = vec![0.0; ny];
@@ -263,7 +270,7 @@ impl Adi {
         };
         adi.fx = adi.factor_rows();
         adi.fy = adi.factor_columns();
-        adi
+        Ok(adi)
     }
 
     /// Diagonal of `A_x` at cell `(i, j)`.
@@ -422,7 +429,7 @@ impl Adi {
         }
     }
 
-    /// Row sweep: `(I + tk A_x) out = rhs_row(rho)` for every row. Per group of [`PAIR`]
+    /// Row sweep: `(I + tk A_x) out = rhs_row(rho)` for every row. Per group of [`INTERLEAVE`]
     /// rows: the right-hand sides (vectorised) into cache-resident scratch rows, the
     /// recurrences interleaved, the results streamed out: one pass over memory.
     fn sweep_rows(&self, rho: &[f64], out: &mut [f64], explicit: bool, with_b: bool) {
@@ -431,17 +438,17 @@ impl Adi {
         out.par_chunks_mut(ROWS * nx).enumerate().for_each(|(blk, rows)| {
             let j0 = blk * ROWS;
             let nr = rows.len() / nx;
-            let mut work = vec![0.0; PAIR * nx];
+            let mut work = vec![0.0; INTERLEAVE * nx];
             let mut r = 0;
             while r < nr {
-                let k = PAIR.min(nr - r);
+                let k = INTERLEAVE.min(nr - r);
                 for q in 0..k {
                     self.rhs_row(rho, j0 + r + q, explicit, with_b, &mut work[q * nx..(q + 1) * nx]);
                 }
                 let o = (j0 + r) * nx;
-                if k == PAIR {
+                if k == INTERLEAVE {
                     let span = o..o + k * nx;
-                    rows_solve::<PAIR>(&mut work, nx, &f.il[span.clone()], &f.m[span.clone()], &f.u[span]);
+                    rows_solve::<INTERLEAVE>(&mut work, nx, &f.il[span.clone()], &f.m[span.clone()], &f.u[span]);
                 } else {
                     for q in 0..k {
                         let oq = o + q * nx;
@@ -650,7 +657,7 @@ mod tests {
         for scheme in [FluxScheme::ScharfetterGummel, FluxScheme::Central] {
             let prob = SpotProblem { grid: &g, dx: &dx, dy: &dy, spot_size: 3.0, bcs: &bcs, scheme, mask: Some(&mask) };
             let a = prob.stencil().unwrap();
-            let adi = Adi::new(&prob, a.clone(), 0.7);
+            let adi = Adi::new(&prob, a.clone(), 0.7).unwrap();
             let v: Vec<f64> = (0..g.len()).map(|k| if mask[k] { 1.0 + (k as f64 * 0.37).sin() } else { 0.0 }).collect();
             let (ax, ay) = adi.split_apply(&v);
             let mut av = vec![0.0; g.len()];
@@ -678,7 +685,7 @@ mod tests {
         let prob = SpotProblem { grid: &g, dx: &dx, dy: &dy, spot_size: 3.0, bcs: &bcs, scheme: FluxScheme::ScharfetterGummel, mask: Some(&mask) };
         let a = prob.stencil().unwrap();
         let b = a.rhs.clone();
-        let mut adi = Adi::new(&prob, a, 0.8);
+        let mut adi = Adi::new(&prob, a, 0.8).unwrap();
         let tk = adi.tau_kappa();
         let mut rho: Vec<f64> = (0..g.len()).map(|k| if mask[k] { 0.5 + 0.5 * (k as f64 * 0.11).cos() } else { 0.0 }).collect();
         let h2 = g.h * g.h;
@@ -711,11 +718,20 @@ mod tests {
     }
 
     #[test]
+    fn refuses_a_stencil_of_another_grid() {
+        let (g, dx, dy, bcs, mask) = mixed(23, 17);
+        let prob = SpotProblem { grid: &g, dx: &dx, dy: &dy, spot_size: 3.0, bcs: &bcs, scheme: FluxScheme::ScharfetterGummel, mask: Some(&mask) };
+        let other = Stencil5::zeros(23, 16);
+        assert!(matches!(Adi::new(&prob, other, 0.5), Err(crate::error::SfrError::Shape(_))));
+        assert!(Adi::new(&prob, prob.stencil().unwrap(), -1.0).is_err());
+    }
+
+    #[test]
     fn fixed_point_is_the_steady_solution() {
         let (g, dx, dy, bcs, mask) = mixed(40, 31);
         let prob = SpotProblem { grid: &g, dx: &dx, dy: &dy, spot_size: 3.0, bcs: &bcs, scheme: FluxScheme::ScharfetterGummel, mask: Some(&mask) };
         let steady = solve_spot(&prob, SolverChoice::Direct).unwrap().rho;
-        let mut adi = Adi::new(&prob, prob.stencil().unwrap(), 2.0);
+        let mut adi = Adi::new(&prob, prob.stencil().unwrap(), 2.0).unwrap();
         let a = prob.stencil().unwrap();
         let mut rho = vec![0.0; g.len()];
         let mut last = f64::INFINITY;
@@ -744,7 +760,7 @@ mod tests {
         let run = |threads: usize| {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
             pool.install(|| {
-                let mut adi = Adi::new(&prob, prob.stencil().unwrap(), 0.5);
+                let mut adi = Adi::new(&prob, prob.stencil().unwrap(), 0.5).unwrap();
                 let mut rho = vec![0.0; g.len()];
                 adi.lie_step(&mut rho);
                 for _ in 0..10 {
@@ -776,7 +792,7 @@ mod tests {
             let bcs = Boundaries::uniform(&g, FaceBc::Wall);
             let prob = SpotProblem { grid: &g, dx: &z, dy: &z, spot_size: ls, bcs: &bcs, scheme: FluxScheme::ScharfetterGummel, mask: None };
             let dt = 0.5 / r as f64;
-            let mut adi = Adi::new(&prob, prob.stencil().unwrap(), dt);
+            let mut adi = Adi::new(&prob, prob.stencil().unwrap(), dt).unwrap();
             let mode = |i: usize, j: usize| {
                 let (x, y) = (g.xc(i), g.yc(j));
                 (std::f64::consts::PI * x / lx).cos() * (std::f64::consts::PI * y / ly).cos()

@@ -105,9 +105,6 @@ pub struct Transient<'a> {
     previous: Option<Vec<f64>>,
     /// Steps taken.
     steps: usize,
-    /// Peaceman–Rachford runs: how many first steps are split implicit Euler
-    /// (default [`ADI_STARTUP_STEPS`]).
-    pub startup: usize,
 }
 
 impl<'a> Transient<'a> {
@@ -123,9 +120,9 @@ impl<'a> Transient<'a> {
         let mass = c * g.h * g.h;
         let (adi, a) = match scheme {
             TimeScheme::ImplicitEuler => (None, Some(a)),
-            TimeScheme::PeacemanRachford => (Some(Adi::new(&problem, a, dt)), None),
+            TimeScheme::PeacemanRachford => (Some(Adi::new(&problem, a, dt)?), None),
             TimeScheme::Auto => {
-                let adi = Adi::new(&problem, a, dt);
+                let adi = Adi::new(&problem, a, dt)?;
                 if adi.stiff_amplification() <= ADI_MAX_STIFF_AMPLIFICATION {
                     (Some(adi), None)
                 } else {
@@ -160,7 +157,7 @@ impl<'a> Transient<'a> {
                 Backend::Euler { a, solver }
             }
         };
-        Ok(Transient { rho: vec![0.0; g.len()], time: 0.0, problem, mass, dt, backend, previous: None, steps: 0, startup: ADI_STARTUP_STEPS })
+        Ok(Transient { rho: vec![0.0; g.len()], time: 0.0, problem, mass, dt, backend, previous: None, steps: 0 })
     }
 
     /// `"direct"`, `"multigrid"` (implicit Euler) or `"adi"` (Peaceman–Rachford): the
@@ -193,7 +190,7 @@ impl<'a> Transient<'a> {
         let non_finite = || SfrError::Singular("non-finite density after a time step".into());
         let (a, solver) = match &mut self.backend {
             Backend::Adi(adi) => {
-                let bal = if self.steps < self.startup { adi.lie_step(&mut self.rho) } else { adi.step(&mut self.rho) };
+                let bal = if self.steps < ADI_STARTUP_STEPS { adi.lie_step(&mut self.rho) } else { adi.step(&mut self.rho) };
                 // the sum of rho is finite iff every value is (and no overflow)
                 if !bal.sum.is_finite() {
                     return Err(non_finite());
@@ -345,7 +342,7 @@ mod tests {
         assert_eq!(method(0.7), "adi");
         assert_eq!(method(0.75), "direct");
         assert_eq!(method(2.0), "direct");
-        let r = |dt: f64| Adi::new(&prob, prob.stencil().unwrap(), dt).stiff_amplification();
+        let r = |dt: f64| Adi::new(&prob, prob.stencil().unwrap(), dt).unwrap().stiff_amplification();
         assert!((r(0.5) - 0.929).abs() < 1e-3 && (r(1.0) - 0.964).abs() < 1e-3 && (r(2.0) - 0.982).abs() < 1e-3, "{} {} {}", r(0.5), r(1.0), r(2.0));
     }
 }
