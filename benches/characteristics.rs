@@ -6,22 +6,13 @@ use sfr_core::characteristics::Branch;
 use std::time::Instant;
 
 fn main() {
-    println!(
-        "{:>28} {:>10} {:>12} {:>14}",
-        "case", "nodes", "time (s)", "ns per node"
-    );
+    println!("{:>28} {:>10} {:>12} {:>14}", "case", "nodes", "time (s)", "ns per node");
     for &n in &[141usize, 447, 1414] {
         let t = Instant::now();
         let sol = half_space(30.0, 10.0, 1.0, Branch::Active, 100.0, n).expect("half space");
         let dt = t.elapsed().as_secs_f64();
         let nodes = sol.mesh.len();
-        println!(
-            "{:>28} {:>10} {:>12.4} {:>14.1}",
-            format!("half-space, n = {n}"),
-            nodes,
-            dt,
-            1e9 * dt / nodes as f64
-        );
+        println!("{:>28} {:>10} {:>12.4} {:>14.1}", format!("half-space, n = {n}"), nodes, dt, 1e9 * dt / nodes as f64);
     }
     for &(n, h) in &[(40usize, 25.0), (100, 100.0), (200, 250.0)] {
         let t = Instant::now();

@@ -23,7 +23,8 @@ fn main() {
         let cont = solve_silo(&p).expect("continuum silo");
         for n in [40_000usize, 160_000] {
             let t = Instant::now();
-            let r = run_ensemble(&dom, n, &WalkParams { seed: 3, substeps: 8, ..Default::default() }, true).expect("run");
+            let r =
+                run_ensemble(&dom, n, &WalkParams { seed: 3, substeps: 8, ..Default::default() }, true).expect("run");
             println!(
                 "N {n}: relative L2 error u_y {:.5} u_x {:.5} rho {:.5} in {:.1} s",
                 relative_l2(&r.u.1, &cont.u.1, &[]).expect("same grid"),

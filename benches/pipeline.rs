@@ -20,10 +20,13 @@ fn main() {
     if std::env::args().any(|a| a == "--threads") {
         // the same prediction in a 1-thread and a 2-thread pool, alternately (so both see
         // the same machine), best of `--reps` (default 3) each
-        let reps: usize = std::env::args().skip_while(|a| a != "--reps").nth(1).and_then(|v| v.parse().ok()).unwrap_or(3);
+        let reps: usize =
+            std::env::args().skip_while(|a| a != "--reps").nth(1).and_then(|v| v.parse().ok()).unwrap_or(3);
         let p = SiloParams { width: n as f64 * 0.5, height: n as f64 * 0.5, cell: 0.5, ..Default::default() };
-        let pools: Vec<rayon::ThreadPool> =
-            [1usize, 2].iter().map(|t| rayon::ThreadPoolBuilder::new().num_threads(*t).build().expect("thread pool")).collect();
+        let pools: Vec<rayon::ThreadPool> = [1usize, 2]
+            .iter()
+            .map(|t| rayon::ThreadPoolBuilder::new().num_threads(*t).build().expect("thread pool"))
+            .collect();
         let mut best = [(f64::INFINITY, f64::INFINITY, f64::INFINITY); 2];
         for _ in 0..reps {
             for (slot, pool) in pools.iter().enumerate() {
@@ -31,12 +34,28 @@ fn main() {
                 let t = s.timings;
                 best[slot].0 = best[slot].0.min(t.factor + t.solve);
                 best[slot].1 = best[slot].1.min(t.convolution);
-                best[slot].2 = best[slot].2.min(t.stress + t.drift + t.assembly + t.factor + t.solve + t.velocity + t.convolution);
+                best[slot].2 =
+                    best[slot].2.min(t.stress + t.drift + t.assembly + t.factor + t.solve + t.velocity + t.convolution);
             }
         }
-        println!("{n} x {n} cells: solve (setup + iterations) 1 thread {:.3} s, 2 threads {:.3} s, speed-up {:.2}", best[0].0, best[1].0, best[0].0 / best[1].0);
-        println!("{n} x {n} cells: convolution 1 thread {:.3} s, 2 threads {:.3} s, speed-up {:.2}", best[0].1, best[1].1, best[0].1 / best[1].1);
-        println!("{n} x {n} cells: whole prediction 1 thread {:.3} s, 2 threads {:.3} s, speed-up {:.2}", best[0].2, best[1].2, best[0].2 / best[1].2);
+        println!(
+            "{n} x {n} cells: solve (setup + iterations) 1 thread {:.3} s, 2 threads {:.3} s, speed-up {:.2}",
+            best[0].0,
+            best[1].0,
+            best[0].0 / best[1].0
+        );
+        println!(
+            "{n} x {n} cells: convolution 1 thread {:.3} s, 2 threads {:.3} s, speed-up {:.2}",
+            best[0].1,
+            best[1].1,
+            best[0].1 / best[1].1
+        );
+        println!(
+            "{n} x {n} cells: whole prediction 1 thread {:.3} s, 2 threads {:.3} s, speed-up {:.2}",
+            best[0].2,
+            best[1].2,
+            best[0].2 / best[1].2
+        );
         return;
     }
     let p = SiloParams { width: n as f64 * 0.5, height: n as f64 * 0.5, cell: 0.5, ..Default::default() };
@@ -52,7 +71,14 @@ fn main() {
     let t = s.timings;
     let cells = (n * n) as f64;
     let rss = peak_rss_bytes().unwrap_or(f64::NAN);
-    println!("threads {}, {n} x {n} = {} cells, solver {} ({} iterations, residual {:.1e})", rayon::current_num_threads(), n * n, s.method, s.iterations, s.residual);
+    println!(
+        "threads {}, {n} x {n} = {} cells, solver {} ({} iterations, residual {:.1e})",
+        rayon::current_num_threads(),
+        n * n,
+        s.method,
+        s.iterations,
+        s.residual
+    );
     println!(
         "stress {:.3} s, drift {:.3} s, assembly {:.3} s, setup {:.3} s, solve {:.3} s, u* {:.3} s, convolution {:.3} s; total {:.3} s",
         t.stress, t.drift, t.assembly, t.factor, t.solve, t.velocity, t.convolution, total

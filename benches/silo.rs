@@ -24,13 +24,13 @@ fn best<T>(mut f: impl FnMut() -> T) -> (f64, T) {
 }
 
 fn main() {
-    let sizes: Vec<usize> = std::env::args()
-        .skip(1)
-        .filter_map(|a| a.parse().ok())
-        .collect::<Vec<_>>();
+    let sizes: Vec<usize> = std::env::args().skip(1).filter_map(|a| a.parse().ok()).collect::<Vec<_>>();
     let sizes = if sizes.is_empty() { vec![256, 512, 1024] } else { sizes };
     println!("threads: {}", rayon::current_num_threads());
-    println!("{:>6} {:>10} {:>10} {:>10} {:>10} {:>12} {:>10}", "n", "cells", "assembly", "factor", "solve", "convolution", "residual");
+    println!(
+        "{:>6} {:>10} {:>10} {:>10} {:>10} {:>12} {:>10}",
+        "n", "cells", "assembly", "factor", "solve", "convolution", "residual"
+    );
     for n in sizes {
         let h = 0.5;
         let p = SiloParams { width: n as f64 * h, height: n as f64 * h, cell: h, ..Default::default() };

@@ -52,7 +52,15 @@ fn main() {
     for n in sizes {
         let p = SiloParams { width: n as f64 * 0.5, height: n as f64 * 0.5, cell: 0.5, ..Default::default() };
         let (g, _, d, bcs) = silo_problem(&p).expect("valid silo");
-        let prob = SpotProblem { grid: &g, dx: &d.dx, dy: &d.dy, spot_size: p.spot_size, bcs: &bcs, scheme: p.scheme, mask: None };
+        let prob = SpotProblem {
+            grid: &g,
+            dx: &d.dx,
+            dy: &d.dy,
+            spot_size: p.spot_size,
+            bcs: &bcs,
+            scheme: p.scheme,
+            mask: None,
+        };
         let t0 = Instant::now();
         let mut h = Hierarchy::new(&prob).expect("multigrid applies");
         if let Ok(v) = std::env::var("SFR_MG_SWEEPS") {
@@ -79,7 +87,16 @@ fn main() {
         };
         println!(
             "{:>6} {:>10} {:>7} {:>6} {:>9.3} {:>9.3} {:>9.3} {:>10.1e} {:>8.2} {:>8}",
-            n, g.len(), st.levels, st.vcycles, st.setup_seconds, st.solve_seconds, total, st.residual, gbs, lu
+            n,
+            g.len(),
+            st.levels,
+            st.vcycles,
+            st.setup_seconds,
+            st.solve_seconds,
+            total,
+            st.residual,
+            gbs,
+            lu
         );
         println!(
             "        bytes moved per cell per V-cycle iteration (model): {:.0}; {:.0} ns per cell per iteration; copy bandwidth / achieved = {:.2}{}",
@@ -109,7 +126,9 @@ fn median(v: &mut [f64]) -> f64 {
 /// evaluation `r = b - A x` of the same five-point operator (f64, the multigrid's), timed
 /// alternately (medians), in 1- and 2-thread pools.
 fn transient_table(sizes: &[usize], bw: f64, adi_only: bool) {
-    println!("transient steps of the filling silo, dt = 0.5 dt_s (medians; 'res' = one residual evaluation r = b - A x)");
+    println!(
+        "transient steps of the filling silo, dt = 0.5 dt_s (medians; 'res' = one residual evaluation r = b - A x)"
+    );
     println!(
         "{:>6} {:>8} {:>10} {:>8} {:>9} {:>11} {:>11} {:>9} {:>7} {:>8}",
         "n", "threads", "scheme", "setup s", "first s", "later s", "residual s", "step/res", "it", "GB/s"
@@ -117,7 +136,15 @@ fn transient_table(sizes: &[usize], bw: f64, adi_only: bool) {
     for &n in sizes {
         let p = SiloParams { width: n as f64 * 0.5, height: n as f64 * 0.5, cell: 0.5, ..Default::default() };
         let (g, _, d, bcs) = silo_problem(&p).expect("valid silo");
-        let prob = SpotProblem { grid: &g, dx: &d.dx, dy: &d.dy, spot_size: p.spot_size, bcs: &bcs, scheme: p.scheme, mask: None };
+        let prob = SpotProblem {
+            grid: &g,
+            dx: &d.dx,
+            dy: &d.dy,
+            spot_size: p.spot_size,
+            bcs: &bcs,
+            scheme: p.scheme,
+            mask: None,
+        };
         for threads in [1usize, 2] {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool");
             pool.install(|| {
@@ -136,7 +163,10 @@ fn transient_table(sizes: &[usize], bw: f64, adi_only: bool) {
                     (TimeScheme::ImplicitEuler, SolverChoice::Direct, "euler-lu"),
                 ];
                 for &(scheme, solver, name) in cases {
-                    if (name == "euler-lu" && n > 1024) || (name == "euler-mg" && n > 2048) || (name != "adi" && adi_only) {
+                    if (name == "euler-lu" && n > 1024)
+                        || (name == "euler-mg" && n > 2048)
+                        || (name != "adi" && adi_only)
+                    {
                         continue;
                     }
                     let t0 = Instant::now();

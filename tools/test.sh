@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Runs every test: the Rust core's (cargo, release profile: numeric code is too slow
+# Runs every test: formatting and lints (cargo fmt --check, clippy with warnings as
+# errors), the Rust core's tests (cargo, release profile: numeric code is too slow
 # unoptimised) and the Python package's (pytest + hypothesis, against the installed
 # wheel). Fails loudly, including when pytest collects no test (exit 5).
 set -euo pipefail
@@ -9,6 +10,10 @@ PY=${PYTHON:-python3}
 .venv/bin/python -m pip install --quiet --upgrade pip
 rm -f python/sfr/_core*.so
 .venv/bin/python -m pip install --quiet ".[test]"
+
+echo "== cargo fmt --check, cargo clippy (warnings are errors) =="
+cargo fmt --all --check
+cargo clippy --release --workspace --all-targets --quiet -- -D warnings
 
 echo "== cargo test (sfr-core) =="
 cargo test --release -p sfr-core

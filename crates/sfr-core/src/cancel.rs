@@ -39,7 +39,6 @@ pub fn check() -> Result<()> {
     }
 }
 
-
 static DONE: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
 static TOTAL: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
 

@@ -277,16 +277,23 @@ impl FftPlan {
 /// The non-zero taps of `k` that reach output row `j`, columns `t0..t1` of an `(ny, nx)`
 /// field: `(input row, weight, lo, hi, s0)` with `out[i] += w f[input row][s0 + i - lo]`
 /// for `i` in `lo..hi` (the columns whose input `i + b - m` lies inside the field).
-fn row_taps(k: &DiscreteKernel, j: usize, (nx, ny): (usize, usize), (t0, t1): (usize, usize)) -> impl Iterator<Item = (usize, f64, usize, usize, usize)> + '_ {
+fn row_taps(
+    k: &DiscreteKernel,
+    j: usize,
+    (nx, ny): (usize, usize),
+    (t0, t1): (usize, usize),
+) -> impl Iterator<Item = (usize, f64, usize, usize, usize)> + '_ {
     let (m, n) = (k.m, 2 * k.m + 1);
-    (0..n).filter_map(move |a| (j + a).checked_sub(m).filter(|jj| *jj < ny).map(|jj| (a, jj))).flat_map(move |(a, jj)| {
-        (0..n).filter_map(move |b| {
-            let w = k.w[a * n + b];
-            let lo = t0.max(m.saturating_sub(b));
-            let hi = t1.min((nx + m).saturating_sub(b));
-            (w != 0.0 && lo < hi).then(|| (jj, w, lo, hi, lo + b - m))
-        })
-    })
+    (0..n).filter_map(move |a| (j + a).checked_sub(m).filter(|jj| *jj < ny).map(|jj| (a, jj))).flat_map(
+        move |(a, jj)| {
+            (0..n).filter_map(move |b| {
+                let w = k.w[a * n + b];
+                let lo = t0.max(m.saturating_sub(b));
+                let hi = t1.min((nx + m).saturating_sub(b));
+                (w != 0.0 && lo < hi).then(|| (jj, w, lo, hi, lo + b - m))
+            })
+        },
+    )
 }
 
 /// Direct convolution, parallel over output rows: for each kernel tap, one multiply-add
@@ -326,7 +333,13 @@ fn transpose<T: Copy + Send + Sync + Default>(a: &[T], rows: usize, cols: usize)
 
 /// Masked convolution on an extended grid: returns `w*(chi f) / w*chi` for each field
 /// (zero where `w*chi` vanishes). `chi` is 1 for material and wall baths, 0 for voids.
-pub fn convolve_masked(nx: usize, ny: usize, fields: &[&[f64]], chi: &[f64], k: &DiscreteKernel) -> Result<Vec<Vec<f64>>> {
+pub fn convolve_masked(
+    nx: usize,
+    ny: usize,
+    fields: &[&[f64]],
+    chi: &[f64],
+    k: &DiscreteKernel,
+) -> Result<Vec<Vec<f64>>> {
     convolve_masked_window(nx, ny, fields, chi, k, Window { i0: 0, j0: 0, nx, ny })
 }
 
@@ -345,7 +358,14 @@ pub struct Window {
 
 /// [`convolve_masked`] returning only the values in `win` (each output `win.nx * win.ny`,
 /// row-major): callers convolving an extended grid get the original grid back directly.
-pub fn convolve_masked_window(nx: usize, ny: usize, fields: &[&[f64]], chi: &[f64], k: &DiscreteKernel, win: Window) -> Result<Vec<Vec<f64>>> {
+pub fn convolve_masked_window(
+    nx: usize,
+    ny: usize,
+    fields: &[&[f64]],
+    chi: &[f64],
+    k: &DiscreteKernel,
+    win: Window,
+) -> Result<Vec<Vec<f64>>> {
     if chi.len() != nx * ny {
         return Err(SfrError::Shape(format!("chi has {} values, expected {}", chi.len(), nx * ny)));
     }
@@ -410,7 +430,10 @@ fn masked_rows(nx: usize, ny: usize, fields: &[&[f64]], chi: &[f64], k: &Discret
                 den[lo - t0..hi - t0].iter_mut().zip(c).for_each(|(d, cv)| *d += w * cv);
                 for (acc_f, f) in acc.iter_mut().zip(fields) {
                     let fv = &f[src.clone()];
-                    acc_f[lo - t0..hi - t0].iter_mut().zip(c.iter().zip(fv)).for_each(|(s, (cv, v))| *s += w * (cv * v));
+                    acc_f[lo - t0..hi - t0]
+                        .iter_mut()
+                        .zip(c.iter().zip(fv))
+                        .for_each(|(s, (cv, v))| *s += w * (cv * v));
                 }
             }
             for (o, acc_f) in out.iter_mut().zip(&acc) {
@@ -466,7 +489,12 @@ mod tests {
 
     #[test]
     fn direct_and_fft_agree_and_direct_is_chosen_for_small_kernels() {
-        for (kind, ls, h) in [(Kernel::Disk, 3.0, 0.5), (Kernel::Disk, 3.0, 0.25), (Kernel::Gaussian, 3.0, 0.5), (Kernel::Disk, 1.0, 0.5)] {
+        for (kind, ls, h) in [
+            (Kernel::Disk, 3.0, 0.5),
+            (Kernel::Disk, 3.0, 0.25),
+            (Kernel::Gaussian, 3.0, 0.5),
+            (Kernel::Disk, 1.0, 0.5),
+        ] {
             let k = DiscreteKernel::new(kind, ls, h).unwrap();
             for (nx, ny) in [(37, 23), (5, 9), (1, 4)] {
                 let f: Vec<f64> = (0..nx * ny).map(|q| ((q * 7919) % 101) as f64 / 101.0 - 0.3).collect();
@@ -476,7 +504,13 @@ mod tests {
                 let (a, b) = (d.apply(&f).unwrap(), ff.apply(&f).unwrap());
                 let r = convolve_direct(nx, ny, &f, &k);
                 for q in 0..nx * ny {
-                    assert!((a[q] - r[q]).abs() < 1e-14 && (b[q] - r[q]).abs() < 1e-12, "{kind:?} {nx}x{ny}: {} {} {}", a[q], b[q], r[q]);
+                    assert!(
+                        (a[q] - r[q]).abs() < 1e-14 && (b[q] - r[q]).abs() < 1e-12,
+                        "{kind:?} {nx}x{ny}: {} {} {}",
+                        a[q],
+                        b[q],
+                        r[q]
+                    );
                 }
             }
         }
@@ -491,7 +525,13 @@ mod tests {
         let k = DiscreteKernel::new(Kernel::Disk, 3.0, 0.5).unwrap();
         let (nx, ny) = (1200, 40);
         let f: Vec<f64> = (0..nx * ny).map(|q| ((q * 7919) % 101) as f64 / 101.0 - 0.3).collect();
-        let run = |t: usize| rayon::ThreadPoolBuilder::new().num_threads(t).build().unwrap().install(|| Convolver::new(nx, ny, &k).unwrap().apply(&f).unwrap());
+        let run = |t: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(t)
+                .build()
+                .unwrap()
+                .install(|| Convolver::new(nx, ny, &k).unwrap().apply(&f).unwrap())
+        };
         assert_eq!(run(1), run(2));
     }
 
@@ -550,7 +590,15 @@ mod tests {
                 }
             }
         }
-        assert!(convolve_masked_window(nx, ny, &[&fx], &chi, &DiscreteKernel::new(Kernel::Disk, 3.0, 0.5).unwrap(), Window { i0: 20, j0: 0, nx: 30, ny: 5 }).is_err());
+        assert!(convolve_masked_window(
+            nx,
+            ny,
+            &[&fx],
+            &chi,
+            &DiscreteKernel::new(Kernel::Disk, 3.0, 0.5).unwrap(),
+            Window { i0: 20, j0: 0, nx: 30, ny: 5 }
+        )
+        .is_err());
     }
 
     #[test]

@@ -307,7 +307,12 @@ impl Domain {
 
     fn sides(&self) -> [(&'static str, &Vec<u32>, usize); 4] {
         let g = &self.grid;
-        [("left", &self.left, g.ny), ("right", &self.right, g.ny), ("bottom", &self.bottom, g.nx), ("top", &self.top, g.nx)]
+        [
+            ("left", &self.left, g.ny),
+            ("right", &self.right, g.ny),
+            ("bottom", &self.bottom, g.nx),
+            ("top", &self.top, g.nx),
+        ]
     }
 
     /// Cell next to face `f` of a side.
@@ -347,10 +352,18 @@ impl Domain {
             }
         }
         if self.region.len() != g.len() {
-            return Err(SfrError::Shape(format!("region has {} labels, the grid has {} cells", self.region.len(), g.len())));
+            return Err(SfrError::Shape(format!(
+                "region has {} labels, the grid has {} cells",
+                self.region.len(),
+                g.len()
+            )));
         }
         if let Some(r) = self.region.iter().find(|r| **r as usize > nb) {
-            return Err(SfrError::invalid("region", r, format!("labels in [0, {nb}] (0 = material, b + 1 = beyond boundary b)")));
+            return Err(SfrError::invalid(
+                "region",
+                r,
+                format!("labels in [0, {nb}] (0 = material, b + 1 = beyond boundary b)"),
+            ));
         }
         for (name, v, n) in self.sides() {
             if v.len() != n {
@@ -420,12 +433,19 @@ impl Domain {
             if bd.kind.is_source() && on_solid[b] > 0 {
                 return Err(SfrError::invalid(
                     "source",
-                    format!("'{}' lies on {} edge faces of a wall's solid (cells outside the material)", bd.name, on_solid[b]),
+                    format!(
+                        "'{}' lies on {} edge faces of a wall's solid (cells outside the material)",
+                        bd.name, on_solid[b]
+                    ),
                     "a source on faces of material cells only, not touching a wall's solid",
                 ));
             }
             if bd.kind.is_source() && on_material[b] == 0 {
-                return Err(SfrError::invalid("source", format!("'{}' has no face on the material", bd.name), "a source with at least one face on a material cell"));
+                return Err(SfrError::invalid(
+                    "source",
+                    format!("'{}' has no face on the material", bd.name),
+                    "a source with at least one face on a material cell",
+                ));
             }
         }
         if !self.boundaries.iter().enumerate().any(|(b, bd)| bd.kind.is_source() && on_material[b] > 0) {
@@ -438,7 +458,12 @@ impl Domain {
     pub fn spot_conditions(&self) -> (Boundaries, Vec<bool>) {
         let conv = |v: &Vec<u32>| v.iter().map(|b| self.boundaries[*b as usize].kind.face_bc()).collect::<Vec<_>>();
         (
-            Boundaries { left: conv(&self.left), right: conv(&self.right), bottom: conv(&self.bottom), top: conv(&self.top) },
+            Boundaries {
+                left: conv(&self.left),
+                right: conv(&self.right),
+                bottom: conv(&self.bottom),
+                top: conv(&self.top),
+            },
             self.mask(),
         )
     }
@@ -509,7 +534,8 @@ impl Domain {
                 }
             },
         );
-        let mut r = convolve_masked_window(nxe, nye, &[&ex, &ey], &chi, &k, Window { i0: m, j0: m, nx: g.nx, ny: g.ny })?;
+        let mut r =
+            convolve_masked_window(nxe, nye, &[&ex, &ey], &chi, &k, Window { i0: m, j0: m, nx: g.nx, ny: g.ny })?;
         let (mut uy, mut ux) = (r.pop().unwrap_or_default(), r.pop().unwrap_or_default());
         // 0 outside the material
         ux.par_iter_mut().zip(uy.par_iter_mut()).zip(self.region.par_iter()).for_each(|((x, y), reg)| {
@@ -534,7 +560,8 @@ impl Domain {
                 }
                 // (outward face velocity, label beyond)
                 let w = (-faces.ux[j * (nx + 1) + i], if i == 0 { self.left[j] + 1 } else { self.region[k - 1] });
-                let e = (faces.ux[j * (nx + 1) + i + 1], if i + 1 == nx { self.right[j] + 1 } else { self.region[k + 1] });
+                let e =
+                    (faces.ux[j * (nx + 1) + i + 1], if i + 1 == nx { self.right[j] + 1 } else { self.region[k + 1] });
                 let s = (-faces.uy[j * nx + i], if j == 0 { self.bottom[i] + 1 } else { self.region[k - nx] });
                 let n = (faces.uy[(j + 1) * nx + i], if j + 1 == ny { self.top[i] + 1 } else { self.region[k + nx] });
                 for (v, l) in [w, e, s, n] {
@@ -563,7 +590,12 @@ impl Domain {
 /// The drift field of a stress field on a domain, with the stress field's shock cells
 /// (if given) kept out of the `grad p` stencils
 /// ([`crate::drift::gradient_excluding_shocks`]).
-pub fn domain_drift(domain: &Domain, stress: &StressField, params: &FlowParams, shocks: Option<&[bool]>) -> Result<DriftField> {
+pub fn domain_drift(
+    domain: &Domain,
+    stress: &StressField,
+    params: &FlowParams,
+    shocks: Option<&[bool]>,
+) -> Result<DriftField> {
     domain.validate()?;
     let mat = params.validate(&domain.grid)?;
     let mask = domain.mask();
@@ -583,7 +615,12 @@ pub fn domain_drift(domain: &Domain, stress: &StressField, params: &FlowParams, 
 /// of a stress field with discontinuities (e.g. [`crate::marching::MarchSolution::to_grid`]'s
 /// indicator above [`crate::marching::SHOCK_THRESHOLD`]), which the drift's `grad p` does
 /// not difference across; `None` for smooth fields.
-pub fn solve_flow(domain: &Domain, stress: &StressField, params: &FlowParams, shocks: Option<&[bool]>) -> Result<FlowSolution> {
+pub fn solve_flow(
+    domain: &Domain,
+    stress: &StressField,
+    params: &FlowParams,
+    shocks: Option<&[bool]>,
+) -> Result<FlowSolution> {
     let mut t = FlowTimings::default();
     let t0 = Instant::now();
     let drift = domain_drift(domain, stress, params, shocks)?;
@@ -608,7 +645,15 @@ pub fn solve_flow(domain: &Domain, stress: &StressField, params: &FlowParams, sh
             timings: t,
         });
     }
-    let prob = SpotProblem { grid: g, dx: &drift.dx, dy: &drift.dy, spot_size: params.spot_size, bcs: &bcs, scheme: params.scheme, mask: Some(&mask) };
+    let prob = SpotProblem {
+        grid: g,
+        dx: &drift.dx,
+        dy: &drift.dy,
+        spot_size: params.spot_size,
+        bcs: &bcs,
+        scheme: params.scheme,
+        mask: Some(&mask),
+    };
     let t1 = Instant::now();
     let solved = solve_spot(&prob, params.solver)?;
     t.spot = t1.elapsed().as_secs_f64();
@@ -619,7 +664,9 @@ pub fn solve_flow(domain: &Domain, stress: &StressField, params: &FlowParams, sh
     let raw = domain.boundary_outflow(&faces);
     let raw_out: f64 = raw.iter().zip(&domain.boundaries).filter(|(_, b)| b.kind.is_source()).map(|(v, _)| *v).sum();
     if !(raw_out > 0.0) || !raw_out.is_finite() {
-        return Err(SfrError::Solver(format!("no outflow through the sources (raw outflow {raw_out:e}): the flow has no amplitude")));
+        return Err(SfrError::Solver(format!(
+            "no outflow through the sources (raw outflow {raw_out:e}): the flow has no amplitude"
+        )));
     }
     let scale = domain.source_length() / raw_out;
     faces.scale(scale);
@@ -682,7 +729,15 @@ pub fn run_transient(
     let drift = domain_drift(domain, stress, params, shocks)?;
     let g = &domain.grid;
     let (bcs, mask) = domain.spot_conditions();
-    let prob = SpotProblem { grid: g, dx: &drift.dx, dy: &drift.dy, spot_size: params.spot_size, bcs: &bcs, scheme: params.scheme, mask: Some(&mask) };
+    let prob = SpotProblem {
+        grid: g,
+        dx: &drift.dx,
+        dy: &drift.dy,
+        spot_size: params.spot_size,
+        bcs: &bcs,
+        scheme: params.scheme,
+        mask: Some(&mask),
+    };
     let t0 = std::time::Instant::now();
     let mut tr = Transient::new(prob, dt, params.solver, time_scheme)?;
     let setup_seconds = t0.elapsed().as_secs_f64();
@@ -731,7 +786,7 @@ mod tests {
     fn silo_domain(p: &SiloParams) -> Domain {
         let g = p.grid().unwrap();
         let mut d = Domain::rectangle(
-            g.clone(),
+            g,
             b("left wall", BoundaryKind::Wall(WallMotion::Fixed)),
             b("right wall", BoundaryKind::Wall(WallMotion::Fixed)),
             b("floor", BoundaryKind::Wall(WallMotion::Fixed)),
@@ -753,7 +808,13 @@ mod tests {
         let d = silo_domain(&p);
         let mat = MohrCoulomb::from_degrees(p.phi_deg).unwrap();
         let st = active_silo(&d.grid, &mat, p.height).unwrap();
-        let fp = FlowParams { phi_deg: p.phi_deg, spot_size: p.spot_size, gradient: GradientRule::Central, solver: SolverChoice::Direct, ..Default::default() };
+        let fp = FlowParams {
+            phi_deg: p.phi_deg,
+            spot_size: p.spot_size,
+            gradient: GradientRule::Central,
+            solver: SolverChoice::Direct,
+            ..Default::default()
+        };
         let f = solve_flow(&d, &st, &fp, None).unwrap();
         let umax = s.u.1.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         let mut worst = 0.0f64;
@@ -791,7 +852,7 @@ mod tests {
         assert!(name_of(&d).contains("no spot source"), "{}", name_of(&d));
         // source painted on a wall's solid
         let mut d = good.clone();
-        let g = d.grid.clone();
+        let g = d.grid;
         for i in 0..g.nx {
             if d.bottom[i] == 4 {
                 d.region[g.idx(i, 0)] = 3; // floor solid
@@ -806,7 +867,9 @@ mod tests {
         d.validate().unwrap();
         let st = StressField { p: vec![1.0; g.len()], psi: vec![1.0; g.len()] };
         match solve_flow(&d, &st, &FlowParams::default(), None) {
-            Err(SfrError::InvalidParameter { name: "mask", value, .. }) => assert!(value.contains("disconnected"), "{value}"),
+            Err(SfrError::InvalidParameter { name: "mask", value, .. }) => {
+                assert!(value.contains("disconnected"), "{value}")
+            }
             other => panic!("{other:?}"),
         }
         // a free surface inside the grid
@@ -856,7 +919,7 @@ mod tests {
         // rotation of material and every wall bath is returned unchanged.
         let g = Grid::new(40, 40, 0.25, -5.0, -5.0).unwrap();
         let d = Domain::rectangle(
-            g.clone(),
+            g,
             b("belt", BoundaryKind::Wall(WallMotion::Translating { vx: 0.0, vy: 1.0 })),
             b("right", BoundaryKind::Wall(WallMotion::Fixed)),
             b("bottom", BoundaryKind::SourceFlux(1.0)),
@@ -889,7 +952,15 @@ mod tests {
         let fp = FlowParams { solver: SolverChoice::Direct, ..Default::default() };
         let (bcs, mask) = d.spot_conditions();
         let dr = domain_drift(&d, &st, &fp, None).unwrap();
-        let prob = SpotProblem { grid: &d.grid, dx: &dr.dx, dy: &dr.dy, spot_size: 3.0, bcs: &bcs, scheme: fp.scheme, mask: Some(&mask) };
+        let prob = SpotProblem {
+            grid: &d.grid,
+            dx: &dr.dx,
+            dy: &dr.dy,
+            spot_size: 3.0,
+            bcs: &bcs,
+            scheme: fp.scheme,
+            mask: Some(&mask),
+        };
         let steady = solve_spot(&prob, SolverChoice::Direct).unwrap().rho;
         for scheme in [TimeScheme::ImplicitEuler, TimeScheme::PeacemanRachford] {
             let run = run_transient(&d, &st, &fp, 1.0, 80, 20, None, scheme).unwrap();
@@ -903,7 +974,9 @@ mod tests {
             let last = &run.snapshots.last().unwrap().1;
             let m = steady.iter().fold(0.0f64, |a, v| a.max(*v));
             let err = last.iter().zip(&steady).fold(0.0f64, |a, (x, y)| a.max((x - y).abs())) / m;
-            eprintln!("transient (domain, {scheme:?}): spot balance {worst:e}, distance to steady after t = 80: {err:e}");
+            eprintln!(
+                "transient (domain, {scheme:?}): spot balance {worst:e}, distance to steady after t = 80: {err:e}"
+            );
             assert!(worst < 1e-11 && err < 1e-6, "{worst:e} {err:e}");
             assert_eq!(run.snapshots.len(), 4);
         }

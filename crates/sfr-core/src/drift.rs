@@ -91,11 +91,20 @@ pub enum GradientRule {
 /// used. Where both neighbours along a direction are material the rule combines the
 /// two one-sided differences; where one is, the one-sided difference is used; where
 /// none is, the component is 0. Non-material cells get 0.
-pub fn gradient_masked(grid: &Grid, f: &[f64], mask: Option<&[bool]>, rule: GradientRule) -> Result<(Vec<f64>, Vec<f64>)> {
+pub fn gradient_masked(
+    grid: &Grid,
+    f: &[f64],
+    mask: Option<&[bool]>,
+    rule: GradientRule,
+) -> Result<(Vec<f64>, Vec<f64>)> {
     grid.check_field("field", f)?;
     if let Some(m) = mask {
         if m.len() != grid.len() {
-            return Err(crate::error::SfrError::Shape(format!("mask has {} values, the grid has {} cells", m.len(), grid.len())));
+            return Err(crate::error::SfrError::Shape(format!(
+                "mask has {} values, the grid has {} cells",
+                m.len(),
+                grid.len()
+            )));
         }
     }
     if mask.is_none() && rule == GradientRule::Central {
@@ -155,7 +164,11 @@ pub fn gradient_excluding_shocks(
     shocks: &[bool],
 ) -> Result<(Vec<f64>, Vec<f64>)> {
     if shocks.len() != grid.len() {
-        return Err(crate::error::SfrError::Shape(format!("shock flags have {} values, the grid has {} cells", shocks.len(), grid.len())));
+        return Err(crate::error::SfrError::Shape(format!(
+            "shock flags have {} values, the grid has {} cells",
+            shocks.len(),
+            grid.len()
+        )));
     }
     let on = |k: usize| mask.is_none_or(|m| m[k]);
     let (nx, ny) = (grid.nx, grid.ny);

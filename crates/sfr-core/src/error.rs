@@ -4,8 +4,8 @@
 //! arguments first and returns an [`SfrError`] that names the offending parameter and
 //! the allowed range, so that the bindings can raise a clear Python exception.
 
-use std::fmt;
 use rayon::prelude::*;
+use std::fmt;
 
 /// Everything that can go wrong in the core.
 #[derive(Debug, Clone, PartialEq)]
@@ -32,11 +32,7 @@ pub enum SfrError {
 impl SfrError {
     /// Shorthand for [`SfrError::InvalidParameter`].
     pub fn invalid(name: &'static str, value: impl fmt::Display, allowed: impl Into<String>) -> Self {
-        SfrError::InvalidParameter {
-            name,
-            value: value.to_string(),
-            allowed: allowed.into(),
-        }
+        SfrError::InvalidParameter { name, value: value.to_string(), allowed: allowed.into() }
     }
 }
 
@@ -97,10 +93,6 @@ pub fn all_finite(name: &'static str, a: &[f64]) -> Result<()> {
     // in parallel (the arrays are whole grids); the first offending index is reported
     match a.par_iter().position_first(|v| !v.is_finite()) {
         None => Ok(()),
-        Some(k) => Err(SfrError::invalid(
-            name,
-            format!("{} at flat index {k}", a[k]),
-            "finite values everywhere",
-        )),
+        Some(k) => Err(SfrError::invalid(name, format!("{} at flat index {k}", a[k]), "finite values everywhere")),
     }
 }

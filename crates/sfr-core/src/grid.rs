@@ -36,11 +36,7 @@ impl Grid {
             return Err(SfrError::invalid("ny", ny, "at least 2 cells"));
         }
         if nx.saturating_mul(ny) > MAX_CELLS {
-            return Err(SfrError::invalid(
-                "cells",
-                nx.saturating_mul(ny),
-                format!("at most {MAX_CELLS} cells"),
-            ));
+            return Err(SfrError::invalid("cells", nx.saturating_mul(ny), format!("at most {MAX_CELLS} cells")));
         }
         if !x0.is_finite() || !y0.is_finite() {
             return Err(SfrError::invalid("origin", format!("({x0}, {y0})"), "finite"));

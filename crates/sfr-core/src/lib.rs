@@ -14,8 +14,12 @@
 //! the weight density, compression positive. No function panics on bad input: every
 //! fallible call returns [`error::Result`].
 
-pub mod characteristics;
+// `!(x > 0.0)` is how this crate rejects NaN together with the out-of-range values: the
+// negated comparisons are deliberate.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod cancel;
+pub mod characteristics;
 pub mod convolution;
 pub mod domain;
 pub mod drift;
@@ -23,8 +27,8 @@ pub mod error;
 pub mod exact;
 pub mod grid;
 pub mod marching;
-pub mod multigrid;
 pub mod montecarlo;
+pub mod multigrid;
 pub mod oned;
 mod par;
 pub mod polar;

@@ -219,7 +219,11 @@ fn face_rule(bc: FaceBc) -> Result<FaceRule> {
     match bc {
         FaceBc::Wall => Ok(FaceRule::Reflect),
         FaceBc::Flux(q) if q >= 0.0 && q.is_finite() => Ok(FaceRule::Reflect),
-        FaceBc::Flux(q) => Err(SfrError::invalid("boundary flux", q, "a finite injected spot flux >= 0 (the Monte Carlo creates spots, it cannot remove a prescribed flux)")),
+        FaceBc::Flux(q) => Err(SfrError::invalid(
+            "boundary flux",
+            q,
+            "a finite injected spot flux >= 0 (the Monte Carlo creates spots, it cannot remove a prescribed flux)",
+        )),
         FaceBc::Dirichlet(0.0) => Ok(FaceRule::Absorb { bridge: true }),
         FaceBc::Dirichlet(c) => Err(SfrError::invalid(
             "boundary spot density",
@@ -276,11 +280,22 @@ impl SpotDomain {
     /// (`chi = 1`), beyond every other face (sources, sinks) is void (`chi = 0`); corner
     /// regions take the bottom/top face at the nearest column. For the silo this is its
     /// convolution rule exactly (orifice-aligned grids).
-    pub fn new(grid: Grid, dx: Vec<f64>, dy: Vec<f64>, bcs: Boundaries, spot_size: f64, kernel: Kernel) -> Result<Self> {
+    pub fn new(
+        grid: Grid,
+        dx: Vec<f64>,
+        dy: Vec<f64>,
+        bcs: Boundaries,
+        spot_size: f64,
+        kernel: Kernel,
+    ) -> Result<Self> {
         let k = DiscreteKernel::new(kernel, spot_size, grid.h)?;
         let m = k.m;
         let (nxe, nye) = (grid.nx + 2 * m, grid.ny + 2 * m);
-        if bcs.left.len() != grid.ny || bcs.right.len() != grid.ny || bcs.bottom.len() != grid.nx || bcs.top.len() != grid.nx {
+        if bcs.left.len() != grid.ny
+            || bcs.right.len() != grid.ny
+            || bcs.bottom.len() != grid.nx
+            || bcs.top.len() != grid.nx
+        {
             return Err(SfrError::Shape("boundary face counts do not match the grid".into()));
         }
         let bath = |bc: FaceBc| if matches!(bc, FaceBc::Wall) { 1.0 } else { 0.0 };
@@ -307,7 +322,15 @@ impl SpotDomain {
 
     /// A domain with an explicit mask `chi` on the grid padded by the kernel half-width
     /// `m` cells each side (shape `(ny + 2m, nx + 2m)`; `m` from [`DiscreteKernel`]).
-    pub fn with_chi(grid: Grid, dx: Vec<f64>, dy: Vec<f64>, bcs: Boundaries, spot_size: f64, kernel: Kernel, chi: &[f64]) -> Result<Self> {
+    pub fn with_chi(
+        grid: Grid,
+        dx: Vec<f64>,
+        dy: Vec<f64>,
+        bcs: Boundaries,
+        spot_size: f64,
+        kernel: Kernel,
+        chi: &[f64],
+    ) -> Result<Self> {
         Self::build(grid, dx, dy, bcs, spot_size, kernel, chi, false)
     }
 
@@ -315,7 +338,14 @@ impl SpotDomain {
     /// (the shear direction), with the given rules on the bottom and top faces
     /// (`Wall` = zero spot flux, as the 1D shear presets of [`crate::oned`]). `dx, dy`
     /// per cell. The kernel normalisation is not used in this mode.
-    pub fn periodic_layer(grid: Grid, dx: Vec<f64>, dy: Vec<f64>, bottom: FaceBc, top: FaceBc, spot_size: f64) -> Result<Self> {
+    pub fn periodic_layer(
+        grid: Grid,
+        dx: Vec<f64>,
+        dy: Vec<f64>,
+        bottom: FaceBc,
+        top: FaceBc,
+        spot_size: f64,
+    ) -> Result<Self> {
         let mut bcs = Boundaries::uniform(&grid, FaceBc::Wall);
         bcs.bottom = vec![bottom; grid.nx];
         bcs.top = vec![top; grid.nx];
@@ -338,15 +368,31 @@ impl SpotDomain {
         positive("cell", cell)?;
         let nx = (width / cell).round();
         let ny = (depth / cell).round();
-        if !(nx >= 2.0 && ny >= 2.0) || (nx * cell - width).abs() > 1e-9 * width || (ny * cell - depth).abs() > 1e-9 * depth {
-            return Err(SfrError::invalid("width/depth", format!("{width} x {depth}"), format!("multiples of cell = {cell} of at least 2 cells")));
+        if !(nx >= 2.0 && ny >= 2.0)
+            || (nx * cell - width).abs() > 1e-9 * width
+            || (ny * cell - depth).abs() > 1e-9 * depth
+        {
+            return Err(SfrError::invalid(
+                "width/depth",
+                format!("{width} x {depth}"),
+                format!("multiples of cell = {cell} of at least 2 cells"),
+            ));
         }
         let g = Grid::new(nx as usize, ny as usize, cell, 0.0, -depth)?;
         Self::periodic_layer(g, vec![d_x; g.len()], vec![-d_depth; g.len()], FaceBc::Wall, FaceBc::Wall, spot_size)
     }
 
     #[allow(clippy::too_many_arguments)]
-    fn build(grid: Grid, dx: Vec<f64>, dy: Vec<f64>, bcs: Boundaries, spot_size: f64, kernel: Kernel, chi: &[f64], closed: bool) -> Result<Self> {
+    fn build(
+        grid: Grid,
+        dx: Vec<f64>,
+        dy: Vec<f64>,
+        bcs: Boundaries,
+        spot_size: f64,
+        kernel: Kernel,
+        chi: &[f64],
+        closed: bool,
+    ) -> Result<Self> {
         positive("spot_size", spot_size)?;
         grid.check_field("drift x", &dx)?;
         grid.check_field("drift y", &dy)?;
@@ -363,13 +409,19 @@ impl SpotDomain {
         }
         all_finite("chi", chi)?;
         let side_rules = |v: &[FaceBc]| v.iter().map(|b| face_rule(*b)).collect::<Result<Vec<_>>>();
-        if bcs.left.len() != grid.ny || bcs.right.len() != grid.ny || bcs.bottom.len() != grid.nx || bcs.top.len() != grid.nx {
+        if bcs.left.len() != grid.ny
+            || bcs.right.len() != grid.ny
+            || bcs.bottom.len() != grid.nx
+            || bcs.top.len() != grid.nx
+        {
             return Err(SfrError::Shape("boundary face counts do not match the grid".into()));
         }
         let rules = [side_rules(&bcs.left)?, side_rules(&bcs.right)?, side_rules(&bcs.bottom)?, side_rules(&bcs.top)?];
         let mut sources = Vec::new();
         let mut total = 0.0;
-        for (side, v) in [(Side::Left, &bcs.left), (Side::Right, &bcs.right), (Side::Bottom, &bcs.bottom), (Side::Top, &bcs.top)] {
+        for (side, v) in
+            [(Side::Left, &bcs.left), (Side::Right, &bcs.right), (Side::Bottom, &bcs.bottom), (Side::Top, &bcs.top)]
+        {
             for (i, bc) in v.iter().enumerate() {
                 if let FaceBc::Flux(q) = *bc {
                     if q > 0.0 {
@@ -383,7 +435,9 @@ impl SpotDomain {
             return Err(SfrError::Singular("no spot source (no Flux face with q > 0): no spots are created".into()));
         }
         if !closed && !rules.iter().flatten().any(|r| matches!(r, FaceRule::Absorb { .. })) {
-            return Err(SfrError::Singular("no absorbing or outflow face: spots never leave and the steady state does not exist".into()));
+            return Err(SfrError::Singular(
+                "no absorbing or outflow face: spots never leave and the steady state does not exist".into(),
+            ));
         }
         let full = Convolver::new(nxe, nye, &k)?.apply(chi)?;
         let mut norm = vec![0.0; grid.len()];
@@ -392,7 +446,20 @@ impl SpotDomain {
                 norm[grid.idx(i, j)] = full[(j + m) * nxe + i + m];
             }
         }
-        Ok(SpotDomain { grid, dx, dy, bcs, spot_size, kernel, norm, scale: 1.0, rules, periodic_x: false, sources, total_source: total })
+        Ok(SpotDomain {
+            grid,
+            dx,
+            dy,
+            bcs,
+            spot_size,
+            kernel,
+            norm,
+            scale: 1.0,
+            rules,
+            periodic_x: false,
+            sources,
+            total_source: total,
+        })
     }
 
     /// The silo preset ([`crate::silo`]): the same grid, drift, boundary conditions,
@@ -400,7 +467,11 @@ impl SpotDomain {
     /// Requires the flux source rule.
     pub fn silo(p: &SiloParams) -> Result<Self> {
         if p.source != SourceRule::Flux {
-            return Err(SfrError::invalid("source", "density", "'flux' in the Monte Carlo (spots are injected at the orifice)"));
+            return Err(SfrError::invalid(
+                "source",
+                "density",
+                "'flux' in the Monte Carlo (spots are injected at the orifice)",
+            ));
         }
         let (g, _, drift, bcs, _) = crate::silo::silo_system(p)?;
         let k = DiscreteKernel::new(p.kernel, p.spot_size, g.h)?;
@@ -515,9 +586,15 @@ impl SpotDomain {
         let t = rng.uniform();
         match side {
             Side::Left => ((self.xmin(), g.y0 + (i as f64 + t) * g.h), (true, i * (g.nx + 1), 1.0)),
-            Side::Right => ((inside(self.xmax(), self.xmin(), self.xmax()), g.y0 + (i as f64 + t) * g.h), (true, i * (g.nx + 1) + g.nx, -1.0)),
+            Side::Right => (
+                (inside(self.xmax(), self.xmin(), self.xmax()), g.y0 + (i as f64 + t) * g.h),
+                (true, i * (g.nx + 1) + g.nx, -1.0),
+            ),
             Side::Bottom => ((g.x0 + (i as f64 + t) * g.h, self.ymin()), (false, i, 1.0)),
-            Side::Top => ((g.x0 + (i as f64 + t) * g.h, inside(self.ymax(), self.ymin(), self.ymax())), (false, g.ny * g.nx + i, -1.0)),
+            Side::Top => (
+                (g.x0 + (i as f64 + t) * g.h, inside(self.ymax(), self.ymin(), self.ymax())),
+                (false, g.ny * g.nx + i, -1.0),
+            ),
         }
     }
 
@@ -621,7 +698,18 @@ impl<'a> Stepper<'a> {
     /// (bridge extremum beyond the face; without bridge, the endpoint beyond it).
     /// Returns the end position (or `None`) and the survival weight (`Mode::Weight`).
     #[allow(clippy::too_many_arguments)]
-    fn axis(&self, rng: &mut Rng, lo: f64, hi: f64, rlo: FaceRule, rhi: FaceRule, a: f64, b: f64, s2: f64, mode: Mode) -> (Option<f64>, f64, f64) {
+    fn axis(
+        &self,
+        rng: &mut Rng,
+        lo: f64,
+        hi: f64,
+        rlo: FaceRule,
+        rhi: FaceRule,
+        a: f64,
+        b: f64,
+        s2: f64,
+        mode: Mode,
+    ) -> (Option<f64>, f64, f64) {
         if matches!(rlo, FaceRule::Periodic) {
             return (Some(lo + (b - lo).rem_euclid(hi - lo)), 1.0, f64::NAN);
         }
@@ -667,7 +755,14 @@ impl<'a> Stepper<'a> {
     /// One substep from `(x, y)`: the straight displacement goes to `seg` (clipped at the
     /// absorbing face if the spot leaves); `occ` receives the occupation sample, the
     /// position at a uniformly random time of the substep with its survival weight.
-    fn step(&self, rng: &mut Rng, x: f64, y: f64, seg: &mut impl FnMut(Segment), occ: &mut Option<(f64, f64, f64)>) -> Move {
+    fn step(
+        &self,
+        rng: &mut Rng,
+        x: f64,
+        y: f64,
+        seg: &mut impl FnMut(Segment),
+        occ: &mut Option<(f64, f64, f64)>,
+    ) -> Move {
         let d = self.dom;
         let (d0x, d0y) = d.drift(x, y);
         let (mx, my) = (x + 0.5 * self.drift_len * d0x, y + 0.5 * self.drift_len * d0y);
@@ -705,14 +800,14 @@ impl<'a> Stepper<'a> {
                 // on that face, at the free endpoint's position along it
                 // (a point on a grid line counts as beyond it: lower exits go just below)
                 let out = |f: f64, lo: f64| if f == lo { lo - 1e-9 * (1.0 + lo.abs()) } else { f };
-                let e = if ex.is_none() { (out(fxk, x0), inside(by, y0, y1)) } else { (inside(bx, x0, x1), out(fyk, y0)) };
+                let e =
+                    if ex.is_none() { (out(fxk, x0), inside(by, y0, y1)) } else { (inside(bx, x0, x1), out(fyk, y0)) };
                 seg(Segment { a: (x, y), b: e });
                 Move::Absorbed
             }
         }
     }
 }
-
 
 // ---------------------------------------------------------------------------------------
 // Ensemble of independent walks
@@ -745,8 +840,15 @@ fn deposit_kernel(dom: &SpotDomain, s: &Segment, ux: &mut [f64], uy: &mut [f64])
     if j_hi < j_lo || i_hi < i_lo {
         return;
     }
-    const GL_X: [f64; 5] = [0.046_910_077_030_668, 0.230_765_344_947_158, 0.5, 0.769_234_655_052_842, 0.953_089_922_969_332];
-    const GL_W: [f64; 5] = [0.118_463_442_528_095, 0.239_314_335_249_683, 0.284_444_444_444_444, 0.239_314_335_249_683, 0.118_463_442_528_095];
+    const GL_X: [f64; 5] =
+        [0.046_910_077_030_668, 0.230_765_344_947_158, 0.5, 0.769_234_655_052_842, 0.953_089_922_969_332];
+    const GL_W: [f64; 5] = [
+        0.118_463_442_528_095,
+        0.239_314_335_249_683,
+        0.284_444_444_444_444,
+        0.239_314_335_249_683,
+        0.118_463_442_528_095,
+    ];
     let r2 = reach * reach;
     for j in (j_lo as usize)..=(j_hi as usize) {
         let py = s.a.1 - g.yc(j);
@@ -918,7 +1020,12 @@ pub struct EnsembleResult {
 /// `N` independent walks from creation to absorption (module docs: estimators).
 /// `kernel_velocity` turns the influence-function estimator of `u` on (it costs a
 /// deposit over the kernel's support per substep).
-pub fn run_ensemble(dom: &SpotDomain, n_spots: usize, wp: &WalkParams, kernel_velocity: bool) -> Result<EnsembleResult> {
+pub fn run_ensemble(
+    dom: &SpotDomain,
+    n_spots: usize,
+    wp: &WalkParams,
+    kernel_velocity: bool,
+) -> Result<EnsembleResult> {
     wp.validate()?;
     if n_spots == 0 {
         return Err(SfrError::invalid("n_spots", n_spots, "an integer >= 1"));
@@ -1027,8 +1134,22 @@ pub fn run_ensemble(dom: &SpotDomain, n_spots: usize, wp: &WalkParams, kernel_ve
     let fc = |v: &[i128]| -> Vec<f64> { v.iter().map(|&s| -per * (s as f64 / FIXED) / g.h).collect() };
     let faces = FaceVelocity { ux: fc(&t.sx), uy: fc(&t.sy) };
     let u_star = faces.cell_centred(&g);
-    let u = if kernel_velocity { (conv(&t.kx, Some(&dom.norm)), conv(&t.ky, Some(&dom.norm))) } else { (Vec::new(), Vec::new()) };
-    Ok(EnsembleResult { grid: g, n_spots, rho, faces, u_star, u, substeps: t.substeps, absorbed: t.absorbed, truncated: t.truncated })
+    let u = if kernel_velocity {
+        (conv(&t.kx, Some(&dom.norm)), conv(&t.ky, Some(&dom.norm)))
+    } else {
+        (Vec::new(), Vec::new())
+    };
+    Ok(EnsembleResult {
+        grid: g,
+        n_spots,
+        rho,
+        faces,
+        u_star,
+        u,
+        substeps: t.substeps,
+        absorbed: t.absorbed,
+        truncated: t.truncated,
+    })
 }
 
 /// Stationary mode for closed layers (no sources or sinks, e.g. [`SpotDomain::heap`]):
@@ -1038,7 +1159,13 @@ pub fn run_ensemble(dom: &SpotDomain, n_spots: usize, wp: &WalkParams, kernel_ve
 /// `-(net crossings)/(N T h)` (the spot number flux with `V_s = 1`, so that
 /// `u*_t = -L_s d_t rho` is the continuum relation). The influence-function velocity
 /// is not computed (`u` empty).
-pub fn run_stationary(dom: &SpotDomain, n_walkers: usize, burn_in: usize, steps: usize, wp: &WalkParams) -> Result<EnsembleResult> {
+pub fn run_stationary(
+    dom: &SpotDomain,
+    n_walkers: usize,
+    burn_in: usize,
+    steps: usize,
+    wp: &WalkParams,
+) -> Result<EnsembleResult> {
     wp.validate()?;
     if n_walkers == 0 {
         return Err(SfrError::invalid("n_walkers", n_walkers, "an integer >= 1"));
@@ -1119,7 +1246,17 @@ pub fn run_stationary(dom: &SpotDomain, n_walkers: usize, burn_in: usize, steps:
     let fc = |v: &[i128]| -> Vec<f64> { v.iter().map(|&s| -per * (s as f64 / FIXED) / g.h).collect() };
     let faces = FaceVelocity { ux: fc(&t.sx), uy: fc(&t.sy) };
     let u_star = faces.cell_centred(&g);
-    Ok(EnsembleResult { grid: g, n_spots: n_walkers, rho, faces, u_star, u: (Vec::new(), Vec::new()), substeps: t.substeps, absorbed: t.absorbed, truncated: 0 })
+    Ok(EnsembleResult {
+        grid: g,
+        n_spots: n_walkers,
+        rho,
+        faces,
+        u_star,
+        u: (Vec::new(), Vec::new()),
+        substeps: t.substeps,
+        absorbed: t.absorbed,
+        truncated: 0,
+    })
 }
 
 // ---------------------------------------------------------------------------------------
@@ -1195,7 +1332,11 @@ pub fn run_drain(dom: &SpotDomain, p: &DrainParams) -> Result<DrainResult> {
     }
     let rate = dom.free_volume_rate() / p.spot_volume;
     if !(rate.is_finite() && rate < 1e7) {
-        return Err(SfrError::invalid("spot_volume", p.spot_volume, "large enough that fewer than 10^7 spots are created per step"));
+        return Err(SfrError::invalid(
+            "spot_volume",
+            p.spot_volume,
+            "large enough that fewer than 10^7 spots are created per step",
+        ));
     }
     let stepper = Stepper::new(dom, p.substeps);
     let ls = dom.spot_size;
@@ -1304,7 +1445,8 @@ pub fn run_drain(dom: &SpotDomain, p: &DrainParams) -> Result<DrainResult> {
                 if !dom.contains(x, y) {
                     // leaving through a void (non-wall) face ends the track; walls clamp
                     let (cx, cy) = (x.clamp(dom.xmin(), dom.xmax()), y.clamp(dom.ymin(), dom.ymax()));
-                    let through_void = (y < dom.ymin() && !matches!(dom.bcs.bottom[dom.cell_of(cx, cy) % dom.grid.nx], FaceBc::Wall))
+                    let through_void = (y < dom.ymin()
+                        && !matches!(dom.bcs.bottom[dom.cell_of(cx, cy) % dom.grid.nx], FaceBc::Wall))
                         || (y > dom.ymax() && !matches!(dom.bcs.top[dom.cell_of(cx, cy) % dom.grid.nx], FaceBc::Wall));
                     *tr = (cx, cy);
                     if through_void {
@@ -1409,7 +1551,10 @@ mod tests {
         let se = 3.0 / nf.sqrt();
         assert!((mx - 1.8).abs() < 5.0 * se && (my - 2.4).abs() < 5.0 * se, "{mx} {my}");
         let sev = 9.0 * (2.0 / nf).sqrt();
-        assert!((vx - 9.0).abs() < 5.0 * sev && (vy - 9.0).abs() < 5.0 * sev && cxy.abs() < 5.0 * sev, "{vx} {vy} {cxy}");
+        assert!(
+            (vx - 9.0).abs() < 5.0 * sev && (vy - 9.0).abs() < 5.0 * sev && cxy.abs() < 5.0 * sev,
+            "{vx} {vy} {cxy}"
+        );
     }
 
     /// Wall rule: reflection keeps walkers inside; source rule: the walk starts on the
@@ -1455,7 +1600,11 @@ mod tests {
         let dom = SpotDomain::silo(&small()).unwrap();
         let wp = WalkParams { seed: 11, ..Default::default() };
         let run = |t: usize| {
-            rayon::ThreadPoolBuilder::new().num_threads(t).build().unwrap().install(|| run_ensemble(&dom, 3 * BATCH + 17, &wp, true).unwrap())
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(t)
+                .build()
+                .unwrap()
+                .install(|| run_ensemble(&dom, 3 * BATCH + 17, &wp, true).unwrap())
         };
         let (a, b) = (run(1), run(2));
         assert_eq!(a.rho, b.rho);
@@ -1500,13 +1649,17 @@ mod tests {
     fn heap_layer_matches_continuum() {
         let (depth, width, cell) = (12.0, 6.0, 0.5);
         let dom = SpotDomain::heap(30.0, 3.0, depth, width, cell).unwrap();
-        let r = run_stationary(&dom, 4000, 60, 200, &WalkParams { substeps: 2, seed: 1, ..Default::default() }).unwrap();
+        let r =
+            run_stationary(&dom, 4000, 60, 200, &WalkParams { substeps: 2, seed: 1, ..Default::default() }).unwrap();
         assert_eq!(r.absorbed, 0);
         let g = r.grid;
-        let rows: Vec<f64> = (0..g.ny).map(|j| (0..g.nx).map(|i| r.rho[g.idx(i, j)]).sum::<f64>() / g.nx as f64).collect();
-        let ux: Vec<f64> = (0..g.ny).map(|j| (0..g.nx).map(|i| r.u_star.0[g.idx(i, j)]).sum::<f64>() / g.nx as f64).collect();
+        let rows: Vec<f64> =
+            (0..g.ny).map(|j| (0..g.nx).map(|i| r.rho[g.idx(i, j)]).sum::<f64>() / g.nx as f64).collect();
+        let ux: Vec<f64> =
+            (0..g.ny).map(|j| (0..g.nx).map(|i| r.u_star.0[g.idx(i, j)]).sum::<f64>() / g.nx as f64).collect();
         // depth of row j (from the surface): depth - (j + 1/2) h
-        let (prof, lam_c) = crate::oned::heap(30.0, 3.0, depth, cell, crate::spot::FluxScheme::ScharfetterGummel).unwrap();
+        let (prof, lam_c) =
+            crate::oned::heap(30.0, 3.0, depth, cell, crate::spot::FluxScheme::ScharfetterGummel).unwrap();
         let mc: Vec<f64> = (0..g.ny).rev().map(|j| rows[j]).collect();
         let s_mc: Vec<f64> = (0..g.ny).rev().map(|j| -g.yc(j)).collect();
         let lam = crate::oned::fit_decay(&s_mc, &mc).unwrap();
@@ -1542,7 +1695,10 @@ mod tests {
     #[test]
     fn bad_parameters() {
         let dom = SpotDomain::silo(&small()).unwrap();
-        assert!(matches!(run_ensemble(&dom, 0, &WalkParams::default(), false), Err(SfrError::InvalidParameter { name: "n_spots", .. })));
+        assert!(matches!(
+            run_ensemble(&dom, 0, &WalkParams::default(), false),
+            Err(SfrError::InvalidParameter { name: "n_spots", .. })
+        ));
         assert!(matches!(
             run_ensemble(&dom, 10, &WalkParams { substeps: 0, ..Default::default() }, false),
             Err(SfrError::InvalidParameter { name: "substeps", .. })
@@ -1556,7 +1712,10 @@ mod tests {
         let g = Grid::new(4, 4, 1.0, 0.0, 0.0).unwrap();
         let z = vec![0.0; 16];
         let walls = Boundaries::uniform(&g, FaceBc::Wall);
-        assert!(matches!(SpotDomain::new(g, z.clone(), z.clone(), walls, 3.0, Kernel::Disk), Err(SfrError::Singular(_))));
+        assert!(matches!(
+            SpotDomain::new(g, z.clone(), z.clone(), walls, 3.0, Kernel::Disk),
+            Err(SfrError::Singular(_))
+        ));
     }
 
     #[test]
@@ -1565,7 +1724,9 @@ mod tests {
         let dom = SpotDomain::silo(&p).unwrap();
         let tracers: Vec<(f64, f64)> = (0..40).map(|k| (-4.0 + 0.2 * k as f64, 6.0)).collect();
         let dp = DrainParams { steps: 30, substeps: 2, spot_volume: 0.3, tracers, record_every: 10, seed: 9 };
-        let run = |t: usize| rayon::ThreadPoolBuilder::new().num_threads(t).build().unwrap().install(|| run_drain(&dom, &dp).unwrap());
+        let run = |t: usize| {
+            rayon::ThreadPoolBuilder::new().num_threads(t).build().unwrap().install(|| run_drain(&dom, &dp).unwrap())
+        };
         let (a, b) = (run(1), run(2));
         assert_eq!(a.positions, b.positions);
         assert_eq!(a.times, vec![0.0, 10.0, 20.0, 30.0]);
@@ -1575,4 +1736,3 @@ mod tests {
         assert!(mean_dy < -0.5, "tracers above the orifice must fall: {mean_dy}");
     }
 }
-

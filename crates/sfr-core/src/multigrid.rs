@@ -22,8 +22,8 @@
 
 use crate::error::{Result, SfrError};
 use crate::grid::Grid;
-use crate::spot::{Boundaries, FaceBc, SpotProblem, Stencil5};
 use crate::par::SyncPtr;
+use crate::spot::{Boundaries, FaceBc, SpotProblem, Stencil5};
 use rayon::prelude::*;
 
 /// Largest coarsest level (cells) factorised directly.
@@ -81,7 +81,6 @@ pub struct Op<'a, T: Coef> {
     s: &'a [T],
     n: &'a [T],
 }
-
 
 impl<'a, T: Coef> Op<'a, T> {
     /// `A x` at cell `(i, j)`.
@@ -414,7 +413,8 @@ impl Hierarchy {
         let mut levels = vec![Stencil32::new(&fine)];
         // the fine level's fields are borrowed, the coarse levels' owned
         use std::borrow::Cow;
-        let (mut g, mut dx, mut dy, mut bcs) = (g0, Cow::Borrowed(problem.dx), Cow::Borrowed(problem.dy), problem.bcs.clone());
+        let (mut g, mut dx, mut dy, mut bcs) =
+            (g0, Cow::Borrowed(problem.dx), Cow::Borrowed(problem.dy), problem.bcs.clone());
         let mut mask: Option<Cow<[bool]>> = problem.mask.map(Cow::Borrowed);
         let mut coarse = None;
         for l in 1..nlev {
@@ -448,7 +448,16 @@ impl Hierarchy {
         let coarse = coarse.ok_or_else(|| SfrError::Solver("multigrid with a single level".into()))?;
         let coarse_lu = crate::spot::factor_lu(&coarse)?;
         let work = levels[1..].iter().map(|lv| (vec![0.0; lv.len()], vec![0.0; lv.len()])).collect();
-        Ok(Hierarchy { fine, levels, coarse_lu, sweeps: 2, stall_factor: STALL_FACTOR, setup_seconds: t0.elapsed().as_secs_f64(), vcycles: 0, work })
+        Ok(Hierarchy {
+            fine,
+            levels,
+            coarse_lu,
+            sweeps: 2,
+            stall_factor: STALL_FACTOR,
+            setup_seconds: t0.elapsed().as_secs_f64(),
+            vcycles: 0,
+            work,
+        })
     }
 
     /// Number of levels.
@@ -608,7 +617,10 @@ impl Hierarchy {
             }
             let beta = (rho_new / rho) * (alpha / omega);
             rho = rho_new;
-            p.par_iter_mut().zip(r.par_iter()).zip(v.par_iter()).for_each(|((pi, ri), vi)| *pi = ri + beta * (*pi - omega * vi));
+            p.par_iter_mut()
+                .zip(r.par_iter())
+                .zip(v.par_iter())
+                .for_each(|((pi, ri), vi)| *pi = ri + beta * (*pi - omega * vi));
             self.precondition(&p, &mut ph);
             self.fine.apply(&ph, &mut v);
             let r0v = dot(&r0, &v);
@@ -652,7 +664,15 @@ mod tests {
     #[test]
     fn matches_direct_solve() {
         let (g, dx, dy, bcs, ls) = silo_problem(128);
-        let prob = SpotProblem { grid: &g, dx: &dx, dy: &dy, spot_size: ls, bcs: &bcs, scheme: Default::default(), mask: None };
+        let prob = SpotProblem {
+            grid: &g,
+            dx: &dx,
+            dy: &dy,
+            spot_size: ls,
+            bcs: &bcs,
+            scheme: Default::default(),
+            mask: None,
+        };
         let sys = prob.assemble().unwrap();
         let direct = solve_lu(&sys).unwrap();
         let mut h = Hierarchy::with_coarsest(&prob, 64).unwrap();
@@ -677,7 +697,15 @@ mod tests {
     #[test]
     fn deterministic_across_thread_counts() {
         let (g, dx, dy, bcs, ls) = silo_problem(64);
-        let prob = SpotProblem { grid: &g, dx: &dx, dy: &dy, spot_size: ls, bcs: &bcs, scheme: Default::default(), mask: None };
+        let prob = SpotProblem {
+            grid: &g,
+            dx: &dx,
+            dy: &dy,
+            spot_size: ls,
+            bcs: &bcs,
+            scheme: Default::default(),
+            mask: None,
+        };
         let run = |threads: usize| {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
             pool.install(|| {
@@ -697,7 +725,15 @@ mod tests {
     #[test]
     fn fused_sweep_equals_two_pass_sweep() {
         let (g, dx, dy, bcs, ls) = silo_problem(100);
-        let prob = SpotProblem { grid: &g, dx: &dx, dy: &dy, spot_size: ls, bcs: &bcs, scheme: Default::default(), mask: None };
+        let prob = SpotProblem {
+            grid: &g,
+            dx: &dx,
+            dy: &dy,
+            spot_size: ls,
+            bcs: &bcs,
+            scheme: Default::default(),
+            mask: None,
+        };
         let a = prob.stencil().unwrap();
         let b: Vec<f64> = (0..g.len()).map(|k| ((k * 31) % 17) as f64 - 8.0).collect();
         for rev in [false, true] {
@@ -716,7 +752,15 @@ mod tests {
         // answer must still reach the tolerance and match the direct solve
         let p = SiloParams { width: 64.0, height: 64.0, spot_size: 1.0, cell: 0.5, ..Default::default() };
         let (g, _, d, bcs) = crate::silo::silo_problem(&p).unwrap();
-        let prob = SpotProblem { grid: &g, dx: &d.dx, dy: &d.dy, spot_size: p.spot_size, bcs: &bcs, scheme: Default::default(), mask: None };
+        let prob = SpotProblem {
+            grid: &g,
+            dx: &d.dx,
+            dy: &d.dy,
+            spot_size: p.spot_size,
+            bcs: &bcs,
+            scheme: Default::default(),
+            mask: None,
+        };
         let mut h = Hierarchy::with_coarsest(&prob, 16).unwrap();
         h.sweeps = 1;
         h.stall_factor = 0.0;

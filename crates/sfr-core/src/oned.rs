@@ -386,9 +386,7 @@ impl Problem1d {
                 let c3 = self.convolve(kernel, &s, &vec![0.0; s.len()], vm, vf)?;
                 if norm == Normalisation::Convolved {
                     let (a, o) = match self.frame {
-                        Frame::TwoWalls { .. } => {
-                            solve2(c1[0], c2[0], c1[last], c2[last], vm - c3[0], vf - c3[last])?
-                        }
+                        Frame::TwoWalls { .. } => solve2(c1[0], c2[0], c1[last], c2[last], vm - c3[0], vf - c3[last])?,
                         Frame::OneWall { .. } => ((vm - c3[0]) / c1[0], 0.0),
                         _ => (1.0 / c1[0], 0.0),
                     };
@@ -600,8 +598,7 @@ fn cells_for(name: &'static str, gap: f64, cell: f64) -> Result<usize> {
 /// Couette drift `(d_r, d_theta)` from `psi*` (anticlockwise inner wall): `F_net` points
 /// exactly along `+r` because `p` falls outward; only its direction enters.
 pub fn couette_drift(mat: &MohrCoulomb, psi_star: f64) -> Result<(f64, f64)> {
-    drift_at(mat, psi_star, -1.0, 0.0, (0.0, 0.0))
-        .ok_or_else(|| SfrError::Solver("undefined Couette drift".into()))
+    drift_at(mat, psi_star, -1.0, 0.0, (0.0, 0.0)).ok_or_else(|| SfrError::Solver("undefined Couette drift".into()))
 }
 
 /// Parameters of the annular Couette preset (paper §IV.B). Inner wall (fully rough,
@@ -798,14 +795,13 @@ pub fn heap_decay_length(phi_deg: f64, spot_size: f64) -> Result<f64> {
 /// Heap drift `(d_depth, d_x)` in the heap frame, from the exact state and the general
 /// drift formula (`grad p = (0, -1/cos phi)`).
 pub fn heap_drift(st: &HeapState) -> Result<(f64, f64)> {
-    let (dx, dy) = drift_at(&st.mat, -st.mat.eps(), 0.0, -1.0 / st.mat.phi.cos(), st.body())
-        .ok_or_else(|| {
-            SfrError::invalid(
-                "phi",
-                crate::error::fmt_f64(st.mat.phi.to_degrees()),
-                "degrees in (0, 90) large enough for the fluidisation force of the heap state not to vanish",
-            )
-        })?;
+    let (dx, dy) = drift_at(&st.mat, -st.mat.eps(), 0.0, -1.0 / st.mat.phi.cos(), st.body()).ok_or_else(|| {
+        SfrError::invalid(
+            "phi",
+            crate::error::fmt_f64(st.mat.phi.to_degrees()),
+            "degrees in (0, 90) large enough for the fluidisation force of the heap state not to vanish",
+        )
+    })?;
     Ok((-dy, dx))
 }
 
@@ -1098,9 +1094,15 @@ mod tests {
         assert!(base.solve(&d).is_err()); // r_w inside the kernel reach
         assert!(Problem1d { cells: 2, ..base }.solve(&d).is_err());
         assert!(Problem1d { geometry: Geometry::Planar, gap: f64::NAN, ..base }.solve(&d).is_err());
-        let huge = Problem1d { geometry: Geometry::Planar, cells: MAX_CELLS_1D, convolution: Some((Kernel::Gaussian, Normalisation::UStar)), ..base };
+        let huge = Problem1d {
+            geometry: Geometry::Planar,
+            cells: MAX_CELLS_1D,
+            convolution: Some((Kernel::Gaussian, Normalisation::UStar)),
+            ..base
+        };
         assert!(matches!(huge.solve(&d), Err(SfrError::InvalidParameter { name: "cell", .. })));
-        let zero = Problem1d { geometry: Geometry::Planar, frame: Frame::TwoWalls { v_moving: 0.0, v_far: 0.0 }, ..base };
+        let zero =
+            Problem1d { geometry: Geometry::Planar, frame: Frame::TwoWalls { v_moving: 0.0, v_far: 0.0 }, ..base };
         assert!(zero.solve(&d).is_err());
         assert!(composite(&[1.0, 0.5], &[2.0, 0.0], 1.0).is_err());
         assert!(bagnold(Geometry::Planar, &[0.0, 1.0], &[1.0], 1.0).is_err());
@@ -1125,7 +1127,7 @@ mod tests {
         let q = plate_drag(&PlateParams { semi_infinite: true, ..c }).unwrap().profile;
         assert!(q.rigid == 0.0 && (q.u_star[0] - 1.0).abs() < 1e-12);
         assert!(q.u_star.last().unwrap().abs() < 1e-6); // the truncation is deep enough
-        // floor at rest vs semi-infinite: the same profile where the floor is far
+                                                        // floor at rest vs semi-infinite: the same profile where the floor is far
         for k in 0..q.s.len() / 2 {
             assert!((q.u[k] - p.u[k]).abs() < 1e-6);
         }

@@ -251,7 +251,15 @@ pub fn silo_system(p: &SiloParams) -> Result<(Grid, StressField, DriftField, Bou
     let stress = active_silo(&g, &mat, p.height)?;
     let drift = drift_field(&g, &mat, &stress, (0.0, -1.0))?;
     let bcs = p.boundaries(&g);
-    let prob = SpotProblem { grid: &g, dx: &drift.dx, dy: &drift.dy, spot_size: p.spot_size, bcs: &bcs, scheme: p.scheme, mask: None };
+    let prob = SpotProblem {
+        grid: &g,
+        dx: &drift.dx,
+        dy: &drift.dy,
+        spot_size: p.spot_size,
+        bcs: &bcs,
+        scheme: p.scheme,
+        mask: None,
+    };
     let sys = prob.assemble()?;
     Ok((g, stress, drift, bcs, sys))
 }
@@ -269,7 +277,15 @@ pub fn solve_silo(p: &SiloParams) -> Result<SiloSolution> {
     let t2 = Instant::now();
     t.drift = (t2 - t1).as_secs_f64();
     let bcs = p.boundaries(&g);
-    let prob = SpotProblem { grid: &g, dx: &drift.dx, dy: &drift.dy, spot_size: p.spot_size, bcs: &bcs, scheme: p.scheme, mask: None };
+    let prob = SpotProblem {
+        grid: &g,
+        dx: &drift.dx,
+        dy: &drift.dy,
+        spot_size: p.spot_size,
+        bcs: &bcs,
+        scheme: p.scheme,
+        mask: None,
+    };
     let solved = solve_spot(&prob, p.solver)?;
     t.assembly = solved.assembly_seconds;
     t.factor = solved.setup_seconds;

@@ -238,7 +238,11 @@ impl SparseSystem {
         let ax = self.matvec(x);
         let r: f64 = ax.iter().zip(&self.rhs).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt();
         let b: f64 = self.rhs.iter().map(|b| b * b).sum::<f64>().sqrt();
-        if b > 0.0 { r / b } else { r }
+        if b > 0.0 {
+            r / b
+        } else {
+            r
+        }
     }
 }
 
@@ -262,7 +266,11 @@ impl<'a> SpotProblem<'a> {
         self.bcs.check(self.grid)?;
         if let Some(m) = self.mask {
             if m.len() != self.grid.len() {
-                return Err(SfrError::Shape(format!("mask has {} values, the grid has {} cells", m.len(), self.grid.len())));
+                return Err(SfrError::Shape(format!(
+                    "mask has {} values, the grid has {} cells",
+                    m.len(),
+                    self.grid.len()
+                )));
             }
             return self.validate_masked(m);
         }
@@ -311,7 +319,9 @@ impl<'a> SpotProblem<'a> {
         }
         let faces = self.edge_faces();
         if !faces.iter().any(|(_, b)| matches!(*b, FaceBc::Flux(q) | FaceBc::Dirichlet(q) if q != 0.0)) {
-            return Err(SfrError::Singular("no spot source on the material's boundary: the only steady solution is rho = 0".into()));
+            return Err(SfrError::Singular(
+                "no spot source on the material's boundary: the only steady solution is rho = 0".into(),
+            ));
         }
         if !faces.iter().any(|(_, b)| matches!(b, FaceBc::Dirichlet(_) | FaceBc::Outflow)) {
             return Err(SfrError::Singular(
@@ -429,7 +439,11 @@ impl<'a> SpotProblem<'a> {
         self.bcs.check(self.grid)?;
         if let Some(m) = self.mask {
             if m.len() != self.grid.len() {
-                return Err(SfrError::Shape(format!("mask has {} values, the grid has {} cells", m.len(), self.grid.len())));
+                return Err(SfrError::Shape(format!(
+                    "mask has {} values, the grid has {} cells",
+                    m.len(),
+                    self.grid.len()
+                )));
             }
         }
         let g = self.grid;
@@ -786,14 +800,11 @@ pub fn solve_lu(sys: &SparseSystem) -> Result<Solved> {
     }
     let residual = sys.relative_residual(&x);
     if !(residual < DIRECT_RESIDUAL_TOL) {
-        return Err(SfrError::Solver(format!("relative residual {residual:e} after the LU solve exceeds {DIRECT_RESIDUAL_TOL:e}")));
+        return Err(SfrError::Solver(format!(
+            "relative residual {residual:e} after the LU solve exceeds {DIRECT_RESIDUAL_TOL:e}"
+        )));
     }
-    Ok(Solved {
-        x,
-        residual,
-        factor_seconds: (t1 - t0).as_secs_f64(),
-        solve_seconds: (t2 - t1).as_secs_f64(),
-    })
+    Ok(Solved { x, residual, factor_seconds: (t1 - t0).as_secs_f64(), solve_seconds: (t2 - t1).as_secs_f64() })
 }
 
 #[cfg(test)]
@@ -824,7 +835,15 @@ mod tests {
         let mut bcs = Boundaries::uniform(&g, FaceBc::Wall);
         bcs.bottom = vec![FaceBc::Flux(2.0); nx];
         bcs.top = vec![FaceBc::Dirichlet(0.0); nx];
-        let prob = SpotProblem { grid: &g, dx: &dx, dy: &dy, spot_size: 3.0, bcs: &bcs, scheme: FluxScheme::ScharfetterGummel, mask: None };
+        let prob = SpotProblem {
+            grid: &g,
+            dx: &dx,
+            dy: &dy,
+            spot_size: 3.0,
+            bcs: &bcs,
+            scheme: FluxScheme::ScharfetterGummel,
+            mask: None,
+        };
         let sys = prob.assemble().unwrap();
         let sol = solve_lu(&sys).unwrap();
         assert!(sol.residual < 1e-12);
@@ -850,7 +869,15 @@ mod tests {
         use crate::silo::{silo_problem, SiloParams};
         let p = SiloParams { width: 32.0, height: 32.0, ..Default::default() };
         let (g, _, d, bcs) = silo_problem(&p).unwrap();
-        let plain = SpotProblem { grid: &g, dx: &d.dx, dy: &d.dy, spot_size: 3.0, bcs: &bcs, scheme: FluxScheme::ScharfetterGummel, mask: None };
+        let plain = SpotProblem {
+            grid: &g,
+            dx: &d.dx,
+            dy: &d.dy,
+            spot_size: 3.0,
+            bcs: &bcs,
+            scheme: FluxScheme::ScharfetterGummel,
+            mask: None,
+        };
         let r0 = solve_spot(&plain, SolverChoice::Direct).unwrap().rho;
         // the same silo inside a 96 x 64 grid: 16 cells of non-material on each side
         let wide = SiloParams { width: 48.0, ..p };
@@ -860,7 +887,15 @@ mod tests {
         for i in 0..gw.nx {
             bw.bottom[i] = if i >= off && i < off + g.nx { bcs.bottom[i - off] } else { FaceBc::Wall };
         }
-        let masked = SpotProblem { grid: &gw, dx: &dw.dx, dy: &dw.dy, spot_size: 3.0, bcs: &bw, scheme: FluxScheme::ScharfetterGummel, mask: Some(&mask) };
+        let masked = SpotProblem {
+            grid: &gw,
+            dx: &dw.dx,
+            dy: &dw.dy,
+            spot_size: 3.0,
+            bcs: &bw,
+            scheme: FluxScheme::ScharfetterGummel,
+            mask: Some(&mask),
+        };
         for solver in [SolverChoice::Direct, SolverChoice::Multigrid] {
             let s = solve_spot(&masked, solver).unwrap();
             let tol = if solver == SolverChoice::Direct { 1e-12 } else { 1e-8 };
@@ -879,7 +914,8 @@ mod tests {
             let (nx, ny) = (gw.nx, gw.ny);
             for j in 0..ny {
                 for i in 0..nx {
-                    let div = f.jx[j * (nx + 1) + i + 1] - f.jx[j * (nx + 1) + i] + f.jy[(j + 1) * nx + i] - f.jy[j * nx + i];
+                    let div =
+                        f.jx[j * (nx + 1) + i + 1] - f.jx[j * (nx + 1) + i] + f.jy[(j + 1) * nx + i] - f.jy[j * nx + i];
                     assert!(div.abs() < 10.0 * tol, "{div:e}");
                 }
             }
@@ -896,7 +932,15 @@ mod tests {
         bcs.top = vec![FaceBc::Dirichlet(0.0); 8];
         // a vertical wall of non-material cells splits the domain in two
         let split: Vec<bool> = (0..g.len()).map(|k| k % 8 != 4).collect();
-        let prob = SpotProblem { grid: &g, dx: &z, dy: &up, spot_size: 3.0, bcs: &bcs, scheme: FluxScheme::ScharfetterGummel, mask: Some(&split) };
+        let prob = SpotProblem {
+            grid: &g,
+            dx: &z,
+            dy: &up,
+            spot_size: 3.0,
+            bcs: &bcs,
+            scheme: FluxScheme::ScharfetterGummel,
+            mask: Some(&split),
+        };
         match prob.assemble() {
             Err(SfrError::InvalidParameter { name: "mask", .. }) => {}
             other => panic!("{other:?}"),
@@ -919,7 +963,15 @@ mod tests {
         let z = vec![0.0; g.len()];
         let mut bcs = Boundaries::uniform(&g, FaceBc::Wall);
         bcs.bottom[1] = FaceBc::Flux(1.0);
-        let prob = SpotProblem { grid: &g, dx: &z, dy: &z, spot_size: 3.0, bcs: &bcs, scheme: FluxScheme::Central, mask: None };
+        let prob = SpotProblem {
+            grid: &g,
+            dx: &z,
+            dy: &z,
+            spot_size: 3.0,
+            bcs: &bcs,
+            scheme: FluxScheme::Central,
+            mask: None,
+        };
         assert!(matches!(prob.assemble(), Err(SfrError::Singular(_))));
         let bcs2 = Boundaries::uniform(&g, FaceBc::Dirichlet(0.0));
         let prob2 = SpotProblem { bcs: &bcs2, ..prob.clone() };

@@ -7,11 +7,11 @@ use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sfr_core::transient::TimeScheme;
 use sfr_core::domain::{run_transient, solve_flow, Boundary, BoundaryKind, Domain, FlowParams, WallMotion};
 use sfr_core::drift::GradientRule;
 use sfr_core::grid::Grid;
 use sfr_core::stress::StressField;
+use sfr_core::transient::TimeScheme;
 
 /// One boundary as passed from Python: `(name, kind, values)`.
 type BoundarySpec = (String, String, Vec<f64>);
@@ -65,7 +65,8 @@ fn boundary(spec: &BoundarySpec) -> PyResult<Boundary> {
 
 fn labels(name: &str, v: impl Iterator<Item = i64>) -> PyResult<Vec<u32>> {
     v.map(|x| {
-        u32::try_from(x).map_err(|_| PyValueError::new_err(format!("invalid {name} label = {x}: allowed integers >= 0")))
+        u32::try_from(x)
+            .map_err(|_| PyValueError::new_err(format!("invalid {name} label = {x}: allowed integers >= 0")))
     })
     .collect()
 }
@@ -113,7 +114,12 @@ fn shock_flags(shocks: Option<PyReadonlyArray2<'_, bool>>, dom: &Domain) -> PyRe
         Some(a) => {
             let v = a.as_array();
             if v.dim() != (dom.grid.ny, dom.grid.nx) {
-                return Err(PyValueError::new_err(format!("shocks has shape {:?}, the domain has ({}, {})", v.dim(), dom.grid.ny, dom.grid.nx)));
+                return Err(PyValueError::new_err(format!(
+                    "shocks has shape {:?}, the domain has ({}, {})",
+                    v.dim(),
+                    dom.grid.ny,
+                    dom.grid.nx
+                )));
             }
             Ok(Some(v.iter().copied().collect()))
         }
@@ -129,7 +135,15 @@ fn gradient(name: &str) -> PyResult<GradientRule> {
 }
 
 #[allow(clippy::too_many_arguments)]
-fn params(phi: f64, spot_size: f64, body: (f64, f64), kernel_name: Option<&str>, scheme_name: &str, solver: &str, grad: &str) -> PyResult<FlowParams> {
+fn params(
+    phi: f64,
+    spot_size: f64,
+    body: (f64, f64),
+    kernel_name: Option<&str>,
+    scheme_name: &str,
+    solver: &str,
+    grad: &str,
+) -> PyResult<FlowParams> {
     Ok(FlowParams {
         phi_deg: phi,
         spot_size,
@@ -225,7 +239,9 @@ pub fn flow_transient<'py>(
     let fp = params(phi, spot_size, body, None, scheme, solver, gradient)?;
     let flags = shock_flags(shocks, &dom)?;
     let ts = time_scheme_choice(time_scheme)?;
-    let run = crate::run_with_progress(py, progress, || run_transient(&dom, &st, &fp, dt, steps, every, flags.as_deref(), ts))?;
+    let run = crate::run_with_progress(py, progress, || {
+        run_transient(&dom, &st, &fp, dt, steps, every, flags.as_deref(), ts)
+    })?;
     let g = &dom.grid;
     let (nx, ny) = (g.nx, g.ny);
     let d = crate::grid_dict(py, g)?;

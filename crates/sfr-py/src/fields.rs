@@ -61,7 +61,6 @@ pub fn convolve<'py>(
     arr2(py, ny, nx, out)
 }
 
-
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(drift, m)?)?;
     m.add_function(wrap_pyfunction!(convolve, m)?)?;

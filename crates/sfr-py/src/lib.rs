@@ -4,6 +4,10 @@
 //! invalid parameters and shapes `ValueError`, an ill-posed spot equation
 //! `SingularSystemError` (a `ValueError`), a failed solve `SolverError` (`RuntimeError`).
 
+// `!(x > 0.0)` is how this crate rejects NaN together with the out-of-range values: the
+// negated comparisons are deliberate.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray2, PyReadonlyArray2};
 use pyo3::create_exception;

@@ -7,7 +7,10 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sfr_core::grid::Grid;
-use sfr_core::marching::{jump_partner, march_bin, shock_states, march_cauchy, march_hopper, radial_hopper_field, BinParams, CauchyParams, HopperParams, Limiter, MarchOptions, MarchSolution};
+use sfr_core::marching::{
+    jump_partner, march_bin, march_cauchy, march_hopper, radial_hopper_field, shock_states, BinParams, CauchyParams,
+    HopperParams, Limiter, MarchOptions, MarchSolution,
+};
 
 /// `(nx, ny, cell, x0, y0)` of a grid to interpolate onto.
 type GridSpec = (usize, usize, f64, f64, f64);
@@ -39,7 +42,14 @@ fn result<'py>(py: Python<'py>, s: &MarchSolution, grid: Option<&Grid>) -> PyRes
     d.set_item("tau_right", w(|x| x.tau_right))?;
     let f = PyDict::new(py);
     let fb = &s.forces;
-    for (k, v) in [("top", fb.top), ("body", fb.body_s), ("wall_left", fb.wall_left), ("wall_right", fb.wall_right), ("bottom", fb.bottom), ("residual", fb.residual())] {
+    for (k, v) in [
+        ("top", fb.top),
+        ("body", fb.body_s),
+        ("wall_left", fb.wall_left),
+        ("wall_right", fb.wall_right),
+        ("bottom", fb.bottom),
+        ("residual", fb.residual()),
+    ] {
         f.set_item(k, (v[0], v[1]))?;
     }
     d.set_item("forces", f)?;
@@ -99,7 +109,15 @@ pub fn py_march_hopper<'py>(
     limiter: &str,
     grid: Option<GridSpec>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let p = HopperParams { phi_deg: phi, phi_w_deg: phi_w, theta_w_deg: theta_w, height, bottom, surcharge, opts: options(nx, cfl, limiter)? };
+    let p = HopperParams {
+        phi_deg: phi,
+        phi_w_deg: phi_w,
+        theta_w_deg: theta_w,
+        height,
+        bottom,
+        surcharge,
+        opts: options(nx, cfl, limiter)?,
+    };
     let g = self::grid(grid)?;
     let s = crate::run_interruptible(py, || march_hopper(&p))?;
     result(py, &s, g.as_ref())
@@ -139,7 +157,8 @@ pub fn py_march_strip<'py>(
     grid: Option<GridSpec>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let branch = crate::stress::branch(branch)?;
-    let (pt, st): (Vec<f64>, Vec<f64>) = (p_top.as_array().iter().copied().collect(), psi_top.as_array().iter().copied().collect());
+    let (pt, st): (Vec<f64>, Vec<f64>) =
+        (p_top.as_array().iter().copied().collect(), psi_top.as_array().iter().copied().collect());
     if pt.len() != st.len() {
         return Err(PyValueError::new_err(format!("p_top has {} values but psi_top has {}", pt.len(), st.len())));
     }
@@ -178,7 +197,6 @@ pub fn py_jump_partner(phi: f64, p_a: f64, psi_a: f64, c: f64) -> PyResult<(f64,
     Ok((p, psi))
 }
 
-
 /// The radial stress field of a wedge hopper (Jenike; `branch` "passive" = converging
 /// flow, "active"), evaluated at points `(x, y)` (apex at the origin): returns
 /// `(p, psi, theta, q, psi_theta, q0)`.
@@ -195,7 +213,8 @@ pub fn py_radial_hopper<'py>(
     branch: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let b = crate::stress::branch(branch)?;
-    let (xs, ys): (Vec<f64>, Vec<f64>) = (x.as_array().iter().copied().collect(), y.as_array().iter().copied().collect());
+    let (xs, ys): (Vec<f64>, Vec<f64>) =
+        (x.as_array().iter().copied().collect(), y.as_array().iter().copied().collect());
     if xs.len() != ys.len() {
         return Err(PyValueError::new_err(format!("x has {} points but y has {}", xs.len(), ys.len())));
     }

@@ -1,9 +1,9 @@
 //! Monte Carlo Spot Model bindings (silo geometry).
 
 use crate::{arr2, to_py};
-use numpy::{PyArray1, PyArray3, PyReadonlyArray2};
 use numpy::ndarray::Array3;
 use numpy::IntoPyArray;
+use numpy::{PyArray1, PyArray3, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -13,8 +13,18 @@ use sfr_core::SfrError;
 /// The silo's spot domain, from the same parameter parsing as `silo_solve` (injected
 /// flux at the orifice, Scharfetter–Gummel fluxes).
 #[allow(clippy::too_many_arguments)]
-fn silo_domain(phi: f64, spot_size: f64, width: f64, height: f64, orifice: f64, cell: f64, kernel: &str, top: &str) -> PyResult<SpotDomain> {
-    let p = crate::silo::silo_params(phi, spot_size, width, height, orifice, cell, kernel, "sg", top, "flux", 1.0, "auto")?;
+fn silo_domain(
+    phi: f64,
+    spot_size: f64,
+    width: f64,
+    height: f64,
+    orifice: f64,
+    cell: f64,
+    kernel: &str,
+    top: &str,
+) -> PyResult<SpotDomain> {
+    let p =
+        crate::silo::silo_params(phi, spot_size, width, height, orifice, cell, kernel, "sg", top, "flux", 1.0, "auto")?;
     SpotDomain::silo(&p).map_err(to_py)
 }
 
@@ -118,7 +128,8 @@ pub fn mc_silo_drain<'py>(
     let nf = r.times.len();
     let d = PyDict::new(py);
     d.set_item("times", PyArray1::from_vec(py, r.times))?;
-    let pos = Array3::from_shape_vec((nf, nt, 2), r.positions).map_err(|e| PyValueError::new_err(format!("shape: {e}")))?;
+    let pos =
+        Array3::from_shape_vec((nf, nt, 2), r.positions).map_err(|e| PyValueError::new_err(format!("shape: {e}")))?;
     let pos: Bound<'py, PyArray3<f64>> = pos.into_pyarray(py);
     d.set_item("positions", pos)?;
     let ex: Vec<i64> = r.exit_step.iter().map(|e| e.map_or(-1, |v| v as i64)).collect();

@@ -103,7 +103,13 @@ fn exact_heap<'py>(
 
 /// Exact wide-silo active state `(p, psi)` at heights `y` below the surface `top`.
 #[pyfunction]
-fn exact_silo<'py>(py: Python<'py>, phi: f64, top: f64, x: PyReadonlyArray1<'py, f64>, y: PyReadonlyArray1<'py, f64>) -> PyResult<Pair<'py>> {
+fn exact_silo<'py>(
+    py: Python<'py>,
+    phi: f64,
+    top: f64,
+    x: PyReadonlyArray1<'py, f64>,
+    y: PyReadonlyArray1<'py, f64>,
+) -> PyResult<Pair<'py>> {
     let mat = MohrCoulomb::from_degrees(phi).map_err(to_py)?;
     points(py, &x, &y, &|_a, b| sfr_core::exact::silo_at(&mat, top, b))
 }
@@ -198,7 +204,14 @@ fn plate_drag_solve<'py>(
 /// Heap preset (`u = u*`, `u(0) = 1`); adds the fitted and formula decay lengths.
 #[pyfunction]
 #[pyo3(signature = (phi, spot_size, depth, cell, scheme="sg"))]
-fn heap_solve<'py>(py: Python<'py>, phi: f64, spot_size: f64, depth: f64, cell: f64, scheme: &str) -> PyResult<Bound<'py, PyDict>> {
+fn heap_solve<'py>(
+    py: Python<'py>,
+    phi: f64,
+    spot_size: f64,
+    depth: f64,
+    cell: f64,
+    scheme: &str,
+) -> PyResult<Bound<'py, PyDict>> {
     let sc = crate::scheme(scheme)?;
     let (p, lam) = py.detach(|| oned::heap(phi, spot_size, depth, cell, sc)).map_err(to_py)?;
     let d = profile_dict(py, p)?;
@@ -216,7 +229,14 @@ fn heap_decay_length(phi: f64, spot_size: f64) -> PyResult<f64> {
 /// SFR part of the inclined plane (base at rest, `u(0) = 1`).
 #[pyfunction]
 #[pyo3(signature = (phi, spot_size, height, cell, scheme="sg"))]
-fn inclined_sfr<'py>(py: Python<'py>, phi: f64, spot_size: f64, height: f64, cell: f64, scheme: &str) -> PyResult<Bound<'py, PyDict>> {
+fn inclined_sfr<'py>(
+    py: Python<'py>,
+    phi: f64,
+    spot_size: f64,
+    height: f64,
+    cell: f64,
+    scheme: &str,
+) -> PyResult<Bound<'py, PyDict>> {
     let sc = crate::scheme(scheme)?;
     let p = py.detach(|| oned::inclined_sfr(phi, spot_size, height, cell, sc)).map_err(to_py)?;
     profile_dict(py, p)
@@ -224,7 +244,13 @@ fn inclined_sfr<'py>(py: Python<'py>, phi: f64, spot_size: f64, height: f64, cel
 
 /// SFR part of planar shear without gravity (zero, `zero_drift = True`).
 #[pyfunction]
-fn planar_shear_sfr<'py>(py: Python<'py>, phi: f64, spot_size: f64, gap: f64, cell: f64) -> PyResult<Bound<'py, PyDict>> {
+fn planar_shear_sfr<'py>(
+    py: Python<'py>,
+    phi: f64,
+    spot_size: f64,
+    gap: f64,
+    cell: f64,
+) -> PyResult<Bound<'py, PyDict>> {
     let p = oned::planar_shear_sfr(phi, spot_size, gap, cell).map_err(to_py)?;
     profile_dict(py, p)
 }
@@ -270,7 +296,13 @@ fn couette_excess<'py>(
 
 /// Plate-drag excess `Delta tau - mu y'` on the exact stress (units of `f_g d`).
 #[pyfunction]
-fn plate_excess<'py>(py: Python<'py>, phi: f64, q0: f64, delta_tau: f64, s: PyReadonlyArray1<'py, f64>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+fn plate_excess<'py>(
+    py: Python<'py>,
+    phi: f64,
+    q0: f64,
+    delta_tau: f64,
+    s: PyReadonlyArray1<'py, f64>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let e = oned::plate_excess(phi, q0, delta_tau, &v1(&s)).map_err(to_py)?;
     Ok(PyArray1::from_vec(py, e))
 }

@@ -1,13 +1,15 @@
 //! Bindings of the SFR on tensor grids (`sfr_core::polar`): 2D annular Couette and
 //! x-periodic plate dragging, with their frames.
 
-use crate::oned::{normalisation, opt_kernel};
 use crate::arr2;
+use crate::oned::{normalisation, opt_kernel};
 use numpy::PyArray1;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sfr_core::polar::sfr::{couette_2d, plate_drag_2d, Couette2dParams, FaceDrift, Frame2d, Plate2dParams, Sfr2dSolution, Wall};
+use sfr_core::polar::sfr::{
+    couette_2d, plate_drag_2d, Couette2dParams, FaceDrift, Frame2d, Plate2dParams, Sfr2dSolution, Wall,
+};
 
 fn faces(name: &str) -> PyResult<FaceDrift> {
     match name {

@@ -68,7 +68,20 @@ pub fn silo_solve<'py>(
     source_strength: f64,
     solver: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let p = silo_params(phi, spot_size, width, height, orifice, cell, kernel, scheme, top, source, source_strength, solver)?;
+    let p = silo_params(
+        phi,
+        spot_size,
+        width,
+        height,
+        orifice,
+        cell,
+        kernel,
+        scheme,
+        top,
+        source,
+        source_strength,
+        solver,
+    )?;
     let s = crate::run_interruptible(py, || solve_silo(&p))?;
     let g = s.grid;
     let (nx, ny) = (g.nx, g.ny);
@@ -121,13 +134,30 @@ pub fn silo_matrix<'py>(
     Bound<'py, PyArray1<f64>>,
     Bound<'py, PyArray1<f64>>,
 )> {
-    let p = silo_params(phi, spot_size, width, height, orifice, cell, "disk", scheme, top, source, source_strength, solver)?;
+    let p = silo_params(
+        phi,
+        spot_size,
+        width,
+        height,
+        orifice,
+        cell,
+        "disk",
+        scheme,
+        top,
+        source,
+        source_strength,
+        solver,
+    )?;
     let (_, _, _, _, sys) = py.detach(|| silo_system(&p)).map_err(to_py)?;
     let cp: Vec<i64> = sys.col_ptr.iter().map(|&v| v as i64).collect();
     let ri: Vec<i64> = sys.row_idx.iter().map(|&v| v as i64).collect();
-    Ok((PyArray1::from_vec(py, cp), PyArray1::from_vec(py, ri), PyArray1::from_vec(py, sys.values), PyArray1::from_vec(py, sys.rhs)))
+    Ok((
+        PyArray1::from_vec(py, cp),
+        PyArray1::from_vec(py, ri),
+        PyArray1::from_vec(py, sys.values),
+        PyArray1::from_vec(py, sys.rhs),
+    ))
 }
-
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(silo_solve, m)?)?;

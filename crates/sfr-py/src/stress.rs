@@ -18,9 +18,7 @@ pub(crate) fn branch(name: &str) -> PyResult<Branch> {
     match name {
         "active" => Ok(Branch::Active),
         "passive" => Ok(Branch::Passive),
-        _ => Err(PyValueError::new_err(format!(
-            "invalid branch = {name:?}: allowed 'active' or 'passive'"
-        ))),
+        _ => Err(PyValueError::new_err(format!("invalid branch = {name:?}: allowed 'active' or 'passive'"))),
     }
 }
 
@@ -34,16 +32,10 @@ fn mesh_dict<'py>(py: Python<'py>, m: &CharMesh) -> PyResult<Bound<'py, PyDict>>
     d.set_item("ib", PyArray1::from_vec(py, m.ib.clone()))?;
     d.set_item("prev_alpha", PyArray1::from_vec(py, m.prev_alpha.clone()))?;
     d.set_item("prev_beta", PyArray1::from_vec(py, m.prev_beta.clone()))?;
-    d.set_item(
-        "kind",
-        PyArray1::from_vec(py, m.kind.iter().map(|k| *k as i64).collect()),
-    )?;
+    d.set_item("kind", PyArray1::from_vec(py, m.kind.iter().map(|k| *k as i64).collect()))?;
     d.set_item(
         "triangles",
-        PyArray1::from_vec(
-            py,
-            m.triangles.iter().flat_map(|t| t.iter().map(|&v| v as i64)).collect(),
-        ),
+        PyArray1::from_vec(py, m.triangles.iter().flat_map(|t| t.iter().map(|&v| v as i64)).collect()),
     )?;
     Ok(d)
 }
@@ -61,9 +53,7 @@ pub fn moc_half_space<'py>(
     n: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
     let b = self::branch(branch)?;
-    let s = py
-        .detach(|| presets::half_space(phi, slope, surcharge, b, length, n))
-        .map_err(to_py)?;
+    let s = py.detach(|| presets::half_space(phi, slope, surcharge, b, length, n)).map_err(to_py)?;
     mesh_dict(py, &s.mesh)
 }
 
@@ -80,9 +70,7 @@ pub fn moc_retaining_wall<'py>(
     n: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
     let b = self::branch(branch)?;
-    let s = py
-        .detach(|| presets::retaining_wall(phi, phi_w, surcharge, b, length, n))
-        .map_err(to_py)?;
+    let s = py.detach(|| presets::retaining_wall(phi, phi_w, surcharge, b, length, n)).map_err(to_py)?;
     mesh_dict(py, &s.mesh)
 }
 
@@ -101,9 +89,7 @@ pub fn moc_silo<'py>(
     branch: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let b = self::branch(branch)?;
-    let s = py
-        .detach(|| presets::silo(phi, phi_w, width, height, surcharge, n, b))
-        .map_err(to_py)?;
+    let s = py.detach(|| presets::silo(phi, phi_w, width, height, surcharge, n, b)).map_err(to_py)?;
     mesh_dict(py, &s.mesh)
 }
 
@@ -123,9 +109,7 @@ pub fn moc_hopper<'py>(
     branch: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let b = self::branch(branch)?;
-    let s = py
-        .detach(|| presets::hopper(phi, phi_w, theta_w, height, bottom, surcharge, n, b))
-        .map_err(to_py)?;
+    let s = py.detach(|| presets::hopper(phi, phi_w, theta_w, height, bottom, surcharge, n, b)).map_err(to_py)?;
     mesh_dict(py, &s.mesh)
 }
 
@@ -148,11 +132,7 @@ pub fn moc_footing<'py>(
     let b = match base {
         "smooth" => Base::Smooth,
         "rough" => Base::Rough,
-        _ => {
-            return Err(PyValueError::new_err(format!(
-                "invalid base = {base:?}: allowed 'smooth' or 'rough'"
-            )))
-        }
+        _ => return Err(PyValueError::new_err(format!("invalid base = {base:?}: allowed 'smooth' or 'rough'"))),
     };
     let r = py
         .detach(|| presets::footing(phi, half_width, surcharge, cohesion, gamma, b, n, fan_density))
@@ -162,10 +142,7 @@ pub fn moc_footing<'py>(
     d.set_item("fan_angle", r.fan_angle.to_degrees())?;
     d.set_item("mesh", mesh_dict(py, &r.solution.mesh)?)?;
     d.set_item("base_x", PyArray1::from_vec(py, r.base.iter().map(|b| b.0).collect()))?;
-    d.set_item(
-        "base_sigma",
-        PyArray1::from_vec(py, r.base.iter().map(|b| b.1).collect()),
-    )?;
+    d.set_item("base_sigma", PyArray1::from_vec(py, r.base.iter().map(|b| b.1).collect()))?;
     Ok(d)
 }
 
@@ -186,18 +163,8 @@ pub fn moc_to_grid<'py>(
     cell: f64,
     x0: f64,
     y0: f64,
-) -> PyResult<(
-    Bound<'py, numpy::PyArray2<f64>>,
-    Bound<'py, numpy::PyArray2<f64>>,
-    Bound<'py, numpy::PyArray2<f64>>,
-)> {
-    let (x, y, p, psi, t) = (
-        x.as_array(),
-        y.as_array(),
-        p.as_array(),
-        psi.as_array(),
-        triangles.as_array(),
-    );
+) -> PyResult<(Bound<'py, numpy::PyArray2<f64>>, Bound<'py, numpy::PyArray2<f64>>, Bound<'py, numpy::PyArray2<f64>>)> {
+    let (x, y, p, psi, t) = (x.as_array(), y.as_array(), p.as_array(), psi.as_array(), triangles.as_array());
     let n = x.len();
     if y.len() != n || p.len() != n || psi.len() != n {
         return Err(PyValueError::new_err(format!(
@@ -209,23 +176,13 @@ pub fn moc_to_grid<'py>(
         )));
     }
     if t.len() % 3 != 0 {
-        return Err(PyValueError::new_err(format!(
-            "triangles must hold 3 indices each, got {} values",
-            t.len()
-        )));
+        return Err(PyValueError::new_err(format!("triangles must hold 3 indices each, got {} values", t.len())));
     }
     let mut mesh = CharMesh::default();
     for k in 0..n {
-        let nd = Node {
-            x: x[k],
-            y: y[k],
-            p: p[k],
-            psi: psi[k],
-        };
+        let nd = Node { x: x[k], y: y[k], p: p[k], psi: psi[k] };
         if !(nd.x.is_finite() && nd.y.is_finite() && nd.p.is_finite() && nd.psi.is_finite()) {
-            return Err(PyValueError::new_err(format!(
-                "invalid node {k}: allowed finite x, y, p, psi"
-            )));
+            return Err(PyValueError::new_err(format!("invalid node {k}: allowed finite x, y, p, psi")));
         }
         mesh.nodes.push(nd);
     }
@@ -234,9 +191,7 @@ pub fn moc_to_grid<'py>(
         let mut tri = [0u32; 3];
         for (k, &v) in c.iter().enumerate() {
             if v < 0 || v as usize >= n {
-                return Err(PyValueError::new_err(format!(
-                    "invalid triangle index = {v}: allowed 0 <= index < {n}"
-                )));
+                return Err(PyValueError::new_err(format!("invalid triangle index = {v}: allowed 0 <= index < {n}")));
             }
             tri[k] = v as u32;
         }
@@ -245,11 +200,7 @@ pub fn moc_to_grid<'py>(
     let g = Grid::new(nx, ny, cell, x0, y0).map_err(to_py)?;
     let (field, mask) = py.detach(|| mesh.to_grid(&g)).map_err(to_py)?;
     let m: Vec<f64> = mask.iter().map(|&b| if b { 1.0 } else { 0.0 }).collect();
-    Ok((
-        arr2(py, ny, nx, field.p)?,
-        arr2(py, ny, nx, field.psi)?,
-        arr2(py, ny, nx, m)?,
-    ))
+    Ok((arr2(py, ny, nx, field.p)?, arr2(py, ny, nx, field.psi)?, arr2(py, ny, nx, m)?))
 }
 
 fn nodes(
@@ -270,14 +221,7 @@ fn nodes(
             psi.len()
         )));
     }
-    Ok((0..n)
-        .map(|k| Node {
-            x: x[k],
-            y: y[k],
-            p: p[k],
-            psi: psi[k],
-        })
-        .collect())
+    Ok((0..n).map(|k| Node { x: x[k], y: y[k], p: p[k], psi: psi[k] }).collect())
 }
 
 /// General Cauchy problem: data `(x, y, p, psi)` (psi in rad) on a non-characteristic
@@ -300,9 +244,7 @@ pub fn moc_cauchy<'py>(
     let data = nodes("data", &x, &y, &p, &psi)?;
     let mat = MohrCoulomb::from_degrees(phi).map_err(to_py)?;
     if !(inward.0.is_finite() && inward.1.is_finite()) || (inward.0 == 0.0 && inward.1 == 0.0) {
-        return Err(PyValueError::new_err(format!(
-            "invalid inward = {inward:?}: allowed a finite non-zero vector"
-        )));
+        return Err(PyValueError::new_err(format!("invalid inward = {inward:?}: allowed a finite non-zero vector")));
     }
     let moc = Moc::new(mat, body).map_err(to_py)?;
     let spec = March {

@@ -14,11 +14,7 @@ use crate::error::{Result, SfrError};
 pub fn goursat(moc: &Moc, alpha_line: &[Node], beta_line: &[Node]) -> Result<CharMesh> {
     let (m, n) = (alpha_line.len(), beta_line.len());
     if m < 2 || n < 2 {
-        return Err(SfrError::invalid(
-            "goursat data",
-            format!("{m} and {n} nodes"),
-            "at least 2 nodes on each line",
-        ));
+        return Err(SfrError::invalid("goursat data", format!("{m} and {n} nodes"), "at least 2 nodes on each line"));
     }
     let (o1, o2) = (alpha_line[0], beta_line[0]);
     let sc = 1.0 + o1.x.abs() + o1.y.abs();
@@ -31,19 +27,11 @@ pub fn goursat(moc: &Moc, alpha_line: &[Node], beta_line: &[Node]) -> Result<Cha
     }
     for d in alpha_line.iter().chain(beta_line.iter()) {
         if !(d.x.is_finite() && d.y.is_finite() && d.p.is_finite() && d.psi.is_finite() && d.p >= 0.0) {
-            return Err(SfrError::invalid(
-                "goursat data",
-                format!("{d:?}"),
-                "finite values with p >= 0",
-            ));
+            return Err(SfrError::invalid("goursat data", format!("{d:?}"), "finite values with p >= 0"));
         }
     }
     if m.saturating_mul(n) > super::MAX_NODES {
-        return Err(SfrError::invalid(
-            "nodes",
-            m.saturating_mul(n),
-            format!("at most {}", super::MAX_NODES),
-        ));
+        return Err(SfrError::invalid("nodes", m.saturating_mul(n), format!("at most {}", super::MAX_NODES)));
     }
     let scale = alpha_line
         .windows(2)

@@ -110,11 +110,7 @@ pub fn march(moc: &Moc, spec: &March) -> Result<CharMesh> {
         }
     }
     if !(spec.fan_density.is_finite() && spec.fan_density > 0.0) {
-        return Err(SfrError::invalid(
-            "fan_density",
-            spec.fan_density,
-            "a finite number > 0 (steps per radian)",
-        ));
+        return Err(SfrError::invalid("fan_density", spec.fan_density, "a finite number > 0 (steps per radian)"));
     }
     if spec.y_min.is_nan() {
         return Err(SfrError::invalid("y_min", spec.y_min, "a number (or -inf)"));
@@ -125,16 +121,10 @@ pub fn march(moc: &Moc, spec: &March) -> Result<CharMesh> {
     for k in 1..n {
         data[k].psi = super::unwrap_pi(data[k].psi, data[k - 1].psi);
     }
-    let scale = data
-        .windows(2)
-        .map(|w| (w[1].x - w[0].x).abs() + (w[1].y - w[0].y).abs())
-        .fold(f64::INFINITY, f64::min);
+    let scale =
+        data.windows(2).map(|w| (w[1].x - w[0].x).abs() + (w[1].y - w[0].y).abs()).fold(f64::INFINITY, f64::min);
     if scale.is_nan() || scale <= 0.0 {
-        return Err(SfrError::invalid(
-            "data",
-            "coincident nodes",
-            "distinct Cauchy data points",
-        ));
+        return Err(SfrError::invalid("data", "coincident nodes", "distinct Cauchy data points"));
     }
     // Orientation check on the first pair.
     let probe = moc.interior(&data[1], &data[0])?.node;
@@ -157,11 +147,7 @@ pub fn march(moc: &Moc, spec: &March) -> Result<CharMesh> {
     let first_target = match (spec.first.fan_to, first_wall) {
         (Some(t), Some(w)) => {
             if (super::unwrap_pi(w.wall.psi, t) - t).abs() > 1e-9 {
-                return Err(SfrError::invalid(
-                    "fan_to",
-                    t,
-                    "the wall psi (mod pi) when a wall follows the fan",
-                ));
+                return Err(SfrError::invalid("fan_to", t, "the wall psi (mod pi) when a wall follows the fan"));
             }
             Some(t)
         }
@@ -175,11 +161,7 @@ pub fn march(moc: &Moc, spec: &March) -> Result<CharMesh> {
     let last_target = match (spec.last.fan_to, last_wall) {
         (Some(t), Some(w)) => {
             if (super::unwrap_pi(w.wall.psi, t) - t).abs() > 1e-9 {
-                return Err(SfrError::invalid(
-                    "fan_to",
-                    t,
-                    "the wall psi (mod pi) when a wall follows the fan",
-                ));
+                return Err(SfrError::invalid("fan_to", t, "the wall psi (mod pi) when a wall follows the fan"));
             }
             Some(t)
         }
@@ -270,11 +252,7 @@ pub fn march(moc: &Moc, spec: &March) -> Result<CharMesh> {
             mesh.add_cell([Some(k), Some(an), diag, Some(bn)]);
             nodes.push(k);
             if mesh.len() > max_nodes {
-                return Err(SfrError::invalid(
-                    "nodes",
-                    mesh.len(),
-                    format!("at most max_nodes = {max_nodes}"),
-                ));
+                return Err(SfrError::invalid("nodes", mesh.len(), format!("at most max_nodes = {max_nodes}")));
             }
             b -= 1;
         }
@@ -294,11 +272,7 @@ pub fn march(moc: &Moc, spec: &March) -> Result<CharMesh> {
         }
         lines.push(Line { b_hi, nodes });
         if mesh.len() > max_nodes {
-            return Err(SfrError::invalid(
-                "nodes",
-                mesh.len(),
-                format!("at most max_nodes = {max_nodes}"),
-            ));
+            return Err(SfrError::invalid("nodes", mesh.len(), format!("at most max_nodes = {max_nodes}")));
         }
     }
     Ok(mesh)

@@ -37,9 +37,9 @@
 
 pub mod goursat;
 pub mod lattice;
-pub mod presets;
 #[cfg(test)]
 mod ngamma_tests;
+pub mod presets;
 #[cfg(test)]
 mod rough_tests;
 #[cfg(test)]
@@ -130,10 +130,7 @@ pub fn boundary_psi(mat: &MohrCoulomb, alpha: f64, delta: f64, branch: Branch) -
         return Err(SfrError::invalid(
             "obliquity",
             format!("{} deg", delta.to_degrees()),
-            format!(
-                "|obliquity| <= phi = {} deg (wall friction angle at most the internal one)",
-                phi.to_degrees()
-            ),
+            format!("|obliquity| <= phi = {} deg (wall friction angle at most the internal one)", phi.to_degrees()),
         ));
     }
     let d = delta.abs().min(phi);
@@ -193,13 +190,7 @@ impl Wall {
             ));
         }
         let (psi, normal_ratio) = boundary_psi(mat, alpha, shear_sign * phi_w, branch)?;
-        Ok(Wall {
-            x0: point.0,
-            y0: point.1,
-            alpha,
-            psi,
-            normal_ratio,
-        })
+        Ok(Wall { x0: point.0, y0: point.1, alpha, psi, normal_ratio })
     }
 
     /// Unit tangent `t` (the inward normal turned by +90°).
@@ -255,20 +246,11 @@ impl Moc {
     /// A solver for material `mat` under the uniform body force `body` (units of `f_g`).
     pub fn new(mat: MohrCoulomb, body: (f64, f64)) -> Result<Self> {
         if !(mat.phi.is_finite() && mat.phi > 0.0 && mat.phi < 0.5 * PI) {
-            return Err(SfrError::invalid(
-                "phi",
-                mat.phi.to_degrees(),
-                "degrees in the open interval (0, 90)",
-            ));
+            return Err(SfrError::invalid("phi", mat.phi.to_degrees(), "degrees in the open interval (0, 90)"));
         }
         finite("body x", body.0)?;
         finite("body y", body.1)?;
-        Ok(Moc {
-            mat,
-            body,
-            mu: mat.mu(),
-            eps: mat.eps(),
-        })
+        Ok(Moc { mat, body, mu: mat.mu(), eps: mat.eps() })
     }
 
     /// `eps = pi/4 - phi/2`.
@@ -299,12 +281,7 @@ impl Moc {
         }
         // On a surface the Rankine branch is the wall formula's other branch.
         let (psi, ratio) = boundary_psi(&self.mat, alpha, load.obliquity, branch.flip())?;
-        Ok(Node {
-            x,
-            y,
-            p: load.sigma_n / ratio,
-            psi,
-        })
+        Ok(Node { x, y, p: load.sigma_n / ratio, psi })
     }
 
     /// Interior node: intersection of the α line through `a` and the β line through
@@ -347,17 +324,9 @@ impl Moc {
                 // Degenerate data (p = 0 at both ends): the psi relation is void at the
                 // predictor stage; take the mean angle and the mean of the p relations.
                 let psic = 0.5 * (a.psi + bpsi);
-                (
-                    psic,
-                    0.5 * (a.p + ka * (psic - a.psi) + ra + b.p - kb * (psic - bpsi) + rb),
-                )
+                (psic, 0.5 * (a.p + ka * (psic - a.psi) + ra + b.p - kb * (psic - bpsi) + rb))
             };
-            let node = Node {
-                x: xc,
-                y: yc,
-                p: pc,
-                psi: psic,
-            };
+            let node = Node { x: xc, y: yc, p: pc, psi: psic };
             if !(xc.is_finite() && yc.is_finite() && pc.is_finite() && psic.is_finite()) {
                 return Err(SfrError::Solver(format!(
                     "non-finite interior node from ({:.6}, {:.6}) and ({:.6}, {:.6})",
@@ -372,11 +341,7 @@ impl Moc {
                     && dp <= TOL * pscale + ulp * pc.abs()
                     && dpsi <= TOL + ulp * psic.abs()
                 {
-                    return Ok(Step {
-                        node,
-                        s_alpha: s1,
-                        s_beta: s2,
-                    });
+                    return Ok(Step { node, s_alpha: s1, s_beta: s2 });
                 }
                 last_change = (dg / (scale + f64::MIN_POSITIVE)).max(dp / pscale).max(dpsi);
             }
@@ -395,11 +360,7 @@ impl Moc {
                 let (ta, tb) = (0.5 * (a.psi + node.psi) - eps, 0.5 * (bpsi + node.psi) + eps);
                 let s1 = (node.x - a.x) * ta.cos() + (node.y - a.y) * ta.sin();
                 let s2 = (node.x - b.x) * tb.cos() + (node.y - b.y) * tb.sin();
-                return Ok(Step {
-                    node,
-                    s_alpha: s1,
-                    s_beta: s2,
-                });
+                return Ok(Step { node, s_alpha: s1, s_beta: s2 });
             }
         }
         Err(SfrError::Solver(format!(
@@ -455,24 +416,13 @@ impl Moc {
                         )));
                     }
                     let pw = (from.p * (1.0 + k) + r) / den;
-                    return Ok((
-                        Node {
-                            x: xw,
-                            y: yw,
-                            p: pw,
-                            psi: psiw,
-                        },
-                        t,
-                    ));
+                    return Ok((Node { x: xw, y: yw, p: pw, psi: psiw }, t));
                 }
             }
             prev = Some((xw, yw));
             ang = 0.5 * (from.psi + psiw) + sgn * self.eps;
         }
-        Err(SfrError::Solver(format!(
-            "wall node from ({:.6}, {:.6}) did not converge",
-            from.x, from.y
-        )))
+        Err(SfrError::Solver(format!("wall node from ({:.6}, {:.6}) did not converge", from.x, from.y)))
     }
 
     /// A centred fan at `centre`: `n + 1` nodes at the same point with `psi` going
@@ -483,11 +433,7 @@ impl Moc {
     pub fn fan(&self, centre: &Node, psi_end: f64, n: usize, radial: Family) -> Result<Vec<Node>> {
         finite("psi_end", psi_end)?;
         if n == 0 || n > MAX_FAN_STEPS {
-            return Err(SfrError::invalid(
-                "fan steps",
-                n,
-                format!("an integer in [1, {MAX_FAN_STEPS}]"),
-            ));
+            return Err(SfrError::invalid("fan steps", n, format!("an integer in [1, {MAX_FAN_STEPS}]")));
         }
         let sgn = match radial {
             Family::Alpha => -2.0,
@@ -497,12 +443,7 @@ impl Moc {
         for k in 0..=n {
             let psi = centre.psi + (psi_end - centre.psi) * (k as f64) / (n as f64);
             let p = centre.p * (sgn * self.mu * (psi - centre.psi)).exp();
-            out.push(Node {
-                x: centre.x,
-                y: centre.y,
-                p,
-                psi,
-            });
+            out.push(Node { x: centre.x, y: centre.y, p, psi });
         }
         Ok(out)
     }
@@ -554,11 +495,7 @@ impl CharMesh {
 
     pub(crate) fn push(&mut self, n: Node, a: i64, b: i64, pa: i64, pb: i64, k: NodeKind) -> Result<u32> {
         if self.nodes.len() >= MAX_NODES {
-            return Err(SfrError::invalid(
-                "nodes",
-                self.nodes.len(),
-                format!("at most {MAX_NODES} mesh nodes"),
-            ));
+            return Err(SfrError::invalid("nodes", self.nodes.len(), format!("at most {MAX_NODES} mesh nodes")));
         }
         self.nodes.push(n);
         self.ia.push(a);
@@ -604,11 +541,9 @@ impl CharMesh {
         let mut mask = vec![false; n];
         let h = grid.h;
         for t in &self.triangles {
-            let (Some(a), Some(b), Some(c)) = (
-                self.nodes.get(t[0] as usize),
-                self.nodes.get(t[1] as usize),
-                self.nodes.get(t[2] as usize),
-            ) else {
+            let (Some(a), Some(b), Some(c)) =
+                (self.nodes.get(t[0] as usize), self.nodes.get(t[1] as usize), self.nodes.get(t[2] as usize))
+            else {
                 return Err(SfrError::Shape("triangle refers to a missing node".into()));
             };
             let det = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);

@@ -34,10 +34,8 @@ fn n_gamma_smooth_table_and_convergence() {
     let levels = [(80usize, 20.0), (160, 40.0), (320, 80.0), (640, 160.0)];
     let mut rows = Vec::new();
     for &phi in &[20.0, 25.0, 30.0, 35.0, 40.0] {
-        let v: Vec<f64> = levels
-            .iter()
-            .map(|&(n, d)| footing(phi, 1.0, 0.0, 0.0, 1.0, Base::Smooth, n, d).unwrap().qu)
-            .collect();
+        let v: Vec<f64> =
+            levels.iter().map(|&(n, d)| footing(phi, 1.0, 0.0, 0.0, 1.0, Base::Smooth, n, d).unwrap().qu).collect();
         let (order, extrap) = richardson(&v);
         let diffs: Vec<f64> = v.windows(2).map(|w| (w[1] - w[0]).abs()).collect();
         eprintln!(
@@ -56,11 +54,7 @@ fn n_gamma_smooth_table_and_convergence() {
     let (_, fine, extrap) = rows[2];
     let e_fine = (fine - MARTIN_SMOOTH_30) / MARTIN_SMOOTH_30;
     let e_ext = (extrap - MARTIN_SMOOTH_30) / MARTIN_SMOOTH_30;
-    eprintln!(
-        "phi=30 vs Martin (2005) 7.653: finest {:+.4}%, extrapolated {:+.4}%",
-        100.0 * e_fine,
-        100.0 * e_ext
-    );
+    eprintln!("phi=30 vs Martin (2005) 7.653: finest {:+.4}%, extrapolated {:+.4}%", 100.0 * e_fine, 100.0 * e_ext);
     // Martin quotes 4 significant figures: half a unit in the last place is 6.5e-5.
     assert!(e_ext.abs() < 2e-4, "{e_ext}");
     assert!(e_fine.abs() < 5e-4, "{e_fine}");
@@ -72,17 +66,8 @@ fn n_gamma_smooth_table_and_convergence() {
 /// weighty half-space (phi = 30 deg, gamma = 1) with a small surcharge `lam`: returns its
 /// least `x`, the `psi` there, and (`y`, `psi`) where it crosses the centreline `x = 0`.
 fn edge_alpha_line(lam: f64, psi_end: f64, n: usize) -> (f64, f64, Option<(f64, f64)>) {
-    let moc = Moc::new(
-        MohrCoulomb {
-            phi: 30f64.to_radians(),
-        },
-        (0.0, -1.0),
-    )
-    .unwrap();
-    let load = SurfaceLoad {
-        sigma_n: lam,
-        obliquity: 0.0,
-    };
+    let moc = Moc::new(MohrCoulomb { phi: 30f64.to_radians() }, (0.0, -1.0)).unwrap();
+    let load = SurfaceLoad { sigma_n: lam, obliquity: 0.0 };
     let data: Vec<Node> = (0..=n)
         .map(|i| {
             let x = 1.0 + 8.0 * ((n - i) as f64 / n as f64).powi(2);
@@ -93,24 +78,14 @@ fn edge_alpha_line(lam: f64, psi_end: f64, n: usize) -> (f64, f64, Option<(f64, 
         data,
         inward: (0.0, -1.0),
         first: End::default(),
-        last: End {
-            fan_to: Some(psi_end),
-            wall: None,
-            corner_jump: false,
-        },
+        last: End { fan_to: Some(psi_end), wall: None, corner_jump: false },
         fan_density: 40.0,
         y_min: f64::NEG_INFINITY,
         max_nodes: MAX_NODES,
     };
     let mesh = march(&moc, &spec).unwrap();
     let amax = *mesh.ia.iter().max().unwrap();
-    let line: Vec<Node> = mesh
-        .nodes
-        .iter()
-        .zip(&mesh.ia)
-        .filter(|(_, a)| **a == amax)
-        .map(|(nd, _)| *nd)
-        .collect();
+    let line: Vec<Node> = mesh.nodes.iter().zip(&mesh.ia).filter(|(_, a)| **a == amax).map(|(nd, _)| *nd).collect();
     let k = (0..line.len()).min_by(|&i, &j| line[i].x.total_cmp(&line[j].x)).unwrap();
     let cross = line.iter().find(|nd| nd.x <= 0.0).map(|nd| (nd.y, nd.psi));
     (line[k].x, line[k].psi, cross)
@@ -143,7 +118,9 @@ fn rough_base_with_weight_edge_alpha_line_turns_back() {
                 assert!((psi_turn - eps + FRAC_PI_2).abs() < 0.1, "{lam} {pe} {psi_turn}");
             }
         }
-        eprintln!("rough base, gamma = 1, q = {lam}: largest inward reach of the edge alpha line {worst:.4} (half-width 1)");
+        eprintln!(
+            "rough base, gamma = 1, q = {lam}: largest inward reach of the edge alpha line {worst:.4} (half-width 1)"
+        );
         reach.push(worst);
     }
     // Reach proportional to q: ratios ~10 per decade.

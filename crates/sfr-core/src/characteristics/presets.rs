@@ -54,11 +54,7 @@ fn wall_angle(name: &'static str, deg: f64, phi: f64) -> Result<f64> {
     if deg.is_finite() && deg >= 0.0 && deg.to_radians() <= phi * (1.0 + 1e-12) {
         Ok(deg.to_radians().min(phi))
     } else {
-        Err(SfrError::invalid(
-            name,
-            deg,
-            format!("degrees in [0, phi = {}]", phi.to_degrees()),
-        ))
+        Err(SfrError::invalid(name, deg, format!("degrees in [0, phi = {}]", phi.to_degrees())))
     }
 }
 
@@ -66,9 +62,7 @@ fn wall_angle(name: &'static str, deg: f64, phi: f64) -> Result<f64> {
 /// the first interior node outside the material.
 pub fn march_either(moc: &Moc, spec: &March) -> Result<CharMesh> {
     match march(moc, spec) {
-        Err(SfrError::InvalidParameter {
-            name: "data", value, ..
-        }) if value == "order of the Cauchy data" => {
+        Err(SfrError::InvalidParameter { name: "data", value, .. }) if value == "order of the Cauchy data" => {
             let mut r = spec.clone();
             r.data.reverse();
             std::mem::swap(&mut r.first, &mut r.last);
@@ -107,15 +101,9 @@ pub fn half_space(
     length: f64,
     n: usize,
 ) -> Result<Solution> {
-    let mat = MohrCoulomb {
-        phi: friction_angle("phi", phi_deg)?,
-    };
+    let mat = MohrCoulomb { phi: friction_angle("phi", phi_deg)? };
     if !(slope_deg.is_finite() && slope_deg.abs() < phi_deg) {
-        return Err(SfrError::invalid(
-            "slope",
-            slope_deg,
-            format!("degrees with |slope| < phi = {phi_deg}"),
-        ));
+        return Err(SfrError::invalid("slope", slope_deg, format!("degrees with |slope| < phi = {phi_deg}")));
     }
     nonneg("surcharge", surcharge)?;
     positive("length", length)?;
@@ -124,10 +112,7 @@ pub fn half_space(
     let moc = Moc::new(mat, (0.0, -1.0))?;
     let alpha = -FRAC_PI_2 - beta;
     let c = beta.cos();
-    let load = SurfaceLoad {
-        sigma_n: surcharge * c * c,
-        obliquity: beta,
-    };
+    let load = SurfaceLoad { sigma_n: surcharge * c * c, obliquity: beta };
     let mut data = Vec::with_capacity(n + 1);
     for i in 0..=n {
         let x = length * i as f64 / n as f64;
@@ -142,10 +127,7 @@ pub fn half_space(
         y_min: f64::NEG_INFINITY,
         max_nodes: super::MAX_NODES,
     };
-    Ok(Solution {
-        moc,
-        mesh: march_either(&moc, &spec)?,
-    })
+    Ok(Solution { moc, mesh: march_either(&moc, &spec)? })
 }
 
 /// Material at `x > 0` behind a vertical wall `x = 0` of friction angle `phi_w_deg`, under
@@ -164,18 +146,13 @@ pub fn retaining_wall(
     length: f64,
     n: usize,
 ) -> Result<Solution> {
-    let mat = MohrCoulomb {
-        phi: friction_angle("phi", phi_deg)?,
-    };
+    let mat = MohrCoulomb { phi: friction_angle("phi", phi_deg)? };
     let phi_w = wall_angle("phi_w", phi_w_deg, mat.phi)?;
     nonneg("surcharge", surcharge)?;
     positive("length", length)?;
     count("n", n, 2, 1 << 20)?;
     let moc = Moc::new(mat, (0.0, -1.0))?;
-    let load = SurfaceLoad {
-        sigma_n: surcharge,
-        obliquity: 0.0,
-    };
+    let load = SurfaceLoad { sigma_n: surcharge, obliquity: 0.0 };
     let alpha = -FRAC_PI_2;
     let mut data = Vec::with_capacity(n + 1);
     for i in 0..=n {
@@ -187,14 +164,7 @@ pub fn retaining_wall(
         Branch::Passive => -1.0,
     };
     let wall = Wall::new(&mat, (0.0, 0.0), 0.0, phi_w, branch, sign)?;
-    let we = End {
-        fan_to: None,
-        wall: Some(WallEnd {
-            wall,
-            max_len: f64::INFINITY,
-        }),
-        corner_jump: false,
-    };
+    let we = End { fan_to: None, wall: Some(WallEnd { wall, max_len: f64::INFINITY }), corner_jump: false };
     // The wall is at x = 0 = data[0]; the march needs it at the end where the data
     // order puts it.
     let mut spec = March {
@@ -211,10 +181,7 @@ pub fn retaining_wall(
         Err(SfrError::InvalidParameter { name: "data", .. }) => {
             spec.data.reverse();
             std::mem::swap(&mut spec.first, &mut spec.last);
-            Ok(Solution {
-                moc,
-                mesh: march(&moc, &spec)?,
-            })
+            Ok(Solution { moc, mesh: march(&moc, &spec)? })
         }
         Err(e) => Err(e),
     }
@@ -237,10 +204,7 @@ fn two_walls(
     branch: Branch,
 ) -> Result<Solution> {
     let moc = Moc::new(mat, (0.0, -1.0))?;
-    let load = SurfaceLoad {
-        sigma_n: surcharge,
-        obliquity: 0.0,
-    };
+    let load = SurfaceLoad { sigma_n: surcharge, obliquity: 0.0 };
     let mut data = Vec::with_capacity(n + 1);
     for i in 0..=n {
         let x = x_left + (x_right - x_left) * i as f64 / n as f64;
@@ -251,22 +215,8 @@ fn two_walls(
     let spec = March {
         data,
         inward: (0.0, -1.0),
-        first: End {
-            fan_to: None,
-            wall: Some(WallEnd {
-                wall: lw,
-                max_len: f64::INFINITY,
-            }),
-            corner_jump: false,
-        },
-        last: End {
-            fan_to: None,
-            wall: Some(WallEnd {
-                wall: rw,
-                max_len: f64::INFINITY,
-            }),
-            corner_jump: false,
-        },
+        first: End { fan_to: None, wall: Some(WallEnd { wall: lw, max_len: f64::INFINITY }), corner_jump: false },
+        last: End { fan_to: None, wall: Some(WallEnd { wall: rw, max_len: f64::INFINITY }), corner_jump: false },
         fan_density: 40.0,
         y_min,
         max_nodes: super::MAX_NODES,
@@ -287,19 +237,12 @@ fn two_walls(
                 let t = i as f64 / n as f64;
                 let psi = pl + (pr - pl) * t;
                 let ratio = 1.0 + mat.s() * (2.0 * (psi + FRAC_PI_2)).cos();
-                *d = Node {
-                    x: d.x,
-                    y: d.y,
-                    p: surcharge / ratio,
-                    psi,
-                };
+                *d = Node { x: d.x, y: d.y, p: surcharge / ratio, psi };
             }
-            march_either(&moc, &s2)
-                .map(|mesh| Solution { moc, mesh })
-                .map_err(|e| match e {
-                    SfrError::Solver(m2) => SfrError::Solver(format!("{m2} (with a level top and corner fans: {m})")),
-                    e => e,
-                })
+            march_either(&moc, &s2).map(|mesh| Solution { moc, mesh }).map_err(|e| match e {
+                SfrError::Solver(m2) => SfrError::Solver(format!("{m2} (with a level top and corner fans: {m})")),
+                e => e,
+            })
         }
         r => r.map(|mesh| Solution { moc, mesh }),
     }
@@ -319,9 +262,7 @@ pub fn silo(
     n: usize,
     branch: Branch,
 ) -> Result<Solution> {
-    let mat = MohrCoulomb {
-        phi: friction_angle("phi", phi_deg)?,
-    };
+    let mat = MohrCoulomb { phi: friction_angle("phi", phi_deg)? };
     let phi_w = wall_angle("phi_w", phi_w_deg, mat.phi)?;
     positive("width", width)?;
     positive("height", height)?;
@@ -345,35 +286,17 @@ pub fn hopper(
     n: usize,
     branch: Branch,
 ) -> Result<Solution> {
-    let mat = MohrCoulomb {
-        phi: friction_angle("phi", phi_deg)?,
-    };
+    let mat = MohrCoulomb { phi: friction_angle("phi", phi_deg)? };
     let phi_w = wall_angle("phi_w", phi_w_deg, mat.phi)?;
     let th = friction_angle("theta_w", theta_w_deg)?;
     positive("height", height)?;
     if !(bottom.is_finite() && bottom > 0.0 && bottom < height) {
-        return Err(SfrError::invalid(
-            "bottom",
-            bottom,
-            format!("a height in (0, height = {height})"),
-        ));
+        return Err(SfrError::invalid("bottom", bottom, format!("a height in (0, height = {height})")));
     }
     nonneg("surcharge", surcharge)?;
     count("n", n, 2, 1 << 16)?;
     let half = height * th.tan();
-    two_walls(
-        mat,
-        height,
-        -half,
-        half,
-        th,
-        PI - th,
-        phi_w,
-        surcharge,
-        n,
-        bottom,
-        branch,
-    )
+    two_walls(mat, height, -half, half, th, PI - th, phi_w, surcharge, n, bottom, branch)
 }
 
 /// Base roughness of a strip footing.
@@ -429,9 +352,7 @@ pub fn footing(
     n: usize,
     fan_density: f64,
 ) -> Result<FootingResult> {
-    let mat = MohrCoulomb {
-        phi: friction_angle("phi", phi_deg)?,
-    };
+    let mat = MohrCoulomb { phi: friction_angle("phi", phi_deg)? };
     positive("half_width", half_width)?;
     nonneg("surcharge", surcharge)?;
     nonneg("cohesion", cohesion)?;
@@ -441,11 +362,7 @@ pub fn footing(
     let shift = cohesion / mat.phi.tan();
     let qs = surcharge + shift;
     if qs == 0.0 && gamma == 0.0 {
-        return Err(SfrError::invalid(
-            "surcharge",
-            0,
-            "> 0 (or cohesion > 0, or gamma > 0): the problem is void",
-        ));
+        return Err(SfrError::invalid("surcharge", 0, "> 0 (or cohesion > 0, or gamma > 0): the problem is void"));
     }
     let moc = Moc::new(mat, (0.0, -gamma))?;
     let s = mat.s();
@@ -469,10 +386,7 @@ pub fn footing(
         // exactly the centred fan to tangency makes the beta lines cross at the edge).
         let h_edge = length * (1.0 / n as f64).powf(grading);
         let q_reg = if base == Base::Rough && gamma > 0.0 { qs.max(gamma * h_edge) } else { qs };
-        let load = SurfaceLoad {
-            sigma_n: q_reg,
-            obliquity: 0.0,
-        };
+        let load = SurfaceLoad { sigma_n: q_reg, obliquity: 0.0 };
         let mut data = Vec::with_capacity(n + 1);
         for i in 0..=n {
             let x = edge + length * ((n - i) as f64 / n as f64).powf(grading);
@@ -502,9 +416,7 @@ pub fn footing(
         }
         length *= 2.0;
     }
-    Err(SfrError::Solver(
-        "footing: the characteristic mesh never reached the centreline".into(),
-    ))
+    Err(SfrError::Solver("footing: the characteristic mesh never reached the centreline".into()))
 }
 
 /// Grading exponent of the footing surface nodes with self-weight (measured: 2 gives
@@ -525,11 +437,7 @@ fn smooth_base(
         data,
         inward: (0.0, -1.0),
         first: End::default(),
-        last: End {
-            fan_to: Some(-FRAC_PI_2),
-            wall: Some(WallEnd { wall, max_len: edge }),
-            corner_jump: false,
-        },
+        last: End { fan_to: Some(-FRAC_PI_2), wall: Some(WallEnd { wall, max_len: edge }), corner_jump: false },
         fan_density,
         y_min: f64::NEG_INFINITY,
         max_nodes: super::MAX_NODES,
@@ -537,12 +445,7 @@ fn smooth_base(
     let mesh = march(moc, &spec)?;
     // Base nodes, from the edge inward: the fan centre, then the wall nodes.
     let mut base: Vec<(f64, f64)> = Vec::new();
-    let last_fan = mesh
-        .nodes
-        .iter()
-        .zip(mesh.kind.iter())
-        .rfind(|(_, k)| **k == super::NodeKind::Fan)
-        .map(|(n, _)| *n);
+    let last_fan = mesh.nodes.iter().zip(mesh.kind.iter()).rfind(|(_, k)| **k == super::NodeKind::Fan).map(|(n, _)| *n);
     if let Some(f) = last_fan {
         base.push((f.x, f.p * (1.0 + s)));
     }
@@ -570,15 +473,12 @@ fn smooth_base(
     }
     let qu = integral / edge - shift;
     if !qu.is_finite() {
-        return Err(SfrError::Solver(format!("the bearing pressure overflowed (qu = {qu}): footing width or loads too large")));
+        return Err(SfrError::Solver(format!(
+            "the bearing pressure overflowed (qu = {qu}): footing width or loads too large"
+        )));
     }
     let base = base.into_iter().map(|(x, sn)| (x, sn - shift)).collect();
-    Ok(Some(FootingResult {
-        qu,
-        fan_angle: FRAC_PI_2,
-        solution: Solution { moc: *moc, mesh },
-        base,
-    }))
+    Ok(Some(FootingResult { qu, fan_angle: FRAC_PI_2, solution: Solution { moc: *moc, mesh }, base }))
 }
 
 /// For a fan to `psi_end` at the edge (open end), the last fan α line: its `psi` where it
@@ -594,24 +494,15 @@ pub(crate) fn wedge_line(
         data: data.to_vec(),
         inward: (0.0, -1.0),
         first: End::default(),
-        last: End {
-            fan_to: Some(psi_end),
-            wall: None,
-            corner_jump: false,
-        },
+        last: End { fan_to: Some(psi_end), wall: None, corner_jump: false },
         fan_density,
         y_min: f64::NEG_INFINITY,
         max_nodes: super::MAX_NODES,
     };
     let mesh = march(moc, &spec)?;
     let amax = mesh.ia.iter().copied().max().unwrap_or(0);
-    let mut line: Vec<Node> = mesh
-        .nodes
-        .iter()
-        .zip(mesh.ia.iter())
-        .filter(|(_, a)| **a == amax)
-        .map(|(n, _)| *n)
-        .collect();
+    let mut line: Vec<Node> =
+        mesh.nodes.iter().zip(mesh.ia.iter()).filter(|(_, a)| **a == amax).map(|(n, _)| *n).collect();
     // Ordered from the edge downward (decreasing beta index = push order).
     if line.len() < 2 {
         return Ok(None);
@@ -695,14 +586,11 @@ fn rough_base(moc: &Moc, data: Vec<Node>, edge: f64, fan_density: f64, shift: f6
     let Some((_, v, mesh)) = f(pe)? else { return Ok(None) };
     let qu = v / edge - shift;
     if !qu.is_finite() {
-        return Err(SfrError::Solver(format!("the bearing pressure overflowed (qu = {qu}): footing width or loads too large")));
+        return Err(SfrError::Solver(format!(
+            "the bearing pressure overflowed (qu = {qu}): footing width or loads too large"
+        )));
     }
-    Ok(Some(FootingResult {
-        qu,
-        fan_angle: -pe,
-        solution: Solution { moc: *moc, mesh },
-        base: Vec::new(),
-    }))
+    Ok(Some(FootingResult { qu, fan_angle: -pe, solution: Solution { moc: *moc, mesh }, base: Vec::new() }))
 }
 
 /// Outcome of [`rough_base_weight`].
@@ -732,11 +620,7 @@ fn rough_base_weight(moc: &Moc, data: &[Node], edge: f64, fan_density: f64, shif
         data: data.to_vec(),
         inward: (0.0, -1.0),
         first: End::default(),
-        last: End {
-            fan_to: Some(eps - PI),
-            wall: Some(WallEnd { wall, max_len: edge }),
-            corner_jump: false,
-        },
+        last: End { fan_to: Some(eps - PI), wall: Some(WallEnd { wall, max_len: edge }), corner_jump: false },
         fan_density,
         y_min: f64::NEG_INFINITY,
         max_nodes: super::MAX_NODES,
@@ -791,11 +675,7 @@ fn rough_base_weight(moc: &Moc, data: &[Node], edge: f64, fan_density: f64, shif
                     )));
                 }
                 let x_root = x0 + t * (xw - x0);
-                let base = stations
-                    .iter()
-                    .take_while(|st| st.0 >= x_root)
-                    .map(|st| (st.0, st.1 - shift))
-                    .collect();
+                let base = stations.iter().take_while(|st| st.0 >= x_root).map(|st| (st.0, st.1 - shift)).collect();
                 return Ok(Type3::Solved(Box::new(FootingResult {
                     qu,
                     fan_angle: PI - eps,

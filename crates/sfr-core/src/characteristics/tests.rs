@@ -25,10 +25,7 @@ fn level_surface_with_surcharge_is_the_active_state() {
             let p = (q - nd.y) / (1.0 + s);
             err = err.max((nd.p - p).abs() / (1.0 + p)).max(psi_err(nd.psi, FRAC_PI_2));
         }
-        println!(
-            "active state phi={phi} q={q}: max error {err:.3e} over {} nodes",
-            sol.mesh.len()
-        );
+        println!("active state phi={phi} q={q}: max error {err:.3e} over {} nodes", sol.mesh.len());
         assert!(err < 1e-10, "{err}");
         // Depth reached: the triangle of dependence, apex at 5 / tan(eps).
         let ymin = sol.mesh.nodes.iter().map(|n| n.y).fold(0.0, f64::min);
@@ -53,12 +50,7 @@ fn level_surface_passive_is_rankine_passive() {
 
 #[test]
 fn inclined_surface_is_the_infinite_slope_state() {
-    for &(phi, beta, w) in &[
-        (30.0, 20.0, 1.0),
-        (35.0, -25.0, 0.3),
-        (30.0, 29.0, 0.0),
-        (25.0, 10.0, 2.0),
-    ] {
+    for &(phi, beta, w) in &[(30.0, 20.0, 1.0), (35.0, -25.0, 0.3), (30.0, 29.0, 0.0), (25.0, 10.0, 2.0)] {
         for br in [Branch::Active, Branch::Passive] {
             let sol = half_space(phi, beta, w, br, 8.0, 32).unwrap();
             let mut err: f64 = 0.0;
@@ -133,10 +125,7 @@ fn general_solver_reproduces_the_heap_state() {
         let (p, psi) = heap.at_lab(nd.x, nd.y).unwrap();
         err = err.max((nd.p - p).abs() / p).max(psi_err(nd.psi, psi));
     }
-    println!(
-        "heap from vertical Cauchy data: max error {err:.3e} over {} nodes",
-        mesh.len()
-    );
+    println!("heap from vertical Cauchy data: max error {err:.3e} over {} nodes", mesh.len());
     assert!(err < 1e-10, "{err}");
 }
 
@@ -225,10 +214,7 @@ fn silo_smooth_walls_reproduce_the_active_state() {
         err = err.max((nd.p - p).abs() / p).max(psi_err(nd.psi, FRAC_PI_2));
     }
     let ymin = sol.mesh.nodes.iter().map(|n| n.y).fold(f64::INFINITY, f64::min);
-    println!(
-        "smooth silo: max error {err:.3e}, {} nodes, reached y = {ymin:.3}",
-        sol.mesh.len()
-    );
+    println!("smooth silo: max error {err:.3e}, {} nodes, reached y = {ymin:.3}", sol.mesh.len());
     assert!(err < 1e-10 && ymin < 0.0, "{err} {ymin}");
 }
 
@@ -276,10 +262,7 @@ fn rough_silo_and_hopper_satisfy_wall_friction_and_yield() {
         }
     }
     let ymin = sol.mesh.nodes.iter().map(|n| n.y).fold(f64::INFINITY, f64::min);
-    println!(
-        "hopper: max wall friction error {worst:.3e}, {} nodes, reached y = {ymin:.3}",
-        sol.mesh.len()
-    );
+    println!("hopper: max wall friction error {worst:.3e}, {} nodes, reached y = {ymin:.3}", sol.mesh.len());
     assert!(worst < 1e-12 && ymin < 2.0, "{worst} {ymin}");
 }
 
@@ -321,34 +304,14 @@ fn gridded_silo_field_is_in_equilibrium_and_converges() {
 #[test]
 fn goursat_weightless_uniform_and_fan() {
     // Straight lines of a uniform state give the uniform state.
-    let mat = MohrCoulomb {
-        phi: 30f64.to_radians(),
-    };
+    let mat = MohrCoulomb { phi: 30f64.to_radians() };
     let moc = Moc::new(mat, (0.0, 0.0)).unwrap();
     let psi = 0.3;
     let (ea, eb) = (psi - moc.eps(), psi + moc.eps());
-    let al: Vec<Node> = (0..10)
-        .map(|i| Node {
-            x: i as f64 * ea.cos(),
-            y: i as f64 * ea.sin(),
-            p: 2.0,
-            psi,
-        })
-        .collect();
-    let bl: Vec<Node> = (0..10)
-        .map(|i| Node {
-            x: i as f64 * eb.cos(),
-            y: i as f64 * eb.sin(),
-            p: 2.0,
-            psi,
-        })
-        .collect();
+    let al: Vec<Node> = (0..10).map(|i| Node { x: i as f64 * ea.cos(), y: i as f64 * ea.sin(), p: 2.0, psi }).collect();
+    let bl: Vec<Node> = (0..10).map(|i| Node { x: i as f64 * eb.cos(), y: i as f64 * eb.sin(), p: 2.0, psi }).collect();
     let mesh = goursat::goursat(&moc, &al, &bl).unwrap();
-    let err = mesh
-        .nodes
-        .iter()
-        .map(|n| (n.p - 2.0).abs() + (n.psi - psi).abs())
-        .fold(0.0, f64::max);
+    let err = mesh.nodes.iter().map(|n| (n.p - 2.0).abs() + (n.psi - psi).abs()).fold(0.0, f64::max);
     assert!(err < 1e-12, "{err}");
     // Bad data are errors, not panics.
     assert!(goursat::goursat(&moc, &al[..1], &bl).is_err());
@@ -361,21 +324,14 @@ fn goursat_weightless_uniform_and_fan() {
 fn converging_characteristics_are_reported_as_a_shock() {
     // Surface data whose psi varies fast makes one family focus: the solver must stop
     // with the location instead of returning a folded mesh.
-    let mat = MohrCoulomb {
-        phi: 30f64.to_radians(),
-    };
+    let mat = MohrCoulomb { phi: 30f64.to_radians() };
     let moc = Moc::new(mat, (0.0, -1.0)).unwrap();
     let mut outcomes = Vec::new();
     for &k in &[0.25, -0.25, 0.01] {
         let data: Vec<Node> = (0..=40)
             .map(|i| {
                 let x = i as f64 * 0.25;
-                Node {
-                    x,
-                    y: 0.0,
-                    p: 1.0,
-                    psi: FRAC_PI_2 + k * x,
-                }
+                Node { x, y: 0.0, p: 1.0, psi: FRAC_PI_2 + k * x }
             })
             .collect();
         let spec = March {
@@ -397,10 +353,7 @@ fn converging_characteristics_are_reported_as_a_shock() {
         })
         .collect();
     println!("shock messages: {shocks:?}");
-    assert!(
-        shocks.iter().any(|m| m.contains("cross") && m.contains("(x, y)")),
-        "{shocks:?}"
-    );
+    assert!(shocks.iter().any(|m| m.contains("cross") && m.contains("(x, y)")), "{shocks:?}");
     assert_eq!(shocks.len(), 2, "{shocks:?}");
     // A gentle variation gives a valid mesh.
     assert!(outcomes[2].is_ok());
@@ -441,7 +394,6 @@ fn grid_interpolation_of_the_active_state_is_exact() {
     // Triangle of dependence: half-width 5 at the top, apex at depth 5/tan(eps).
     assert!(n > 300, "{n}");
 }
-
 
 #[test]
 fn hopper_with_crossing_characteristics_reports_the_shock() {
@@ -486,10 +438,7 @@ fn rough_silo_satisfies_the_global_slab_balance() {
         let g = Grid::new(4 * n, 2, cell, 0.0, 0.0).unwrap();
         let mut worst: f64 = 0.0;
         for &y0 in &[5.0, 10.0, 15.0] {
-            let g = Grid {
-                y0: y0 - 0.5 * cell,
-                ..g
-            };
+            let g = Grid { y0: y0 - 0.5 * cell, ..g };
             let (f, mask) = sol.mesh.to_grid(&g).unwrap();
             assert!(mask[..g.nx].iter().all(|m| *m));
             let lhs: f64 = (0..g.nx).map(|i| mat.sigma(f.p[i], f.psi[i]).1 * cell).sum();
@@ -500,11 +449,7 @@ fn rough_silo_satisfies_the_global_slab_balance() {
                 if yb <= y0 {
                     continue;
                 }
-                let (ya2, ta2) = if ya < y0 {
-                    (y0, ta + (tb - ta) * (y0 - ya) / (yb - ya))
-                } else {
-                    (ya, ta)
-                };
+                let (ya2, ta2) = if ya < y0 { (y0, ta + (tb - ta) * (y0 - ya) / (yb - ya)) } else { (ya, ta) };
                 shear += 0.5 * (ta2 + tb) * (yb - ya2);
             }
             let rhs = (q + h - y0) * w - 2.0 * shear;
@@ -522,12 +467,7 @@ fn tiny_surcharge_is_well_conditioned() {
     for &w in &[0.0, 2.2e-8, 1e-12, 1e-4] {
         let sol = half_space(15.0, 0.0, w, Branch::Active, 6.0, 12).unwrap();
         let s = sol.moc.mat.s();
-        let err = sol
-            .mesh
-            .nodes
-            .iter()
-            .map(|n| (n.p - (w - n.y) / (1.0 + s)).abs())
-            .fold(0.0, f64::max);
+        let err = sol.mesh.nodes.iter().map(|n| (n.p - (w - n.y) / (1.0 + s)).abs()).fold(0.0, f64::max);
         assert!(err < 1e-12, "{w} {err}");
     }
 }

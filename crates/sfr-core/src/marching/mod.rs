@@ -459,10 +459,7 @@ pub fn march_hopper(prm: &HopperParams) -> Result<MarchSolution> {
         return Err(SfrError::invalid(
             "theta_w",
             prm.theta_w_deg,
-            format!(
-                "degrees in (0, {:.6}): steeper walls put a slip line horizontal at the wall",
-                th_max.to_degrees()
-            ),
+            format!("degrees in (0, {:.6}): steeper walls put a slip line horizontal at the wall", th_max.to_degrees()),
         ));
     }
     let h = positive("height", prm.height)?;
@@ -627,6 +624,10 @@ pub fn shock_states(mat: &MohrCoulomb, pa: f64, psia: f64, c: f64) -> Result<((f
     match (a_left, b_left) {
         (true, false) => Ok(((pa, psia), (pb, psib))),
         (false, true) => Ok(((pb, psib), (pa, psia))),
-        _ => Err(SfrError::invalid("c", c, "a line speed between the characteristic speeds of the two states (a Lax shock)")),
+        _ => Err(SfrError::invalid(
+            "c",
+            c,
+            "a line speed between the characteristic speeds of the two states (a Lax shock)",
+        )),
     }
 }

@@ -135,9 +135,7 @@ impl Problem {
             Branch::Passive => (syy + root) / c2,
         };
         if !(p > 0.0) {
-            return Err(SfrError::Solver(format!(
-                "march: p = {p:.6e} <= 0 at depth zeta = {z:.6} d, x = {x:.6} d"
-            )));
+            return Err(SfrError::Solver(format!("march: p = {p:.6e} <= 0 at depth zeta = {z:.6} d, x = {x:.6} d")));
         }
         let mut two = (sxy / (p * s)).atan2((p - syy) / (p * s));
         if self.branch == Branch::Active && two < 0.0 {
@@ -239,10 +237,7 @@ impl Problem {
                     _ if i == 0 || i + 1 == n => return (0.0, 0.0),
                     _ => (i - 1, i + 1),
                 };
-                (
-                    self.slope(w[i].0 - w[im].0, w[ip].0 - w[i].0),
-                    self.slope(w[i].1 - w[im].1, w[ip].1 - w[i].1),
-                )
+                (self.slope(w[i].0 - w[im].0, w[ip].0 - w[i].0), self.slope(w[i].1 - w[im].1, w[ip].1 - w[i].1))
             })
             .collect()
     }
@@ -294,17 +289,12 @@ impl Problem {
             let sh = xi * self.db;
             let a = (a1 - sh).abs().max((b1 - sh).abs()).max((a2 - sh).abs()).max((b2 - sh).abs());
             let (gl, gr) = (self.g(ul, fl, xi), self.g(ur, fr, xi));
-            let flux = [
-                0.5 * (gl[0] + gr[0]) - 0.5 * a * (ur[0] - ul[0]),
-                0.5 * (gl[1] + gr[1]) - 0.5 * a * (ur[1] - ul[1]),
-            ];
+            let flux =
+                [0.5 * (gl[0] + gr[0]) - 0.5 * a * (ur[0] - ul[0]), 0.5 * (gl[1] + gr[1]) - 0.5 * a * (ur[1] - ul[1])];
             Ok((flux, a / b))
         };
-        let res: Vec<Result<([f64; 2], f64)>> = if n >= PAR_MIN {
-            (1..n).into_par_iter().map(face).collect()
-        } else {
-            (1..n).map(face).collect()
-        };
+        let res: Vec<Result<([f64; 2], f64)>> =
+            if n >= PAR_MIN { (1..n).into_par_iter().map(face).collect() } else { (1..n).map(face).collect() };
         let mut gf = vec![[0.0; 2]; n + 1];
         let mut speed = 0.0f64;
         for (k, r) in res.into_iter().enumerate() {
@@ -338,12 +328,7 @@ impl Problem {
         }
         let src = [b * self.src.0, b * self.src.1];
         let dv = (0..n)
-            .map(|i| {
-                [
-                    -(gf[i + 1][0] - gf[i][0]) / dxi + src[0],
-                    -(gf[i + 1][1] - gf[i][1]) / dxi + src[1],
-                ]
-            })
+            .map(|i| [-(gf[i + 1][0] - gf[i][0]) / dxi + src[0], -(gf[i + 1][1] - gf[i][1]) / dxi + src[1]])
             .collect();
         Ok(Rhs { dv, g_left: gf[0], g_right: gf[n], speed })
     }
@@ -353,9 +338,8 @@ impl Problem {
     fn jump_row(&self, w: &[(f64, f64)]) -> Vec<f64> {
         let n = self.n;
         let sig: Vec<(f64, f64, f64)> = w.iter().map(|&(p, q)| self.mat.sigma(p, q)).collect();
-        let d = |a: (f64, f64, f64), b: (f64, f64, f64)| {
-            (a.0 - b.0).abs().max((a.1 - b.1).abs()).max((a.2 - b.2).abs())
-        };
+        let d =
+            |a: (f64, f64, f64), b: (f64, f64, f64)| (a.0 - b.0).abs().max((a.1 - b.1).abs()).max((a.2 - b.2).abs());
         (0..n)
             .map(|i| {
                 let nb: [Option<usize>; 2] = match self.ends {
@@ -363,7 +347,11 @@ impl Problem {
                     _ => [i.checked_sub(1), (i + 1 < n).then_some(i + 1)],
                 };
                 let m = nb.iter().flatten().map(|&k| d(sig[i], sig[k])).fold(0.0, f64::max);
-                if w[i].0 > 0.0 { m / w[i].0 } else { 0.0 }
+                if w[i].0 > 0.0 {
+                    m / w[i].0
+                } else {
+                    0.0
+                }
             })
             .collect()
     }
@@ -401,17 +389,13 @@ impl Problem {
             let r1 = self.rhs(&v, z, first)?;
             let mut dz = self.cfl * dxi / r1.speed.max(f64::MIN_POSITIVE);
             if !(dz.is_finite() && dz > 1e-14 * self.depth) {
-                return Err(SfrError::Solver(format!(
-                    "march: depth step {dz:e} d collapsed at zeta = {z:.6} d"
-                )));
+                return Err(SfrError::Solver(format!("march: depth step {dz:e} d collapsed at zeta = {z:.6} d")));
             }
             let last = z + dz >= self.depth * (1.0 - 1e-12);
             if last {
                 dz = self.depth - z;
             }
-            let v1: Vec<[f64; 2]> = (0..n)
-                .map(|i| [v[i][0] + dz * r1.dv[i][0], v[i][1] + dz * r1.dv[i][1]])
-                .collect();
+            let v1: Vec<[f64; 2]> = (0..n).map(|i| [v[i][0] + dz * r1.dv[i][0], v[i][1] + dz * r1.dv[i][1]]).collect();
             let z1 = if last { self.depth } else { z + dz };
             let r2 = self.rhs(&v1, z1, false)?;
             for i in 0..n {
@@ -428,10 +412,7 @@ impl Problem {
             let w = self.recover_row(&v, z, false)?;
             self.store(&mut rows, &w, z)?;
         }
-        Err(SfrError::Solver(format!(
-            "march: more than {MAX_STEPS} depth steps before zeta = {} d",
-            self.depth
-        )))
+        Err(SfrError::Solver(format!("march: more than {MAX_STEPS} depth steps before zeta = {} d", self.depth)))
     }
 
     fn store(&self, rows: &mut Rows, w: &[(f64, f64)], z: f64) -> Result<()> {

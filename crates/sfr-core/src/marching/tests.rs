@@ -1,3 +1,5 @@
+#![allow(clippy::needless_range_loop)] // index loops over paired arrays read clearer in these tests
+
 use super::*;
 
 fn opts(nx: usize) -> MarchOptions {
@@ -7,7 +9,15 @@ fn opts(nx: usize) -> MarchOptions {
 #[test]
 fn smooth_bin_is_active_state() {
     for q in [0.0, 3.0] {
-        let sol = march_bin(&BinParams { phi_deg: 30.0, phi_w_deg: 0.0, width: 20.0, height: 60.0, surcharge: q, opts: opts(40) }).unwrap();
+        let sol = march_bin(&BinParams {
+            phi_deg: 30.0,
+            phi_w_deg: 0.0,
+            width: 20.0,
+            height: 60.0,
+            surcharge: q,
+            opts: opts(40),
+        })
+        .unwrap();
         let s = sol.mat.s();
         let mut ep = 0.0f64;
         let mut eq = 0.0f64;
@@ -28,7 +38,9 @@ fn smooth_bin_is_active_state() {
 /// Janssen comparison for a rough bin: returns (saturation, e-fold depth, K at the wall).
 fn janssen(phi_w: f64, nx: usize) -> (f64, f64, f64, f64, MarchSolution) {
     let (w, h) = (20.0, 600.0);
-    let sol = march_bin(&BinParams { phi_deg: 30.0, phi_w_deg: phi_w, width: w, height: h, surcharge: 0.0, opts: opts(nx) }).unwrap();
+    let sol =
+        march_bin(&BinParams { phi_deg: 30.0, phi_w_deg: phi_w, width: w, height: h, surcharge: 0.0, opts: opts(nx) })
+            .unwrap();
     let mu_w = phi_w.to_radians().tan();
     // saturation: mean wall normal stress over the deepest half (weighted by dzeta)
     let (mut acc, mut len) = (0.0, 0.0);
@@ -69,7 +81,14 @@ fn rough_bin_janssen_saturation() {
             sat / sat_j - 1.0, sol.zeta.len(), sol.jump.len(), sol.forces.body_s[1]
         );
         for r in (0..sol.zeta.len()).step_by(sol.zeta.len() / 12) {
-            eprintln!("  zeta {:8.3}  sigma_w {:8.4} tau_w {:8.4}  p_centre {:8.4} psi_c {:7.3}", sol.zeta[r], sol.wall[r].sigma_n_left, sol.wall[r].tau_left, sol.p[r*sol.nx + sol.nx/2], sol.psi[r*sol.nx+sol.nx/2].to_degrees());
+            eprintln!(
+                "  zeta {:8.3}  sigma_w {:8.4} tau_w {:8.4}  p_centre {:8.4} psi_c {:7.3}",
+                sol.zeta[r],
+                sol.wall[r].sigma_n_left,
+                sol.wall[r].tau_left,
+                sol.p[r * sol.nx + sol.nx / 2],
+                sol.psi[r * sol.nx + sol.nx / 2].to_degrees()
+            );
         }
         assert!((sat / sat_j - 1.0).abs() < 0.03);
         assert!(res[0].abs() < 1e-8 * sol.forces.body_s[1] && res[1].abs() < 1e-8 * sol.forces.body_s[1]);
@@ -80,7 +99,15 @@ fn rough_bin_janssen_saturation() {
 #[test]
 fn inclined_layer_is_infinite_slope() {
     for beta_deg in [0.0, 10.0, 20.0, 28.0] {
-        let sol = march_layer(&LayerParams { phi_deg: 30.0, beta_deg, length: 10.0, depth: 30.0, surcharge: vec![], opts: opts(16) }).unwrap();
+        let sol = march_layer(&LayerParams {
+            phi_deg: 30.0,
+            beta_deg,
+            length: 10.0,
+            depth: 30.0,
+            surcharge: vec![],
+            opts: opts(16),
+        })
+        .unwrap();
         let beta = f64::to_radians(beta_deg);
         let (sb, cb) = beta.sin_cos();
         let (mut ep, mut eq) = (0.0f64, 0.0f64);
@@ -88,7 +115,9 @@ fn inclined_layer_is_infinite_slope() {
             for i in 0..sol.nx {
                 let (xf, yf) = (sol.x(r, i), -z);
                 let (xl, yl) = (xf * cb + yf * sb, -xf * sb + yf * cb);
-                let (pe, qe) = crate::characteristics::presets::infinite_slope_at(&sol.mat, beta, 0.0, Branch::Active, xl, yl).unwrap();
+                let (pe, qe) =
+                    crate::characteristics::presets::infinite_slope_at(&sol.mat, beta, 0.0, Branch::Active, xl, yl)
+                        .unwrap();
                 let (p, psi) = sol.at(r, i).unwrap();
                 ep = ep.max((p / pe - 1.0).abs());
                 eq = eq.max((crate::characteristics::unwrap_pi(psi - beta, qe) - qe).abs());
@@ -127,7 +156,15 @@ fn smooth_surcharge_converges_at_second_order() {
                 1.0 + 0.3 * ((k * a).cos() - (k * b).cos()) / (k * h)
             })
             .collect();
-        march_layer(&LayerParams { phi_deg: 30.0, beta_deg: 0.0, length: len, depth, surcharge: q, opts: MarchOptions { nx, cfl: 0.4, limiter: lim } }).unwrap()
+        march_layer(&LayerParams {
+            phi_deg: 30.0,
+            beta_deg: 0.0,
+            length: len,
+            depth,
+            surcharge: q,
+            opts: MarchOptions { nx, cfl: 0.4, limiter: lim },
+        })
+        .unwrap()
     };
     for lim in [Limiter::MonotonizedCentral, Limiter::Minmod] {
         let fine = run(2048, lim);
@@ -157,7 +194,15 @@ fn smooth_surcharge_converges_at_second_order() {
 
 #[test]
 fn to_grid_masks_and_interpolates() {
-    let sol = march_bin(&BinParams { phi_deg: 30.0, phi_w_deg: 0.0, width: 20.0, height: 30.0, surcharge: 0.0, opts: opts(20) }).unwrap();
+    let sol = march_bin(&BinParams {
+        phi_deg: 30.0,
+        phi_w_deg: 0.0,
+        width: 20.0,
+        height: 30.0,
+        surcharge: 0.0,
+        opts: opts(20),
+    })
+    .unwrap();
     let grid = Grid::new(30, 40, 1.0, -15.0, -5.0).unwrap();
     let (f, mask, jump) = sol.to_grid(&grid).unwrap();
     let mut inside = 0;
@@ -193,7 +238,8 @@ fn oblique_discontinuity_stays_sharp_and_stationary() {
     eprintln!(
         "jump: A = (p {pa}, psi {:.4} deg), B = (p {pb:.6}, psi {:.4} deg), line dx/dzeta = {c}; \
          tractions A {ta:?} B {tb:?}; speeds (alpha, beta) A {la:?} B {lb:?}",
-        psia.to_degrees(), psib.to_degrees()
+        psia.to_degrees(),
+        psib.to_degrees()
     );
     assert!((ta.0 - tb.0).abs() < 1e-12 && (ta.1 - tb.1).abs() < 1e-12);
     assert!((pb - pa).abs() > 0.05, "nontrivial jump");
@@ -204,11 +250,20 @@ fn oblique_discontinuity_stays_sharp_and_stationary() {
     let (left, right) = if a_left { ((pa, psia), (pb, psib)) } else { ((pb, psib), (pa, psia)) };
     let (w, depth, nx, x0) = (40.0, 50.0, 200usize, -10.0);
     let h = w / nx as f64;
-    let top: Vec<(f64, f64)> = (0..nx)
-        .map(|i| if -0.5 * w + (i as f64 + 0.5) * h < x0 { left } else { right })
-        .collect();
+    let top: Vec<(f64, f64)> =
+        (0..nx).map(|i| if -0.5 * w + (i as f64 + 0.5) * h < x0 { left } else { right }).collect();
     for lim in [Limiter::MonotonizedCentral, Limiter::Minmod] {
-        let sol = march_cauchy(&CauchyParams { phi_deg: 30.0, branch: Branch::Active, width: w, depth, gravity: 0.0, periodic: false, top: top.clone(), opts: MarchOptions { nx, cfl: 0.4, limiter: lim } }).unwrap();
+        let sol = march_cauchy(&CauchyParams {
+            phi_deg: 30.0,
+            branch: Branch::Active,
+            width: w,
+            depth,
+            gravity: 0.0,
+            periodic: false,
+            top: top.clone(),
+            opts: MarchOptions { nx, cfl: 0.4, limiter: lim },
+        })
+        .unwrap();
         let dp = right.0 - left.0;
         let mut widths = Vec::new();
         for target in [5.0, 10.0, 25.0, 50.0] {
@@ -261,7 +316,13 @@ fn oblique_discontinuity_stays_sharp_and_stationary() {
 fn radial_field_is_in_equilibrium_and_meets_the_wall() {
     // Active radial fields exist only for slender wedges (psi'(0) = -(1 + q0(1+s))/(2 q0 s) < 0
     // while the active wall psi exceeds pi/2 once theta_w > (D - phi_w)/2); measured scan below.
-    for (branch, phi_w, th) in [(Branch::Active, 20.0, 2.0), (Branch::Active, 10.0, 1.0), (Branch::Passive, 20.0, 15.0), (Branch::Passive, 0.0, 15.0), (Branch::Passive, 10.0, 30.0)] {
+    for (branch, phi_w, th) in [
+        (Branch::Active, 20.0, 2.0),
+        (Branch::Active, 10.0, 1.0),
+        (Branch::Passive, 20.0, 15.0),
+        (Branch::Passive, 0.0, 15.0),
+        (Branch::Passive, 10.0, 30.0),
+    ] {
         let rf = match radial_hopper_field(30.0, phi_w, th, branch) {
             Ok(r) => r,
             Err(e) => {
@@ -282,7 +343,8 @@ fn radial_field_is_in_equilibrium_and_meets_the_wall() {
                 psi[grid.idx(i, j)] = b;
             }
         }
-        let (rx, ry) = crate::stress::equilibrium_residual(&grid, &rf.mat, &StressField { p, psi }, (0.0, -1.0)).unwrap();
+        let (rx, ry) =
+            crate::stress::equilibrium_residual(&grid, &rf.mat, &StressField { p, psi }, (0.0, -1.0)).unwrap();
         let res = rx.iter().chain(ry.iter()).fold(0.0f64, |m, v| m.max(v.abs()));
         let (pw, _) = crate::characteristics::boundary_psi(&rf.mat, rf.theta_w, rf.phi_w, branch).unwrap();
         let wall_err = (crate::characteristics::unwrap_pi(pw, *rf.psi.last().unwrap()) - rf.psi.last().unwrap()).abs();
@@ -295,7 +357,13 @@ fn radial_field_is_in_equilibrium_and_meets_the_wall() {
     }
     for th in [5.0, 10.0, 15.0] {
         let e = radial_hopper_field(30.0, 20.0, th, Branch::Active);
-        eprintln!("radial Active phi_w=20 theta_w={th}: {}", match &e { Ok(_) => "exists".to_string(), Err(e) => e.to_string() });
+        eprintln!(
+            "radial Active phi_w=20 theta_w={th}: {}",
+            match &e {
+                Ok(_) => "exists".to_string(),
+                Err(e) => e.to_string(),
+            }
+        );
         assert!(e.is_err());
     }
 }
@@ -307,9 +375,22 @@ fn hopper_approaches_radial_field_near_apex() {
     let rf = radial_hopper_field(30.0, phi_w, th, Branch::Active).unwrap();
     let mut at_apex = Vec::new();
     for nx in [20usize, 40, 80] {
-        let sol = march_hopper(&HopperParams { phi_deg: 30.0, phi_w_deg: phi_w, theta_w_deg: th, height: h, bottom: 1.0, surcharge: 0.0, opts: opts(nx) }).unwrap();
+        let sol = march_hopper(&HopperParams {
+            phi_deg: 30.0,
+            phi_w_deg: phi_w,
+            theta_w_deg: th,
+            height: h,
+            bottom: 1.0,
+            surcharge: 0.0,
+            opts: opts(nx),
+        })
+        .unwrap();
         let res = sol.forces.residual();
-        eprintln!("hopper theta_w=2 nx={nx}: rows {}, force residual {res:?}, weight {:.3}", sol.zeta.len(), sol.forces.body_s[1]);
+        eprintln!(
+            "hopper theta_w=2 nx={nx}: rows {}, force residual {res:?}, weight {:.3}",
+            sol.zeta.len(),
+            sol.forces.body_s[1]
+        );
         let mut last = (0.0, 0.0);
         for y in [250.0, 150.0, 100.0, 50.0, 20.0, 10.0, 5.0, 2.0, 1.0] {
             let r = sol.zeta.partition_point(|&z| z < h - y).min(sol.zeta.len() - 1);
@@ -346,7 +427,15 @@ fn hopper_approaches_radial_field_near_apex() {
 fn wide_hopper_marches_with_shocks() {
     // theta_w = 15 deg has no active radial field (see radial test): report what the march gives.
     for phi_w in [0.0, 20.0, 30.0] {
-        let r = march_hopper(&HopperParams { phi_deg: 30.0, phi_w_deg: phi_w, theta_w_deg: 15.0, height: 100.0, bottom: 2.0, surcharge: 0.0, opts: opts(80) });
+        let r = march_hopper(&HopperParams {
+            phi_deg: 30.0,
+            phi_w_deg: phi_w,
+            theta_w_deg: 15.0,
+            height: 100.0,
+            bottom: 2.0,
+            surcharge: 0.0,
+            opts: opts(80),
+        });
         match r {
             Ok(sol) => {
                 let res = sol.forces.residual();
@@ -393,7 +482,15 @@ fn parameters_are_validated_and_failures_name_the_depth() {
     }
     let mat = MohrCoulomb::from_degrees(30.0).unwrap();
     let th_max = max_hopper_angle(&mat, 20f64.to_radians()).unwrap().to_degrees();
-    let hp = HopperParams { phi_deg: 30.0, phi_w_deg: 20.0, theta_w_deg: th_max + 0.1, height: 50.0, bottom: 1.0, surcharge: 0.0, opts: opts(20) };
+    let hp = HopperParams {
+        phi_deg: 30.0,
+        phi_w_deg: 20.0,
+        theta_w_deg: th_max + 0.1,
+        height: 50.0,
+        bottom: 1.0,
+        surcharge: 0.0,
+        opts: opts(20),
+    };
     let e = march_hopper(&hp).unwrap_err();
     eprintln!("theta_w max {th_max:.4} deg: {e}");
     assert!(matches!(e, SfrError::InvalidParameter { name: "theta_w", .. }));
@@ -423,7 +520,17 @@ fn parameters_are_validated_and_failures_name_the_depth() {
     let (p, psi) = pb.recover([0.999 * mat.mu(), 1.0], 0.0, 0.0, false).unwrap();
     assert!(p > 0.0 && psi > mat.eps() && psi < PI - mat.eps());
     // Cauchy data off the branch are refused
-    let e = march_cauchy(&CauchyParams { phi_deg: 30.0, branch: Branch::Active, width: 2.0, depth: 1.0, gravity: 0.0, periodic: false, top: vec![(1.0, 0.0); 4], opts: opts(4) }).unwrap_err();
+    let e = march_cauchy(&CauchyParams {
+        phi_deg: 30.0,
+        branch: Branch::Active,
+        width: 2.0,
+        depth: 1.0,
+        gravity: 0.0,
+        periodic: false,
+        top: vec![(1.0, 0.0); 4],
+        opts: opts(4),
+    })
+    .unwrap_err();
     eprintln!("{e}");
     assert!(matches!(e, SfrError::InvalidParameter { .. }));
 }
@@ -433,8 +540,18 @@ fn flux_jacobian_eigenvalues_are_the_slip_line_speeds() {
     // Independent check of the wave speeds: eigenvalues of dF/dU by finite differences.
     let mat = MohrCoulomb::from_degrees(30.0).unwrap();
     let pb = scheme::Problem {
-        mat, branch: Branch::Active, n: 4, b0: 1.0, db: 0.0, ends: scheme::Ends::Open, src: (0.0, 1.0),
-        psi0: FRAC_PI_2, cfl: 0.4, limiter: Limiter::Minmod, depth: 1.0, xc: 0.0,
+        mat,
+        branch: Branch::Active,
+        n: 4,
+        b0: 1.0,
+        db: 0.0,
+        ends: scheme::Ends::Open,
+        src: (0.0, 1.0),
+        psi0: FRAC_PI_2,
+        cfl: 0.4,
+        limiter: Limiter::Minmod,
+        depth: 1.0,
+        xc: 0.0,
     };
     let mut worst = 0.0f64;
     for psi_deg in [40.0, 60.0, 90.0, 110.0, 130.0] {
@@ -474,7 +591,16 @@ fn flux_jacobian_eigenvalues_are_the_slip_line_speeds() {
 
 #[test]
 fn hopper_to_grid_masks_the_wedge() {
-    let sol = march_hopper(&HopperParams { phi_deg: 30.0, phi_w_deg: 20.0, theta_w_deg: 15.0, height: 40.0, bottom: 4.0, surcharge: 1.0, opts: opts(40) }).unwrap();
+    let sol = march_hopper(&HopperParams {
+        phi_deg: 30.0,
+        phi_w_deg: 20.0,
+        theta_w_deg: 15.0,
+        height: 40.0,
+        bottom: 4.0,
+        surcharge: 1.0,
+        opts: opts(40),
+    })
+    .unwrap();
     let grid = Grid::new(40, 50, 1.0, -20.0, 0.0).unwrap();
     let (f, mask, _) = sol.to_grid(&grid).unwrap();
     let t = 15f64.to_radians().tan();
@@ -483,7 +609,7 @@ fn hopper_to_grid_masks_the_wedge() {
     for j in 0..grid.ny {
         for i in 0..grid.nx {
             let (x, y) = (grid.xc(i), grid.yc(j));
-            let expect = y >= 4.0 && y <= 40.0 && x.abs() <= y * t;
+            let expect = (4.0..=40.0).contains(&y) && x.abs() <= y * t;
             let k = grid.idx(i, j);
             if mask[k] != expect {
                 bad += 1;
@@ -502,7 +628,15 @@ fn hopper_to_grid_masks_the_wedge() {
 fn rough_bin_saturation_is_mesh_independent() {
     let mut out = Vec::new();
     for nx in [20usize, 40, 80, 160] {
-        let sol = march_bin(&BinParams { phi_deg: 30.0, phi_w_deg: 20.0, width: 20.0, height: 100.0, surcharge: 0.0, opts: opts(nx) }).unwrap();
+        let sol = march_bin(&BinParams {
+            phi_deg: 30.0,
+            phi_w_deg: 20.0,
+            width: 20.0,
+            height: 100.0,
+            surcharge: 0.0,
+            opts: opts(nx),
+        })
+        .unwrap();
         let w = sol.wall.last().unwrap();
         let pc = sol.p[(sol.zeta.len() - 1) * nx + nx / 2 - 1];
         out.push((nx, w.sigma_n_left, pc));
@@ -531,7 +665,8 @@ fn sfr_velocity_is_continuous_across_a_stress_shock() {
     let mut vel_jump_excl = Vec::new();
     for h in [0.5, 0.25] {
         let nx = (w / h) as usize;
-        let top: Vec<(f64, f64)> = (0..nx).map(|i| if -0.5 * w + (i as f64 + 0.5) * h < x0 { left } else { right }).collect();
+        let top: Vec<(f64, f64)> =
+            (0..nx).map(|i| if -0.5 * w + (i as f64 + 0.5) * h < x0 { left } else { right }).collect();
         let sol = march_cauchy(&CauchyParams {
             phi_deg: 30.0,
             branch: Branch::Active,
@@ -548,7 +683,7 @@ fn sfr_velocity_is_continuous_across_a_stress_shock() {
         assert!(mask.iter().all(|m| *m));
         let b = |name: &str, kind| Boundary { name: name.into(), kind };
         let mut d = Domain::rectangle(
-            g.clone(),
+            g,
             b("left", BoundaryKind::Wall(WallMotion::Fixed)),
             b("right", BoundaryKind::Wall(WallMotion::Fixed)),
             b("floor", BoundaryKind::Wall(WallMotion::Fixed)),

@@ -87,17 +87,27 @@ impl ConvPlan {
         }
         let norm = match kernel {
             Kernel::Disk => 4.0 / (PI * spot_size * spot_size),
-            Kernel::Gaussian => 2.0 / (PI * spot_size * spot_size) / (1.0 - (-2.0 * GAUSSIAN_CUTOFF * GAUSSIAN_CUTOFF).exp()),
+            Kernel::Gaussian => {
+                2.0 / (PI * spot_size * spot_size) / (1.0 - (-2.0 * GAUSSIAN_CUTOFF * GAUSSIAN_CUTOFF).exp())
+            }
         };
         let nodes = nodes(grid);
         let mut plan = ConvPlan { grid: *grid, kernel, spot_size, reach, norm, nodes, rows: Vec::new() };
         let m_max = plan.half_columns(grid.s_lo).max(plan.half_columns(grid.s_hi));
         if grid.periodic && 2 * m_max + 1 > grid.nt {
-            return Err(SfrError::invalid("nt", grid.nt, format!("a period wider than the kernel: needs >= {} columns", 2 * m_max + 1)));
+            return Err(SfrError::invalid(
+                "nt",
+                grid.nt,
+                format!("a period wider than the kernel: needs >= {} columns", 2 * m_max + 1),
+            ));
         }
         let per_row = (2 * m_max + 1) * (2.0 * reach / grid.hs() + 3.0) as usize;
         if per_row.saturating_mul(grid.ns + 2) > MAX_WEIGHTS {
-            return Err(SfrError::invalid("spot_size", spot_size, format!("a kernel with at most {MAX_WEIGHTS} weights on this grid")));
+            return Err(SfrError::invalid(
+                "spot_size",
+                spot_size,
+                format!("a kernel with at most {MAX_WEIGHTS} weights on this grid"),
+            ));
         }
         let rows: Vec<TargetRow> = plan.nodes.par_iter().map(|&s0| plan.target_row(s0)).collect();
         plan.rows = rows;
@@ -190,9 +200,7 @@ impl ConvPlan {
         }
         let polar = self.grid.metric == Metric::Polar;
         match self.kernel {
-            Kernel::Disk => {
-                self.norm * if cosine && polar { hi.sin() - lo.sin() } else { hi - lo }
-            }
+            Kernel::Disk => self.norm * if cosine && polar { hi.sin() - lo.sin() } else { hi - lo },
             Kernel::Gaussian => {
                 let l2 = self.spot_size * self.spot_size;
                 // sub-intervals no longer than L_s/4 (the Gaussian's scale is L_s/2)
@@ -204,7 +212,8 @@ impl ConvPlan {
                     let mid = lo + (q as f64 + 0.5) * step;
                     for (z, w) in gl.0.iter().zip(&gl.1) {
                         let t = mid + 0.5 * step * z;
-                        let d2 = if polar { s * s + s0 * s0 - 2.0 * s * s0 * t.cos() } else { (s - s0).powi(2) + t * t };
+                        let d2 =
+                            if polar { s * s + s0 * s0 - 2.0 * s * s0 * t.cos() } else { (s - s0).powi(2) + t * t };
                         let c = if cosine && polar { t.cos() } else { 1.0 };
                         acc += w * (-2.0 * d2 / l2).exp() * c;
                     }
@@ -303,7 +312,11 @@ impl ConvPlan {
         let nt = g.nt;
         let n = self.nodes.len() * nt;
         if ux.len() != n || uy.len() != n {
-            return Err(SfrError::Shape(format!("node fields have {} and {} values, expected {n}", ux.len(), uy.len())));
+            return Err(SfrError::Shape(format!(
+                "node fields have {} and {} values, expected {n}",
+                ux.len(),
+                uy.len()
+            )));
         }
         crate::error::all_finite("ux", ux)?;
         crate::error::all_finite("uy", uy)?;

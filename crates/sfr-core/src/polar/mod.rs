@@ -213,7 +213,12 @@ impl TensorGrid {
     /// Checks a cell field's length.
     pub fn check_field(&self, name: &str, a: &[f64]) -> Result<()> {
         if a.len() != self.len() {
-            return Err(SfrError::Shape(format!("{name} has {} values, the grid has {} x {} cells", a.len(), self.ns, self.nt)));
+            return Err(SfrError::Shape(format!(
+                "{name} has {} values, the grid has {} x {} cells",
+                a.len(),
+                self.ns,
+                self.nt
+            )));
         }
         Ok(())
     }
@@ -255,7 +260,12 @@ impl Drift2d {
         }
         if let Some((a, b)) = &self.wall_dt {
             if a.len() != g.nt || b.len() != g.nt {
-                return Err(SfrError::Shape(format!("wall_dt has {} and {} values, expected {}", a.len(), b.len(), g.nt)));
+                return Err(SfrError::Shape(format!(
+                    "wall_dt has {} and {} values, expected {}",
+                    a.len(),
+                    b.len(),
+                    g.nt
+                )));
             }
             all_finite("wall_dt", a)?;
             all_finite("wall_dt", b)?;
@@ -305,7 +315,12 @@ impl Bcs2d {
 
     fn check(&self, g: &TensorGrid) -> Result<()> {
         let nt_ends = if g.periodic { 0 } else { g.ns };
-        for (name, v, n) in [("s_lo", &self.s_lo, g.nt), ("s_hi", &self.s_hi, g.nt), ("t_lo", &self.t_lo, nt_ends), ("t_hi", &self.t_hi, nt_ends)] {
+        for (name, v, n) in [
+            ("s_lo", &self.s_lo, g.nt),
+            ("s_hi", &self.s_hi, g.nt),
+            ("t_lo", &self.t_lo, nt_ends),
+            ("t_hi", &self.t_hi, nt_ends),
+        ] {
             if v.len() != n {
                 return Err(SfrError::Shape(format!("{name} boundary has {} faces, expected {n}", v.len())));
             }
@@ -314,7 +329,9 @@ impl Bcs2d {
                     FaceBc::Flux(q) | FaceBc::Dirichlet(q) if !q.is_finite() => {
                         return Err(SfrError::invalid("boundary value", q, "finite"))
                     }
-                    FaceBc::Dirichlet(q) if q < 0.0 => return Err(SfrError::invalid("boundary spot density", q, ">= 0")),
+                    FaceBc::Dirichlet(q) if q < 0.0 => {
+                        return Err(SfrError::invalid("boundary spot density", q, ">= 0"))
+                    }
                     _ => {}
                 }
             }
@@ -402,7 +419,11 @@ impl<'a> Spot2d<'a> {
         }
         let wt = g.g(g.s_hi) * g.ht();
         if wt > half {
-            return Err(SfrError::invalid("nt", g.nt, format!("enough cells for the tangential cell {wt} <= L_s/2 = {half} at s = {}", g.s_hi)));
+            return Err(SfrError::invalid(
+                "nt",
+                g.nt,
+                format!("enough cells for the tangential cell {wt} <= L_s/2 = {half} at s = {}", g.s_hi),
+            ));
         }
         Ok(())
     }
@@ -437,8 +458,20 @@ impl<'a> Spot2d<'a> {
         let mut v = Vec::new();
         for j in 0..g.nt {
             let (lo, hi) = (g.idx(0, j), g.idx(ns - 1, j));
-            v.push(EdgeFace { cell: lo, len: g.g(g.s_lo) * ht, dn_out: -self.drift.on_s_face(g, 0, j), half: 0.5 * hs, bc: self.bcs.s_lo[j] });
-            v.push(EdgeFace { cell: hi, len: g.g(g.s_hi) * ht, dn_out: self.drift.on_s_face(g, ns, j), half: 0.5 * hs, bc: self.bcs.s_hi[j] });
+            v.push(EdgeFace {
+                cell: lo,
+                len: g.g(g.s_lo) * ht,
+                dn_out: -self.drift.on_s_face(g, 0, j),
+                half: 0.5 * hs,
+                bc: self.bcs.s_lo[j],
+            });
+            v.push(EdgeFace {
+                cell: hi,
+                len: g.g(g.s_hi) * ht,
+                dn_out: self.drift.on_s_face(g, ns, j),
+                half: 0.5 * hs,
+                bc: self.bcs.s_hi[j],
+            });
         }
         if !g.periodic {
             for i in 0..ns {
@@ -669,13 +702,21 @@ pub struct CellVelocity {
 impl FaceVelocity2d {
     /// `u* = -L_s J`.
     pub fn from_fluxes(f: &Fluxes2d, spot_size: f64) -> Self {
-        FaceVelocity2d { us: f.js.iter().map(|j| -spot_size * j).collect(), ut: f.jt.iter().map(|j| -spot_size * j).collect() }
+        FaceVelocity2d {
+            us: f.js.iter().map(|j| -spot_size * j).collect(),
+            ut: f.jt.iter().map(|j| -spot_size * j).collect(),
+        }
     }
 
     /// Cell-centred components: means of opposite faces, and their Cartesian form.
     pub fn cell_centred(&self, g: &TensorGrid) -> CellVelocity {
         let (nt, ntf) = (g.nt, g.nt_faces());
-        let mut v = CellVelocity { us: vec![0.0; g.len()], ut: vec![0.0; g.len()], ux: vec![0.0; g.len()], uy: vec![0.0; g.len()] };
+        let mut v = CellVelocity {
+            us: vec![0.0; g.len()],
+            ut: vec![0.0; g.len()],
+            ux: vec![0.0; g.len()],
+            uy: vec![0.0; g.len()],
+        };
         for i in 0..g.ns {
             for j in 0..nt {
                 let k = g.idx(i, j);

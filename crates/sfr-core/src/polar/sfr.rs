@@ -172,7 +172,11 @@ impl<'a> Sfr2dProblem<'a> {
             }
         }
         if matches!(self.frame, Frame2d::TwoWalls { .. }) && !self.spot.grid.periodic {
-            return Err(SfrError::invalid("frame", "TwoWalls", "OneWall on grids with t-walls (they are at rest: no rigid motion)"));
+            return Err(SfrError::invalid(
+                "frame",
+                "TwoWalls",
+                "OneWall on grids with t-walls (they are at rest: no rigid motion)",
+            ));
         }
         Ok(())
     }
@@ -381,7 +385,11 @@ fn cells(name: &'static str, len: f64, cell: f64) -> Result<usize> {
     positive(name, cell)?;
     let n = (len / cell).round();
     if !(n >= 4.0 && n <= crate::spot::DIRECT_MAX_CELLS as f64) {
-        return Err(SfrError::invalid(name, cell, format!("a cell giving between 4 and {} cells over {len}", crate::spot::DIRECT_MAX_CELLS)));
+        return Err(SfrError::invalid(
+            name,
+            cell,
+            format!("a cell giving between 4 and {} cells over {len}", crate::spot::DIRECT_MAX_CELLS),
+        ));
     }
     Ok(n as usize)
 }

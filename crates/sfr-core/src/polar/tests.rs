@@ -1,3 +1,5 @@
+#![allow(clippy::needless_range_loop)] // index loops over paired arrays read clearer in these tests
+
 use super::conv::ConvPlan;
 use super::sfr::*;
 use super::*;
@@ -124,9 +126,16 @@ fn couette_frame_indifference() {
     // inner wall 1, outer wall 0.6 (tangential speeds); then the same posed in a frame
     // rotating at -omega: both wall speeds gain omega r.
     let omega = 0.37;
-    let base = Couette2dParams { frame: Frame2d::TwoWalls { v_lo: 1.0, v_hi: 0.6 }, ..couette_params(Some(Kernel::Disk), FaceDrift::Exact) };
+    let base = Couette2dParams {
+        frame: Frame2d::TwoWalls { v_lo: 1.0, v_hi: 0.6 },
+        ..couette_params(Some(Kernel::Disk), FaceDrift::Exact)
+    };
     let a = couette_2d(&base).unwrap();
-    let b = couette_2d(&Couette2dParams { frame: Frame2d::TwoWalls { v_lo: 1.0 + omega * 20.0, v_hi: 0.6 + omega * 30.0 }, ..base }).unwrap();
+    let b = couette_2d(&Couette2dParams {
+        frame: Frame2d::TwoWalls { v_lo: 1.0 + omega * 20.0, v_hi: 0.6 + omega * 30.0 },
+        ..base
+    })
+    .unwrap();
     let g = a.grid;
     let mut dev: f64 = 0.0;
     let mut dev_star: f64 = 0.0;
@@ -173,7 +182,8 @@ fn plate_frame_indifference() {
     // plate V = 1, base W = 0.2; then a translating frame adds U0 to both
     let u0 = -0.45;
     let a = plate_drag_2d(&plate_params(Some(Kernel::Disk), Frame2d::TwoWalls { v_lo: 0.2, v_hi: 1.0 })).unwrap();
-    let b = plate_drag_2d(&plate_params(Some(Kernel::Disk), Frame2d::TwoWalls { v_lo: 0.2 + u0, v_hi: 1.0 + u0 })).unwrap();
+    let b =
+        plate_drag_2d(&plate_params(Some(Kernel::Disk), Frame2d::TwoWalls { v_lo: 0.2 + u0, v_hi: 1.0 + u0 })).unwrap();
     let dev = a.u.ux.iter().zip(&b.u.ux).fold(0.0f64, |m, (x, y)| m.max((y - x - u0).abs()));
     let devy = a.u.uy.iter().zip(&b.u.uy).fold(0.0f64, |m, (x, y)| m.max((y - x).abs()));
     let st = crate::exact::PlateDragState::new(30.0, 10.0, 1.0).unwrap();
@@ -349,7 +359,12 @@ fn invalid_inputs_are_errors() {
     let sb = Bcs2d::walls(&sec);
     let sd = wavy_drift(&sec);
     let sp = Spot2d { grid: &sec, drift: &sd, spot_size: 3.0, bcs: &sb };
-    let pr = Sfr2dProblem { spot: sp, frame: Frame2d::TwoWalls { v_lo: 1.0, v_hi: 0.0 }, reference: Wall::Lo, convolution: None };
+    let pr = Sfr2dProblem {
+        spot: sp,
+        frame: Frame2d::TwoWalls { v_lo: 1.0, v_hi: 0.0 },
+        reference: Wall::Lo,
+        convolution: None,
+    };
     assert!(pr.solve().is_err());
     assert!(couette_2d(&Couette2dParams { r_outer: 10.0, ..couette_params(None, FaceDrift::Exact) }).is_err());
     assert!(couette_2d(&Couette2dParams { cell_t: 2.0, ..couette_params(None, FaceDrift::Exact) }).is_err());
@@ -400,7 +415,12 @@ fn sector_couette_non_axisymmetric() {
     );
     assert!(sol.t_variation > 0.1, "{}", sol.t_variation);
     // round-off: the diffusive face terms ((L_s/2)/h_s rho ~ 15 rho) cancel to a u* ~ rho
-    assert!(sol.divergence < 1e-10 && sol.dropped_row_residual < 1e-12, "{} {}", sol.divergence, sol.dropped_row_residual);
+    assert!(
+        sol.divergence < 1e-10 && sol.dropped_row_residual < 1e-12,
+        "{} {}",
+        sol.divergence,
+        sol.dropped_row_residual
+    );
     assert!(section < 1e-12, "{section}");
     assert!((sol.profile_u_star[0] - 1.0).abs() < 1e-12);
     assert!(sol.slip_ratio > 0.0 && sol.slip_ratio < 1.0);

@@ -35,13 +35,12 @@
 //! factors, strongly damping) starts a run from rough data (Rannacher's start).
 
 use crate::error::Result;
-use crate::spot::{SpotProblem, Stencil5};
 use crate::par::SyncPtr;
+use crate::spot::{SpotProblem, Stencil5};
 use rayon::prelude::*;
 
 /// Rows per task of the row sweep.
 const ROWS: usize = 8;
-
 
 /// Factors of one set of tridiagonal systems `sub x[-1] + diag x + sup x[+1] = r`
 /// (Crout form): `x = r * il - m * x[-1]` forward, `x -= u * x[+1]` backward.
@@ -98,7 +97,18 @@ fn stream_fence() {
 /// slices (no aliasing) so the loop vectorises across the columns.
 #[inline(never)]
 #[allow(clippy::too_many_arguments)]
-fn column_forward(tk: f64, explicit: bool, row: &mut [f64], prev: &[f64], cur: &[f64], w: &[f64], e: &[f64], il: &[f64], m: &[f64], b: Option<&[f64]>) {
+fn column_forward(
+    tk: f64,
+    explicit: bool,
+    row: &mut [f64],
+    prev: &[f64],
+    cur: &[f64],
+    w: &[f64],
+    e: &[f64],
+    il: &[f64],
+    m: &[f64],
+    b: Option<&[f64]>,
+) {
     let n = row.len();
     let (prev, il, m) = (&prev[..n], &il[..n], &m[..n]);
     let (c_l, c, c_r) = (&cur[..n], &cur[1..n + 1], &cur[2..n + 2]);
@@ -125,9 +135,20 @@ fn column_forward(tk: f64, explicit: bool, row: &mut [f64], prev: &[f64], cur: &
 /// length; zeros for the missing neighbours of the bottom and top rows).
 #[inline(never)]
 #[allow(clippy::too_many_arguments)]
-fn row_explicit(tk: f64, out: &mut [f64], cur: &[f64], prev: &[f64], next: &[f64], s: &[f64], n: &[f64], n_prev: &[f64], s_next: &[f64]) {
+fn row_explicit(
+    tk: f64,
+    out: &mut [f64],
+    cur: &[f64],
+    prev: &[f64],
+    next: &[f64],
+    s: &[f64],
+    n: &[f64],
+    n_prev: &[f64],
+    s_next: &[f64],
+) {
     let len = out.len();
-    let (cur, prev, next, s, n, n_prev, s_next) = (&cur[..len], &prev[..len], &next[..len], &s[..len], &n[..len], &n_prev[..len], &s_next[..len]);
+    let (cur, prev, next, s, n, n_prev, s_next) =
+        (&cur[..len], &prev[..len], &next[..len], &s[..len], &n[..len], &n_prev[..len], &s_next[..len]);
     for i in 0..len {
         let c = cur[i];
         out[i] = c - tk * (-(n_prev[i] + s_next[i]) * c + s[i] * prev[i] + n[i] * next[i]);
@@ -224,7 +245,10 @@ impl Adi {
         }
         let (nx, ny) = (g.nx, g.ny);
         if (a.nx, a.ny) != (nx, ny) || [&a.w, &a.e, &a.s, &a.n, &a.rhs].iter().any(|v| v.len() != g.len()) {
-            return Err(crate::error::SfrError::Shape(format!("stencil of {} x {} cells for a {nx} x {ny} grid", a.nx, a.ny)));
+            return Err(crate::error::SfrError::Shape(format!(
+                "stencil of {} x {} cells for a {nx} x {ny} grid",
+                a.nx, a.ny
+            )));
         }
         let tk = 0.5 * dt * problem.spot_size / (g.h * g.h);
         let mut left = vec![0.0; ny];
@@ -314,18 +338,20 @@ impl Adi {
         let mut il = vec![0.0; nx * ny];
         let mut m = vec![0.0; nx * ny];
         let mut u = vec![0.0; nx * ny];
-        il.par_chunks_mut(nx).zip(m.par_chunks_mut(nx)).zip(u.par_chunks_mut(nx)).enumerate().for_each(|(j, ((il, m), u))| {
-            let o = j * nx;
-            let mut u_prev = 0.0;
-            for i in 0..nx {
-                let sub = if i > 0 { tk * self.w[o + i] } else { 0.0 };
-                let piv = 1.0 + tk * self.diag_x(i, j) - sub * u_prev;
-                il[i] = 1.0 / piv;
-                m[i] = sub * il[i];
-                u[i] = if i + 1 < nx { tk * self.e[o + i] * il[i] } else { 0.0 };
-                u_prev = u[i];
-            }
-        });
+        il.par_chunks_mut(nx).zip(m.par_chunks_mut(nx)).zip(u.par_chunks_mut(nx)).enumerate().for_each(
+            |(j, ((il, m), u))| {
+                let o = j * nx;
+                let mut u_prev = 0.0;
+                for i in 0..nx {
+                    let sub = if i > 0 { tk * self.w[o + i] } else { 0.0 };
+                    let piv = 1.0 + tk * self.diag_x(i, j) - sub * u_prev;
+                    il[i] = 1.0 / piv;
+                    m[i] = sub * il[i];
+                    u[i] = if i + 1 < nx { tk * self.e[o + i] * il[i] } else { 0.0 };
+                    u_prev = u[i];
+                }
+            },
+        );
         Tridiag { il, m, u }
     }
 
@@ -406,7 +432,8 @@ impl Adi {
         if explicit {
             let z = &self.zeros[..];
             let (prev, n_prev) = if j > 0 { (&rho[o - nx..o], &self.n[o - nx..o]) } else { (z, z) };
-            let (next, s_next) = if j + 1 < ny { (&rho[o + nx..o + 2 * nx], &self.s[o + nx..o + 2 * nx]) } else { (z, z) };
+            let (next, s_next) =
+                if j + 1 < ny { (&rho[o + nx..o + 2 * nx], &self.s[o + nx..o + 2 * nx]) } else { (z, z) };
             row_explicit(tk, out, cur, prev, next, &self.s[o..o + nx], &self.n[o..o + nx], n_prev, s_next);
             if j == 0 {
                 out.iter_mut().zip(cur).zip(&self.bottom).for_each(|((v, c), bb)| *v -= tk * bb * c);
@@ -452,7 +479,13 @@ impl Adi {
                 } else {
                     for q in 0..k {
                         let oq = o + q * nx;
-                        rows_solve::<1>(&mut work[q * nx..(q + 1) * nx], nx, &f.il[oq..oq + nx], &f.m[oq..oq + nx], &f.u[oq..oq + nx]);
+                        rows_solve::<1>(
+                            &mut work[q * nx..(q + 1) * nx],
+                            nx,
+                            &f.il[oq..oq + nx],
+                            &f.m[oq..oq + nx],
+                            &f.u[oq..oq + nx],
+                        );
                     }
                 }
                 stream_copy(&mut rows[r * nx..(r + k) * nx], &work[..k * nx]);
@@ -541,7 +574,10 @@ impl Adi {
                 let o = j * nx;
                 // SAFETY: as above (row j + 1 of this strip is final).
                 let (row, next) = unsafe {
-                    (std::slice::from_raw_parts_mut(p.0.add(o + i0), wd), std::slice::from_raw_parts(p.0.add(o + nx + i0), wd))
+                    (
+                        std::slice::from_raw_parts_mut(p.0.add(o + i0), wd),
+                        std::slice::from_raw_parts(p.0.add(o + nx + i0), wd),
+                    )
                 };
                 column_backward(row, next, &f.u[o + i0..o + i1], acc);
             }
@@ -665,7 +701,12 @@ mod tests {
             let scale = max_abs(&av).max(1.0);
             for k in 0..g.len() {
                 if mask[k] {
-                    assert!((ax[k] + ay[k] - av[k]).abs() < 1e-13 * scale, "{scheme:?} cell {k}: {} vs {}", ax[k] + ay[k], av[k]);
+                    assert!(
+                        (ax[k] + ay[k] - av[k]).abs() < 1e-13 * scale,
+                        "{scheme:?} cell {k}: {} vs {}",
+                        ax[k] + ay[k],
+                        av[k]
+                    );
                 } else {
                     assert_eq!((ax[k], ay[k]), (0.0, 0.0));
                 }
@@ -682,12 +723,21 @@ mod tests {
     #[test]
     fn each_half_step_solves_its_equation_and_spots_balance() {
         let (g, dx, dy, bcs, mask) = mixed(40, 31);
-        let prob = SpotProblem { grid: &g, dx: &dx, dy: &dy, spot_size: 3.0, bcs: &bcs, scheme: FluxScheme::ScharfetterGummel, mask: Some(&mask) };
+        let prob = SpotProblem {
+            grid: &g,
+            dx: &dx,
+            dy: &dy,
+            spot_size: 3.0,
+            bcs: &bcs,
+            scheme: FluxScheme::ScharfetterGummel,
+            mask: Some(&mask),
+        };
         let a = prob.stencil().unwrap();
         let b = a.rhs.clone();
         let mut adi = Adi::new(&prob, a, 0.8).unwrap();
         let tk = adi.tau_kappa();
-        let mut rho: Vec<f64> = (0..g.len()).map(|k| if mask[k] { 0.5 + 0.5 * (k as f64 * 0.11).cos() } else { 0.0 }).collect();
+        let mut rho: Vec<f64> =
+            (0..g.len()).map(|k| if mask[k] { 0.5 + 0.5 * (k as f64 * 0.11).cos() } else { 0.0 }).collect();
         let h2 = g.h * g.h;
         for step in 0..6 {
             let before = rho.clone();
@@ -720,7 +770,15 @@ mod tests {
     #[test]
     fn refuses_a_stencil_of_another_grid() {
         let (g, dx, dy, bcs, mask) = mixed(23, 17);
-        let prob = SpotProblem { grid: &g, dx: &dx, dy: &dy, spot_size: 3.0, bcs: &bcs, scheme: FluxScheme::ScharfetterGummel, mask: Some(&mask) };
+        let prob = SpotProblem {
+            grid: &g,
+            dx: &dx,
+            dy: &dy,
+            spot_size: 3.0,
+            bcs: &bcs,
+            scheme: FluxScheme::ScharfetterGummel,
+            mask: Some(&mask),
+        };
         let other = Stencil5::zeros(23, 16);
         assert!(matches!(Adi::new(&prob, other, 0.5), Err(crate::error::SfrError::Shape(_))));
         assert!(Adi::new(&prob, prob.stencil().unwrap(), -1.0).is_err());
@@ -729,7 +787,15 @@ mod tests {
     #[test]
     fn fixed_point_is_the_steady_solution() {
         let (g, dx, dy, bcs, mask) = mixed(40, 31);
-        let prob = SpotProblem { grid: &g, dx: &dx, dy: &dy, spot_size: 3.0, bcs: &bcs, scheme: FluxScheme::ScharfetterGummel, mask: Some(&mask) };
+        let prob = SpotProblem {
+            grid: &g,
+            dx: &dx,
+            dy: &dy,
+            spot_size: 3.0,
+            bcs: &bcs,
+            scheme: FluxScheme::ScharfetterGummel,
+            mask: Some(&mask),
+        };
         let steady = solve_spot(&prob, SolverChoice::Direct).unwrap().rho;
         let mut adi = Adi::new(&prob, prob.stencil().unwrap(), 2.0).unwrap();
         let a = prob.stencil().unwrap();
@@ -743,7 +809,10 @@ mod tests {
             let mut r = vec![0.0; g.len()];
             a.residual(&a.rhs, &rho, &mut r);
             let res = crate::multigrid::norm(&r) / crate::multigrid::norm(&a.rhs);
-            eprintln!("ADI after {} steps: distance to the LU steady solution {err:e}, residual {res:e}", 400 * (round + 1));
+            eprintln!(
+                "ADI after {} steps: distance to the LU steady solution {err:e}, residual {res:e}",
+                400 * (round + 1)
+            );
             if round == 4 {
                 // stationary: the last 400 steps changed nothing beyond round-off
                 assert!(err < 1e-12 && res < 1e-12 && (err - last).abs() < 1e-12, "{err:e} {res:e}");
@@ -756,7 +825,15 @@ mod tests {
     fn bitwise_equal_for_any_thread_count() {
         let p = SiloParams { width: 37.0, height: 29.0, ..Default::default() };
         let (g, _, d, bcs) = silo_problem(&p).unwrap();
-        let prob = SpotProblem { grid: &g, dx: &d.dx, dy: &d.dy, spot_size: p.spot_size, bcs: &bcs, scheme: p.scheme, mask: None };
+        let prob = SpotProblem {
+            grid: &g,
+            dx: &d.dx,
+            dy: &d.dy,
+            spot_size: p.spot_size,
+            bcs: &bcs,
+            scheme: p.scheme,
+            mask: None,
+        };
         let run = |threads: usize| {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
             pool.install(|| {
@@ -790,7 +867,15 @@ mod tests {
             let g = Grid::new(nx, ny, h, 0.0, 0.0).unwrap();
             let z = vec![0.0; g.len()];
             let bcs = Boundaries::uniform(&g, FaceBc::Wall);
-            let prob = SpotProblem { grid: &g, dx: &z, dy: &z, spot_size: ls, bcs: &bcs, scheme: FluxScheme::ScharfetterGummel, mask: None };
+            let prob = SpotProblem {
+                grid: &g,
+                dx: &z,
+                dy: &z,
+                spot_size: ls,
+                bcs: &bcs,
+                scheme: FluxScheme::ScharfetterGummel,
+                mask: None,
+            };
             let dt = 0.5 / r as f64;
             let mut adi = Adi::new(&prob, prob.stencil().unwrap(), dt).unwrap();
             let mode = |i: usize, j: usize| {

@@ -71,7 +71,10 @@ enum Solver {
 #[allow(clippy::large_enum_variant)]
 enum Backend {
     /// Implicit Euler with the unshifted operator (for the exit flux and the balance).
-    Euler { a: Stencil5, solver: Solver },
+    Euler {
+        a: Stencil5,
+        solver: Solver,
+    },
     Adi(Box<Adi>),
 }
 
@@ -142,7 +145,11 @@ impl<'a> Transient<'a> {
                 let use_mg = match solver {
                     SolverChoice::Direct => false,
                     SolverChoice::Multigrid if !mg_ok => {
-                        return Err(SfrError::invalid("solver", "'multigrid'", "'direct' or 'auto' for a grid that does not halve"))
+                        return Err(SfrError::invalid(
+                            "solver",
+                            "'multigrid'",
+                            "'direct' or 'auto' for a grid that does not halve",
+                        ))
                     }
                     SolverChoice::Multigrid => true,
                     SolverChoice::Auto => mg_ok && g.len() > crate::spot::AUTO_MULTIGRID_CELLS,
@@ -190,7 +197,8 @@ impl<'a> Transient<'a> {
         let non_finite = || SfrError::Singular("non-finite density after a time step".into());
         let (a, solver) = match &mut self.backend {
             Backend::Adi(adi) => {
-                let bal = if self.steps < ADI_STARTUP_STEPS { adi.lie_step(&mut self.rho) } else { adi.step(&mut self.rho) };
+                let bal =
+                    if self.steps < ADI_STARTUP_STEPS { adi.lie_step(&mut self.rho) } else { adi.step(&mut self.rho) };
                 // the sum of rho is finite iff every value is (and no overflow)
                 if !bal.sum.is_finite() {
                     return Err(non_finite());
@@ -217,7 +225,10 @@ impl<'a> Transient<'a> {
                 let mut r = vec![0.0; n];
                 let mut m = vec![0.0; n];
                 a.apply(&self.rho, &mut m);
-                r.iter_mut().zip(m.iter().zip(&self.rho)).zip(&rhs).for_each(|((ri, (mi, x)), b)| *ri = b - mi - self.mass * x);
+                r.iter_mut()
+                    .zip(m.iter().zip(&self.rho))
+                    .zip(&rhs)
+                    .for_each(|((ri, (mi, x)), b)| *ri = b - mi - self.mass * x);
                 (0, norm(&r) / norm(&rhs).max(f64::MIN_POSITIVE))
             }
             Solver::Multigrid(h) => {
@@ -254,10 +265,24 @@ mod tests {
         run_scheme(solver, TimeScheme::ImplicitEuler, n, dt, steps)
     }
 
-    fn run_scheme(solver: SolverChoice, scheme: TimeScheme, n: usize, dt: f64, steps: usize) -> (Vec<f64>, Vec<f64>, f64) {
+    fn run_scheme(
+        solver: SolverChoice,
+        scheme: TimeScheme,
+        n: usize,
+        dt: f64,
+        steps: usize,
+    ) -> (Vec<f64>, Vec<f64>, f64) {
         let p = SiloParams { width: n as f64 * 0.5, height: n as f64 * 0.5, ..Default::default() };
         let (g, _, d, bcs) = silo_problem(&p).unwrap();
-        let prob = SpotProblem { grid: &g, dx: &d.dx, dy: &d.dy, spot_size: p.spot_size, bcs: &bcs, scheme: p.scheme, mask: None };
+        let prob = SpotProblem {
+            grid: &g,
+            dx: &d.dx,
+            dy: &d.dy,
+            spot_size: p.spot_size,
+            bcs: &bcs,
+            scheme: p.scheme,
+            mask: None,
+        };
         let steady = solve_spot(&prob, SolverChoice::Direct).unwrap().rho;
         let mut tr = Transient::new(prob.clone(), dt, solver, scheme).unwrap();
         let mut worst = 0.0f64;
@@ -311,7 +336,15 @@ mod tests {
     fn adi_is_second_order_in_time_on_the_filling_silo() {
         let p = SiloParams { width: 20.0, height: 20.0, ..Default::default() };
         let (g, _, d, bcs) = silo_problem(&p).unwrap();
-        let prob = SpotProblem { grid: &g, dx: &d.dx, dy: &d.dy, spot_size: p.spot_size, bcs: &bcs, scheme: p.scheme, mask: None };
+        let prob = SpotProblem {
+            grid: &g,
+            dx: &d.dx,
+            dy: &d.dy,
+            spot_size: p.spot_size,
+            bcs: &bcs,
+            scheme: p.scheme,
+            mask: None,
+        };
         let at = |scheme: TimeScheme, dt: f64| -> Vec<f64> {
             let mut tr = Transient::new(prob.clone(), dt, SolverChoice::Direct, scheme).unwrap();
             while tr.time < 4.0 - 1e-9 {
@@ -326,7 +359,11 @@ mod tests {
         let adi: Vec<f64> = dts.iter().map(|dt| err(&at(TimeScheme::PeacemanRachford, *dt))).collect();
         let euler: Vec<f64> = dts.iter().map(|dt| err(&at(TimeScheme::ImplicitEuler, *dt))).collect();
         let order = |e: &[f64]| -> Vec<f64> { e.windows(2).map(|w| (w[0] / w[1]).log2()).collect() };
-        eprintln!("filling silo at t = 4: ADI {adi:?} orders {:?}; implicit Euler {euler:?} orders {:?}", order(&adi), order(&euler));
+        eprintln!(
+            "filling silo at t = 4: ADI {adi:?} orders {:?}; implicit Euler {euler:?} orders {:?}",
+            order(&adi),
+            order(&euler)
+        );
         assert!(order(&adi).iter().all(|o| (1.7..2.4).contains(o)), "{adi:?}");
         assert!(order(&euler).iter().all(|o| (0.8..1.2).contains(o)), "{euler:?}");
         assert!(adi.iter().zip(&euler).all(|(a, e)| *a < 0.2 * e), "{adi:?} {euler:?}");
@@ -336,13 +373,28 @@ mod tests {
     fn auto_takes_adi_while_it_damps_the_stiff_modes() {
         let p = SiloParams { width: 20.0, height: 20.0, ..Default::default() };
         let (g, _, d, bcs) = silo_problem(&p).unwrap();
-        let prob = SpotProblem { grid: &g, dx: &d.dx, dy: &d.dy, spot_size: p.spot_size, bcs: &bcs, scheme: p.scheme, mask: None };
-        let method = |dt: f64| Transient::new(prob.clone(), dt, SolverChoice::Direct, TimeScheme::Auto).unwrap().method();
+        let prob = SpotProblem {
+            grid: &g,
+            dx: &d.dx,
+            dy: &d.dy,
+            spot_size: p.spot_size,
+            bcs: &bcs,
+            scheme: p.scheme,
+            mask: None,
+        };
+        let method =
+            |dt: f64| Transient::new(prob.clone(), dt, SolverChoice::Direct, TimeScheme::Auto).unwrap().method();
         assert_eq!(method(0.5), "adi");
         assert_eq!(method(0.7), "adi");
         assert_eq!(method(0.75), "direct");
         assert_eq!(method(2.0), "direct");
         let r = |dt: f64| Adi::new(&prob, prob.stencil().unwrap(), dt).unwrap().stiff_amplification();
-        assert!((r(0.5) - 0.929).abs() < 1e-3 && (r(1.0) - 0.964).abs() < 1e-3 && (r(2.0) - 0.982).abs() < 1e-3, "{} {} {}", r(0.5), r(1.0), r(2.0));
+        assert!(
+            (r(0.5) - 0.929).abs() < 1e-3 && (r(1.0) - 0.964).abs() < 1e-3 && (r(2.0) - 0.982).abs() < 1e-3,
+            "{} {} {}",
+            r(0.5),
+            r(1.0),
+            r(2.0)
+        );
     }
 }
