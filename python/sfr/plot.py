@@ -39,6 +39,8 @@ def silo_figure(res: "SiloResult", path: str | None = None, heights: Sequence[fl
     s = res.silo
     if heights is None:
         heights = [z for z in (5.0, 10.0, 20.0, 40.0) if z < s.height - 2 * s.spot_size]
+    if not heights:  # a silo lower than 5 d + 2 L_s: one profile at mid-height
+        heights = [0.5 * s.height]
     fig, (ax0, ax1) = plt.subplots(1, 2, figsize=(10.0, 4.6), gridspec_kw={"width_ratios": [1.0, 1.15]})
     ux, uy = res.u
     speed = np.hypot(ux, uy)
