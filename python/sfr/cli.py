@@ -27,15 +27,23 @@ A config file for ``sfr run``::
 Unknown keys anywhere are an error that names them. Command-line ``--json``/``--save``
 override the file's ``[output]``. Progress is shown on stderr for long solves and sweeps
 when stderr is a terminal and ``CI`` is unset (``--no-progress`` to hide it).
-Exit status: 0 success, 2 invalid input (the message names the parameter), 3 a solver
-failure (``sfr.SolverError``: e.g. crossing characteristics; the message says where).
+Exit status: 0 success; 2 invalid input, one line on stderr starting ``sfr: error:`` (or
+``sfr PRESET: error:`` for a bad option) naming the parameter or path and what is allowed:
+bad values, output paths that cannot be written (checked before the solve), non-boolean
+``json``, a missing optional package (``pip install "sfr[io]"``), a problem too large for
+the memory; 3 a solver failure (``sfr.SolverError``: e.g. crossing characteristics; the
+message says where); 130 interrupted (Ctrl-C: one line ``sfr: interrupted``); 141 the
+reader of stdout went away (``sfr ... | head``: nothing more is printed). Anything else
+(a traceback) is a bug.
 """
 
 from __future__ import annotations
 
 import argparse
 import contextlib
+import importlib
 import json
+import os
 import sys
 import threading
 from pathlib import Path
@@ -48,6 +56,17 @@ from .silo import Silo
 __all__ = ["main"]
 
 _FIGURE_DEFAULT = {"silo": "silo.png"}
+_VTK_SUFFIXES = (".vtu", ".vtk")
+# optional packages (the ``io`` extra) and what needs them
+_OPTIONAL = {"netCDF4": "save", "meshio": "vtk"}
+_IO_HINT = 'pip install "sfr[io]"'
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with its error on one line (``sfr silo: error: ...``), exit status 2."""
+
+    def error(self, message: str) -> Any:
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
 def _help(p: _presets.Param) -> str:
@@ -80,7 +99,7 @@ def _add_output_options(sp: argparse.ArgumentParser, figure: str | None) -> None
 
 
 def _parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="sfr", description="Stochastic Flow Rule predictions of slow dense granular flows.")
+    ap = _Parser(prog="sfr", description="Stochastic Flow Rule predictions of slow dense granular flows.")
     sub = ap.add_subparsers(dest="preset", required=True, metavar="COMMAND")
     docs = {
         "silo": "wide flat-bottom silo with smooth walls (paper IV.A)",
@@ -174,17 +193,71 @@ def _sweep_summary(ds: Any) -> dict[str, Any]:
     return out
 
 
+def _wants_figure(out: dict[str, Any]) -> bool:
+    fig = out.get("figure")
+    return fig is not None and str(fig).lower() != "none"
+
+
+def _figure_suffixes() -> tuple[str, ...]:
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    return tuple("." + k for k in sorted(FigureCanvasBase.get_supported_filetypes()))
+
+
+def _check_path(label: str, path: Any, suffixes: tuple[str, ...] | None = None) -> None:
+    """An output path that can be written: a non-empty string, not a directory, in an
+    existing writable directory, with one of ``suffixes`` (if given)."""
+    if not isinstance(path, str):
+        raise ValueError(f"invalid {label} = {path!r}: allowed a file path (a string)")
+    if not path:
+        raise ValueError(f"invalid {label} = '': allowed a non-empty file path")
+    p = Path(path)
+    if p.is_dir():
+        raise ValueError(f"invalid {label} = {path!r}: is a directory; allowed a file path")
+    parent = p.parent
+    if not parent.exists():
+        raise ValueError(f"invalid {label} = {path!r}: no such directory {str(parent)!r}")
+    if not parent.is_dir():
+        raise ValueError(f"invalid {label} = {path!r}: {str(parent)!r} is not a directory")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise ValueError(f"invalid {label} = {path!r}: the directory {str(parent)!r} is not writable")
+    if suffixes is not None and p.suffix and p.suffix.lower() not in suffixes:
+        raise ValueError(f"invalid {label} = {path!r}: unknown file type {p.suffix!r}; allowed {', '.join(suffixes)}")
+    if suffixes is not None and not p.suffix and suffixes == _VTK_SUFFIXES:
+        raise ValueError(f"invalid {label} = {path!r}: no file type; allowed a name ending in {', '.join(suffixes)}")
+
+
+def _require(package: str, label: str) -> None:
+    try:
+        importlib.import_module(package)
+    except ImportError:
+        raise ValueError(f"{label} needs the optional package {package}: {_IO_HINT}") from None
+
+
+def _check_outputs(out: dict[str, Any], labels: dict[str, str]) -> None:
+    """Every requested output can be written (before any solve: an unwritable path
+    must not cost the result)."""
+    if _wants_figure(out):
+        _check_path(labels["figure"], out["figure"], _figure_suffixes())
+    if "save" in out:
+        _check_path(labels["save"], out["save"])
+        _require("netCDF4", labels["save"])
+    if "vtk" in out:
+        _check_path(labels["vtk"], out["vtk"], _VTK_SUFFIXES)
+        _require("meshio", labels["vtk"])
+
+
 def _write_outputs(res: Any, ds: Any, out: dict[str, Any], summary: dict[str, Any]) -> None:
     from . import io
 
-    fig = out.get("figure")
-    if fig and str(fig).lower() != "none" and res is not None:
-        res.plot(str(fig))  # Silo results, 1D results and a preset's Flow all plot
-        summary["figure"] = str(fig)
-    if out.get("save"):
+    if _wants_figure(out) and res is not None:
+        fig = str(out["figure"])
+        res.plot(fig)  # Silo results, 1D results and a preset's Flow all plot
+        summary["figure"] = fig
+    if out.get("save") is not None:
         io.save_netcdf(ds, out["save"])
         summary["saved"] = str(out["save"])
-    if out.get("vtk"):
+    if out.get("vtk") is not None:
         io.to_vtk(ds, out["vtk"])
         summary["vtk"] = str(out["vtk"])
 
@@ -236,6 +309,12 @@ def load_config(path: str | Path) -> dict[str, Any]:
         cfg = tomllib.loads(p.read_text())
     except FileNotFoundError:
         raise ValueError(f"invalid config = {str(p)!r}: no such file") from None
+    except IsADirectoryError:
+        raise ValueError(f"invalid config = {str(p)!r}: is a directory; allowed a TOML file") from None
+    except OSError as e:
+        raise ValueError(f"invalid config = {str(p)!r}: {e.strerror or e}") from None
+    except UnicodeDecodeError:
+        raise ValueError(f"invalid config = {str(p)!r}: not a text (UTF-8) file; allowed a TOML file") from None
     except tomllib.TOMLDecodeError as e:
         raise ValueError(f"invalid config {str(p)!r}: {e}") from None
     unknown = sorted(set(cfg) - _CONFIG_KEYS)
@@ -259,11 +338,37 @@ def load_config(path: str | Path) -> dict[str, Any]:
     bad = sorted(set(out) - _OUTPUT_KEYS)
     if bad:
         raise ValueError(f"unknown key(s) in [output] of {p.name}: {', '.join(bad)}; allowed {', '.join(sorted(_OUTPUT_KEYS))}")
+    for key in ("save", "vtk", "figure"):
+        if key in out and not isinstance(out[key], str):
+            raise ValueError(f"invalid [output] {key} = {out[key]!r} in {p.name}: allowed a file path (a string)")
+    if "json" in out and not isinstance(out["json"], bool):
+        raise ValueError(f"invalid [output] json = {out['json']!r} in {p.name}: allowed true or false")
     _presets.make(name, params)  # validates the values too
     return {"preset": name, "parameters": params, "sweep": sweep, "output": out}
 
 
+def _one_line(e: BaseException, default: str) -> str:
+    text = " ".join(str(e).split()) or default
+    return text
+
+
 def main(argv: Sequence[str] | None = None) -> int:
+    """Runs the command line (``argv`` without the program name); returns the exit status."""
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:
+        print("sfr: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        # the reader of stdout went away (sfr ... | head): stop quietly, and point stdout
+        # at /dev/null so that the interpreter's final flush does not complain either
+        with contextlib.suppress(Exception):
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+        return 141
+
+
+def _main(argv: Sequence[str] | None) -> int:
     args = _parser().parse_args(argv)
     from .sweep import progress_enabled
 
@@ -276,37 +381,56 @@ def main(argv: Sequence[str] | None = None) -> int:
                 files = write_figures(args.outdir)
             for k, v in files.items():
                 print(f"{k}: {v}")
+            sys.stdout.flush()
             return 0
         out = {k: getattr(args, k) for k in ("figure", "save", "vtk", "json") if getattr(args, k, None) is not None}
+        labels = {k: f"--{k}" for k in out}
         if args.preset == "run":
             cfg = load_config(args.config)
+            labels = dict({k: f"[output] {k} of {Path(args.config).name}" for k in cfg["output"]}, **labels)
             out = dict(cfg["output"], **out)
             name, params = cfg["preset"], cfg["parameters"]
             if cfg["sweep"]:
                 from .sweep import sweep
 
+                if _wants_figure(out):
+                    raise ValueError("[output] figure is not available for a sweep")
+                _check_outputs(out, labels)
                 ds = sweep(name, cfg["sweep"], fixed=params, progress=progress)
                 summary = _sweep_summary(ds)
-                if out.get("figure") and str(out["figure"]).lower() != "none":
-                    raise ValueError("[output] figure is not available for a sweep")
                 _write_outputs(None, ds, out, summary)
             else:
+                _check_outputs(out, labels)
                 summary = _run_preset(name, params, out, progress)
         else:
             name = args.preset
             params = {p.name: getattr(args, p.name) for p in _presets.parameters(name)}
+            _check_outputs(out, labels)
             summary = _run_preset(name, params, out, progress)
-    except (ValueError, TypeError) as e:
-        print(f"sfr: error: {e}", file=sys.stderr)
+    except (ValueError, TypeError) as e:  # MemoryLimitError (a ValueError) too
+        print(f"sfr: error: {_one_line(e, type(e).__name__)}", file=sys.stderr)
         return 2
-    except OSError as e:
-        print(f"sfr: error: {e}", file=sys.stderr)
+    except MemoryError as e:  # an allocation the memory estimate did not foresee
+        print(f"sfr: error: out of memory: {_one_line(e, 'the problem is too large for this machine')}",
+              file=sys.stderr)
+        return 2
+    except ModuleNotFoundError as e:
+        if e.name not in _OPTIONAL:
+            raise
+        print(f"sfr: error: {_OPTIONAL[e.name]} needs the optional package {e.name}: {_IO_HINT}", file=sys.stderr)
+        return 2
+    except BrokenPipeError:
+        raise
+    except OSError as e:  # the system refused a write the checks could not foresee (disk full, ...)
+        where = f"cannot write {e.filename!r}: " if e.filename else ""
+        print(f"sfr: error: {where}{_one_line(e, type(e).__name__) if not e.strerror else e.strerror}", file=sys.stderr)
         return 2
     except SolverError as e:
         hint = " (for rough walls and hoppers try --stress march)" if "interior node" in str(e) or "cross" in str(e) else ""
-        print(f"sfr: solver failed: {e}{hint}", file=sys.stderr)
+        print(f"sfr: solver failed: {_one_line(e, 'SolverError')}{hint}", file=sys.stderr)
         return 3
     _print(summary, bool(out.get("json")))
+    sys.stdout.flush()  # a closed pipe shows here, inside main, not at the interpreter's exit
     return 0
 
 
