@@ -25,6 +25,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
+import sys
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any, Callable
 
@@ -591,3 +592,314 @@ def test_marching(phi: Any, phi_w: Any, a: Any, b: Any, nx: Any, limiter: Any, b
     check(marching.jump_partner, phi, 1.0, _flt(a), _flt(b))
     check(marching.shock_states, phi, 1.0, _flt(a), _flt(b))
     check(marching.radial_hopper, phi, phi_w, a, np.array([0.0, 0.5]), np.array([5.0, 5.0]), branch=branch)
+
+
+# ------------------------------------------- Domain builder: argument shapes (issue 15)
+# Each surface collects its cases and the ones outside the contract (a return with a
+# non-finite number, or an exception other than ValueError/TypeError/SolverError), and
+# fails with the count and the first few: the count is the table of the issue's note.
+SHAPE_SETTINGS = settings(SETTINGS, max_examples=_N or 120)
+
+
+def _contract(fn: Callable[..., Any], *args: Any, **kwargs: Any) -> str | None:
+    """``None`` when ``fn`` returns finite numbers or raises an allowed exception with a
+    message; else what went wrong."""
+    try:
+        out = fn(*args, **kwargs)
+    except ALLOWED as e:
+        return None if str(e) else f"{type(e).__name__} without a message"
+    except BaseException as e:  # noqa: BLE001 - the point of the test
+        if isinstance(e, (KeyboardInterrupt, SystemExit)) or type(e).__module__.startswith(("_pytest", "hypothesis")):
+            raise
+        return f"{type(e).__module__}.{type(e).__name__}: {str(e)[:120]}"
+    try:
+        _finite(out)
+    except AssertionError as e:
+        return str(e)
+    return None
+
+
+class _Surface:
+    """Counts the cases of one fuzzed surface and the contract violations."""
+
+    def __init__(self, name: str) -> None:
+        self.name, self.cases, self.bad = name, 0, []  # type: ignore[var-annotated]
+
+    def __call__(self, fn: Callable[..., Any], *args: Any, **kwargs: Any) -> None:
+        self.cases += 1
+        err = _contract(fn, *args, **kwargs)
+        if err is not None:
+            self.bad.append(f"{getattr(fn, '__qualname__', fn)}(args={_short(args)}, kwargs={_short(kwargs)}): {err}")
+
+    def report(self) -> None:
+        assert not self.bad, f"{len(self.bad)} of {self.cases} cases outside the contract:\n" + "\n".join(self.bad[:8])
+
+
+def _short(v: Any) -> str:
+    if isinstance(v, np.ndarray):
+        return f"array(shape={v.shape}, dtype={v.dtype})"
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{k}={_short(x)}" for k, x in v.items()) + "}"
+    if isinstance(v, (list, tuple)):
+        inner = ", ".join(_short(x) for x in v[:4]) + (", ..." if len(v) > 4 else "")
+        return f"[{inner}]" if isinstance(v, list) else f"({inner})"
+    return repr(v)[:40]
+
+
+_any_number = st.one_of(st.floats(-3, 3), st.sampled_from(NASTY_FLOATS), st.integers(-3, 3))
+
+
+@st.composite
+def shapes(draw: Any, good: tuple[int, ...], fill: st.SearchStrategy[Any] = _any_number) -> Any:
+    """A value of the right shape ``good`` or of a wrong one: lists, tuples, arrays of
+    other lengths and ranks, ragged nesting, ``None``, scalars, strings, dicts."""
+    kind = draw(st.sampled_from(["good", "good_list", "wrong_len", "wrong_rank", "ragged", "scalar", "other"]))
+    if kind == "good":
+        n = int(np.prod(good))
+        return np.array(draw(st.lists(fill, min_size=n, max_size=n)), dtype=object).reshape(good).astype(
+            draw(st.sampled_from([float, object])))
+    if kind == "good_list":
+        n = int(np.prod(good))
+        vals = draw(st.lists(fill, min_size=n, max_size=n))
+        a = np.array(vals, dtype=object).reshape(good).tolist()
+        return tuple(a) if draw(st.booleans()) and len(good) == 1 else a
+    if kind == "wrong_len":
+        shape = tuple(max(0, s + draw(st.sampled_from([-2, -1, 1, 3]))) for s in good)
+        n = int(np.prod(shape))
+        vals = draw(st.lists(fill, min_size=n, max_size=n))
+        a = np.array(vals, dtype=object).reshape(shape)
+        return draw(st.sampled_from([a.astype(float) if n else np.zeros(shape), a.tolist(), tuple(a.tolist())]))
+    if kind == "wrong_rank":
+        shape = draw(st.sampled_from([(), good + (1,), (1,) + good, good[::-1] if len(good) > 1 else (1, good[0]),
+                                      (2,) + good]))
+        return np.full(shape, draw(st.floats(-2, 2)))
+    if kind == "ragged":
+        return draw(st.sampled_from([[[1.0], [1.0, 2.0]], [1.0, [2.0]], [[1.0, 2.0]], [(1.0, 2.0), (3.0,)],
+                                     [None, None], [[], []], [np.zeros(2), 1.0]]))
+    if kind == "scalar":
+        return draw(st.one_of(_any_number, st.sampled_from([None, True, 1 + 2j])))
+    return draw(st.sampled_from(["ab", "", b"xy", {0: 1.0, 1: 2.0}, {"x": 1.0, "y": 2.0}, {1.0, 2.0}, object(),
+                                 range(2), iter([1.0, 2.0]), np.float64(1.0)]))
+
+
+def _small_domain() -> "sfr.Domain":
+    d = sfr.Domain(12, 10, 0.5)
+    d.add("src", sfr.Source()).add("top", sfr.FreeSurface())
+    d.set_edge("bottom", "src", where=np.abs(np.arange(12) - 5.5) < 3).set_edge("top", "top")
+    return d
+
+
+_P = np.broadcast_to(np.linspace(6.0, 1.0, 10)[:, None], (10, 12)).copy()
+_PSI = np.full((10, 12), np.pi / 2)
+
+
+@SHAPE_SETTINGS
+@given(origin=shapes((2,)), cell=st.one_of(shapes((1,)), _any_number))
+def _domain_origin_cell(origin: Any, cell: Any) -> None:
+    s = _SURF["Domain(origin=, cell=)"]
+    s(sfr.Domain, 12, 10, 0.5, origin=origin)
+    s(sfr.Domain, 12, 10, cell)
+
+
+@SHAPE_SETTINGS
+@given(velocity=shapes((2,)), centre=st.one_of(st.none(), shapes((2,))), omega=_any_number)
+def _wall_shapes(velocity: Any, centre: Any, omega: Any) -> None:
+    s = _SURF["Wall(velocity=, centre=)"]
+    for w in ({"velocity": velocity}, {"omega": omega, "centre": centre}):
+        s(lambda **k: sfr.Domain(4, 4, 0.5).add("w", sfr.Wall(**k)), **w)
+
+
+@st.composite
+def stress_args(draw: Any) -> Any:
+    """The stress argument of ``flow``: pairs as tuples, lists or arrays, of good or bad
+    arrays, triples, singles, ``None``, objects with only some of the attributes."""
+    p = draw(st.one_of(st.just(_P), shapes((10, 12), st.floats(0, 5))))
+    psi = draw(st.one_of(st.just(_PSI), shapes((10, 12), st.floats(0, 3))))
+    kind = draw(st.sampled_from(["tuple", "list", "array", "triple", "single", "none", "object", "partial", "nested",
+                                 "dict", "string"]))
+    if kind == "tuple":
+        return (p, psi)
+    if kind == "list":
+        return [p, psi]
+    if kind == "array":
+        return np.stack([_P, _PSI]) if draw(st.booleans()) else np.stack([_P, _PSI, _PSI])
+    if kind == "triple":
+        return draw(st.sampled_from([(p, psi, psi), [p, psi, None]]))
+    if kind == "single":
+        return draw(st.sampled_from([(p,), [psi], (), []]))
+    if kind == "none":
+        return None
+    if kind == "object":
+        mask = draw(st.one_of(st.none(), shapes((10, 12), st.booleans())))
+        return type("G", (), {"p": p, "psi": psi, "mask": mask})()
+    if kind == "partial":
+        return type("G", (), {"p": p})()
+    if kind == "nested":
+        return ((p, psi),)
+    if kind == "dict":
+        return {"p": p, "psi": psi}
+    return "p, psi"
+
+
+@SHAPE_SETTINGS
+@given(stress=stress_args(), body=st.one_of(st.just((0.0, -1.0)), shapes((2,))))
+def _flow_shapes(stress: Any, body: Any) -> None:
+    d = _small_domain()
+    _SURF["Domain.flow(stress)"](d.flow, stress, phi=30, spot_size=3)
+    _SURF["Domain.flow(body=) / transient(body=)"](d.flow, (_P, _PSI), phi=30, spot_size=3, body=body)
+    _SURF["Domain.flow(body=) / transient(body=)"](d.transient, (_P, _PSI), phi=30, spot_size=3, dt=0.5, steps=2,
+                                                   body=body)
+
+
+@SHAPE_SETTINGS
+@given(side=st.sampled_from(["left", "right", "bottom", "top"]), edge=shapes((12,), st.booleans()),
+       edge_v=shapes((10,), st.booleans()), cells=shapes((10, 12), st.booleans()),
+       shocks=st.one_of(st.none(), shapes((10, 12), st.booleans())))
+def _where_shapes(side: str, edge: Any, edge_v: Any, cells: Any, shocks: Any) -> None:
+    d = _small_domain()
+    s = _SURF["set_edge/set_solid/set_material(where=), flow(shocks=)"]
+    s(d.set_edge, side, "top", where=edge if side in ("bottom", "top") else edge_v)
+    s(d.set_solid, "wall", cells)
+    s(d.set_material, cells)
+    s(_small_domain().flow, (_P, _PSI), phi=30, spot_size=3, shocks=shocks)
+
+
+_SURF: dict[str, _Surface] = {}
+SHAPE_TESTS = {
+    "Domain(origin=, cell=)": _domain_origin_cell,
+    "Wall(velocity=, centre=)": _wall_shapes,
+    "Domain.flow(stress)": _flow_shapes,
+    "set_edge/set_solid/set_material(where=), flow(shocks=)": _where_shapes,
+}
+
+
+@pytest.mark.parametrize("surface", list(SHAPE_TESTS))
+def test_domain_argument_shapes(surface: str) -> None:
+    names = [surface] + (["Domain.flow(body=) / transient(body=)"] if surface == "Domain.flow(stress)" else [])
+    for n in names:
+        _SURF[n] = _Surface(n)
+    SHAPE_TESTS[surface]()
+    for n in names:
+        print(f"{n}: {_SURF[n].cases} cases, {len(_SURF[n].bad)} outside the contract")
+    for n in names:
+        _SURF[n].report()
+
+
+# ------------------------------------------------------- the CLI's user errors (issue 15)
+# Each case: argv (``{tmp}`` is a fresh directory; ``{cfg}`` a config file holding the
+# case's text). Contract: exit status 2, exactly one line on stderr naming the problem
+# (``sfr: error: ...`` or argparse's ``sfr PRESET: error: ...``), no traceback, and no
+# output file left half-written.
+_FAST = ["planar-shear", "--gap", "4", "--cell", "0.5"]  # a solve of a few ms
+CLI_CASES: dict[str, tuple[list[str], str | None]] = {
+    # option values
+    "phi out of range": (["couette", "--phi", "95"], None),
+    "phi nan": (["heap", "--phi", "nan"], None),
+    "phi inf": (["silo", "--phi", "inf", "--figure", "none"], None),
+    "width 1e400 (inf)": (["silo", "--width", "1e400", "--figure", "none"], None),
+    "cell 0": (["heap", "--cell", "0"], None),
+    "cell negative": (["plate-drag", "--cell", "-1"], None),
+    "spot size not a number": (["couette", "--spot-size", "three"], None),
+    "kernel not a choice": (["couette", "--kernel", "box"], None),
+    "nodes not an integer": (["rough-silo", "--nodes", "2.5"], None),
+    "phi_w above phi": (["rough-silo", "--phi-w", "40"], None),
+    "orifice wider than the silo": (["rough-silo", "--orifice", "50"], None),
+    "theta_w 85": (["hopper", "--theta-w", "85"], None),
+    "unknown option": (["heap", "--depht", "3"], None),
+    "unknown command": (["silos"], None),
+    "no command": ([], None),
+    "missing option value": (["heap", "--depth"], None),
+    # memory: numpy's MemoryError (or the memory guard's MemoryLimitError) -> exit 2
+    "rough silo 1e5 x 1e5": (["rough-silo", "--width", "100000", "--height", "100000"], None),
+    "hopper height 1e5": (["hopper", "--height", "100000"], None),
+    # output paths (checked before the solve)
+    "vtk unknown extension": ([*_FAST, "--vtk", "{tmp}/out.foo"], None),
+    "vtk no extension": ([*_FAST, "--vtk", "{tmp}/out"], None),
+    "vtk a directory": ([*_FAST, "--vtk", "{tmp}"], None),
+    "vtk empty": ([*_FAST, "--vtk", ""], None),
+    "save a directory": ([*_FAST, "--save", "{tmp}"], None),
+    "save in no such directory": ([*_FAST, "--save", "/nonexistent/x.nc"], None),
+    "save empty": ([*_FAST, "--save", ""], None),
+    "save under a file": ([*_FAST, "--save", "{tmp}/f.txt/x.nc"], None),
+    "figure in no such directory": ([*_FAST, "--figure", "/nonexistent/x.png"], None),
+    "figure unknown format": ([*_FAST, "--figure", "{tmp}/x.foo"], None),
+    "figure a directory": ([*_FAST, "--figure", "{tmp}"], None),
+    "figures outdir is a file": (["figures", "{tmp}/f.txt", "--no-progress"], None),
+    # config files
+    "config missing": (["run", "{tmp}/nope.toml"], None),
+    "config a directory": (["run", "{tmp}"], None),
+    "config empty path": (["run", ""], None),
+    "config not TOML": (["run", "{cfg}"], "preset = couette\n"),
+    "config binary": (["run", "{cfg}"], "\udcff\udcfe"),
+    "config without preset": (["run", "{cfg}"], "[parameters]\nphi = 30\n"),
+    "config unknown preset": (["run", "{cfg}"], 'preset = "silos"\n'),
+    "config preset not a string": (["run", "{cfg}"], "preset = 3\n"),
+    "config unknown key": (["run", "{cfg}"], 'preset = "heap"\ncolour = 1\n'),
+    "config unknown parameter": (["run", "{cfg}"], 'preset = "heap"\n[parameters]\nphy = 30\n'),
+    "config parameter a string": (["run", "{cfg}"], 'preset = "heap"\n[parameters]\nphi = "30"\n'),
+    "config parameter out of range": (["run", "{cfg}"], 'preset = "heap"\n[parameters]\nphi = 95\n'),
+    "config parameters not a table": (["run", "{cfg}"], 'preset = "heap"\nparameters = 3\n'),
+    "config json a string": (["run", "{cfg}"], 'preset = "planar-shear"\n[output]\njson = "no"\n'),
+    "config json an integer": (["run", "{cfg}"], 'preset = "planar-shear"\n[output]\njson = 0\n'),
+    "config save a number": (["run", "{cfg}"], 'preset = "planar-shear"\n[output]\nsave = 3\n'),
+    "config save empty": (["run", "{cfg}"], 'preset = "planar-shear"\n[output]\nsave = ""\n'),
+    "config save a directory": (["run", "{cfg}"], 'preset = "planar-shear"\n[output]\nsave = "{tmp}"\n'),
+    "config vtk unknown extension": (["run", "{cfg}"], 'preset = "planar-shear"\n[output]\nvtk = "{tmp}/x.foo"\n'),
+    "config unknown output key": (["run", "{cfg}"], 'preset = "planar-shear"\n[output]\npng = "x.png"\n'),
+    "config sweep figure": (["run", "{cfg}"],
+                            'preset = "planar-shear"\n[sweep]\nphi = [20, 30]\n[output]\nfigure = "{tmp}/x.png"\n'),
+    "config sweep not a list": (["run", "{cfg}"], 'preset = "planar-shear"\n[sweep]\nphi = "x"\n'),
+    "config sweep of the grid": (["run", "{cfg}"], 'preset = "planar-shear"\n[sweep]\ncell = [0.5, 0.25]\n'),
+}
+
+
+def _run_cli(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int | None, str, str | None]:
+    """``(exit status, stderr, exception)`` of ``sfr argv`` in-process."""
+    from sfr.cli import main
+
+    try:
+        rc: int | None = main(argv)
+        exc = None
+    except SystemExit as e:
+        rc, exc = (e.code if isinstance(e.code, int) else 1), None
+    except Exception as e:  # noqa: BLE001 - a traceback is what the test looks for
+        rc, exc = None, f"{type(e).__module__}.{type(e).__name__}: {str(e)[:160]}"
+    return rc, capsys.readouterr().err, exc
+
+
+@pytest.mark.parametrize("case", list(CLI_CASES))
+def test_cli_user_errors(case: str, tmp_path: Any, capsys: pytest.CaptureFixture[str],
+                         monkeypatch: pytest.MonkeyPatch) -> None:
+    argv, text = CLI_CASES[case]
+    monkeypatch.chdir(tmp_path)  # default figures (silo.png) land here
+    (tmp_path / "f.txt").write_text("a file")
+    cfg = tmp_path / "case.toml"
+    if text is not None:
+        text = text.replace("{tmp}", str(tmp_path))
+        cfg.write_bytes(text.encode("utf-8", "surrogateescape"))
+    argv = [a.replace("{tmp}", str(tmp_path)).replace("{cfg}", str(cfg)) for a in argv]
+    before = set(os.listdir(tmp_path))
+    rc, err, exc = _run_cli(argv + (["--no-progress"] if argv and argv[0] not in ("figures",) and argv[0] in
+                                    _CLI_COMMANDS else []), capsys)
+    assert exc is None, f"sfr {' '.join(argv)} raised {exc}"
+    lines = err.strip().splitlines()
+    assert rc == 2, f"sfr {' '.join(argv)}: exit {rc}, stderr {err!r}"
+    assert "Traceback" not in err
+    assert len(lines) == 1, f"sfr {' '.join(argv)}: stderr of {len(lines)} lines: {err!r}"
+    assert lines[0].startswith("sfr") and ": error: " in lines[0], lines[0]
+    assert set(os.listdir(tmp_path)) == before, "an output file was written despite the error"
+
+
+_CLI_COMMANDS = ("silo", "couette", "plate-drag", "heap", "inclined-plane", "planar-shear", "rough-silo", "hopper", "run")
+
+
+@pytest.mark.parametrize("package", ["netCDF4", "meshio"])
+def test_cli_missing_optional_package(package: str, tmp_path: Any, capsys: pytest.CaptureFixture[str],
+                                      monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setitem(sys.modules, package, None)  # import raises ModuleNotFoundError
+    opt = {"netCDF4": ["--save", str(tmp_path / "x.nc")], "meshio": ["--vtk", str(tmp_path / "x.vtu")]}[package]
+    rc, err, exc = _run_cli([*_FAST, *opt, "--no-progress"], capsys)
+    assert exc is None and rc == 2, (rc, exc, err)
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("sfr: error:") and package in lines[0], err
+    assert 'pip install "sfr[io]"' in lines[0]

@@ -63,14 +63,14 @@ class Wall:
     centre: tuple[float, float] | None = None
 
     def _spec(self) -> tuple[str, list[float]]:
-        vx, vy = (finite("wall velocity", v) for v in self.velocity)
+        vx, vy = _pair("wall velocity", self.velocity, "a pair (vx, vy) of finite numbers")
         om = finite("omega", self.omega)
         if self.centre is not None or om != 0.0:
             if self.centre is None:
                 raise ValueError("invalid centre = None for a rotating wall: allowed a point (x, y) in d")
             if (vx, vy) != (0.0, 0.0):
                 raise ValueError("a wall either translates (velocity) or rotates (omega, centre), not both")
-            cx, cy = (finite("centre", c) for c in self.centre)
+            cx, cy = _pair("centre", self.centre)
             return "rotating_wall", [om, cx, cy]
         if (vx, vy) != (0.0, 0.0):
             return "translating_wall", [vx, vy]
@@ -112,13 +112,34 @@ class Outflow:
 BoundaryKind = Union[Wall, Source, FreeSurface, Outflow]
 
 
+def _pair(name: str, value: Any, what: str = "a pair (x, y) of finite numbers") -> tuple[float, float]:
+    """Two finite numbers from a tuple, list or 1D array of length 2: ``TypeError`` for
+    another type, ``ValueError`` (naming ``name``) for another length or a non-finite
+    entry."""
+    if isinstance(value, np.ndarray):
+        if value.shape != (2,):
+            raise ValueError(f"invalid {name}: an array of shape {value.shape}: allowed {what}")
+    elif not isinstance(value, (tuple, list)):
+        raise TypeError(f"{name} must be {what}, got {type(value).__name__}")
+    elif len(value) != 2:
+        raise ValueError(f"invalid {name}: a {type(value).__name__} of length {len(value)}: allowed {what}")
+    return finite(name, value[0]), finite(name, value[1])
+
+
+_STRESS_FORMS = "a GriddedStress or MarchedStress (p, psi, mask), or a pair (p, psi) of (ny, nx) arrays"
+
+
 def _stress_arrays(stress: Any, shape: tuple[int, int], material: NDArray[np.bool_]) -> tuple[FArray, FArray]:
     """``(p, psi)`` from a ``GriddedStress``-like object (``p``, ``psi``, optional
     ``mask``) or a pair of arrays; every material cell must be covered."""
-    if isinstance(stress, tuple) and len(stress) == 2:
+    if isinstance(stress, (tuple, list)):
+        if len(stress) != 2:
+            raise ValueError(f"invalid stress: a {type(stress).__name__} of length {len(stress)}: allowed {_STRESS_FORMS}")
         p, psi, cover = stress[0], stress[1], None
-    else:
+    elif hasattr(stress, "p") and hasattr(stress, "psi"):
         p, psi, cover = stress.p, stress.psi, getattr(stress, "mask", None)
+    else:
+        raise TypeError(f"stress must be {_STRESS_FORMS}, got {type(stress).__name__}")
     p = real_array("p", p)
     psi = real_array("psi", psi)
     for name, a in (("p", p), ("psi", psi)):
@@ -155,7 +176,7 @@ class Domain:
                 raise ValueError(f"invalid {name} = {n!r}: allowed an integer >= 2")
         self.nx, self.ny = int(nx), int(ny)
         self.cell = positive("cell", cell)
-        self.origin = (finite("origin", origin[0]), finite("origin", origin[1]))
+        self.origin = _pair("origin", origin)
         self._names: list[str] = []
         self._kinds: list[BoundaryKind] = []
         self.region = np.zeros((self.ny, self.nx), dtype=np.int64)
@@ -275,7 +296,7 @@ class Domain:
         shocks = self._shocks(shocks, stress)
         raw = _core.flow_solve(
             **self._args(), p=p, psi=psi, phi=phi, spot_size=spot_size,
-            body=(finite("body", body[0]), finite("body", body[1])),
+            body=_pair("body", body, "a force (fx, fy) of finite numbers"),
             kernel=kernel, scheme=scheme, solver=solver, gradient=gradient, shocks=shocks,
         )
         return Flow(domain=self, p=p, psi=psi, phi=phi, spot_size=spot_size, kernel=kernel, raw=raw)
@@ -337,7 +358,7 @@ class Domain:
         try:
             raw = _core.flow_transient(
                 **self._args(), p=p, psi=psi, phi=phi, spot_size=spot_size, dt=dt, steps=int(steps), every=int(every),
-                body=(finite("body", body[0]), finite("body", body[1])),
+                body=_pair("body", body, "a force (fx, fy) of finite numbers"),
                 scheme=scheme, solver=solver, gradient=gradient, progress=cb, shocks=shocks,
                 time_scheme=time_scheme,
             )
