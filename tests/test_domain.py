@@ -305,3 +305,59 @@ def test_transient_on_a_marched_stress_uses_its_shock_cells():
     steady = d.flow(m, phi=30, spot_size=3)
     tr = d.transient(m, phi=30, spot_size=3, dt=2.0, steps=60, every=60)
     assert np.abs(tr.snapshots[-1] * steady.scale - steady.rho).max() < 1e-5 * steady.rho.max()
+
+
+def test_argument_shapes_are_value_or_type_errors():
+    """Issue 15 item 7: wrong shapes of the stress pair, body and origin are the documented
+    errors naming the argument, not AttributeError/IndexError; a list pair works like a tuple."""
+    d = silo_domain(20, 16, 4, 0.5)
+    p, psi = active(d, 16)
+    ref = d.flow((p, psi), phi=30, spot_size=3)
+    np.testing.assert_array_equal(d.flow([p, psi], phi=30, spot_size=3).u_y, ref.u_y)
+    with pytest.raises(ValueError, match=r"invalid stress: a tuple of length 3: allowed .*pair \(p, psi\)"):
+        d.flow((p, psi, psi), phi=30, spot_size=3)
+    with pytest.raises(ValueError, match="invalid stress: a list of length 1"):
+        d.flow([p], phi=30, spot_size=3)
+    with pytest.raises(TypeError, match="stress must be a GriddedStress .* got NoneType"):
+        d.flow(None, phi=30, spot_size=3)
+    with pytest.raises(ValueError, match=r"invalid body: a tuple of length 1: allowed a force \(fx, fy\)"):
+        d.flow((p, psi), phi=30, spot_size=3, body=(1.0,))
+    with pytest.raises(ValueError, match=r"invalid body: an array of shape \(3,\)"):
+        d.transient((p, psi), phi=30, spot_size=3, dt=0.5, steps=1, body=np.zeros(3))
+    with pytest.raises(TypeError, match="body must be"):
+        d.flow((p, psi), phi=30, spot_size=3, body=None)
+    np.testing.assert_array_equal(d.flow((p, psi), phi=30, spot_size=3, body=np.array([0.0, -1.0])).u_y, ref.u_y)
+    with pytest.raises(ValueError, match=r"invalid origin: a tuple of length 1: allowed a pair \(x, y\)"):
+        Domain(10, 10, 0.5, origin=(1.0,))
+    with pytest.raises(ValueError, match="invalid origin = nan"):
+        Domain(10, 10, 0.5, origin=[float("nan"), 0.0])
+    with pytest.raises(ValueError, match="invalid wall velocity: a tuple of length 3"):
+        Domain(10, 10, 0.5).add("w", Wall(velocity=(1.0, 0.0, 0.0)))
+
+
+def test_node_budget_names_the_users_nodes():
+    """Issue 15 item 9: the characteristic mesh's node budget reports the value passed."""
+    with pytest.raises(ValueError, match=r"invalid nodes = 65536: allowed fewer surface nodes: "
+                                         r"with nodes = 65536 the characteristic mesh exceeds 10000000 nodes"):
+        RoughSilo(nodes=65536).solve()
+    with pytest.raises(ValueError, match=r"invalid n = 65536: allowed fewer surface nodes"):
+        sfr.stress.silo_stress(30, 20, 20, 40, n=65536)
+
+
+def test_huge_values_in_messages_are_short():
+    """Issue 15 item 9: numbers the core writes in messages are in shortest round-trip form
+    (these printed 1e300 as 301 digits)."""
+    import re
+
+    calls = {
+        "spot_size": lambda: sfr.convolve(np.ones((6, 6)), np.ones((6, 6)), 1e300, 0.5),
+        "bottom": lambda: sfr.stress.hopper_stress(30, 20, 10, 1e300, 1e301, n=8),
+        "interior node": lambda: sfr.stress.hopper_stress(30, 20, 10, 1e300, 1.0, n=8),
+        "r_outer": lambda: sfr.Couette(r_w=1e300).solve(),
+        "width": lambda: sfr.Silo(width=1e300, height=10).solve(),
+    }
+    for what, call in calls.items():
+        with pytest.raises((ValueError, sfr.SolverError), match=what) as e:
+            call()
+        assert not re.search(r"\d{22}|0\.0{20}", str(e.value)), str(e.value)
+        assert re.search(r"e30[01]", str(e.value)), str(e.value)

@@ -623,7 +623,8 @@ class _Surface:
     """Counts the cases of one fuzzed surface and the contract violations."""
 
     def __init__(self, name: str) -> None:
-        self.name, self.cases, self.bad = name, 0, []  # type: ignore[var-annotated]
+        self.name, self.cases = name, 0
+        self.bad: list[str] = []
 
     def __call__(self, fn: Callable[..., Any], *args: Any, **kwargs: Any) -> None:
         self.cases += 1

@@ -51,6 +51,17 @@ def _nodes(n: Any) -> int:
     return int(n)
 
 
+def _mesh(fn: Any, *args: Any, n: int) -> Any:
+    """``fn(*args, n=n)`` of :mod:`sfr.stress`, its node-budget error naming this preset's
+    ``nodes`` (the characteristic solver calls it ``n``)."""
+    try:
+        return fn(*args, n=n)
+    except ValueError as e:
+        if type(e) is ValueError and str(e).startswith("invalid n = "):
+            raise ValueError("invalid nodes = " + str(e)[len("invalid n = "):].replace("with n = ", "with nodes = ")) from None
+        raise
+
+
 def _check_common(obj: Any, lengths: tuple[str, ...]) -> None:
     """Validation shared by the presets: angles, lengths, kernel, stress source, nodes."""
     friction(obj.phi)
@@ -124,7 +135,7 @@ class RoughSilo(_Preset):
             from .marching import march_bin
 
             return march_bin(self.phi, self.phi_w, self.width, self.height, nx=dom.nx, grid=dom)
-        mesh = _stress.silo_stress(self.phi, self.phi_w, self.width, self.height, n=_nodes(self.nodes))
+        mesh = _mesh(_stress.silo_stress, self.phi, self.phi_w, self.width, self.height, n=_nodes(self.nodes))
         return mesh.to_grid(dom.nx, dom.ny, dom.cell, dom.origin[0] + self.width / 2, dom.origin[1])
 
 
@@ -170,7 +181,7 @@ class Hopper(_Preset):
             from .marching import march_hopper
 
             return march_hopper(self.phi, self.phi_w, self.theta_w, self.height - ya, -ya, nx=dom.nx, grid=dom, shift=(0.0, -ya))
-        mesh = _stress.hopper_stress(self.phi, self.phi_w, self.theta_w, self.height - ya, -ya, n=_nodes(self.nodes))
+        mesh = _mesh(_stress.hopper_stress, self.phi, self.phi_w, self.theta_w, self.height - ya, -ya, n=_nodes(self.nodes))
         return mesh.to_grid(dom.nx, dom.ny, dom.cell, dom.origin[0], dom.origin[1] - ya)
 
     def centreline(self, flow: Flow) -> tuple[np.ndarray, np.ndarray]:

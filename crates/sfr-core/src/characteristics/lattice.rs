@@ -94,8 +94,24 @@ fn fan_steps(density: f64, dpsi: f64) -> usize {
 }
 
 /// Runs the march and returns the mesh. Errors: invalid data, wrong orientation of the
-/// data, crossing characteristics (forming shock) with their location, node budget.
+/// data, crossing characteristics (forming shock) with their location, node budget (as an
+/// invalid `n`, the user's count of surface intervals, not the budget itself).
 pub fn march(moc: &Moc, spec: &March) -> Result<CharMesh> {
+    march_mesh(moc, spec).map_err(|e| match e {
+        SfrError::InvalidParameter { name: "nodes", .. } => {
+            let n = spec.data.len().saturating_sub(1);
+            let budget = spec.max_nodes.min(super::MAX_NODES);
+            SfrError::invalid(
+                "n",
+                n,
+                format!("fewer surface nodes: with n = {n} the characteristic mesh exceeds {budget} nodes"),
+            )
+        }
+        e => e,
+    })
+}
+
+fn march_mesh(moc: &Moc, spec: &March) -> Result<CharMesh> {
     let n = spec.data.len();
     if n < 2 {
         return Err(SfrError::invalid("data", n, "at least 2 Cauchy data nodes"));
