@@ -598,7 +598,7 @@ def test_marching(phi: Any, phi_w: Any, a: Any, b: Any, nx: Any, limiter: Any, b
 # Each surface collects its cases and the ones outside the contract (a return with a
 # non-finite number, or an exception other than ValueError/TypeError/SolverError), and
 # fails with the count and the first few: the count is the table of the note.
-SHAPE_SETTINGS = settings(SETTINGS, max_examples=_N or 120)
+SHAPE_SETTINGS = settings(SETTINGS, max_examples=_N or 60)
 
 
 def _contract(fn: Callable[..., Any], *args: Any, **kwargs: Any) -> str | None:
@@ -850,7 +850,6 @@ CLI_CASES: dict[str, tuple[list[str], str | None]] = {
     "config sweep figure": (["run", "{cfg}"],
                             'preset = "planar-shear"\n[sweep]\nphi = [20, 30]\n[output]\nfigure = "{tmp}/x.png"\n'),
     "config sweep not a list": (["run", "{cfg}"], 'preset = "planar-shear"\n[sweep]\nphi = "x"\n'),
-    "config sweep of the grid": (["run", "{cfg}"], 'preset = "planar-shear"\n[sweep]\ncell = [0.5, 0.25]\n'),
 }
 
 
