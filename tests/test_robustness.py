@@ -534,7 +534,7 @@ def test_every_public_name_is_covered() -> None:
     not_callables = {"__version__", "SingularSystemError", "SolverError"}  # data and exception classes
     # results are outputs: built by solve()/run() (whose fields are checked finite above),
     # their methods with user arguments are fuzzed (silo, composite/excess)
-    results = {"SiloResult", "SpotEnsemble", "SpotDrain", "Flow", "TransientFlow"}
+    results = {"SiloResult", "SpotEnsemble", "SpotDrain", "Flow", "TransientFlow", "Result"}
     missing = set(sfr.__all__) - covered - not_callables - results
     assert not missing, f"public names without a robustness test: {sorted(missing)}"
 

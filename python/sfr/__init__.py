@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from . import _core
 from ._core import SingularSystemError, SolverError
+from ._result import Result
 from .fields import convolve, drift
 from .kinematic import fit_kinematic_b, kinematic_velocity, profile_variance
 from .silo import Silo, SiloResult
@@ -31,6 +32,7 @@ from .shear2d import Couette2D, PlateDrag2D
 __version__: str = _core.__version__
 
 __all__ = [
+    "Result",
     "stress",
     "marching",
     "SpotSimulation",

@@ -42,6 +42,7 @@ from numpy.typing import NDArray
 
 from . import _core
 from ._raw import RawFields
+from ._result import Result, coord, dataset, grid_coords, var
 from ._progress import _close, _progress_callback
 from ._validate import choice, finite, friction, positive, real_array
 
@@ -343,11 +344,11 @@ class Domain:
             )
         finally:
             _close(cb)
-        return TransientFlow(domain=self, dt=dt, raw=raw)
+        return TransientFlow(domain=self, dt=dt, raw=raw, phi=phi, spot_size=spot_size)
 
 
-@dataclass
-class Flow(RawFields):
+@dataclass(repr=False)
+class Flow(RawFields, Result):
     """A flow prediction on a :class:`Domain`. Fields are ``(ny, nx)`` arrays (0 outside
     the material): ``drift_x``, ``drift_y``, ``rho``, ``u_star_x``, ``u_star_y`` (the
     unconvolved velocity), ``u_x``, ``u_y`` (convolved); ``face_ux`` ``(ny, nx + 1)`` and
@@ -427,15 +428,49 @@ class Flow(RawFields):
         """``|u|`` per cell."""
         return np.asarray(np.hypot(self.raw["u_x"], self.raw["u_y"]), dtype=np.float64)
 
-    def plot(self, path: str | None = None, title: str | None = None) -> Any:
-        """Speed map with velocity arrows and the material outline."""
+    def _parameters(self) -> tuple[str, Any]:
+        """``(preset, parameters)``: the preset that made it, or ``"flow"`` and the
+        arguments of :meth:`Domain.flow` with the grid."""
+        if self.params is not None:
+            from ._presets import preset_name
+
+            return preset_name(type(self.params)), self.params
+        d = self.domain
+        return "flow", {"phi": self.phi, "spot_size": self.spot_size, "kernel": self.kernel, "nx": d.nx, "ny": d.ny,
+                        "cell": d.cell, "origin": d.origin}
+
+    def to_dataset(self) -> Any:
+        """This flow as an ``xarray.Dataset``: the fields of :class:`sfr.SiloResult`
+        plus ``material`` and ``region`` (0 material, ``k`` beyond boundary ``k - 1``);
+        attributes: the parameters (a preset's, or ``Domain.flow``'s with the grid), the
+        boundary names, the solver, its options and the wall times."""
+        from .silo import FLOW_FIELDS, flow_variables
+
+        data = flow_variables(self, FLOW_FIELDS)
+        data["material"] = var(("y", "x"), self.material, "1", "1 on material cells, 0 beyond a boundary")
+        data["region"] = var(("y", "x"), self.domain.region, "1", "0 on material cells, k + 1 beyond boundary k")
+        data.update({f"outflow_{i}": var((), v, "1", f"volume flux of u* out through boundary {n!r}")
+                     for i, (n, v) in enumerate(self.boundary_outflow.items())})
+        extra: dict[str, Any] = {"solver_method": self.method, "boundaries": " | ".join(self.domain.boundaries)}
+        extra.update({f"timing_{k}_s": float(v) for k, v in self.timings.items()})
+        extra.update({f"solve_{k}": v for k, v in self.options.items()})
+        preset, params = self._parameters()
+        return dataset(data, grid_coords(self.x, self.y, self.cell), preset, params, extra)
+
+    def _figure(self, title: str | None = None) -> Any:
         from .plot import flow_figure
 
-        return flow_figure(self, path=path, title=title)
+        return flow_figure(self, title=title)
+
+    def _draw(self, ax: Any, title: str | None = None) -> None:
+        """Speed map with velocity arrows and the material outline."""
+        from .plot import flow_axes
+
+        flow_axes(self, ax, title)
 
 
-@dataclass
-class TransientFlow(RawFields):
+@dataclass(repr=False)
+class TransientFlow(RawFields, Result):
     """A transient run: ``times``, ``totals`` (spot number ``sum rho h²``), ``injected``
     and ``exited`` (per step), ``residuals`` and ``iterations`` (of implicit-Euler
     solves; 0 for ADI's direct tridiagonal solves), ``snapshots`` ``(k, ny, nx)`` at
@@ -446,12 +481,45 @@ class TransientFlow(RawFields):
     domain: Domain
     dt: float
     raw: dict[str, Any] = field(repr=False)
+    phi: float | None = None  # the arguments of Domain.transient, for the Dataset
+    spot_size: float | None = None
 
     def balance_error(self) -> float:
         """Largest ``|ΔN - (injected - exited)| / injected`` over the steps (round-off)."""
         tot = np.concatenate([[0.0], self.raw["totals"]])
         d = np.diff(tot) - (self.raw["injected"] - self.raw["exited"])
         return float(np.max(np.abs(d) / np.maximum(self.raw["injected"], 1e-300)))
+
+    def to_dataset(self) -> Any:
+        """The run as an ``xarray.Dataset``: per step on ``time`` (``totals``,
+        ``injected``, ``exited``, ``residuals``, ``iterations``, ``step_seconds``), the
+        density snapshots ``rho`` on ``(time_snapshot, y, x)`` (``step`` their step
+        numbers), ``material``; attributes ``dt``, ``phi``, ``spot_size``, the grid, the
+        method."""
+        r = self.raw
+        d = self.domain
+        steps = np.asarray(r["snapshot_steps"], dtype=np.int64)
+        coords = grid_coords(d.x, d.y, d.cell)
+        coords["time"] = coord("time", r["times"], description="time at the end of each step (spot step times)")
+        coords["time_snapshot"] = coord("time_snapshot", steps * self.dt)
+        per_step = {
+            "totals": "spot number sum rho h^2 after the step",
+            "injected": "spots injected during the step",
+            "exited": "spots that left during the step",
+            "residuals": "relative residual of the step's solve (0 for ADI)",
+            "iterations": "iterations of the step's solve (0 for ADI)",
+            "step_seconds": "wall time of the step (s)",
+        }
+        data = {k: var(("time",), r[k], "1", t) for k, t in per_step.items()}
+        data["rho"] = var(("time_snapshot", "y", "x"), r["snapshots"], "1", "spot density snapshots")
+        data["step"] = var(("time_snapshot",), steps, "1", "step number of each snapshot")
+        data["material"] = var(("y", "x"), d.material, "1", "1 on material cells, 0 beyond a boundary")
+        data["balance_error"] = var((), self.balance_error(), "1", "largest relative spot-balance error of a step")
+        params = {"dt": self.dt, "phi": self.phi, "spot_size": self.spot_size, "nx": d.nx, "ny": d.ny, "cell": d.cell,
+                  "origin": d.origin}
+        extra = {"solver_method": str(r["method"]), "boundaries": " | ".join(d.boundaries),
+                 "timing_setup_s": float(r["setup_seconds"])}
+        return dataset(data, coords, "transient", params, extra)
 
 
 def silo_domain(width: float, height: float, orifice: float, cell: float, source: Source | None = None) -> Domain:

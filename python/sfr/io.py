@@ -1,264 +1,94 @@
 """Results as labelled data and files: ``xarray.Dataset``, NetCDF, VTK.
 
-- :func:`to_dataset` converts any result (``SiloResult``, a preset's ``Flow``
-  (``RoughSilo``, ``Hopper``), ``CouetteResult``,
-  ``PlateDragResult``, ``HeapResult``, ``InclinedPlaneResult``, ``PlanarShearResult``,
-  the Monte Carlo ``SpotEnsemble``) to an ``xarray.Dataset``:
+Every result of ``sfr`` is an :class:`sfr.Result` and lays itself out as a Dataset
+(``result.to_dataset()``); the functions here are the thin, type-independent part:
 
-  * coordinates in grain diameters ``d`` (``x``, ``y`` cell centres and ``x_face``,
-    ``y_face`` cell faces for the 2D silo; ``s`` or ``depth`` nodes for the 1D presets;
-    ``component`` labels the components of vector fields);
-  * every variable has ``units`` and ``description`` attributes; scalar diagnostics
+- :func:`to_dataset` is ``result.to_dataset()`` (``TypeError`` for anything that is not
+  a result). The layout (see :class:`sfr.Result` and ``sfr._result.COORDINATES``):
+
+  * coordinates with the same name and meaning everywhere: ``x``, ``y`` cell centres
+    and ``x_face``, ``y_face`` cell faces (d); ``s`` the distance from the moving wall
+    (d) in every wall-driven shear result; ``depth`` below a free surface; ``r``,
+    ``theta`` (polar grids); ``time``; ``component`` labels vector components;
+  * CF attributes on every variable: ``units`` (UDUNITS strings: ``"1"`` for the
+    normalised quantities, whose scale ``long_name`` states; ``"d"`` grain diameters),
+    ``long_name``, ``description``; ``axis`` on dimension coordinates; scalar diagnostics
     (residual, half-widths, slip ratio, ...) are 0-d variables, so that they become
     arrays over the parameters in :func:`sfr.sweep`;
-  * the global attributes hold ``preset``, every preset parameter under its own name
-    (a parameter left unset, ``None``, is omitted), ``parameter_names`` (the names
-    stored) and ``sfr_version``; string diagnostics (the solver used) and wall times
-    (``timing_<stage>_s``) are global attributes too.
+  * the global attributes hold ``Conventions``, ``preset``, every parameter under its
+    own name (a parameter left unset, ``None``, is omitted), ``parameter_names`` (the
+    names stored) and ``sfr_version``; string diagnostics (the solver used) and wall
+    times (``timing_<stage>_s``) are global attributes too.
 
 - :func:`save_netcdf` / :func:`load_netcdf` write and read NetCDF-4 (HDF5) files with
-  the ``netCDF4`` engine; the loaded Dataset is identical to the saved one (values,
-  dtypes, attributes). No pickle is used anywhere.
-- :func:`to_vtk` writes the fields for ParaView with ``meshio`` (``.vtu`` XML
-  unstructured grid recommended; any extension meshio knows): 2D results as quad cells
-  with cell data (vector fields padded to 3 components with ``z = 0``), 1D results as a
-  polyline along ``x`` with point data. Face-centred fields (``face_ux``, ``face_uy``)
-  live on other grids and are left out of the VTK file (they are in the NetCDF one).
+  the ``netCDF4`` engine (``h5netcdf``, or ``scipy``'s NetCDF-3, when netCDF4 is not
+  installed); the loaded Dataset is identical to the saved one (values, dtypes,
+  attributes). No pickle is used anywhere.
+- :func:`to_vtk` writes the fields for ParaView: ``.vtr`` / ``.vts`` XML rectilinear /
+  structured grids (written here, no dependency), ``.vtu`` / ``.vtk`` unstructured grids
+  with ``meshio``.
+- A missing optional package (netCDF4, meshio) raises :class:`MissingDependencyError`
+  (a ``ModuleNotFoundError``) whose one line says ``pip install "sfr[io]"``.
 """
 
 from __future__ import annotations
 
-import dataclasses
+import base64
+import importlib
 import math
 import os
-from typing import Any
+import struct
+from typing import Any, Mapping
+from xml.sax.saxutils import escape as xml_escape
 
 import numpy as np
 
-__all__ = ["to_dataset", "save_netcdf", "load_netcdf", "to_vtk", "parameters_from_dataset"]
+from ._result import Result
+
+__all__ = ["to_dataset", "save_netcdf", "load_netcdf", "to_vtk", "parameters_from_dataset", "summary",
+           "MissingDependencyError"]
 
 ENGINE = "netcdf4"
+#: NetCDF engines tried in order when writing: netCDF4 (NetCDF-4), h5netcdf (NetCDF-4
+#: without the netCDF C library), scipy (NetCDF-3 64-bit offset: int64 stored as int32)
+ENGINES: tuple[tuple[str, str, str], ...] = (("netcdf4", "netCDF4", "NETCDF4"), ("h5netcdf", "h5netcdf", "NETCDF4"),
+                                             ("scipy", "scipy", "NETCDF3_64BIT"))
+INSTALL_HINT = 'pip install "sfr[io]"'
 
-_SPEED_SILO = "mean exit speed of u* through the orifice"
-_SPEED_WALL = "speed of the moving wall"
-_SPEED_SURF = "free-surface speed"
 
-# field name -> (dims, units, description); "component" dims are vectors (x, y)
-_SILO_FIELDS: dict[str, tuple[tuple[str, ...], str, str]] = {
-    "p": (("y", "x"), "f_g d", "mean stress (f_g = rho g, the weight density)"),
-    "psi": (("y", "x"), "rad", "angle of the major principal stress from +x"),
-    "drift": (("component", "y", "x"), "1", "spot drift direction (unit vector; 0 where undefined)"),
-    "rho": (("y", "x"), "1", "spot density, normalised with the velocity"),
-    "u_star": (("component", "y", "x"), _SPEED_SILO, "unconvolved velocity -L_s J, cell-centred"),
-    "face_ux": (("y", "x_face"), _SPEED_SILO, "x component of u* on the vertical faces (exactly divergence-free)"),
-    "face_uy": (("y_face", "x"), _SPEED_SILO, "y component of u* on the horizontal faces (exactly divergence-free)"),
-    "u": (("component", "y", "x"), _SPEED_SILO, "velocity: u* convolved with the spot influence function"),
-    "residual": ((), "1", "relative residual of the linear solve of the spot equation"),
-    "scale": ((), "1", "factor applied to the raw solution to normalise it"),
-    "iterations": ((), "1", "iterations of the linear solver"),
-    "drift_undefined": ((), "1", "number of cells where the fluidisation force vanished (drift 0)"),
-}
+class MissingDependencyError(ModuleNotFoundError):
+    """An optional package of ``sfr.io`` (netCDF4, meshio) is not installed; the message
+    says what to install."""
 
-_ONED: dict[str, dict[str, tuple[tuple[str, ...], str, str]]] = {
-    "CouetteResult": {
-        "p": (("s",), "p_w", "mean stress (units of the wall mean stress; no gravity)"),
-        "psi_star": (("s",), "rad", "angle of the major principal stress from the radial direction"),
-        "rho": (("s",), "1", "spot density"),
-        "drift_r": (("s",), "1", "radial drift component"),
-        "drift_theta": (("s",), "1", "azimuthal drift component"),
-        "u_star": (("s",), _SPEED_WALL, "unconvolved u_theta in the frame found (1 at the inner wall)"),
-        "u": (("s",), _SPEED_WALL, "convolved u_theta"),
-        "u_norm": (("s",), "1", "u / u(r_w), the paper's normalised profile"),
-        "slip_ratio": ((), "1", "convolved speed at the inner wall over the wall speed"),
-        "rigid_rotation": ((), "1/d", "Omega of the rigid rotation added (per unit wall speed)"),
-        "amplitude": ((), "1", "factor on the raw u*"),
-        "half_width": ((), "d", "distance where u_norm falls to 1/2"),
-        "half_width_star": ((), "d", "distance where u_star falls to 1/2"),
-        "flux_residual": ((), "1", "largest radial spot flux left (relative)"),
-    },
-    "PlateDragResult": {
-        "q": (("depth",), "d", "p / f_g"),
-        "psi": (("depth",), "rad", "major principal stress angle (lab frame, y up)"),
-        "rho": (("depth",), "1", "spot density"),
-        "drift_depth": (("depth",), "1", "drift component along depth"),
-        "drift_x": (("depth",), "1", "drift component along the plate motion"),
-        "u_star": (("depth",), _SPEED_WALL, "unconvolved velocity in the frame found"),
-        "u": (("depth",), _SPEED_WALL, "convolved velocity"),
-        "u_norm": (("depth",), "1", "u / u(plate)"),
-        "slip_ratio": ((), "1", "convolved speed at the plate over the plate speed"),
-        "translation": ((), _SPEED_WALL, "rigid velocity added (0 for a semi-infinite bed)"),
-        "amplitude": ((), "1", "factor on the raw u*"),
-        "half_width": ((), "d", "depth where u_norm falls to 1/2"),
-        "half_width_star": ((), "d", "depth where u_star falls to 1/2"),
-        "flux_residual": ((), "1", "largest spot flux left (relative)"),
-        "tail": ((), _SPEED_WALL, "u* at the bottom of the bed solved"),
-    },
-    "HeapResult": {
-        "u": (("depth",), _SPEED_SURF, "velocity u / u(0)"),
-        "rho": (("depth",), "1", "spot density"),
-        "drift": (("component",), "1", "drift direction (depth, x) in the heap frame"),
-        "decay_length_fit": ((), "d", "least-squares decay length of u"),
-        "decay_length": ((), "d", "decay length from the exact formula (spec 8)"),
-    },
-    "InclinedPlaneResult": {
-        "u_sfr": (("depth",), _SPEED_SURF, "SFR part (1 at the surface, 0 at the base)"),
-        "u_bag": (("depth",), _SPEED_SURF, "Bagnold part"),
-        "u": (("depth",), _SPEED_SURF, "composite velocity"),
-        "bagnold_surface_speed": ((), "1", "Bagnold surface speed before normalisation"),
-        "curvature": ((), "1", "shape measure: > 0 exponential, ~0 linear, < 0 3/2 power"),
-        "translation": ((), _SPEED_SURF, "rigid shift putting the base at rest"),
-        "alpha": ((), "1", "weight of u_SFR"),
-    },
-    "PlanarShearResult": {
-        "u_sfr": (("s",), _SPEED_WALL, "SFR part (zero: F_net = 0)"),
-        "u_bag": (("s",), _SPEED_WALL, "Bagnold part with beta = 1"),
-        "u": (("s",), _SPEED_WALL, "composite velocity (1 at the moving plate)"),
-        "sfr_zero": ((), "1", "1 if the SFR velocity is identically zero"),
-        "beta_required": ((), "1", "Bagnold constant that gives the wall speed"),
-        "alpha": ((), "1", "weight of the SFR part (0: undetermined)"),
-    },
-}
 
-_ENSEMBLE_FIELDS: dict[str, tuple[tuple[str, ...], str, str]] = {
-    "rho": (("y", "x"), "1", "spot density (continuum normalisation)"),
-    "u_star": (("component", "y", "x"), _SPEED_SILO, "spot-flux velocity -L_s J, cell-centred"),
-    "face_ux": (("y", "x_face"), _SPEED_SILO, "u*_x on the vertical faces from net crossings"),
-    "face_uy": (("y_face", "x"), _SPEED_SILO, "u*_y on the horizontal faces from net crossings"),
-    "u": (("component", "y", "x"), _SPEED_SILO, "mean particle velocity (influence-function estimator)"),
-    "norm": (("y", "x"), "1", "kernel renormalisation w*chi"),
-    "n_spots": ((), "1", "number of spot walks"),
-    "substeps_total": ((), "1", "total substeps walked"),
-    "absorbed": ((), "1", "walks absorbed at the free surface"),
-    "truncated": ((), "1", "walks still alive at max_steps"),
-}
+def _require(module: str, what: str) -> Any:
+    try:
+        return importlib.import_module(module)
+    except ImportError:
+        raise MissingDependencyError(f"{what} needs the optional package {module}: {INSTALL_HINT}", name=module) from None
 
-_PRESET_OF = {
-    "SiloResult": "silo",
-    "CouetteResult": "couette",
-    "PlateDragResult": "plate-drag",
-    "HeapResult": "heap",
-    "InclinedPlaneResult": "inclined-plane",
-    "PlanarShearResult": "planar-shear",
-    "SpotEnsemble": "montecarlo",
-    "Flow": "flow",
-}
+
+def _have(module: str) -> bool:
+    try:
+        importlib.import_module(module)
+    except ImportError:
+        return False
+    return True
 
 
 def _xr() -> Any:
-    try:
-        import xarray as xr
-    except ImportError as e:  # pragma: no cover - xarray is a dependency
-        raise ImportError("sfr.io needs xarray: pip install xarray") from e
+    import xarray as xr  # a dependency of sfr
+
     return xr
 
 
-def _param_attrs(params: Any) -> dict[str, Any]:
-    out: dict[str, Any] = {}
-    for k, v in dataclasses.asdict(params).items():
-        if v is None:
-            continue
-        if isinstance(v, dict):  # nested dataclass (SpotSimulation.silo)
-            for kk, vv in v.items():
-                if vv is not None:
-                    out[kk] = vv
-            continue
-        out[k] = v
-    return out
-
-
-def _global_attrs(preset: str, params: Any, extra: dict[str, Any]) -> dict[str, Any]:
-    from . import __version__
-
-    p = _param_attrs(params)
-    attrs: dict[str, Any] = {"preset": preset, "sfr_version": __version__, "parameter_names": " ".join(p)}
-    attrs.update(p)
-    attrs.update(extra)
-    return attrs
-
-
-def _var(dims: tuple[str, ...], value: Any, units: str, description: str) -> Any:
-    xr = _xr()
-    arr = np.asarray(value)
-    if arr.dtype == np.bool_:
-        arr = arr.astype(np.int8)
-    return xr.Variable(dims, arr, attrs={"units": units, "description": description})
-
-
-def _grid_coords(x: np.ndarray, y: np.ndarray, cell: float) -> dict[str, Any]:
-    x = np.asarray(x, dtype=np.float64)
-    y = np.asarray(y, dtype=np.float64)
-    xf = (x[0] - 0.5 * cell) + np.arange(len(x) + 1) * cell
-    yf = (y[0] - 0.5 * cell) + np.arange(len(y) + 1) * cell
-    return {
-        "x": _var(("x",), x, "d", "cell-centre horizontal position (0 on the silo axis)"),
-        "y": _var(("y",), y, "d", "cell-centre height above the floor"),
-        "x_face": _var(("x_face",), xf, "d", "position of the vertical cell faces"),
-        "y_face": _var(("y_face",), yf, "d", "height of the horizontal cell faces"),
-        "component": _var(("component",), np.array(["x", "y"]), "", "vector component"),
-    }
-
-
-def to_dataset(result: Any) -> Any:  # noqa: C901 - one branch per result type
-    """The result as an ``xarray.Dataset`` (see the module docstring for the layout).
-
-    Accepts every result class of ``sfr`` (``TypeError`` otherwise) and returns a new
-    Dataset whose arrays are views (no copies) of the result's arrays."""
-    xr = _xr()
-    kind = type(result).__name__
-    if kind == "Flow" and result.params is None:
-        raise TypeError("cannot convert a Flow without its preset (params) to a Dataset: build it with a preset (RoughSilo, Hopper)")
-    if kind not in _PRESET_OF or not dataclasses.is_dataclass(result) or isinstance(result, type):
-        raise TypeError(f"cannot convert {kind} to a Dataset: allowed one of {', '.join(_PRESET_OF)}")
-    return _build(xr, kind, result)
-
-
-def _build(xr: Any, kind: str, result: Any) -> Any:
-    preset = _PRESET_OF[kind]
-    if kind == "SiloResult":
-        coords = _grid_coords(result.x, result.y, result.cell)
-        data = {k: _var(d, getattr(result, k), u, t) for k, (d, u, t) in _SILO_FIELDS.items()}
-        extra: dict[str, Any] = {"solver_method": result.method}
-        extra.update({f"timing_{k}_s": float(v) for k, v in result.timings.items()})
-        return xr.Dataset(data, coords=coords, attrs=_global_attrs(preset, result.silo, extra))
-    if kind == "Flow":
-        from ._presets import preset_name
-
-        coords = _grid_coords(result.x, result.y, result.cell)
-        data = {k: _var(d, getattr(result, k), u, t) for k, (d, u, t) in _SILO_FIELDS.items()}
-        data["material"] = _var(("y", "x"), result.material, "1", "1 on material cells, 0 beyond a boundary")
-        extra = {"solver_method": result.method}
-        extra.update({f"timing_{k}_s": float(v) for k, v in result.timings.items()})
-        extra.update({f"solve_{k}": v for k, v in result.options.items()})
-        return xr.Dataset(data, coords=coords, attrs=_global_attrs(preset_name(type(result.params)), result.params, extra))
-    if kind == "SpotEnsemble":
-        sim = result.simulation
-        coords = _grid_coords(result.x, result.y, sim.silo.cell)
-        data = {k: _var(d, getattr(result, k), u, t) for k, (d, u, t) in _ENSEMBLE_FIELDS.items()
-                if getattr(result, k) is not None}
-        return xr.Dataset(data, coords=coords, attrs=_global_attrs(preset, sim, {}))
-    spec = _ONED[kind]
-    params = result.params
-    if kind == "CouetteResult":
-        coords = {"s": _var(("s",), result.s, "d", "distance from the inner wall r - r_w (nodes)"),
-                  "r": _var(("s",), result.r, "d", "radius")}
-    elif kind == "PlanarShearResult":
-        coords = {"s": _var(("s",), result.s, "d", "distance from the moving plate (nodes)")}
-    else:
-        what = "below the plate" if kind == "PlateDragResult" else "below the free surface"
-        coords = {"depth": _var(("depth",), result.depth, "d", f"depth {what} (nodes)")}
-    if kind == "HeapResult":
-        coords["component"] = _var(("component",), np.array(["depth", "x"]), "", "vector component")
-    data = {}
-    for k, (d, u, t) in spec.items():
-        v = getattr(result, k)
-        if k == "drift":
-            v = np.asarray(v, dtype=np.float64)
-        elif d == () and isinstance(v, bool):
-            v = np.int8(v)
-        elif d == ():
-            v = np.float64(v)
-        data[k] = _var(d, v, u, t)
-    return xr.Dataset(data, coords=coords, attrs=_global_attrs(preset, params, {}))
+def to_dataset(result: Any) -> Any:
+    """The result as an ``xarray.Dataset``: ``result.to_dataset()`` for every result of
+    ``sfr`` (:class:`sfr.Result`); ``TypeError`` for anything else."""
+    if isinstance(result, type) or not isinstance(result, Result):
+        raise TypeError(f"cannot convert {type(result).__name__} to a Dataset: allowed a result of sfr (sfr.Result: "
+                        "what solve(), run(), drain(), Domain.flow and Domain.transient return)")
+    return result.to_dataset()
 
 
 def _as_dataset(obj: Any) -> Any:
@@ -276,11 +106,20 @@ def _path(path: Any) -> str:
 
 
 def save_netcdf(result_or_dataset: Any, path: str | os.PathLike[str]) -> Any:
-    """Writes a result (converted with :func:`to_dataset`) or a Dataset to a NetCDF-4 file
-    at ``path`` (overwritten). Returns the Dataset written."""
+    """Writes a result (converted with :func:`to_dataset`) or a Dataset to a NetCDF file
+    at ``path`` (overwritten). Returns the Dataset written.
+
+    The file is NetCDF-4 (HDF5) written by ``netCDF4``; without it by ``h5netcdf``
+    (NetCDF-4 too), or else by ``scipy`` (NetCDF-3, 64-bit offsets: integers stored as
+    32-bit). With none of them: ``MissingDependencyError`` naming ``pip install "sfr[io]"``."""
     ds = _as_dataset(result_or_dataset)
-    ds.to_netcdf(_path(path), engine=ENGINE, format="NETCDF4")
-    return ds
+    p = _path(path)
+    for engine, module, fmt in ENGINES:
+        if _have(module):
+            ds.to_netcdf(p, engine=engine, format=fmt)
+            return ds
+    raise MissingDependencyError(f"writing NetCDF needs the optional package netCDF4 (or h5netcdf, or scipy): {INSTALL_HINT}",
+                                 name="netCDF4")
 
 
 def load_netcdf(path: str | os.PathLike[str]) -> Any:
@@ -290,76 +129,239 @@ def load_netcdf(path: str | os.PathLike[str]) -> Any:
     p = _path(path)
     if not os.path.isfile(p):
         raise ValueError(f"invalid path = {p!r}: no such file")
-    try:
-        return xr.load_dataset(p, engine=ENGINE)
-    except OSError as e:  # netCDF4 reports a file it cannot read as OSError
-        raise ValueError(f"invalid path = {p!r}: not a readable NetCDF file ({e})") from None
+    engines = [e for e, m, _ in ENGINES if _have(m)]
+    if not engines:
+        raise MissingDependencyError(f"reading NetCDF needs the optional package netCDF4 (or h5netcdf, or scipy): {INSTALL_HINT}",
+                                     name="netCDF4")
+    errors = []
+    for engine in engines:
+        try:
+            return xr.load_dataset(p, engine=engine)
+        except (OSError, ValueError, TypeError) as e:  # an engine reports a file it cannot read this way
+            errors.append(f"{engine}: {e}")
+    raise ValueError(f"invalid path = {p!r}: not a readable NetCDF file ({'; '.join(errors)})") from None
 
 
 def parameters_from_dataset(ds: Any) -> tuple[str, dict[str, Any]]:
     """``(preset, parameters)`` stored in a Dataset's global attributes (as written by
-    :func:`to_dataset`), e.g. to re-run it: ``sfr._presets.make(*parameters_from_dataset(ds))``."""
-    attrs = ds.attrs
-    if "preset" not in attrs or "parameter_names" not in attrs:
-        raise ValueError("the Dataset has no sfr preset attributes (preset, parameter_names)")
+    :func:`to_dataset`), e.g. to re-run it: ``sfr._presets.make(*parameters_from_dataset(ds))``.
+    ``ValueError`` naming what is missing when it is not such a Dataset."""
+    attrs = getattr(ds, "attrs", None)
+    if not isinstance(attrs, Mapping):
+        raise ValueError(f"invalid Dataset: got {type(ds).__name__}, allowed an xarray.Dataset written by sfr.io.to_dataset")
+    missing = [k for k in ("preset", "parameter_names") if k not in attrs]
+    if missing:
+        raise ValueError(f"the Dataset has no sfr preset attributes: missing {', '.join(missing)} "
+                         "(allowed a Dataset written by sfr.io.to_dataset)")
+    names = str(attrs["parameter_names"]).split()
+    absent = [n for n in names if n not in attrs]
+    if absent:
+        raise ValueError(f"the Dataset lacks the parameter attribute(s) {', '.join(absent)} listed in parameter_names")
     out = {}
-    for n in str(attrs["parameter_names"]).split():
+    for n in names:
         v = attrs[n]
         if isinstance(v, np.generic):
             v = v.item()
+        elif isinstance(v, np.ndarray):
+            v = tuple(v.tolist())
         out[n] = v
     return str(attrs["preset"]), out
 
 
+# ------------------------------------------------------------------------------ VTK
+_MESHIO = (".vtu", ".vtk")
+
+
+def _grid_kind(ds: Any) -> str:
+    """What the Dataset lies on: ``"cartesian"`` (y, x), ``"polar"`` (r, theta),
+    ``"tracks"`` (tracer trajectories) or ``"profile"`` (1D: s or depth)."""
+    if "y" in ds.dims and "x" in ds.dims:
+        return "cartesian"
+    if "r" in ds.dims and "theta" in ds.dims:
+        return "polar"
+    if "tracer" in ds.dims:
+        return "tracks"
+    if "s" in ds.dims or "depth" in ds.dims:
+        return "profile"
+    raise TypeError("the Dataset has neither (y, x) nor (r, theta) fields, tracers, nor a 1D profile coordinate (s or depth)")
+
+
+_EXTENSIONS = {"cartesian": (".vtr", ".vts") + _MESHIO, "polar": (".vts",) + _MESHIO, "profile": (".vtr",) + _MESHIO,
+               "tracks": _MESHIO}
+
+
+def _vtk_path(path: Any, kind: str) -> tuple[str, str]:
+    p = _path(path)
+    allowed = _EXTENSIONS[kind]
+    if os.path.isdir(p) or p.endswith(("/", os.sep)):
+        raise ValueError(f"invalid path = {p!r}: a directory; allowed a file name ending in {', '.join(allowed)}")
+    ext = os.path.splitext(p)[1].lower()
+    if ext not in allowed:
+        raise ValueError(f"invalid path = {p!r}: unknown VTK extension {ext or '(none)'!r} for this {kind} result; "
+                         f"allowed {', '.join(allowed)}")
+    return p, ext
+
+
+def _cell_fields(ds: Any, dims: tuple[str, str]) -> dict[str, np.ndarray]:
+    """Cell data of a 2D Dataset in VTK order (first of ``dims`` slowest): scalars on
+    ``dims`` and vectors on ``("component", *dims)`` padded to 3 components; fields over
+    snapshots ``("time_snapshot", *dims)`` as one array per snapshot."""
+    out: dict[str, np.ndarray] = {}
+    for name, v in ds.data_vars.items():
+        a = np.asarray(v.values)
+        if a.dtype.kind not in "fiub":
+            continue
+        a = a.astype(np.float64)
+        if v.dims == dims:
+            out[str(name)] = a.ravel()
+        elif v.dims == ("component", *dims):
+            out[str(name)] = np.column_stack([a[0].ravel(), a[1].ravel(), np.zeros(a[0].size)])
+        elif v.dims == ("time_snapshot", *dims):
+            for k in range(a.shape[0]):
+                out[f"{name}_{k:04d}"] = a[k].ravel()
+    return out
+
+
+def _corner_points(ds: Any, kind: str) -> tuple[np.ndarray, int, int]:
+    """Cell-corner points ``(n1 + 1) (n0 + 1) x 3`` (first grid index slowest) and the
+    cell counts ``(n0, n1)`` along the slow and fast grid directions."""
+    if kind == "cartesian":
+        a, b = np.asarray(ds["y_face"].values, dtype=np.float64), np.asarray(ds["x_face"].values, dtype=np.float64)
+        B, A = np.meshgrid(b, a)
+        X, Y = B, A
+    else:
+        a, b = np.asarray(ds["r_face"].values, dtype=np.float64), np.asarray(ds["theta_face"].values, dtype=np.float64)
+        T, R = np.meshgrid(b, a)
+        X, Y = R * np.cos(T), R * np.sin(T)
+    pts = np.column_stack([X.ravel(), Y.ravel(), np.zeros(X.size)])
+    return pts, len(a) - 1, len(b) - 1
+
+
+def _meshio_mesh(meshio: Any, ds: Any, kind: str) -> Any:
+    if kind in ("cartesian", "polar"):
+        pts, n0, n1 = _corner_points(ds, kind)
+        j, i = np.meshgrid(np.arange(n0), np.arange(n1), indexing="ij")
+        c0 = (j * (n1 + 1) + i).ravel()
+        quads = np.column_stack([c0, c0 + 1, c0 + n1 + 2, c0 + n1 + 1]).astype(np.int64)
+        dims = ("y", "x") if kind == "cartesian" else ("r", "theta")
+        cdata = {k: [v] for k, v in _cell_fields(ds, dims).items()}
+        return meshio.Mesh(pts, [("quad", quads)], cell_data=cdata)
+    if kind == "tracks":
+        pos = np.asarray(ds["positions"].values, dtype=np.float64)  # time, tracer, component
+        nf, nt = pos.shape[:2]
+        pts = np.column_stack([pos.reshape(-1, 2), np.zeros(nf * nt)])
+        k = np.arange((nf - 1) * nt)
+        lines = np.column_stack([k, k + nt]).astype(np.int64)
+        pdata = {"time": np.repeat(np.asarray(ds["time"].values, dtype=np.float64), nt),
+                 "tracer": np.tile(np.arange(nt, dtype=np.float64), nf)}
+        cells = [("line", lines)] if len(lines) else [("vertex", np.arange(nt, dtype=np.int64)[:, None])]
+        return meshio.Mesh(pts, cells, point_data=pdata)
+    dim = "s" if "s" in ds.dims else "depth"
+    s = np.asarray(ds[dim].values, dtype=np.float64)
+    pts = np.column_stack([s, np.zeros_like(s), np.zeros_like(s)])
+    lines = np.column_stack([np.arange(len(s) - 1), np.arange(1, len(s))]).astype(np.int64)
+    pdata = {str(k): np.asarray(v.values, dtype=np.float64) for k, v in ds.data_vars.items() if v.dims == (dim,)}
+    return meshio.Mesh(pts, [("line", lines)], point_data=pdata)
+
+
+def _b64(a: np.ndarray) -> str:
+    raw = np.ascontiguousarray(a, dtype="<f8").tobytes()
+    return base64.b64encode(struct.pack("<Q", len(raw)) + raw).decode("ascii")
+
+
+def _array_xml(name: str, a: np.ndarray) -> str:
+    ncomp = 1 if a.ndim == 1 else a.shape[1]
+    return (f'<DataArray type="Float64" Name="{xml_escape(name, {chr(34): "&quot;"})}" NumberOfComponents="{ncomp}" '
+            f'format="binary">{_b64(a.ravel())}</DataArray>')
+
+
+def _write_xml_grid(path: str, ext: str, ds: Any, kind: str) -> None:
+    """VTK XML ``RectilinearGrid`` (``.vtr``) or ``StructuredGrid`` (``.vts``), binary
+    (base64) little-endian Float64 arrays, a 64-bit size header each."""
+    if kind == "profile":
+        dim = "s" if "s" in ds.dims else "depth"
+        s = np.asarray(ds[dim].values, dtype=np.float64)
+        ext_str = f"0 {len(s) - 1} 0 0 0 0"
+        data = {str(k): np.asarray(v.values, dtype=np.float64) for k, v in ds.data_vars.items() if v.dims == (dim,)}
+        coords = (s, np.zeros(1), np.zeros(1))
+        section = "PointData"
+    else:
+        dims = ("y", "x") if kind == "cartesian" else ("r", "theta")
+        pts, n0, n1 = _corner_points(ds, kind)
+        ext_str = f"0 {n1} 0 {n0} 0 0"
+        data = _cell_fields(ds, dims)
+        coords = (np.asarray(ds["x_face"].values, dtype=np.float64), np.asarray(ds["y_face"].values, dtype=np.float64),
+                  np.zeros(1)) if kind == "cartesian" else None
+        section = "CellData"
+    grid = "RectilinearGrid" if ext == ".vtr" else "StructuredGrid"
+    out = ['<?xml version="1.0"?>',
+           f'<VTKFile type="{grid}" version="1.0" byte_order="LittleEndian" header_type="UInt64">',
+           f'<{grid} WholeExtent="{ext_str}">', f'<Piece Extent="{ext_str}">', f"<{section}>"]
+    out += [_array_xml(k, v) for k, v in data.items()]
+    out.append(f"</{section}>")
+    if grid == "RectilinearGrid":
+        assert coords is not None
+        out += ["<Coordinates>"] + [_array_xml(n, c) for n, c in zip(("x", "y", "z"), coords)] + ["</Coordinates>"]
+    else:
+        if kind == "profile":
+            pts = np.column_stack([coords[0], np.zeros_like(coords[0]), np.zeros_like(coords[0])])
+        out += ["<Points>", _array_xml("Points", pts), "</Points>"]
+    out += ["</Piece>", f"</{grid}>", "</VTKFile>", ""]
+    with open(path, "w", encoding="ascii") as f:
+        f.write("\n".join(out))
+
+
 def to_vtk(result: Any, path: str | os.PathLike[str]) -> Any:
     """Writes the fields of a result (or of a Dataset from :func:`to_dataset`) to a VTK
-    file with ``meshio`` (format from the extension; ``.vtu`` is ParaView's XML
-    unstructured grid). 2D fields on ``(y, x)`` become cell data on quads whose nodes
-    are the cell corners (coordinates in d, ``z = 0``); ``(component, y, x)`` vectors
-    become 3-component cell data. 1D profiles become point data on a polyline along
-    ``x``. Returns the ``meshio.Mesh`` written."""
-    import meshio  # type: ignore[import-untyped]
+    file for ParaView, the format from the extension:
 
+    - ``.vtr`` (XML rectilinear grid): Cartesian grids (cell data; the grid is the cell
+      faces) and 1D profiles (point data along ``x``);
+    - ``.vts`` (XML structured grid): Cartesian and polar grids (the polar grid's cell
+      corners at ``(r cos theta, r sin theta)``);
+    - ``.vtu`` / ``.vtk`` (unstructured, XML / legacy, through ``meshio``): every result;
+      grids as quad cells with cell data, 1D profiles as a polyline along ``x`` with
+      point data, Monte Carlo tracers as trajectories (point data ``time``, ``tracer``).
+
+    Vector fields ``(component, ...)`` become 3-component arrays (``z = 0``); fields
+    over snapshots one array per snapshot (``rho_0000``, ...). Face-centred fields live on
+    other grids and are left out (they are in the NetCDF file). Any other extension, or
+    a directory: ``ValueError`` naming the allowed ones. Returns the ``meshio.Mesh``
+    written, or the path for ``.vtr``/``.vts`` (written without meshio)."""
     ds = _as_dataset(result)
-    _path(path)
-    if "y" in ds.dims and "x" in ds.dims:
-        xf = np.asarray(ds["x_face"].values, dtype=np.float64)
-        yf = np.asarray(ds["y_face"].values, dtype=np.float64)
-        nx, ny = len(xf) - 1, len(yf) - 1
-        X, Y = np.meshgrid(xf, yf)
-        pts = np.column_stack([X.ravel(), Y.ravel(), np.zeros(X.size)])
-        j, i = np.meshgrid(np.arange(ny), np.arange(nx), indexing="ij")
-        n0 = (j * (nx + 1) + i).ravel()
-        quads = np.column_stack([n0, n0 + 1, n0 + nx + 2, n0 + nx + 1]).astype(np.int64)
-        cdata: dict[str, list[np.ndarray]] = {}
-        for name, v in ds.data_vars.items():
-            if v.dims == ("y", "x"):
-                cdata[str(name)] = [np.asarray(v.values, dtype=np.float64).ravel()]
-            elif v.dims == ("component", "y", "x"):
-                a = np.asarray(v.values, dtype=np.float64)
-                cdata[str(name)] = [np.column_stack([a[0].ravel(), a[1].ravel(), np.zeros(nx * ny)])]
-        mesh = meshio.Mesh(pts, [("quad", quads)], cell_data=cdata)
-    else:
-        dim = "s" if "s" in ds.dims else "depth"
-        if dim not in ds.dims:
-            raise TypeError("the Dataset has neither (y, x) fields nor a 1D profile coordinate (s or depth)")
-        s = np.asarray(ds[dim].values, dtype=np.float64)
-        pts = np.column_stack([s, np.zeros_like(s), np.zeros_like(s)])
-        lines = np.column_stack([np.arange(len(s) - 1), np.arange(1, len(s))]).astype(np.int64)
-        pdata = {str(k): np.asarray(v.values, dtype=np.float64) for k, v in ds.data_vars.items() if v.dims == (dim,)}
-        mesh = meshio.Mesh(pts, [("line", lines)], point_data=pdata)
-    meshio.write(_path(path), mesh)
+    kind = _grid_kind(ds)
+    p, ext = _vtk_path(path, kind)
+    if ext in (".vtr", ".vts"):
+        _write_xml_grid(p, ext, ds, kind)
+        return p
+    meshio = _require("meshio", "writing VTK .vtu/.vtk files")
+    mesh = _meshio_mesh(meshio, ds, kind)
+    meshio.write(p, mesh, file_format="vtu" if ext == ".vtu" else "vtk")
     return mesh
 
 
 def summary(ds: Any) -> dict[str, Any]:
-    """A JSON-ready summary of a Dataset: preset, parameters, sizes, scalar variables."""
+    """A JSON-ready summary of a Dataset (or a result): preset, parameters, sizes,
+    scalar variables and their units."""
+    ds = _as_dataset(ds)
     preset, params = parameters_from_dataset(ds)
     scalars = {}
     for k, v in ds.data_vars.items():
         if v.ndim == 0:
             x = v.values.item()
             scalars[str(k)] = x if not isinstance(x, float) or math.isfinite(x) else str(x)
-    return {"preset": preset, "parameters": params, "sizes": {str(k): int(n) for k, n in ds.sizes.items()},
+    return {"preset": preset, "parameters": _jsonable(params), "sizes": {str(k): int(n) for k, n in ds.sizes.items()},
             "values": scalars, "units": {str(k): ds[k].attrs.get("units", "") for k in scalars},
             "sfr_version": str(ds.attrs.get("sfr_version", ""))}
+
+
+def _jsonable(v: Any) -> Any:
+    if isinstance(v, dict):
+        return {str(k): _jsonable(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_jsonable(x) for x in v]
+    if isinstance(v, np.generic):
+        return v.item()
+    if isinstance(v, float) and not math.isfinite(v):
+        return str(v)
+    return v

@@ -26,6 +26,7 @@ Rules (stated and tested; see ``sfr_core::montecarlo`` for the derivations):
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import Any, Callable
@@ -34,7 +35,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _core
-from .silo import Silo, SiloResult, _real
+from ._result import Result, coord, dataset, grid_coords, var
+from .silo import Silo, SiloResult, _real, flow_variables
 
 
 from ._progress import _close, _progress_callback
@@ -179,8 +181,23 @@ class SpotSimulation:
         )
 
 
-@dataclass
-class SpotEnsemble:
+_SPEED = "in units of the mean exit speed of u* through the orifice"
+_ENSEMBLE_FIELDS: dict[str, tuple[tuple[str, ...], str, str]] = {
+    "rho": (("y", "x"), "1", "spot density (continuum normalisation)"),
+    "u_star": (("component", "y", "x"), "1", f"spot-flux velocity -L_s J, cell-centred, {_SPEED}"),
+    "face_ux": (("y", "x_face"), "1", f"u*_x on the vertical faces from net crossings, {_SPEED}"),
+    "face_uy": (("y_face", "x"), "1", f"u*_y on the horizontal faces from net crossings, {_SPEED}"),
+    "u": (("component", "y", "x"), "1", f"mean particle velocity (influence-function estimator), {_SPEED}"),
+    "norm": (("y", "x"), "1", "kernel renormalisation w*chi"),
+    "n_spots": ((), "1", "number of spot walks"),
+    "substeps_total": ((), "1", "total substeps walked"),
+    "absorbed": ((), "1", "walks absorbed at the free surface"),
+    "truncated": ((), "1", "walks still alive at max_steps"),
+}
+
+
+@dataclass(repr=False)
+class SpotEnsemble(Result):
     """Ensemble estimates on the silo grid, arrays of shape ``(ny, nx)`` unless stated.
 
     rho : spot density (continuum normalisation). u_star : ``(2, ny, nx)`` spot-flux
@@ -216,10 +233,11 @@ class SpotEnsemble:
         )
 
     def to_dataset(self) -> Any:
-        """This result as an ``xarray.Dataset`` (see :func:`sfr.io.to_dataset`)."""
-        from .io import to_dataset
-
-        return to_dataset(self)
+        """The ensemble estimates on the silo grid (the layout of
+        :meth:`sfr.SiloResult.to_dataset`), the walk counts as 0-d variables, the
+        simulation's parameters (the silo's flattened) as attributes."""
+        coords = grid_coords(self.x, self.y, self.simulation.silo.cell, where=" (0 on the silo axis)")
+        return dataset(flow_variables(self, _ENSEMBLE_FIELDS), coords, "montecarlo", self.simulation)
 
     def face_divergence(self) -> Array:
         """Discrete divergence of ``u*`` on the faces, per cell (1/dt)."""
@@ -236,8 +254,8 @@ class SpotEnsemble:
         return out
 
 
-@dataclass
-class SpotDrain:
+@dataclass(repr=False)
+class SpotDrain(Result):
     """Tracer trajectories of a time-stepped drain.
 
     times : ``(frames,)`` (dt). positions : ``(frames, tracers, 2)`` (d). exit_step :
@@ -253,6 +271,51 @@ class SpotDrain:
     spots: list[Array]
     creation_rate: float
     created: int
+
+    def to_dataset(self) -> Any:
+        """The drain as an ``xarray.Dataset``: ``positions`` on ``(time, tracer,
+        component)``, ``exit_step`` per tracer, the spots as a CF contiguous ragged array
+        (``spot_count`` per time, ``spot_position`` on ``(spot, component)``), the rates
+        as 0-d variables, the simulation's parameters and ``spot_volume`` as attributes."""
+        counts = np.array([len(a) for a in self.spots], dtype=np.int64)
+        flat = np.concatenate([np.asarray(a, dtype=np.float64).reshape(-1, 2) for a in self.spots]) if self.spots \
+            else np.zeros((0, 2))
+        coords = {"time": coord("time", self.times, description="time of each recorded frame (spot step times)"),
+                  "tracer": coord("tracer", np.arange(self.positions.shape[1], dtype=np.int64)),
+                  "spot": coord("spot", np.arange(len(flat), dtype=np.int64)),
+                  "component": coord("component", np.array(["x", "y"]))}
+        count = var(("time",), counts, "1", "number of spots alive in each frame")
+        count.attrs["sample_dimension"] = "spot"
+        data = {
+            "positions": var(("time", "tracer", "component"), self.positions, "d", "tracer positions"),
+            "exit_step": var(("tracer",), self.exit_step, "1", "step at which the tracer left through the orifice (-1: never)"),
+            "spot_count": count,
+            "spot_position": var(("spot", "component"), flat, "d", "spot positions, frame by frame (ragged: spot_count)"),
+            "creation_rate": var((), self.creation_rate, "1", "spots created per spot step time"),
+            "created": var((), self.created, "1", "spots created in all"),
+        }
+        params = {**dataclasses.asdict(self.simulation), "spot_volume": self.spot_volume}
+        return dataset(data, coords, "montecarlo-drain", params)
+
+    def _figure(self, frames: int = 4) -> Any:
+        return self.figure(frames=frames)
+
+    def _draw(self, ax: Any, frame: int = -1) -> None:
+        """Tracers at ``frame`` (coloured by their initial row) and the spots alive then."""
+        s = self.simulation.silo
+        p = self.positions[frame]
+        ax.scatter(p[:, 0], p[:, 1], c=(self.positions[0, :, 1] // 4) % 2, cmap="coolwarm", s=4, lw=0)
+        sp = self.spots[frame]
+        if sp.size:
+            ax.scatter(sp[:, 0], sp[:, 1], s=10, facecolors="none", edgecolors="k", lw=0.4)
+        ax.plot([-s.width / 2, -s.orifice / 2], [0, 0], "k", lw=2)
+        ax.plot([s.orifice / 2, s.width / 2], [0, 0], "k", lw=2)
+        ax.set_xlim(-s.width / 2, s.width / 2)
+        ax.set_ylim(-1, s.height)
+        ax.set_aspect("equal")
+        ax.set_title(f"t = {self.times[frame]:.0f} dt, {len(sp)} spots", fontsize=9)
+        ax.set_xlabel("x (d)")
+        ax.set_ylabel("height (d)")
 
     def figure(self, path: str | None = None, frames: int = 4) -> Any:
         """Multi-panel figure of the silo draining: tracers (coloured by their initial

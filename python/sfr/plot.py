@@ -12,7 +12,8 @@ if TYPE_CHECKING:
     from .domain import Flow
     from .silo import SiloResult
 
-__all__ = ["silo_figure", "slip_line_figure", "flow_figure", "shock_flow_figure"]
+__all__ = ["silo_figure", "silo_speed_axes", "slip_line_figure", "flow_figure", "flow_axes", "shock_flow_figure",
+           "profile_axes", "dataset_axes"]
 
 
 def _pyplot() -> Any:
@@ -31,6 +32,27 @@ def _interactive() -> bool:
     return hasattr(sys, "ps1") or "IPython" in sys.modules
 
 
+def silo_speed_axes(res: "SiloResult", ax: Any, heights: Sequence[float] | None = None) -> Any:
+    """The speed field ``|u|`` of a silo with streamlines into ``ax`` (dashed lines at
+    ``heights``); returns the image."""
+    s = res.silo
+    ux, uy = res.u
+    speed = np.hypot(ux, uy)
+    extent = (res.x[0] - s.cell / 2, res.x[-1] + s.cell / 2, 0.0, s.height)
+    vmax = float(np.percentile(speed, 99.5))
+    im = ax.imshow(speed, origin="lower", extent=extent, cmap="viridis", vmin=0.0, vmax=vmax, aspect="equal")
+    n_seed = 15
+    seeds = np.column_stack([np.linspace(-0.45 * s.width, 0.45 * s.width, n_seed), np.full(n_seed, min(0.97 * s.height, float(res.y[-1])))])
+    ax.streamplot(res.x, res.y, ux, uy, start_points=seeds, color="w", linewidth=0.7, arrowsize=0.7,
+                  density=4, integration_direction="forward", broken_streamlines=False)
+    for z in heights or ():
+        ax.axhline(z, color="tab:orange", lw=0.6, ls="--")
+    ax.set_xlabel("x (d)")
+    ax.set_ylabel("height above the floor z (d)")
+    ax.set_title(f"|u|, SFR silo ($\\phi$={s.phi:g}°, $L_s$={s.spot_size:g} d)", fontsize=10)
+    return im
+
+
 def silo_figure(res: "SiloResult", path: str | None = None, heights: Sequence[float] | None = None) -> Any:
     """Speed field ``|u|`` with streamlines (left) and horizontal profiles of the
     downward velocity ``v`` at several heights with the Kinematic Model at
@@ -40,20 +62,7 @@ def silo_figure(res: "SiloResult", path: str | None = None, heights: Sequence[fl
     if heights is None:
         heights = [z for z in (5.0, 10.0, 20.0, 40.0) if z < s.height - 2 * s.spot_size]
     fig, (ax0, ax1) = plt.subplots(1, 2, figsize=(10.0, 4.6), gridspec_kw={"width_ratios": [1.0, 1.15]})
-    ux, uy = res.u
-    speed = np.hypot(ux, uy)
-    extent = (res.x[0] - s.cell / 2, res.x[-1] + s.cell / 2, 0.0, s.height)
-    vmax = float(np.percentile(speed, 99.5))
-    im = ax0.imshow(speed, origin="lower", extent=extent, cmap="viridis", vmin=0.0, vmax=vmax, aspect="equal")
-    n_seed = 15
-    seeds = np.column_stack([np.linspace(-0.45 * s.width, 0.45 * s.width, n_seed), np.full(n_seed, 0.97 * s.height)])
-    ax0.streamplot(res.x, res.y, ux, uy, start_points=seeds, color="w", linewidth=0.7, arrowsize=0.7,
-                   density=4, integration_direction="forward", broken_streamlines=False)
-    for z in heights:
-        ax0.axhline(z, color="tab:orange", lw=0.6, ls="--")
-    ax0.set_xlabel("x (d)")
-    ax0.set_ylabel("height above the floor z (d)")
-    ax0.set_title(f"|u|, SFR silo ($\\phi$={s.phi:g}°, $L_s$={s.spot_size:g} d)", fontsize=10)
+    im = silo_speed_axes(res, ax0, heights)
     cb = fig.colorbar(im, ax=ax0, shrink=0.85)
     cb.set_label("speed (mean exit speed)")
 
@@ -152,18 +161,14 @@ def _outline(ax: Any, d: Any, lw: float) -> None:
     ax.contour(xs, ys, m, levels=[0.5], colors="k", linewidths=lw)
 
 
-def flow_figure(flow: "Flow", path: str | None = None, title: str | None = None) -> Any:
+def flow_axes(flow: "Flow", ax: Any, title: str | None = None) -> Any:
     """Speed ``|u|`` of a :class:`sfr.domain.Flow` with velocity arrows and the material
-    outline (for the shock cells of a marched stress see :func:`shock_flow_figure`).
-    Lengths in d, velocities in units of the mean exit speed."""
-    plt = _pyplot()
+    outline into ``ax``; returns the image."""
     d = flow.domain
     speed = np.where(d.material, flow.speed(), np.nan)
     x0, y0 = d.origin
     extent = (x0, x0 + d.nx * d.cell, y0, y0 + d.ny * d.cell)
-    aspect = (extent[3] - extent[2]) / (extent[1] - extent[0])
-    fig, ax = plt.subplots(figsize=(5.6, max(2.5, min(8.0, 5.0 * aspect + 0.6))))
-    vmax = float(np.nanpercentile(speed, 99.5))
+    vmax = float(np.nanpercentile(speed, 99.5)) if np.isfinite(speed).any() else 1.0
     im = ax.imshow(speed, origin="lower", extent=extent, cmap="viridis", vmin=0.0, vmax=vmax, aspect="equal")
     _outline(ax, d, 0.8)
     step = max(1, int(round(min(d.nx, d.ny) / 18)))
@@ -174,12 +179,87 @@ def flow_figure(flow: "Flow", path: str | None = None, title: str | None = None)
     ax.set_xlabel("x (d)")
     ax.set_ylabel("y (d)")
     ax.set_title(title or f"|u|, SFR ($\\phi$={flow.phi:g}°, $L_s$={flow.spot_size:g} d)", fontsize=10)
+    return im
+
+
+def flow_figure(flow: "Flow", path: str | None = None, title: str | None = None) -> Any:
+    """Speed ``|u|`` of a :class:`sfr.domain.Flow` with velocity arrows and the material
+    outline (for the shock cells of a marched stress see :func:`shock_flow_figure`).
+    Lengths in d, velocities in units of the mean exit speed."""
+    plt = _pyplot()
+    d = flow.domain
+    aspect = (d.ny * d.cell) / (d.nx * d.cell)
+    fig, ax = plt.subplots(figsize=(5.6, max(2.5, min(8.0, 5.0 * aspect + 0.6))))
+    im = flow_axes(flow, ax, title)
     cb = fig.colorbar(im, ax=ax, shrink=0.85)
     cb.set_label("speed (mean exit speed)")
     fig.tight_layout()
     if path is not None:
         fig.savefig(path, dpi=200)
     return fig
+
+
+def profile_axes(ax: Any, s: Any, curves: Sequence[tuple[Any, str]], xlabel: str, semilog: bool = False,
+                 ylabel: str = "u / u(wall)") -> Any:
+    """Profiles ``(values, label)`` against ``s`` into ``ax``."""
+    for u, lab in curves:
+        ax.plot(s, u, label=lab)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    if semilog:
+        ax.set_yscale("log")
+        ax.set_ylim(1e-6, 1.5)
+    ax.legend(fontsize=8)
+    return ax
+
+
+def dataset_axes(ds: Any, ax: Any, field: str | None = None) -> Any:
+    """A generic view of a result's Dataset into ``ax``: on a grid, the magnitude of the
+    velocity ``u`` (or ``field``) as an image (``pcolormesh`` on the cell corners, polar
+    grids drawn in the plane); 1D, every profile of ``u``-like variables (or ``field``)
+    against its coordinate; tracers, their trajectories."""
+    if "tracer" in ds.dims:
+        pos = np.asarray(ds["positions"].values)
+        ax.plot(pos[:, :, 0], pos[:, :, 1], lw=0.5)
+        ax.set_xlabel("x (d)")
+        ax.set_ylabel("y (d)")
+        ax.set_aspect("equal")
+        return ax
+    grid = ("y", "x") if "x" in ds.dims and "y" in ds.dims else ("r", "theta") if "r" in ds.dims else None
+    if grid is not None:
+        names = [field] if field else [n for n in ("u", "rho") if n in ds.data_vars]
+        if not names:
+            names = [str(n) for n, v in ds.data_vars.items() if v.dims[-2:] == grid]
+        v = ds[names[0]]
+        a = np.asarray(v.values, dtype=float)
+        if "component" in v.dims:
+            a = np.hypot(a[0], a[1])
+            label = f"|{names[0]}|"
+        else:
+            label = names[0]
+        while a.ndim > 2:  # snapshots: the last one
+            a = a[-1]
+        if grid == ("y", "x"):
+            X, Y = np.meshgrid(ds["x_face"].values, ds["y_face"].values)
+        else:
+            T, R = np.meshgrid(ds["theta_face"].values, ds["r_face"].values)
+            X, Y = R * np.cos(T), R * np.sin(T)
+        m = ax.pcolormesh(X, Y, a, cmap="viridis", shading="flat")
+        ax.figure.colorbar(m, ax=ax, shrink=0.85).set_label(f"{label} ({v.attrs.get('units', '')})")
+        ax.set_aspect("equal")
+        ax.set_xlabel("x (d)")
+        ax.set_ylabel("y (d)")
+        ax.set_title(f"{label}: {ds.attrs.get('preset', '')}", fontsize=10)
+        return ax
+    dim = next(d for d in ("s", "depth", "time") if d in ds.dims)
+    if field:
+        names = [field]
+    else:
+        names = [str(n) for n, v in ds.data_vars.items() if v.dims == (dim,) and str(n).startswith(("u", "profile_u"))]
+        names = names or [str(n) for n, v in ds.data_vars.items() if v.dims == (dim,)]
+    profile_axes(ax, ds[dim].values, [(ds[n].values, n) for n in names],
+                 f"{ds[dim].attrs.get('long_name', dim)} ({ds[dim].attrs.get('units', '')})", ylabel="")
+    return ax
 
 
 def shock_flow_figure(flow: "Flow", stress: Any, path: str | None = None, title: str | None = None) -> Any:

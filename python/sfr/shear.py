@@ -34,12 +34,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any, ClassVar, Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
 from . import _core
+from ._result import Result, coord, dataset, var
 from ._validate import choice as _choice
 from ._validate import finite as _real
 from ._validate import friction as _phi
@@ -140,24 +141,55 @@ class CompositeResult:
     excess: ExcessResult
 
 
-def _plot_profile(s: Array, curves: list[tuple[Array, str]], xlabel: str, path: str | None, semilog: bool) -> Any:
-    from .plot import _pyplot
+_WALL = "in units of the moving wall's speed"
+_SURF = "in units of the free-surface speed"
+Table = dict[str, tuple[tuple[str, ...], str, str]]
 
+
+def _profile_dataset(res: Any, preset: str, dim: str, table: Table, coords: dict[str, Any]) -> Any:
+    """The Dataset of a 1D result: ``table`` variables read from ``res`` on ``dim``."""
+    data = {}
+    for k, (d, u, t) in table.items():
+        v = getattr(res, k)
+        if d == ():
+            v = np.int8(v) if isinstance(v, (bool, np.bool_)) else np.float64(v)
+        elif d != (dim,):
+            v = np.asarray(v, dtype=np.float64)
+        data[k] = var(tuple(dim if x == "node" else x for x in d), v, u, t)
+    return dataset(data, coords, preset, res.params)
+
+
+def _plot_profile(s: Array, curves: list[tuple[Array, str]], xlabel: str, path: str | None, semilog: bool,
+                  ax: Any = None) -> Any:
+    from .plot import _pyplot, profile_axes
+
+    if ax is not None:
+        return profile_axes(ax, s, curves, xlabel, semilog)
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(4.5, 3.4), dpi=120)
-    for u, lab in curves:
-        ax.plot(s, u, label=lab)
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel("u / u(wall)")
-    if semilog:
-        ax.set_yscale("log")
-        ax.set_ylim(1e-6, 1.5)
-    ax.legend(fontsize=8)
+    profile_axes(ax, s, curves, xlabel, semilog)
     fig.tight_layout()
     if path:
         fig.savefig(path)
         plt.close(fig)
     return fig
+
+
+class _Profile(Result):
+    """A 1D result: ``plot`` draws :meth:`_curves` against :meth:`_axis`."""
+
+    def _curves(self) -> tuple[Array, list[tuple[Array, str]], str]:
+        raise NotImplementedError
+
+    _semilog = False
+
+    def _draw(self, ax: Any, semilog: bool | None = None) -> None:
+        s, curves, label = self._curves()
+        _plot_profile(s, curves, label, None, self._semilog if semilog is None else semilog, ax=ax)
+
+    def _figure(self, semilog: bool | None = None) -> Any:
+        s, curves, label = self._curves()
+        return _plot_profile(s, curves, label, None, self._semilog if semilog is None else semilog)
 
 
 # --------------------------------------------------------------------------- Couette
@@ -241,8 +273,8 @@ class Couette:
         return CompositeResult(s=res.s, u_sfr=res.u_norm, u_bag=ub, u=u, alpha=float(a), beta=float(beta), excess=ex)
 
 
-@dataclass(frozen=True)
-class CouetteResult:
+@dataclass(frozen=True, repr=False)
+class CouetteResult(_Profile):
     """Couette profiles on the nodes ``s = r - r_w`` (the wall, the cell centres, the
     outer wall).
 
@@ -293,17 +325,32 @@ class CouetteResult:
         m = (self.s > 0) & (self.s <= upto)
         return float(-1.0 / np.polyfit(self.s[m], np.log(self.u_star[m]), 1)[0])
 
+    _FIELDS: ClassVar[Table] = {
+        "p": (("s",), "1", "mean stress in units of the wall mean stress p_w (no gravity)"),
+        "psi_star": (("s",), "rad", "angle of the major principal stress from the radial direction"),
+        "rho": (("s",), "1", "spot density"),
+        "drift_r": (("s",), "1", "radial drift component"),
+        "drift_theta": (("s",), "1", "azimuthal drift component"),
+        "u_star": (("s",), "1", f"unconvolved u_theta in the frame found (1 at the inner wall), {_WALL}"),
+        "u": (("s",), "1", f"convolved u_theta, {_WALL}"),
+        "u_norm": (("s",), "1", "u / u(r_w), the paper's normalised profile"),
+        "slip_ratio": ((), "1", "convolved speed at the inner wall over the wall speed"),
+        "rigid_rotation": ((), "1/d", "Omega of the rigid rotation added (per unit wall speed)"),
+        "amplitude": ((), "1", "factor on the raw u*"),
+        "half_width": ((), "d", "distance where u_norm falls to 1/2"),
+        "half_width_star": ((), "d", "distance where u_star falls to 1/2"),
+        "flux_residual": ((), "1", "largest radial spot flux left (relative)"),
+    }
+
     def to_dataset(self) -> Any:
-        """This result as an ``xarray.Dataset`` (see :func:`sfr.io.to_dataset`)."""
-        from .io import to_dataset
+        """The profiles on ``s = r - r_w`` (nodes; ``r`` the radius as a coordinate too),
+        the diagnostics as 0-d variables, the parameters as attributes."""
+        coords = {"s": coord("s", self.s, description="distance from the inner (moving) wall r - r_w (nodes)"),
+                  "r": coord("r", self.r, ("s",))}
+        return _profile_dataset(self, "couette", "s", self._FIELDS, coords)
 
-        return to_dataset(self)
-
-    def plot(self, path: str | None = None, semilog: bool = False) -> Any:
-        """Normalised convolved and unconvolved profiles against ``r - r_w``."""
-        return _plot_profile(self.s, [(self.u_norm, "u (convolved)"), (self.u_star, "u*")],
-                             "r - r_w (d)", path, semilog)
-
+    def _curves(self) -> tuple[Array, list[tuple[Array, str]], str]:
+        return self.s, [(self.u_norm, "u (convolved)"), (self.u_star, "u*")], "r - r_w (d)"
 
 # --------------------------------------------------------------------- plate dragging
 @dataclass(frozen=True)
@@ -377,8 +424,8 @@ class PlateDrag:
         return CompositeResult(s=res.depth, u_sfr=res.u_norm, u_bag=ub, u=u, alpha=float(a), beta=float(beta), excess=ex)
 
 
-@dataclass(frozen=True)
-class PlateDragResult:
+@dataclass(frozen=True, repr=False)
+class PlateDragResult(_Profile):
     """Plate-drag profiles on the nodes (plate, cell centres, floor).
 
     depth : below the plate (d). q : ``p/f_g`` (d). psi : major stress angle (rad, lab
@@ -417,17 +464,38 @@ class PlateDragResult:
             flux_residual=float(raw["flux_residual"]), tail=float(raw["u_star"][-1]),
         )
 
+    _FIELDS: ClassVar[Table] = {
+        "q": (("s",), "d", "p / f_g"),
+        "psi": (("s",), "rad", "major principal stress angle (lab frame, y up)"),
+        "rho": (("s",), "1", "spot density"),
+        "drift_depth": (("s",), "1", "drift component along depth"),
+        "drift_x": (("s",), "1", "drift component along the plate motion"),
+        "u_star": (("s",), "1", f"unconvolved velocity in the frame found, {_WALL}"),
+        "u": (("s",), "1", f"convolved velocity, {_WALL}"),
+        "u_norm": (("s",), "1", "u / u(plate)"),
+        "slip_ratio": ((), "1", "convolved speed at the plate over the plate speed"),
+        "translation": ((), "1", f"rigid velocity added (0 for a semi-infinite bed), {_WALL}"),
+        "amplitude": ((), "1", "factor on the raw u*"),
+        "half_width": ((), "d", "depth where u_norm falls to 1/2"),
+        "half_width_star": ((), "d", "depth where u_star falls to 1/2"),
+        "flux_residual": ((), "1", "largest spot flux left (relative)"),
+        "tail": ((), "1", f"u* at the bottom of the bed solved, {_WALL}"),
+    }
+
+    @property
+    def s(self) -> Array:
+        """Distance from the plate (the moving wall), d: the same nodes as ``depth``."""
+        return self.depth
+
     def to_dataset(self) -> Any:
-        """This result as an ``xarray.Dataset`` (see :func:`sfr.io.to_dataset`)."""
-        from .io import to_dataset
+        """The profiles on ``s``, the distance from the plate (nodes; ``depth`` below the
+        plate as a coordinate too, the same values), the diagnostics as 0-d variables."""
+        coords = {"s": coord("s", self.depth, description="distance from the plate (the moving wall), nodes"),
+                  "depth": coord("depth", self.depth, ("s",), description="depth below the plate (nodes)")}
+        return _profile_dataset(self, "plate-drag", "s", self._FIELDS, coords)
 
-        return to_dataset(self)
-
-    def plot(self, path: str | None = None, semilog: bool = False) -> Any:
-        """Normalised profiles against depth."""
-        return _plot_profile(self.depth, [(self.u_norm, "u (convolved)"), (self.u_star, "u*")],
-                             "depth below plate (d)", path, semilog)
-
+    def _curves(self) -> tuple[Array, list[tuple[Array, str]], str]:
+        return self.depth, [(self.u_norm, "u (convolved)"), (self.u_star, "u*")], "depth below plate (d)"
 
 # ----------------------------------------------------------------------------- heap
 @dataclass(frozen=True)
@@ -460,8 +528,8 @@ class Heap:
                           decay_length=float(raw["decay_length"]))
 
 
-@dataclass(frozen=True)
-class HeapResult:
+@dataclass(frozen=True, repr=False)
+class HeapResult(_Profile):
     """depth (d), u (``u/u(0)``), rho, drift ``(d_depth, d_x)`` (heap frame),
     decay_length_fit (least squares on ``ln u``), decay_length (spec §8 formula)."""
 
@@ -473,16 +541,24 @@ class HeapResult:
     decay_length_fit: float
     decay_length: float
 
+    _FIELDS: ClassVar[Table] = {
+        "u": (("depth",), "1", f"velocity u / u(0), {_SURF}"),
+        "rho": (("depth",), "1", "spot density"),
+        "drift": (("component",), "1", "drift direction (depth, x) in the heap frame"),
+        "decay_length_fit": ((), "d", "least-squares decay length of u"),
+        "decay_length": ((), "d", "decay length from the exact formula (docs/theory)"),
+    }
+    _semilog = True
+
     def to_dataset(self) -> Any:
-        """This result as an ``xarray.Dataset`` (see :func:`sfr.io.to_dataset`)."""
-        from .io import to_dataset
+        """The profiles on ``depth`` below the free surface (nodes), the drift on
+        ``component`` (depth, x), the decay lengths as 0-d variables."""
+        coords = {"depth": coord("depth", self.depth, description="depth below the free surface (nodes)"),
+                  "component": coord("component", np.array(["depth", "x"]))}
+        return _profile_dataset(self, "heap", "depth", self._FIELDS, coords)
 
-        return to_dataset(self)
-
-    def plot(self, path: str | None = None, semilog: bool = True) -> Any:
-        return _plot_profile(self.depth, [(self.u, f"SFR, lambda = {self.decay_length_fit:.2f} d")],
-                             "depth (d)", path, semilog)
-
+    def _curves(self) -> tuple[Array, list[tuple[Array, str]], str]:
+        return self.depth, [(self.u, f"SFR, lambda = {self.decay_length_fit:.2f} d")], "depth (d)"
 
 # -------------------------------------------------------------------- inclined plane
 @dataclass(frozen=True)
@@ -559,8 +635,8 @@ class InclinedPlane:
                                    translation=float(raw["rigid"]), alpha=float(alpha))
 
 
-@dataclass(frozen=True)
-class InclinedPlaneResult:
+@dataclass(frozen=True, repr=False)
+class InclinedPlaneResult(_Profile):
     """depth (d); u_sfr (1 at the surface, 0 at the base); u_bag (normalised to 1 at
     the surface with the fraction matching, in absolute units with ``surface_speed``);
     u the composite; bagnold_surface_speed (before normalisation); curvature (see
@@ -577,18 +653,25 @@ class InclinedPlaneResult:
     translation: float
     alpha: float
 
+    _FIELDS: ClassVar[Table] = {
+        "u_sfr": (("depth",), "1", f"SFR part (1 at the surface, 0 at the base), {_SURF}"),
+        "u_bag": (("depth",), "1", f"Bagnold part, {_SURF}"),
+        "u": (("depth",), "1", f"composite velocity, {_SURF}"),
+        "bagnold_surface_speed": ((), "1", "Bagnold surface speed before normalisation"),
+        "curvature": ((), "1", "shape measure: > 0 exponential, ~0 linear, < 0 3/2 power"),
+        "translation": ((), "1", f"rigid shift putting the base at rest, {_SURF}"),
+        "alpha": ((), "1", "weight of u_SFR"),
+    }
+
     def to_dataset(self) -> Any:
-        """This result as an ``xarray.Dataset`` (see :func:`sfr.io.to_dataset`)."""
-        from .io import to_dataset
+        """The profiles on ``depth`` below the free surface (nodes), the scalars as 0-d
+        variables."""
+        coords = {"depth": coord("depth", self.depth, description="depth below the free surface (nodes)")}
+        return _profile_dataset(self, "inclined-plane", "depth", self._FIELDS, coords)
 
-        return to_dataset(self)
-
-    def plot(self, path: str | None = None) -> Any:
-        """The SFR, Bagnold and composite profiles against depth."""
-        return _plot_profile(self.depth, [(self.u_sfr, "SFR"), (self.u_bag, "Bagnold"),
-                                          (self.u, f"composite (curvature {self.curvature:+.2f})")],
-                             "depth (d)", path, False)
-
+    def _curves(self) -> tuple[Array, list[tuple[Array, str]], str]:
+        return self.depth, [(self.u_sfr, "SFR"), (self.u_bag, "Bagnold"),
+                            (self.u, f"composite (curvature {self.curvature:+.2f})")], "depth (d)"
 
 # ---------------------------------------------------------------------- planar shear
 @dataclass(frozen=True)
@@ -622,8 +705,8 @@ class PlanarShear:
                                  beta_required=1.0 / (self.gap * math.sqrt(self.delta_tau)), alpha=0.0)
 
 
-@dataclass(frozen=True)
-class PlanarShearResult:
+@dataclass(frozen=True, repr=False)
+class PlanarShearResult(_Profile):
     """s (from the moving plate, d); u_sfr (zeros); u_bag (``beta = 1``); u (composite,
     1 at the moving plate); sfr_zero; beta_required; alpha (0: undetermined)."""
 
@@ -636,13 +719,22 @@ class PlanarShearResult:
     beta_required: float
     alpha: float
 
+    _FIELDS: ClassVar[Table] = {
+        "u_sfr": (("s",), "1", f"SFR part (zero: F_net = 0), {_WALL}"),
+        "u_bag": (("s",), "1", f"Bagnold part with beta = 1, {_WALL}"),
+        "u": (("s",), "1", f"composite velocity (1 at the moving plate), {_WALL}"),
+        "sfr_zero": ((), "1", "1 if the SFR velocity is identically zero"),
+        "beta_required": ((), "1", "Bagnold constant that gives the wall speed"),
+        "alpha": ((), "1", "weight of the SFR part (0: undetermined)"),
+    }
+
     def to_dataset(self) -> Any:
-        """This result as an ``xarray.Dataset`` (see :func:`sfr.io.to_dataset`)."""
-        from .io import to_dataset
+        """The profiles on ``s`` from the moving plate (nodes), the scalars as 0-d
+        variables."""
+        coords = {"s": coord("s", self.s, description="distance from the moving plate (nodes)")}
+        return _profile_dataset(self, "planar-shear", "s", self._FIELDS, coords)
 
-        return to_dataset(self)
+    def _curves(self) -> tuple[Array, list[tuple[Array, str]], str]:
+        return self.s, [(self.u_sfr, "SFR (zero: F_net = 0)"), (self.u, "Bagnold / composite")], \
+            "distance from moving plate (d)"
 
-    def plot(self, path: str | None = None) -> Any:
-        """The (zero) SFR part and the linear composite against the distance."""
-        return _plot_profile(self.s, [(self.u_sfr, "SFR (zero: F_net = 0)"), (self.u, "Bagnold / composite")],
-                             "distance from moving plate (d)", path, False)

@@ -24,6 +24,7 @@ from numpy.typing import NDArray
 
 from . import _core
 from ._raw import RawFields
+from ._result import Result, coord, dataset, grid_coords, var
 from ._validate import choice, finite, friction, positive
 
 __all__ = ["Couette2D", "PlateDrag2D", "Shear2DResult"]
@@ -34,20 +35,87 @@ Norm = Literal["ustar", "convolved"]
 Faces = Literal["exact", "cell_mean"]
 
 
-@dataclass(frozen=True)
-class Shear2DResult(RawFields):
-    """A 2D shear solution. ``s``: profile nodes (the first wall, the cell centres, the
-    second wall; d). ``profile_u``/``profile_u_star``/``profile_rho``: ``t``-averaged
+@dataclass(frozen=True, repr=False)
+class Shear2DResult(RawFields, Result):
+    """A 2D shear solution. ``s``: distance of the profile nodes (the first wall, the
+    cell centres, the second wall) from the moving wall (d; the inner cylinder, the
+    plate), in the order of the profiles; ``r`` (Couette) / ``y`` (plate) the same nodes'
+    radius / height. ``profile_u``/``profile_u_star``/``profile_rho``: ``t``-averaged
     tangential velocity and density on them; ``u_norm``: ``profile_u`` over its value at the
     moving wall (both include the rigid motion of the frame found, so they depend on the
     frame the walls are given in; ``u - rigid`` does not). Fields ``(ns, nt)``: ``rho``, ``u_x``, ``u_y`` (Cartesian), ``u_s``,
-    ``u_t`` (normal/tangential), and the same for ``u_star``. Scalars: ``amplitude``,
+    ``u_t`` (normal/tangential), and the same for ``u_star``; the grid spans ``s_lo..s_hi``
+    (radius or height) by ``t_lo..t_hi`` (angle or ``x``). Scalars: ``amplitude``,
     ``rigid`` (``Omega`` or ``U``), ``slip_ratio``, ``divergence`` (max ``|div u*|`` times the
     cell over ``max|u*|``: round-off), ``t_variation`` (0 to round-off when the problem is
     axisymmetric / ``x``-invariant), ``residual``."""
 
     params: Any
     raw: dict[str, Any]
+
+    def __post_init__(self) -> None:
+        # the core's "s" is the grid's normal coordinate (radius / height): keep it under
+        # its own name and make "s" the distance from the moving wall, as everywhere
+        raw = self.raw
+        key = "r" if self._polar else "y"
+        if key not in raw and "s" in raw:
+            nodes = np.asarray(raw["s"], dtype=np.float64)
+            raw[key] = nodes
+            raw["s"] = nodes - raw["s_lo"] if self._polar else raw["s_hi"] - nodes
+
+    @property
+    def _polar(self) -> bool:
+        return isinstance(self.params, Couette2D)
+
+    def to_dataset(self) -> Any:
+        """This solution as an ``xarray.Dataset``. Couette: fields on ``(r, theta)`` (cell
+        centres; ``r_face``, ``theta_face`` the faces; ``x``, ``y`` the Cartesian
+        positions of the centres as auxiliary coordinates); plate: on ``(y, x)`` with
+        ``x_face``, ``y_face``. Vectors ``u``, ``u_star`` in Cartesian components on
+        ``component``; ``u_s``, ``u_t`` the normal and tangential ones. Profiles on ``s``,
+        the distance from the moving wall (ascending). Scalars as 0-d variables."""
+        r = self.raw
+        ns, nt = int(r["ns"]), int(r["nt"])
+        ds_, dt_ = (r["s_hi"] - r["s_lo"]) / ns, (r["t_hi"] - r["t_lo"]) / nt
+        sc = r["s_lo"] + (np.arange(ns) + 0.5) * ds_
+        tc = r["t_lo"] + (np.arange(nt) + 0.5) * dt_
+        speed = "in units of the moving wall's speed"
+        if self._polar:
+            grid = ("r", "theta")
+            R, T = np.meshgrid(sc, tc, indexing="ij")
+            coords = {"r": coord("r", sc, description="radius of the cell centres"),
+                      "theta": coord("theta", tc),
+                      "r_face": coord("r_face", r["s_lo"] + np.arange(ns + 1) * ds_),
+                      "theta_face": coord("theta_face", r["t_lo"] + np.arange(nt + 1) * dt_),
+                      "x": coord("x", R * np.cos(T), grid), "y": coord("y", R * np.sin(T), grid),
+                      "component": coord("component", np.array(["x", "y"]))}
+            names = {"s": "radial", "t": "azimuthal"}
+            preset, rigid = "couette-2d", ("1/d", "Omega of the rigid rotation of the frame found")
+        else:
+            grid = ("y", "x")
+            coords = grid_coords(tc, sc, dt_, ds_)
+            names = {"s": "vertical", "t": "horizontal (along the plate)"}
+            preset, rigid = "plate-drag-2d", ("1", f"U of the rigid translation of the frame found, {speed}")
+        data: dict[str, Any] = {"rho": var(grid, r["rho"], "1", "spot density")}
+        for f, what in (("u", "convolved velocity"), ("u_star", "unconvolved velocity u*")):
+            data[f] = var(("component", *grid), np.stack([r[f"{f}_x"], r[f"{f}_y"]]), "1", f"{what}, {speed}")
+            for c in ("s", "t"):
+                data[f"{f}_{c}"] = var(grid, r[f"{f}_{c}"], "1", f"{names[c]} component of the {what}, {speed}")
+        order = slice(None) if self._polar else slice(None, None, -1)  # ascending distance from the moving wall
+        coords["s"] = coord("s", np.asarray(r["s"])[order], description="distance of the profile nodes from the moving wall")
+        for f, what in (("profile_u", f"tangential velocity averaged along t, {speed}"),
+                        ("profile_u_star", f"tangential u* averaged along t, {speed}"),
+                        ("profile_rho", "spot density averaged along t")):
+            data[f] = var(("s",), np.asarray(r[f])[order], "1", what)
+        data["u_norm"] = var(("s",), self.u_norm[order], "1", "profile_u over its value at the moving wall")
+        data["rigid"] = var((), r["rigid"], *rigid)
+        for k, t in (("amplitude", "factor on the raw u*"), ("slip_ratio", "convolved speed at the moving wall over its speed"),
+                     ("divergence", "max |div u*| times the cell over max |u*|"),
+                     ("t_variation", "largest variation of the fields along t (0: axisymmetric / x-invariant)"),
+                     ("residual", "relative residual of the linear solve"),
+                     ("dropped_row_residual", "residual of the row dropped from the singular system")):
+            data[k] = var((), np.float64(r[k]), "1", t)
+        return dataset(data, coords, preset, self.params, {"solver_method": str(r["method"])})
 
     @property
     def u_norm(self) -> Array:

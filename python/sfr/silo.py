@@ -18,11 +18,41 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _core
+from ._result import Result, dataset, grid_coords, var
 from ._validate import choice as _choice
 from ._validate import number as _real
 from .kinematic import fit_kinematic_b, profile_variance
 
 __all__ = ["Silo", "SiloResult"]
+
+_SPEED = "in units of the mean exit speed of u* through the orifice"
+
+#: field name -> (dims, units, description) of the Cartesian flow fields (the silo,
+#: and every Domain flow); "component" dims are vectors (x, y)
+FLOW_FIELDS: dict[str, tuple[tuple[str, ...], str, str]] = {
+    "p": (("y", "x"), "1", "mean stress in units of f_g d (f_g = rho g, the weight density)"),
+    "psi": (("y", "x"), "rad", "angle of the major principal stress from +x"),
+    "drift": (("component", "y", "x"), "1", "spot drift direction (unit vector; 0 where undefined)"),
+    "rho": (("y", "x"), "1", "spot density, normalised with the velocity"),
+    "u_star": (("component", "y", "x"), "1", f"unconvolved velocity -L_s J, cell-centred, {_SPEED}"),
+    "face_ux": (("y", "x_face"), "1", f"x component of u* on the vertical faces (exactly divergence-free), {_SPEED}"),
+    "face_uy": (("y_face", "x"), "1", f"y component of u* on the horizontal faces (exactly divergence-free), {_SPEED}"),
+    "u": (("component", "y", "x"), "1", f"velocity: u* convolved with the spot influence function, {_SPEED}"),
+    "residual": ((), "1", "relative residual of the linear solve of the spot equation"),
+    "scale": ((), "1", "factor applied to the raw solution to normalise it"),
+    "iterations": ((), "1", "iterations of the linear solver"),
+    "drift_undefined": ((), "1", "number of cells where the fluidisation force vanished (drift 0)"),
+}
+
+
+def flow_variables(obj: Any, table: dict[str, tuple[tuple[str, ...], str, str]]) -> dict[str, Any]:
+    """The Dataset variables of ``table`` read from ``obj``'s attributes (``None`` skipped)."""
+    out = {}
+    for k, (d, u, t) in table.items():
+        v = getattr(obj, k)
+        if v is not None:
+            out[k] = var(d, v, u, t)
+    return out
 
 Kernel = Literal["disk", "gaussian"]
 Scheme = Literal["sg", "central"]
@@ -144,8 +174,8 @@ class Silo:
         )
 
 
-@dataclass
-class SiloResult:
+@dataclass(repr=False)
+class SiloResult(Result):
     """Fields of a silo prediction, each a numpy array of shape ``(ny, nx)`` (rows
     along ``y``, height above the floor) unless stated.
 
@@ -294,15 +324,23 @@ class SiloResult:
         }
 
     def to_dataset(self) -> Any:
-        """This result as an ``xarray.Dataset`` (see :func:`sfr.io.to_dataset`)."""
-        from .io import to_dataset
+        """This result as an ``xarray.Dataset``: the fields on ``(y, x)`` (vectors on
+        ``(component, y, x)``, face fields on ``x_face``/``y_face``), the diagnostics as
+        0-d variables, the parameters, solver and wall times as attributes."""
+        extra: dict[str, Any] = {"solver_method": self.method}
+        extra.update({f"timing_{k}_s": float(v) for k, v in self.timings.items()})
+        return dataset(flow_variables(self, FLOW_FIELDS),
+                       grid_coords(self.x, self.y, self.cell, where=" (0 on the silo axis)"), "silo", self.silo, extra)
 
-        return to_dataset(self)
-
-    def plot(self, path: str | None = None, heights: Sequence[float] | None = None) -> Any:
-        """Figure of the speed field with streamlines and horizontal profiles of the
-        downward velocity against the Kinematic Model; saved to ``path`` if given.
-        Returns the matplotlib ``Figure``."""
+    def _figure(self, heights: Sequence[float] | None = None) -> Any:
+        """Speed field with streamlines and horizontal profiles of the downward velocity
+        against the Kinematic Model (two panels)."""
         from .plot import silo_figure
 
-        return silo_figure(self, path=path, heights=heights)
+        return silo_figure(self, heights=heights)
+
+    def _draw(self, ax: Any, heights: Sequence[float] | None = None) -> None:
+        """The speed field with streamlines (the left panel of the default figure)."""
+        from .plot import silo_speed_axes
+
+        silo_speed_axes(self, ax, heights)

@@ -1,0 +1,254 @@
+"""One interface for every result of ``sfr``: :class:`Result`.
+
+A result class implements :meth:`Result.to_dataset` (its fields as an
+``xarray.Dataset`` laid out by the helpers of this module); NetCDF and VTK files, the
+JSON summary, the one-line ``repr`` and the default figure are written once here, in
+terms of that Dataset. The coordinate names and their attributes are fixed for the
+whole package in :data:`COORDINATES`.
+"""
+
+from __future__ import annotations
+
+import abc
+import dataclasses
+import os
+from typing import Any, Mapping
+
+import numpy as np
+
+__all__ = ["Result", "COORDINATES", "UNITS"]
+
+#: coordinate name -> (units, long_name, CF axis or None). The same name means the same
+#: quantity in every result: ``s`` is always the distance from the moving wall (d),
+#: ``r`` always a radius, ``x``/``y`` always cell centres.
+COORDINATES: dict[str, tuple[str, str, str | None]] = {
+    "x": ("d", "x position of the cell centres", "X"),
+    "y": ("d", "y position of the cell centres (up)", "Y"),
+    "x_face": ("d", "x position of the vertical cell faces", "X"),
+    "y_face": ("d", "y position of the horizontal cell faces", "Y"),
+    "s": ("d", "distance from the moving wall", "X"),
+    "depth": ("d", "depth below the free surface or the plate", "Z"),
+    "r": ("d", "radius", "X"),
+    "r_face": ("d", "radius of the cell faces", "X"),
+    "theta": ("rad", "polar angle of the cell centres", "Y"),
+    "theta_face": ("rad", "polar angle of the cell faces", "Y"),
+    "time": ("1", "time in spot step times", "T"),
+    "time_snapshot": ("1", "time of the snapshots in spot step times", "T"),
+    "component": ("1", "vector component", None),
+    "tracer": ("1", "tracer index", None),
+    "spot": ("1", "spot index (ragged: spot_count per time)", None),
+}
+
+#: the unit strings used on variables. All parse with UDUNITS: ``"1"`` dimensionless
+#: (normalised quantities say their scale in ``long_name``), ``"d"`` lengths in grain
+#: diameters (UDUNITS reads the symbol as the day; ``long_name`` says grain diameters),
+#: ``"rad"`` angles, ``"1/d"`` rates per grain diameter, ``"degree"`` parameters.
+UNITS = ("1", "d", "rad", "1/d", "degree")
+
+
+def _xr() -> Any:
+    import xarray as xr  # a dependency of sfr
+
+    return xr
+
+
+def var(dims: tuple[str, ...], value: Any, units: str, description: str) -> Any:
+    """A data variable with CF attributes (``units``, ``long_name``) and ``description``."""
+    arr = np.asarray(value)
+    if arr.dtype == np.bool_:
+        arr = arr.astype(np.int8)
+    return _xr().Variable(dims, arr, attrs={"units": units, "long_name": description, "description": description})
+
+
+def coord(name: str, value: Any, dims: tuple[str, ...] | None = None, description: str | None = None) -> Any:
+    """A coordinate variable named by the convention of :data:`COORDINATES`; ``axis`` is
+    set on dimension coordinates. ``description`` adds what it is in this result."""
+    units, long_name, axis = COORDINATES[name]
+    dims = (name,) if dims is None else dims
+    attrs: dict[str, Any] = {"units": units, "long_name": long_name, "description": description or long_name}
+    if axis is not None and dims == (name,):
+        attrs["axis"] = axis
+    if name == "depth" and dims == (name,):
+        attrs["positive"] = "down"
+    arr = np.asarray(value)
+    if arr.dtype.kind in "iuf" and name not in ("tracer", "spot"):
+        arr = arr.astype(np.float64)
+    return _xr().Variable(dims, arr, attrs=attrs)
+
+
+def grid_coords(x: Any, y: Any, dx: float, dy: float | None = None, where: str = "") -> dict[str, Any]:
+    """Coordinates of a Cartesian cell grid: centres ``x``, ``y``, faces ``x_face``,
+    ``y_face`` (``dx``, ``dy`` the cell sizes), and ``component`` (x, y)."""
+    dy = dx if dy is None else dy
+    x = np.asarray(x, dtype=np.float64)
+    y = np.asarray(y, dtype=np.float64)
+    xf = (x[0] - 0.5 * dx) + np.arange(len(x) + 1) * dx
+    yf = (y[0] - 0.5 * dy) + np.arange(len(y) + 1) * dy
+    return {
+        "x": coord("x", x, description=f"cell-centre horizontal position{where}"),
+        "y": coord("y", y, description="cell-centre height"),
+        "x_face": coord("x_face", xf),
+        "y_face": coord("y_face", yf),
+        "component": coord("component", np.array(["x", "y"])),
+    }
+
+
+def param_attrs(params: Any) -> dict[str, Any]:
+    """The fields of a parameter dataclass (nested ones flattened; ``None`` omitted)."""
+    if params is None:
+        return {}
+    items = dataclasses.asdict(params).items() if dataclasses.is_dataclass(params) else dict(params).items()
+    out: dict[str, Any] = {}
+    for k, v in items:
+        if v is None:
+            continue
+        if isinstance(v, dict):  # nested dataclass (SpotSimulation.silo)
+            out.update({kk: vv for kk, vv in v.items() if vv is not None})
+            continue
+        if isinstance(v, bool):
+            v = int(v)
+        elif isinstance(v, tuple):
+            v = np.asarray(v, dtype=np.float64)
+        out[k] = v
+    return out
+
+
+def dataset(data: Mapping[str, Any], coords: Mapping[str, Any], preset: str, params: Any,
+            extra: Mapping[str, Any] | None = None) -> Any:
+    """The Dataset of a result: variables, coordinates, and the global attributes
+    ``preset``, ``sfr_version``, ``parameter_names`` and every parameter, then ``extra``."""
+    from . import __version__
+
+    p = param_attrs(params)
+    attrs: dict[str, Any] = {"Conventions": "CF-1.8", "preset": preset, "sfr_version": __version__,
+                             "parameter_names": " ".join(p)}
+    attrs.update(p)
+    attrs.update(extra or {})
+    return _xr().Dataset(dict(data), coords=dict(coords), attrs=attrs)
+
+
+def _is_path(obj: Any) -> bool:
+    return isinstance(obj, (str, os.PathLike))
+
+
+class Result(abc.ABC):
+    """The interface every result of ``sfr`` has (a solved preset, ``Domain.flow`` and
+    ``Domain.transient``, the Monte Carlo ensembles and drains, the 2D shear flows).
+
+    A subclass implements :meth:`to_dataset`; everything else is written once, in
+    terms of it, and may be refined by a subclass (a richer figure, a richer summary).
+
+    Methods
+    -------
+    to_dataset()
+        The result as an ``xarray.Dataset``: coordinates named as in
+        :data:`sfr._result.COORDINATES` (``x``, ``y`` cell centres and ``x_face``,
+        ``y_face`` faces, in d; ``s`` the distance from the moving wall; ``r`` a radius;
+        ``time``), CF attributes on every variable (``units``, ``long_name``; ``axis`` on
+        dimension coordinates), the parameters as global attributes.
+    to_netcdf(path)
+        Writes that Dataset to a NetCDF file (:func:`sfr.io.save_netcdf`).
+    to_vtk(path)
+        Writes the fields for ParaView (:func:`sfr.io.to_vtk`): ``.vtr`` (rectilinear
+        grid) or ``.vts`` (structured grid) where the result is on a grid, ``.vtu`` /
+        ``.vtk`` (unstructured, through meshio) always.
+    plot(ax=None, path=None, **options)
+        Draws into the matplotlib ``Axes`` ``ax`` and returns it; without ``ax`` makes a
+        new figure (the result's default figure, possibly several panels) and returns
+        the ``Figure``. ``path`` (or a path given as the first argument, as
+        ``plot("out.png")``) saves the figure there.
+    summary()
+        A JSON-ready ``dict``: preset, parameters, sizes, scalar values and their units.
+    repr()
+        One line: the type, the grid size and the key parameters.
+
+    Examples
+    --------
+    >>> import json, sfr
+    >>> res = sfr.Heap(depth=10).solve()
+    >>> isinstance(res, sfr.Result)
+    True
+    >>> repr(res)
+    'HeapResult(depth: 202; phi=30.0, spot_size=3.0, depth=10.0, cell=0.05)'
+    >>> ds = res.to_dataset()
+    >>> ds["u"].dims, ds["depth"].attrs["units"]
+    (('depth',), 'd')
+    >>> json.loads(json.dumps(res.summary()))["preset"]
+    'heap'
+    """
+
+    @abc.abstractmethod
+    def to_dataset(self) -> Any:
+        """The result as an ``xarray.Dataset`` (see the class docstring)."""
+
+    # files ---------------------------------------------------------------------------
+    def to_netcdf(self, path: str | os.PathLike[str]) -> Any:
+        """Writes :meth:`to_dataset` to a NetCDF file at ``path`` (overwritten); returns
+        the Dataset written (see :func:`sfr.io.save_netcdf`)."""
+        from .io import save_netcdf
+
+        return save_netcdf(self, path)
+
+    def to_vtk(self, path: str | os.PathLike[str]) -> Any:
+        """Writes the fields to a VTK file at ``path`` (see :func:`sfr.io.to_vtk`)."""
+        from .io import to_vtk
+
+        return to_vtk(self, path)
+
+    # summaries -----------------------------------------------------------------------
+    def summary(self) -> dict[str, Any]:
+        """A JSON-ready summary: preset, parameters, sizes, scalar values, units."""
+        from .io import summary
+
+        return summary(self.to_dataset())
+
+    _REPR_PARAMETERS = 4
+
+    def __repr__(self) -> str:
+        ds = self.to_dataset()
+        sizes = [f"{k}: {n}" for k, n in ds.sizes.items() if k in ds.coords and k not in ("component",)
+                 and not str(k).endswith("_face")]
+        names = str(ds.attrs.get("parameter_names", "")).split()[: self._REPR_PARAMETERS]
+        params = []
+        for n in names:
+            v = ds.attrs[n]
+            if isinstance(v, np.ndarray):
+                v = tuple(v.tolist())
+            elif isinstance(v, np.generic):
+                v = v.item()
+            params.append(f"{n}={v!r}" if isinstance(v, str) else f"{n}={v}")
+        text = f"{type(self).__name__}({', '.join(sizes)}; {', '.join(params)})"
+        return text if len(text) < 200 else text[:195] + "...)"
+
+    # figures -------------------------------------------------------------------------
+    def plot(self, ax: Any = None, path: str | os.PathLike[str] | None = None, **options: Any) -> Any:
+        """Draws the result into the matplotlib ``Axes`` ``ax`` (returned), or makes the
+        default figure (returned as a ``Figure``). Saves to ``path`` if given; a path
+        as the first argument (``plot("out.png")``) is accepted too. ``options`` are the
+        result's own (``semilog`` for profiles, ``heights`` for the silo, ...)."""
+        if _is_path(ax):
+            ax, path = None, ax
+        if ax is None:
+            fig = self._figure(**options)
+        else:
+            self._draw(ax, **options)
+            fig = ax.figure
+        if path is not None:
+            fig.savefig(os.fspath(path), dpi=200)
+        return fig if ax is None else ax
+
+    def _figure(self, **options: Any) -> Any:
+        """The default figure: one new ``Axes`` drawn by :meth:`_draw`."""
+        from .plot import _pyplot
+
+        fig, ax = _pyplot().subplots(figsize=(5.6, 4.2))
+        self._draw(ax, **options)
+        fig.tight_layout()
+        return fig
+
+    def _draw(self, ax: Any, **options: Any) -> None:
+        """Draws into ``ax`` from :meth:`to_dataset`: the speed (or first 2D field) as an
+        image for gridded results, the profiles against their coordinate for 1D ones."""
+        from .plot import dataset_axes
+
+        dataset_axes(self.to_dataset(), ax, **options)

@@ -1,0 +1,247 @@
+"""One result interface (issue 14): every result type has to_dataset, to_netcdf, to_vtk,
+plot(ax=None), summary and a one-line repr, with the same coordinate names and CF
+attributes everywhere. One parametrised test over every result type, built small."""
+
+from __future__ import annotations
+
+import json
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+import pytest
+
+import sfr
+from sfr import io
+from sfr._result import COORDINATES, UNITS, Result
+from sfr.domain import silo_domain
+
+xr = pytest.importorskip("xarray")
+meshio = pytest.importorskip("meshio")
+pytest.importorskip("netCDF4")
+matplotlib = pytest.importorskip("matplotlib")
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def _flow_stress() -> tuple[Any, tuple[np.ndarray, np.ndarray]]:
+    d = silo_domain(12.0, 12.0, 4.0, 1.0)
+    Y = np.broadcast_to(d.y[:, None], (d.ny, d.nx))
+    return d, (12.0 - Y, np.full((d.ny, d.nx), np.pi / 2))
+
+
+def _flow() -> Any:
+    d, st = _flow_stress()
+    return d.flow(st, phi=30, spot_size=3)
+
+
+def _transient() -> Any:
+    d, st = _flow_stress()
+    return d.transient(st, phi=30, spot_size=3, dt=0.5, steps=4, every=2, progress=False)
+
+
+_MC = sfr.SpotSimulation(sfr.Silo(width=8, height=8), substeps=2)
+
+RESULTS: dict[str, Callable[[], Any]] = {
+    "silo": lambda: sfr.Silo(width=12, height=12, cell=1.0).solve(),
+    "couette": lambda: sfr.Couette(r_w=20, r_outer=30, cell=0.2).solve(),
+    "plate-drag": lambda: sfr.PlateDrag(depth=20, cell=0.2).solve(),
+    "heap": lambda: sfr.Heap(depth=10, cell=0.2).solve(),
+    "inclined-plane": lambda: sfr.InclinedPlane(cell=0.2).solve(),
+    "planar-shear": lambda: sfr.PlanarShear(gap=10, cell=0.2).solve(),
+    "rough-silo": lambda: sfr.RoughSilo(width=12, height=16, orifice=4, cell=1.0, nodes=20).solve(),
+    "hopper": lambda: sfr.Hopper(height=12, cell=1.0, nodes=20).solve(),
+    "flow": _flow,
+    "transient": _transient,
+    "montecarlo": lambda: _MC.run(20, seed=1),
+    "drain": lambda: _MC.drain(6, record_every=2, seed=1),
+    "couette-2d": lambda: sfr.Couette2D(r_w=10, r_outer=16, cell=0.5, cell_t=1.5).solve(),
+    "plate-drag-2d": lambda: sfr.PlateDrag2D(depth=15, width=15, cell=0.5, cell_t=2.5).solve(),
+}
+
+#: the grid type each result's native VTK file has (None: only unstructured .vtu)
+NATIVE = {"silo": ".vtr", "rough-silo": ".vtr", "hopper": ".vtr", "flow": ".vtr", "transient": ".vtr",
+          "montecarlo": ".vtr", "plate-drag-2d": ".vtr", "couette-2d": ".vts", "couette": ".vtr", "plate-drag": ".vtr",
+          "heap": ".vtr", "inclined-plane": ".vtr", "planar-shear": ".vtr", "drain": None}
+
+_cache: dict[str, Any] = {}
+
+
+@pytest.fixture(params=list(RESULTS))
+def case(request: pytest.FixtureRequest) -> tuple[str, Any]:
+    name = request.param
+    if name not in _cache:
+        _cache[name] = RESULTS[name]()
+    return name, _cache[name]
+
+
+def _subclasses(cls: type) -> set[type]:
+    out = set()
+    for c in cls.__subclasses__():
+        out |= {c} | _subclasses(c)
+    return out
+
+
+def test_every_result_type_is_covered() -> None:
+    public = {c.__name__ for c in _subclasses(Result) if not c.__name__.startswith("_")}
+    built = {type(_cache.get(n) or RESULTS[n]()).__name__ for n in RESULTS}
+    assert public == built
+
+
+def test_dataset_and_netcdf_round_trip(case: tuple[str, Any], tmp_path: Path) -> None:
+    name, res = case
+    assert isinstance(res, Result)
+    ds = res.to_dataset()
+    assert isinstance(ds, xr.Dataset)
+    assert io.to_dataset(res).identical(ds)  # the function is the method
+    written = res.to_netcdf(tmp_path / "r.nc")
+    assert written.identical(ds)
+    back = io.load_netcdf(tmp_path / "r.nc")
+    assert back.identical(ds), name
+    for k in ds.variables:
+        np.testing.assert_array_equal(back[k].values, ds[k].values, err_msg=k)
+    preset, params = io.parameters_from_dataset(back)
+    assert preset == ds.attrs["preset"] and set(params) == set(ds.attrs["parameter_names"].split())
+
+
+def test_coordinates_and_attributes_follow_the_convention(case: tuple[str, Any]) -> None:
+    name, res = case
+    ds = res.to_dataset()
+    assert ds.attrs["Conventions"] == "CF-1.8" and ds.attrs["sfr_version"] == sfr.__version__
+    for c, v in ds.coords.items():
+        assert c in COORDINATES, f"{name}: coordinate {c!r} is not in the convention"
+        units, long_name, axis = COORDINATES[str(c)]
+        assert v.attrs["units"] == units and v.attrs["long_name"] == long_name, (name, c)
+        if v.dims == (c,):
+            if axis is not None:
+                assert v.attrs["axis"] == axis, (name, c)
+            if v.dtype.kind == "f" and v.size > 1:
+                assert np.all(np.diff(v.values) > 0), (name, c)
+    for k, v in ds.data_vars.items():
+        assert v.attrs["units"] in UNITS, (name, k, v.attrs["units"])
+        assert v.attrs["long_name"], (name, k)
+        if v.dtype.kind == "f":
+            assert np.all(np.isfinite(v.values)), (name, k)
+    # the distance from the moving wall starts at the wall, in every shear result
+    if "s" in ds.coords:
+        assert ds["s"].values[0] == pytest.approx(0.0, abs=1e-12), name
+
+
+def test_vtk(case: tuple[str, Any], tmp_path: Path) -> None:
+    name, res = case
+    ds = res.to_dataset()
+    res.to_vtk(tmp_path / "r.vtu")
+    m = meshio.read(tmp_path / "r.vtu")
+    assert len(m.points) > 0 and sum(len(c.data) for c in m.cells) > 0
+    if "u" in ds.data_vars and ds["u"].dims[0] == "component":
+        assert m.cell_data["u"][0].shape[1] == 3
+    native = NATIVE[name]
+    if native is None:
+        with pytest.raises(ValueError, match=r"\.vtu"):
+            res.to_vtk(tmp_path / "r.vtr")
+        return
+    res.to_vtk(tmp_path / f"r{native}")
+    root = ET.parse(tmp_path / f"r{native}").getroot()
+    grid = {".vtr": "RectilinearGrid", ".vts": "StructuredGrid"}[native]
+    assert root.tag == "VTKFile" and root.attrib["type"] == grid
+    piece = root.find(f"{grid}/Piece")
+    assert piece is not None
+    e = [int(v) for v in piece.attrib["Extent"].split()]
+    npts = (e[1] - e[0] + 1) * (e[3] - e[2] + 1) * (e[5] - e[4] + 1)
+    section = piece.find("CellData") if piece.find("CellData") else piece.find("PointData")
+    assert section is not None and len(section) > 0
+    ncells = max(e[1] - e[0], 1) * max(e[3] - e[2], 1)
+    for arr in section:
+        assert arr.attrib["type"] == "Float64" and arr.attrib["Name"]
+        n = ncells if section.tag == "CellData" else npts
+        import base64
+        import struct
+        raw = base64.b64decode(arr.text or "")
+        assert struct.unpack("<Q", raw[:8])[0] == 8 * n * int(arr.attrib["NumberOfComponents"]), (name, arr.attrib["Name"])
+
+
+def test_plot_into_given_axes(case: tuple[str, Any]) -> None:
+    name, res = case
+    fig, ax = plt.subplots()
+    try:
+        out = res.plot(ax=ax)
+        assert out is ax
+        assert ax.lines or ax.images or ax.collections, f"{name}: nothing drawn"
+    finally:
+        plt.close("all")
+
+
+def test_summary_and_repr(case: tuple[str, Any]) -> None:
+    name, res = case
+    s = res.summary()
+    assert json.loads(json.dumps(s)) == s
+    text = repr(res)
+    assert "\n" not in text and len(text) < 200 and text.startswith(type(res).__name__ + "("), text
+
+
+# ------------------------------------------------------------- behaviour kept and fixed
+def test_plot_to_a_file_and_new_figures(tmp_path: Path) -> None:
+    for name in ("couette", "flow", "couette-2d", "drain"):
+        res = _cache.get(name) or RESULTS[name]()
+        fig = res.plot(str(tmp_path / f"{name}.png"))  # the CLI's call
+        assert (tmp_path / f"{name}.png").stat().st_size > 0
+        assert isinstance(fig, matplotlib.figure.Figure)
+        assert isinstance(res.plot(), matplotlib.figure.Figure)
+        plt.close("all")
+
+
+def test_couette_2d_s_is_the_distance_from_the_wall() -> None:
+    c2 = _cache.get("couette-2d") or RESULTS["couette-2d"]()
+    assert c2.s[0] == 0.0 and c2.r[0] == 10.0  # radii stay under r
+    np.testing.assert_allclose(c2.r - c2.s, 10.0, rtol=0, atol=1e-12)
+    p2 = _cache.get("plate-drag-2d") or RESULTS["plate-drag-2d"]()
+    np.testing.assert_allclose(p2.s, -p2.y, rtol=0, atol=0)  # plate at y = 0
+    one = sfr.Couette(r_w=10, r_outer=16, cell=0.5).solve()
+    ds = c2.to_dataset()
+    np.testing.assert_allclose(ds["s"].values, one.s, rtol=0, atol=1e-12)  # same nodes, same name, same meaning
+
+
+def test_vtk_paths_are_checked(tmp_path: Path) -> None:
+    res = _cache.get("heap") or RESULTS["heap"]()
+    for bad in (tmp_path / "out.foo", tmp_path, str(tmp_path) + "/", tmp_path / "noext"):
+        with pytest.raises(ValueError, match=r"allowed .*\.vtu"):
+            io.to_vtk(res, bad)
+
+
+def test_parameters_from_dataset_says_what_is_missing() -> None:
+    ds = (_cache.get("heap") or RESULTS["heap"]()).to_dataset()
+    with pytest.raises(ValueError, match="NoneType"):
+        io.parameters_from_dataset(None)
+    for k in ("preset", "parameter_names"):
+        with pytest.raises(ValueError, match=k):
+            io.parameters_from_dataset(_without(ds, k))
+    with pytest.raises(ValueError, match="spot_size"):
+        io.parameters_from_dataset(_without(ds, "spot_size"))
+
+
+def _without(ds: Any, key: str) -> Any:
+    out = ds.copy()
+    out.attrs = {k: v for k, v in ds.attrs.items() if k != key}
+    return out
+
+
+def test_missing_optional_packages(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    res = _cache.get("heap") or RESULTS["heap"]()
+    monkeypatch.setitem(sys.modules, "meshio", None)  # import meshio -> ImportError
+    with pytest.raises(ModuleNotFoundError, match=r'pip install "sfr\[io\]"') as e:
+        res.to_vtk(tmp_path / "h.vtu")
+    assert isinstance(e.value, io.MissingDependencyError) and "\n" not in str(e.value)
+    res.to_vtk(tmp_path / "h.vtr")  # the native XML writer needs no meshio
+    # NetCDF: without netCDF4 the next installed engine writes the file
+    monkeypatch.setitem(sys.modules, "netCDF4", None)
+    fallback = [m for m in ("h5netcdf", "scipy") if io._have(m)]
+    if fallback:
+        res.to_netcdf(tmp_path / "h.nc")
+        back = io.load_netcdf(tmp_path / "h.nc")
+        np.testing.assert_array_equal(back["u"].values, res.u)
+    for m in ("h5netcdf", "scipy"):
+        monkeypatch.setitem(sys.modules, m, None)
+    with pytest.raises(ModuleNotFoundError, match=r'pip install "sfr\[io\]"'):
+        res.to_netcdf(tmp_path / "none.nc")
