@@ -245,8 +245,9 @@ def test_presets_on_the_command_line_and_as_datasets(tmp_path):
     io.to_vtk(ds, tmp_path / "h.vtu")
     assert main(["rough-silo", "--phi-w", "25", "--height", "20", "--figure", str(tmp_path / "r.png"), "--json"]) == 0
     assert (tmp_path / "r.png").stat().st_size > 10_000
-    with pytest.raises(TypeError, match="preset"):
-        io.to_dataset(silo_domain(20, 10, 4, 0.5).flow(active(silo_domain(20, 10, 4, 0.5), 10), phi=30))
+    # a Domain.flow without a preset is a result too (issue 14): preset "flow", its arguments
+    bare = io.to_dataset(silo_domain(20, 10, 4, 0.5).flow(active(silo_domain(20, 10, 4, 0.5), 10), phi=30))
+    assert bare.attrs["preset"] == "flow" and bare.attrs["phi"] == 30.0 and bare.attrs["nx"] == 40
 
 
 def test_curved_insert_as_documented():

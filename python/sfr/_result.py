@@ -97,7 +97,10 @@ def param_attrs(params: Any) -> dict[str, Any]:
     """The fields of a parameter dataclass (nested ones flattened; ``None`` omitted)."""
     if params is None:
         return {}
-    items = dataclasses.asdict(params).items() if dataclasses.is_dataclass(params) else dict(params).items()
+    if dataclasses.is_dataclass(params) and not isinstance(params, type):
+        items = dataclasses.asdict(params).items()
+    else:
+        items = dict(params).items()
     out: dict[str, Any] = {}
     for k, v in items:
         if v is None:
@@ -125,6 +128,12 @@ def dataset(data: Mapping[str, Any], coords: Mapping[str, Any], preset: str, par
     attrs.update(p)
     attrs.update(extra or {})
     return _xr().Dataset(dict(data), coords=dict(coords), attrs=attrs)
+
+
+def no_options(options: Mapping[str, Any]) -> None:
+    """Refuses plot options a result does not have (``TypeError`` naming them)."""
+    if options:
+        raise TypeError(f"unexpected plot option(s): {', '.join(sorted(options))}")
 
 
 def _is_path(obj: Any) -> bool:

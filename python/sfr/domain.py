@@ -42,7 +42,7 @@ from numpy.typing import NDArray
 
 from . import _core
 from ._raw import RawFields
-from ._result import Result, coord, dataset, grid_coords, var
+from ._result import Result, no_options, coord, dataset, grid_coords, var
 from ._progress import _close, _progress_callback
 from ._validate import choice, finite, friction, positive, real_array
 
@@ -457,13 +457,15 @@ class Flow(RawFields, Result):
         preset, params = self._parameters()
         return dataset(data, grid_coords(self.x, self.y, self.cell), preset, params, extra)
 
-    def _figure(self, title: str | None = None) -> Any:
+    def _figure(self, title: str | None = None, **options: Any) -> Any:
+        no_options(options)
         from .plot import flow_figure
 
         return flow_figure(self, title=title)
 
-    def _draw(self, ax: Any, title: str | None = None) -> None:
+    def _draw(self, ax: Any, title: str | None = None, **options: Any) -> None:
         """Speed map with velocity arrows and the material outline."""
+        no_options(options)
         from .plot import flow_axes
 
         flow_axes(self, ax, title)

@@ -291,7 +291,7 @@ def _write_xml_grid(path: str, ext: str, ds: Any, kind: str) -> None:
         ext_str = f"0 {n1} 0 {n0} 0 0"
         data = _cell_fields(ds, dims)
         coords = (np.asarray(ds["x_face"].values, dtype=np.float64), np.asarray(ds["y_face"].values, dtype=np.float64),
-                  np.zeros(1)) if kind == "cartesian" else None
+                  np.zeros(1))
         section = "CellData"
     grid = "RectilinearGrid" if ext == ".vtr" else "StructuredGrid"
     out = ['<?xml version="1.0"?>',

@@ -35,7 +35,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _core
-from ._result import Result, coord, dataset, grid_coords, var
+from ._result import Result, no_options, coord, dataset, grid_coords, var
 from .silo import Silo, SiloResult, _real, flow_variables
 
 
@@ -297,11 +297,13 @@ class SpotDrain(Result):
         params = {**dataclasses.asdict(self.simulation), "spot_volume": self.spot_volume}
         return dataset(data, coords, "montecarlo-drain", params)
 
-    def _figure(self, frames: int = 4) -> Any:
+    def _figure(self, frames: int = 4, **options: Any) -> Any:
+        no_options(options)
         return self.figure(frames=frames)
 
-    def _draw(self, ax: Any, frame: int = -1) -> None:
+    def _draw(self, ax: Any, frame: int = -1, **options: Any) -> None:
         """Tracers at ``frame`` (coloured by their initial row) and the spots alive then."""
+        no_options(options)
         s = self.simulation.silo
         p = self.positions[frame]
         ax.scatter(p[:, 0], p[:, 1], c=(self.positions[0, :, 1] // 4) % 2, cmap="coolwarm", s=4, lw=0)

@@ -40,7 +40,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _core
-from ._result import Result, coord, dataset, var
+from ._result import Result, no_options, coord, dataset, var
 from ._validate import choice as _choice
 from ._validate import finite as _real
 from ._validate import friction as _phi
@@ -183,11 +183,13 @@ class _Profile(Result):
 
     _semilog = False
 
-    def _draw(self, ax: Any, semilog: bool | None = None) -> None:
+    def _draw(self, ax: Any, semilog: bool | None = None, **options: Any) -> None:
+        no_options(options)
         s, curves, label = self._curves()
         _plot_profile(s, curves, label, None, self._semilog if semilog is None else semilog, ax=ax)
 
-    def _figure(self, semilog: bool | None = None) -> Any:
+    def _figure(self, semilog: bool | None = None, **options: Any) -> Any:
+        no_options(options)
         s, curves, label = self._curves()
         return _plot_profile(s, curves, label, None, self._semilog if semilog is None else semilog)
 

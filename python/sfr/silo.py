@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _core
-from ._result import Result, dataset, grid_coords, var
+from ._result import Result, no_options, dataset, grid_coords, var
 from ._validate import choice as _choice
 from ._validate import number as _real
 from .kinematic import fit_kinematic_b, profile_variance
@@ -332,15 +332,17 @@ class SiloResult(Result):
         return dataset(flow_variables(self, FLOW_FIELDS),
                        grid_coords(self.x, self.y, self.cell, where=" (0 on the silo axis)"), "silo", self.silo, extra)
 
-    def _figure(self, heights: Sequence[float] | None = None) -> Any:
+    def _figure(self, heights: Sequence[float] | None = None, **options: Any) -> Any:
         """Speed field with streamlines and horizontal profiles of the downward velocity
         against the Kinematic Model (two panels)."""
+        no_options(options)
         from .plot import silo_figure
 
         return silo_figure(self, heights=heights)
 
-    def _draw(self, ax: Any, heights: Sequence[float] | None = None) -> None:
+    def _draw(self, ax: Any, heights: Sequence[float] | None = None, **options: Any) -> None:
         """The speed field with streamlines (the left panel of the default figure)."""
+        no_options(options)
         from .plot import silo_speed_axes
 
         silo_speed_axes(self, ax, heights)
