@@ -58,13 +58,16 @@ RESULTS: dict[str, Callable[[], Any]] = {
     "montecarlo": lambda: _MC.run(20, seed=1),
     "drain": lambda: _MC.drain(6, record_every=2, seed=1),
     "couette-2d": lambda: sfr.Couette2D(r_w=10, r_outer=16, cell=0.5, cell_t=1.5).solve(),
+    "stress-grid": lambda: sfr.stress.silo_stress(30, 20, 12, 16, n=20).to_grid(12, 16, 1.0, 0.0, 0.0),
+    "characteristics": lambda: sfr.stress.silo_stress(30, 20, 12, 16, n=20),
     "plate-drag-2d": lambda: sfr.PlateDrag2D(depth=15, width=15, cell=0.5, cell_t=2.5).solve(),
 }
 
 #: the grid type each result's native VTK file has (None: only unstructured .vtu)
 NATIVE = {"silo": ".vtr", "rough-silo": ".vtr", "hopper": ".vtr", "flow": ".vtr", "transient": ".vtr",
           "montecarlo": ".vtr", "plate-drag-2d": ".vtr", "couette-2d": ".vts", "couette": ".vtr", "plate-drag": ".vtr",
-          "heap": ".vtr", "inclined-plane": ".vtr", "planar-shear": ".vtr", "drain": None}
+          "heap": ".vtr", "inclined-plane": ".vtr", "planar-shear": ".vtr", "drain": None,
+          "stress-grid": ".vtr", "characteristics": None}
 
 _cache: dict[str, Any] = {}
 

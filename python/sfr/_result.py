@@ -37,6 +37,9 @@ COORDINATES: dict[str, tuple[str, str, str | None]] = {
     "component": ("1", "vector component", None),
     "tracer": ("1", "tracer index", None),
     "spot": ("1", "spot index (ragged: spot_count per time)", None),
+    "node": ("1", "node index of a characteristic mesh", None),
+    "x_node": ("d", "x position of the mesh nodes", None),
+    "y_node": ("d", "y position of the mesh nodes (up)", None),
 }
 
 #: the unit strings used on variables. All parse with UDUNITS: ``"1"`` dimensionless
@@ -71,7 +74,7 @@ def coord(name: str, value: Any, dims: tuple[str, ...] | None = None, descriptio
     if name == "depth" and dims == (name,):
         attrs["positive"] = "down"
     arr = np.asarray(value)
-    if arr.dtype.kind in "iuf" and name not in ("tracer", "spot"):
+    if arr.dtype.kind in "iuf" and name not in ("tracer", "spot", "node"):
         arr = arr.astype(np.float64)
     return _xr().Variable(dims, arr, attrs=attrs)
 

@@ -181,13 +181,15 @@ def _grid_kind(ds: Any) -> str:
         return "polar"
     if "tracer" in ds.dims:
         return "tracks"
+    if "node" in ds.dims and "triangles" in ds.data_vars:
+        return "mesh"
     if "s" in ds.dims or "depth" in ds.dims:
         return "profile"
     raise TypeError("the Dataset has neither (y, x) nor (r, theta) fields, tracers, nor a 1D profile coordinate (s or depth)")
 
 
 _EXTENSIONS = {"cartesian": (".vtr", ".vts") + _MESHIO, "polar": (".vts",) + _MESHIO, "profile": (".vtr",) + _MESHIO,
-               "tracks": _MESHIO}
+               "tracks": _MESHIO, "mesh": _MESHIO}
 
 
 def _vtk_path(path: Any, kind: str) -> tuple[str, str]:
@@ -256,6 +258,10 @@ def _meshio_mesh(meshio: Any, ds: Any, kind: str) -> Any:
                  "tracer": np.tile(np.arange(nt, dtype=np.float64), nf)}
         cells = [("line", lines)] if len(lines) else [("vertex", np.arange(nt, dtype=np.int64)[:, None])]
         return meshio.Mesh(pts, cells, point_data=pdata)
+    if kind == "mesh":
+        pts = np.column_stack([ds["x_node"].values, ds["y_node"].values, np.zeros(ds.sizes["node"])]).astype(np.float64)
+        pdata = {str(k): np.asarray(v.values, dtype=np.float64) for k, v in ds.data_vars.items() if v.dims == ("node",)}
+        return meshio.Mesh(pts, [("triangle", np.asarray(ds["triangles"].values, dtype=np.int64))], point_data=pdata)
     dim = "s" if "s" in ds.dims else "depth"
     s = np.asarray(ds[dim].values, dtype=np.float64)
     pts = np.column_stack([s, np.zeros_like(s), np.zeros_like(s)])

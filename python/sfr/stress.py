@@ -34,6 +34,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _core
+from ._result import Result, no_options, coord, dataset, grid_coords, var
 
 __all__ = [
     "CharacteristicMesh",
@@ -55,8 +56,8 @@ FArray = NDArray[np.float64]
 IArray = NDArray[np.int64]
 
 
-@dataclass(frozen=True)
-class GriddedStress:
+@dataclass(frozen=True, repr=False)
+class GriddedStress(Result):
     """``(p, psi)`` at cell centres of a grid, shape ``(ny, nx)``; ``mask`` is ``True``
     where the characteristic mesh covers the cell centre (``p = psi = 0`` elsewhere).
     Cell ``(j, i)`` has its centre at ``(x0 + (i + 1/2) cell, y0 + (j + 1/2) cell)``."""
@@ -68,9 +69,21 @@ class GriddedStress:
     x0: float
     y0: float
 
+    def to_dataset(self) -> Any:
+        """``p``, ``psi`` and ``mask`` on ``(y, x)`` cell centres (with ``x_face``,
+        ``y_face``); the grid as attributes (preset ``"stress-grid"``)."""
+        ny, nx = self.p.shape
+        x = self.x0 + (np.arange(nx) + 0.5) * self.cell
+        y = self.y0 + (np.arange(ny) + 0.5) * self.cell
+        data = {"p": var(("y", "x"), self.p, "1", "mean stress in units of f_g d (0 outside the mask)"),
+                "psi": var(("y", "x"), self.psi, "rad", "angle of the major principal stress from +x"),
+                "mask": var(("y", "x"), self.mask, "1", "1 where the stress field covers the cell centre")}
+        params = {"nx": nx, "ny": ny, "cell": self.cell, "x0": self.x0, "y0": self.y0}
+        return dataset(data, grid_coords(x, y, self.cell), "stress-grid", params)
 
-@dataclass(frozen=True)
-class CharacteristicMesh:
+
+@dataclass(frozen=True, repr=False)
+class CharacteristicMesh(Result):
     """A characteristic (slip-line) mesh.
 
     Attributes
@@ -115,6 +128,32 @@ class CharacteristicMesh:
 
     def __len__(self) -> int:
         return int(self.x.size)
+
+    def to_dataset(self) -> Any:
+        """The mesh as an ``xarray.Dataset``: node fields on ``node`` (positions
+        ``x_node``, ``y_node`` as coordinates), ``triangles`` on ``(triangle, vertex)``;
+        ``phi`` as attribute (preset ``"characteristics"``)."""
+        n = np.arange(len(self), dtype=np.int64)
+        coords = {"node": coord("node", n), "x_node": coord("x_node", self.x, ("node",)),
+                  "y_node": coord("y_node", self.y, ("node",))}
+        data = {"p": var(("node",), self.p, "1", "mean stress in units of f_g d"),
+                "psi": var(("node",), self.psi, "rad", "angle of the major principal stress from +x"),
+                "ia": var(("node",), self.ia, "1", "index of the alpha line through the node"),
+                "ib": var(("node",), self.ib, "1", "index of the beta line through the node"),
+                "prev_alpha": var(("node",), self.prev_alpha, "1", "previous node on the same alpha line (-1: none)"),
+                "prev_beta": var(("node",), self.prev_beta, "1", "previous node on the same beta line (-1: none)"),
+                "kind": var(("node",), self.kind, "1", "0 data, 1 interior, 2 wall, 3 fan node"),
+                "triangles": var(("triangle", "vertex"), self.triangles, "1", "node indices of the mesh triangles")}
+        return dataset(data, coords, "characteristics", {"phi": self.phi})
+
+    def _draw(self, ax: Any, **options: Any) -> None:
+        """The mean stress on the mesh triangles."""
+        no_options(options)
+        m = ax.tripcolor(self.x, self.y, self.triangles, self.p, cmap="magma", shading="gouraud")
+        ax.figure.colorbar(m, ax=ax, shrink=0.85).set_label("p (f_g d)")
+        ax.set_aspect("equal")
+        ax.set_xlabel("x (d)")
+        ax.set_ylabel("y (d)")
 
     def sigma(self) -> tuple[FArray, FArray, FArray]:
         """``(sigma_xx, sigma_yy, sigma_xy)`` at the nodes (compression positive)."""
