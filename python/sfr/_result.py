@@ -145,7 +145,8 @@ def _is_path(obj: Any) -> bool:
 
 class Result(abc.ABC):
     """The interface every result of ``sfr`` has (a solved preset, ``Domain.flow`` and
-    ``Domain.transient``, the Monte Carlo ensembles and drains, the 2D shear flows).
+    ``Domain.transient``, the Monte Carlo ensembles and drains, the 2D shear flows, the
+    gridded stress and the characteristic mesh).
 
     A subclass implements :meth:`to_dataset`; everything else is written once, in
     terms of it, and may be refined by a subclass (a richer figure, a richer summary).
