@@ -296,8 +296,10 @@ def _write_xml_grid(path: str, ext: str, ds: Any, kind: str) -> None:
         pts, n0, n1 = _corner_points(ds, kind)
         ext_str = f"0 {n1} 0 {n0} 0 0"
         data = _cell_fields(ds, dims)
-        coords = (np.asarray(ds["x_face"].values, dtype=np.float64), np.asarray(ds["y_face"].values, dtype=np.float64),
-                  np.zeros(1))
+        coords = (np.zeros(1), np.zeros(1), np.zeros(1))  # a polar grid is structured: points, no coordinates
+        if kind == "cartesian":
+            coords = (np.asarray(ds["x_face"].values, dtype=np.float64), np.asarray(ds["y_face"].values, dtype=np.float64),
+                      np.zeros(1))
         section = "CellData"
     grid = "RectilinearGrid" if ext == ".vtr" else "StructuredGrid"
     out = ['<?xml version="1.0"?>',
