@@ -25,6 +25,7 @@ pub mod domain;
 pub mod drift;
 pub mod error;
 pub mod exact;
+pub mod flux;
 pub mod grid;
 pub mod marching;
 pub mod montecarlo;

@@ -42,7 +42,7 @@ use crate::convolution::{Kernel, GAUSSIAN_CUTOFF};
 use crate::drift::drift_at;
 use crate::error::{friction_angle, positive, Result, SfrError};
 use crate::exact::{CouetteState, HeapState, PlateDragState};
-use crate::spot::{bernoulli, FluxScheme};
+use crate::flux::{face_coefficients, FluxScheme};
 use crate::stress::MohrCoulomb;
 use rayon::prelude::*;
 
@@ -210,15 +210,11 @@ const GL_ANGLE: usize = 24;
 /// Drift `(d_s, d_t)` at distance `s`.
 pub type DriftFn<'a> = &'a (dyn Fn(f64) -> Result<(f64, f64)> + Sync);
 
+/// `(a, b)` with `J = a rho_left + b rho_right` across a face (the shared
+/// [`face_coefficients`], written in this module's sign convention).
 fn face_flux(scheme: FluxScheme, d: f64, h: f64, diff: f64) -> (f64, f64) {
-    // J = a rho_left + b rho_right
-    match scheme {
-        FluxScheme::ScharfetterGummel => {
-            let pe = d * h / diff;
-            (diff / h * bernoulli(-pe), -diff / h * bernoulli(pe))
-        }
-        FluxScheme::Central => (0.5 * d + diff / h, 0.5 * d - diff / h),
-    }
+    let (a_up, a_down) = face_coefficients(d, diff, h, scheme);
+    (a_up, -a_down)
 }
 
 impl Problem1d {

@@ -162,27 +162,7 @@ impl Boundaries {
     }
 }
 
-/// Face-flux discretisation.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum FluxScheme {
-    /// Exponential fitting (Scharfetter–Gummel / Il'in–Allen–Southwell).
-    #[default]
-    ScharfetterGummel,
-    /// Central differences.
-    Central,
-}
-
-/// Bernoulli function `B(x) = x / (e^x - 1)`, `B(0) = 1`, accurate for every `x`.
-#[inline]
-pub fn bernoulli(x: f64) -> f64 {
-    if x.abs() < 1e-3 {
-        1.0 - 0.5 * x + x * x / 12.0
-    } else if x > 700.0 {
-        x * (-x).exp()
-    } else {
-        x / x.exp_m1()
-    }
-}
+pub use crate::flux::{bernoulli, FluxScheme};
 
 /// The spot equation on a grid, ready to assemble.
 #[derive(Debug, Clone)]
@@ -390,19 +370,10 @@ impl<'a> SpotProblem<'a> {
 
     /// `(coefficient of rho_own, coefficient of rho_other)` in the flux from `own`
     /// to `other` across a face at distance `delta`, drift component `dn` along the
-    /// direction own -> other.
+    /// direction own -> other ([`crate::flux::face_coefficients`]).
     #[inline]
     fn face_coeffs(&self, dn: f64, delta: f64) -> (f64, f64) {
-        let d = self.diffusivity();
-        match self.scheme {
-            FluxScheme::ScharfetterGummel => {
-                let pe = dn * delta / d;
-                let bp = bernoulli(pe);
-                // B(-x) = B(x) + x: one exponential per face
-                (d / delta * (bp + pe), d / delta * bp)
-            }
-            FluxScheme::Central => (0.5 * dn + d / delta, -0.5 * dn + d / delta),
-        }
+        crate::flux::face_coefficients(dn, self.diffusivity(), delta, self.scheme)
     }
 
     /// `(diagonal, right-hand side)` contributions of one grid-edge face of a material
@@ -810,18 +781,6 @@ pub fn solve_lu(sys: &SparseSystem) -> Result<Solved> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn bernoulli_is_smooth() {
-        for &x in &[-800.0, -30.0, -1.0, -1e-3, -1e-9, 0.0, 1e-9, 1e-3, 1.0, 30.0, 800.0] {
-            let b: f64 = bernoulli(x);
-            assert!(b.is_finite() && b >= 0.0);
-            // B(-x) = B(x) + x
-            assert!((bernoulli(-x) - bernoulli(x) - x).abs() < 1e-9 * (1.0 + x.abs()));
-        }
-        let x: f64 = 1.0001e-3;
-        assert!((bernoulli(x) - x / x.exp_m1()).abs() < 1e-12);
-    }
 
     /// 1D drift-diffusion with constant upward drift between an injected flux at the
     /// bottom and an absorbing top: rho(y) is exact, `q/d (1 - exp((y - H)/D))`, and

@@ -17,7 +17,7 @@
 //!
 //! ## Spot equation
 //! Conservative finite volumes for `div J = 0`, `J = d rho - (L_s/2) grad rho`, with
-//! Scharfetter–Gummel face fluxes ([`crate::spot::bernoulli`]); the drift on a face is the
+//! Scharfetter–Gummel face fluxes ([`crate::flux::face_coefficients`]); the drift on a face is the
 //! mean of the two cells' normal components (or, on `s`-faces, an exact face value given
 //! by the caller, see [`Drift2d`]). Boundary faces take a [`FaceBc`] each. The operator is
 //! assembled into a [`SparseSystem`] and solved by the direct sparse LU
@@ -42,7 +42,8 @@ pub mod sfr;
 mod tests;
 
 use crate::error::{all_finite, positive, Result, SfrError};
-use crate::spot::{bernoulli, solve_lu, FaceBc, SparseSystem, DIRECT_MAX_CELLS};
+use crate::flux::{face_coefficients, FluxScheme};
+use crate::spot::{solve_lu, FaceBc, SparseSystem, DIRECT_MAX_CELLS};
 use std::f64::consts::TAU;
 
 /// Metric of a tensor grid.
@@ -396,13 +397,11 @@ impl<'a> Spot2d<'a> {
     }
 
     /// `(a, b)`: flux along `+` across a face at distance `delta` with drift `dn` along
-    /// `+`, `J = a rho_minus - b rho_plus` (Scharfetter–Gummel).
+    /// `+`, `J = a rho_minus - b rho_plus` (Scharfetter–Gummel,
+    /// [`crate::flux::face_coefficients`]).
     #[inline]
     fn coeffs(&self, dn: f64, delta: f64) -> (f64, f64) {
-        let d = self.diffusivity();
-        let pe = dn * delta / d;
-        let bp = bernoulli(pe);
-        (d / delta * (bp + pe), d / delta * bp)
+        face_coefficients(dn, self.diffusivity(), delta, FluxScheme::ScharfetterGummel)
     }
 
     /// Validates shapes, finiteness, `L_s > 0` and the resolution rule: `h_s <= L_s/2`
