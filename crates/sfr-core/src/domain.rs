@@ -784,21 +784,7 @@ mod tests {
 
     /// The wide silo of `SiloParams` as a labelled domain.
     fn silo_domain(p: &SiloParams) -> Domain {
-        let g = p.grid().unwrap();
-        let mut d = Domain::rectangle(
-            g,
-            b("left wall", BoundaryKind::Wall(WallMotion::Fixed)),
-            b("right wall", BoundaryKind::Wall(WallMotion::Fixed)),
-            b("floor", BoundaryKind::Wall(WallMotion::Fixed)),
-            b("free surface", BoundaryKind::Absorbing),
-        );
-        d.boundaries.push(b("orifice", BoundaryKind::SourceFlux(p.source_strength)));
-        for i in 0..g.nx {
-            if g.xc(i).abs() < 0.5 * p.orifice {
-                d.bottom[i] = 4;
-            }
-        }
-        d
+        p.domain().unwrap()
     }
 
     #[test]

@@ -476,26 +476,7 @@ impl SpotDomain {
         let (g, _, drift, bcs, _) = crate::silo::silo_system(p)?;
         let k = DiscreteKernel::new(p.kernel, p.spot_size, g.h)?;
         let m = k.m;
-        let (nxe, nye) = (g.nx + 2 * m, g.ny + 2 * m);
-        // the mask of silo::convolve_silo
-        let mut chi = vec![0.0; nxe * nye];
-        for je in 0..nye {
-            for ie in 0..nxe {
-                let q = je * nxe + ie;
-                let inside_x = ie >= m && ie < m + g.nx;
-                if je >= m + g.ny {
-                    continue;
-                }
-                if je < m {
-                    let x = g.x0 + (ie as f64 - m as f64 + 0.5) * g.h;
-                    if !(inside_x && x.abs() < 0.5 * p.orifice) {
-                        chi[q] = 1.0;
-                    }
-                    continue;
-                }
-                chi[q] = 1.0;
-            }
-        }
+        let chi = p.void_mask(&g, m);
         let mut d = Self::with_chi(g, drift.dx, drift.dy, bcs, p.spot_size, p.kernel, &chi)?;
         d.scale = p.orifice / (p.spot_size * d.total_source);
         Ok(d)

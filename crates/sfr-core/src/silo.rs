@@ -23,6 +23,7 @@
 //! mean orifice exit speed, and the spot density in units that make this so.
 
 use crate::convolution::{convolve_masked_window, DiscreteKernel, Kernel, Window};
+use crate::domain::{Boundary, BoundaryKind, Domain, WallMotion};
 use crate::drift::{drift_field, DriftField};
 use crate::error::{finite, positive, Result, SfrError};
 use crate::grid::Grid;
@@ -165,6 +166,60 @@ impl SiloParams {
         let b = a + g.h;
         let (lo, hi) = (-0.5 * self.orifice, 0.5 * self.orifice);
         ((b.min(hi) - a.max(lo)).max(0.0)) / g.h
+    }
+
+    /// Whether `x` (d) lies in the orifice, `|x| < w_o/2`: the one definition of the
+    /// orifice for the convolution's void and the labelled [`SiloParams::domain`].
+    #[inline]
+    pub fn in_orifice(&self, x: f64) -> bool {
+        x.abs() < 0.5 * self.orifice
+    }
+
+    /// The silo's convolution mask `chi` on the grid `g` padded by `m` cells on every
+    /// side (row-major, `(ny + 2m) x (nx + 2m)`): 1 on the material and beyond the side
+    /// walls and the floor (walls at rest), 0 (void) below the orifice and above the free
+    /// surface. The one silo void mask: [`convolve_silo`] and the Monte Carlo
+    /// [`crate::montecarlo::SpotDomain::silo`] both use it.
+    pub fn void_mask(&self, g: &Grid, m: usize) -> Vec<f64> {
+        let (nxe, nye) = (g.nx + 2 * m, g.ny + 2 * m);
+        let mut chi = vec![0.0; nxe * nye];
+        chi.par_chunks_mut(nxe).enumerate().for_each(|(je, row)| {
+            if je >= m + g.ny {
+                return; // above the free surface: void
+            }
+            for (ie, c) in row.iter_mut().enumerate() {
+                let inside_x = ie >= m && ie < m + g.nx;
+                let below_orifice = je < m && inside_x && self.in_orifice(g.x0 + (ie as f64 - m as f64 + 0.5) * g.h);
+                if !below_orifice {
+                    *c = 1.0;
+                }
+            }
+        });
+        chi
+    }
+
+    /// The silo as a labelled [`Domain`]: walls `left wall`, `right wall`, `floor` at
+    /// rest, `free surface` on top, and the `orifice` source (flux
+    /// [`SiloParams::source_strength`]) on the bottom faces whose centre is in the orifice
+    /// (the preset injects by overlap instead: identical when the orifice edges fall on
+    /// faces).
+    pub fn domain(&self) -> Result<Domain> {
+        let g = self.grid()?;
+        let named = |name: &str, kind| Boundary { name: name.into(), kind };
+        let mut d = Domain::rectangle(
+            g,
+            named("left wall", BoundaryKind::Wall(WallMotion::Fixed)),
+            named("right wall", BoundaryKind::Wall(WallMotion::Fixed)),
+            named("floor", BoundaryKind::Wall(WallMotion::Fixed)),
+            named("free surface", BoundaryKind::Absorbing),
+        );
+        d.boundaries.push(named("orifice", BoundaryKind::SourceFlux(self.source_strength)));
+        for i in 0..g.nx {
+            if self.in_orifice(g.xc(i)) {
+                d.bottom[i] = 4;
+            }
+        }
+        Ok(d)
     }
 
     /// The boundary conditions of the spot equation.
@@ -322,37 +377,20 @@ pub fn solve_silo(p: &SiloParams) -> Result<SiloSolution> {
     })
 }
 
-/// Convolution of the cell-centred `u*` with the silo's wall/void rule.
+/// Convolution of the cell-centred `u*` with the silo's wall/void rule
+/// ([`SiloParams::void_mask`]).
 pub fn convolve_silo(p: &SiloParams, g: &Grid, u_star: &(Vec<f64>, Vec<f64>)) -> Result<(Vec<f64>, Vec<f64>)> {
     let k = DiscreteKernel::new(p.kernel, p.spot_size, g.h)?;
     let m = k.m;
     let (nxe, nye) = (g.nx + 2 * m, g.ny + 2 * m);
-    let mut chi = vec![0.0; nxe * nye];
+    let chi = p.void_mask(g, m);
     let mut ex = vec![0.0; nxe * nye];
     let mut ey = vec![0.0; nxe * nye];
-    chi.par_chunks_mut(nxe).zip(ex.par_chunks_mut(nxe)).zip(ey.par_chunks_mut(nxe)).enumerate().for_each(
-        |(je, ((crow, xrow), yrow))| {
-            if je >= m + g.ny {
-                return; // above the free surface: void
-            }
-            for ie in 0..nxe {
-                let inside_x = ie >= m && ie < m + g.nx;
-                if je < m {
-                    let x = g.x0 + (ie as f64 - m as f64 + 0.5) * g.h;
-                    if !(inside_x && x.abs() < 0.5 * p.orifice) {
-                        crow[ie] = 1.0; // floor: wall at rest
-                    }
-                    continue;
-                }
-                crow[ie] = 1.0;
-                if inside_x {
-                    let k = g.idx(ie - m, je - m);
-                    xrow[ie] = u_star.0[k];
-                    yrow[ie] = u_star.1[k];
-                }
-            }
-        },
-    );
+    ex.par_chunks_mut(nxe).zip(ey.par_chunks_mut(nxe)).skip(m).take(g.ny).enumerate().for_each(|(j, (xrow, yrow))| {
+        let k = g.idx(0, j);
+        xrow[m..m + g.nx].copy_from_slice(&u_star.0[k..k + g.nx]);
+        yrow[m..m + g.nx].copy_from_slice(&u_star.1[k..k + g.nx]);
+    });
     let mut r = convolve_masked_window(nxe, nye, &[&ex, &ey], &chi, &k, Window { i0: m, j0: m, nx: g.nx, ny: g.ny })?;
     let uy = r.pop().unwrap_or_default();
     let ux = r.pop().unwrap_or_default();
