@@ -5,6 +5,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .domain import BoundaryKind
+
 __version__: str
 
 class SingularSystemError(ValueError): ...
@@ -227,13 +229,14 @@ def moc_goursat(
     phi: float,
     body: tuple[float, float] = ...,
 ) -> dict[str, Any]: ...
+def check_boundary_kind(kind: BoundaryKind) -> None: ...
 def flow_solve(
     region: NDArray[np.int64],
     left: NDArray[np.int64],
     right: NDArray[np.int64],
     bottom: NDArray[np.int64],
     top: NDArray[np.int64],
-    boundaries: list[tuple[str, str, list[float]]],
+    boundaries: list[tuple[str, BoundaryKind]],
     cell: float,
     origin: tuple[float, float],
     p: NDArray[np.float64],
@@ -253,7 +256,7 @@ def flow_transient(
     right: NDArray[np.int64],
     bottom: NDArray[np.int64],
     top: NDArray[np.int64],
-    boundaries: list[tuple[str, str, list[float]]],
+    boundaries: list[tuple[str, BoundaryKind]],
     cell: float,
     origin: tuple[float, float],
     p: NDArray[np.float64],

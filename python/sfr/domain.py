@@ -62,20 +62,6 @@ class Wall:
     omega: float = 0.0
     centre: tuple[float, float] | None = None
 
-    def _spec(self) -> tuple[str, list[float]]:
-        vx, vy = (finite("wall velocity", v) for v in self.velocity)
-        om = finite("omega", self.omega)
-        if self.centre is not None or om != 0.0:
-            if self.centre is None:
-                raise ValueError("invalid centre = None for a rotating wall: allowed a point (x, y) in d")
-            if (vx, vy) != (0.0, 0.0):
-                raise ValueError("a wall either translates (velocity) or rotates (omega, centre), not both")
-            cx, cy = (finite("centre", c) for c in self.centre)
-            return "rotating_wall", [om, cx, cy]
-        if (vx, vy) != (0.0, 0.0):
-            return "translating_wall", [vx, vy]
-        return "wall", []
-
 
 @dataclass(frozen=True)
 class Source:
@@ -85,31 +71,21 @@ class Source:
     flux: float | None = 1.0
     density: float | None = None
 
-    def _spec(self) -> tuple[str, list[float]]:
-        if self.density is not None:
-            return "source_density", [positive("density", self.density, "spots per area")]
-        if self.flux is None:
-            raise ValueError("invalid Source(): give flux or density")
-        return "source_flux", [positive("flux", self.flux, "spots per length")]
-
 
 @dataclass(frozen=True)
 class FreeSurface:
     """A free surface or opening where spots leave (``rho = 0``)."""
-
-    def _spec(self) -> tuple[str, list[float]]:
-        return "absorbing", []
 
 
 @dataclass(frozen=True)
 class Outflow:
     """Spots leave by drift only (zero diffusive flux)."""
 
-    def _spec(self) -> tuple[str, list[float]]:
-        return "outflow", []
-
 
 BoundaryKind = Union[Wall, Source, FreeSurface, Outflow]
+"""The boundary kinds. The core reads them by their attributes and validates them
+(``sfr_core::boundary::BoundaryKind``; a rotating wall needs ``centre``, a wall does not
+both translate and rotate, values finite, source strengths > 0)."""
 
 
 def _stress_arrays(stress: Any, shape: tuple[int, int], material: NDArray[np.bool_]) -> tuple[FArray, FArray]:
@@ -199,9 +175,7 @@ class Domain:
             raise ValueError(f"invalid boundary name = {name!r}: allowed a non-empty string")
         if name in self._names:
             raise ValueError(f"invalid boundary name = {name!r}: allowed a name not already declared")
-        if not isinstance(kind, (Wall, Source, FreeSurface, Outflow)):
-            raise TypeError(f"boundary kind must be Wall, Source, FreeSurface or Outflow, got {type(kind).__name__}")
-        kind._spec()  # validates now, not at solve time
+        _core.check_boundary_kind(kind)  # type and values, in Rust; now, not at solve time
         self._names.append(name)
         self._kinds.append(kind)
         return self
@@ -241,9 +215,9 @@ class Domain:
         return w
 
     def _args(self) -> dict[str, Any]:
-        specs = [(n, *k._spec()) for n, k in zip(self._names, self._kinds)]
         a: dict[str, Any] = {s: np.ascontiguousarray(self.edges[s]) for s in SIDES}
-        a.update(region=np.ascontiguousarray(self.region), boundaries=specs, cell=self.cell, origin=self.origin)
+        a.update(region=np.ascontiguousarray(self.region), boundaries=list(zip(self._names, self._kinds)),
+                 cell=self.cell, origin=self.origin)
         return a
 
     def flow(

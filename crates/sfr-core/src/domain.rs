@@ -38,106 +38,14 @@ use crate::convolution::{convolve_masked_window, DiscreteKernel, Kernel, Window}
 use crate::drift::{drift_field_masked, DriftField, GradientRule};
 use crate::error::{finite, positive, Result, SfrError};
 use crate::grid::Grid;
-use crate::spot::{solve_spot, Boundaries, FaceBc, FluxScheme, SolverChoice, SpotProblem};
+use crate::spot::{solve_spot, Boundaries, FluxScheme, SolverChoice, SpotProblem};
 use crate::stress::{MohrCoulomb, StressField};
 use crate::transient::{TimeScheme, Transient};
 use crate::velocity::FaceVelocity;
 use rayon::prelude::*;
 use std::time::Instant;
 
-/// Rigid motion of a wall (velocities in the caller's speed unit, lengths in d).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum WallMotion {
-    /// At rest.
-    Fixed,
-    /// Translating with velocity `(vx, vy)`.
-    Translating {
-        /// `x` velocity.
-        vx: f64,
-        /// `y` velocity.
-        vy: f64,
-    },
-    /// Rotating with angular velocity `omega` (anticlockwise positive, per unit time)
-    /// about `(cx, cy)`.
-    Rotating {
-        /// Angular velocity.
-        omega: f64,
-        /// Centre `x` (d).
-        cx: f64,
-        /// Centre `y` (d).
-        cy: f64,
-    },
-}
-
-impl WallMotion {
-    /// The wall's rigid velocity at `(x, y)`.
-    pub fn velocity(&self, x: f64, y: f64) -> (f64, f64) {
-        match *self {
-            WallMotion::Fixed => (0.0, 0.0),
-            WallMotion::Translating { vx, vy } => (vx, vy),
-            WallMotion::Rotating { omega, cx, cy } => (-omega * (y - cy), omega * (x - cx)),
-        }
-    }
-
-    fn check(&self) -> Result<()> {
-        match *self {
-            WallMotion::Fixed => Ok(()),
-            WallMotion::Translating { vx, vy } => {
-                finite("wall velocity", vx)?;
-                finite("wall velocity", vy).map(|_| ())
-            }
-            WallMotion::Rotating { omega, cx, cy } => {
-                finite("wall angular velocity", omega)?;
-                finite("wall centre", cx)?;
-                finite("wall centre", cy).map(|_| ())
-            }
-        }
-    }
-}
-
-/// What a named boundary is.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum BoundaryKind {
-    /// A wall (zero spot flux) with its rigid motion.
-    Wall(WallMotion),
-    /// A spot source injecting spot flux `q > 0` per unit length (an orifice).
-    SourceFlux(f64),
-    /// A spot source with prescribed density `rho > 0` on its faces.
-    SourceDensity(f64),
-    /// Free surface or opening where spots leave: `rho = 0`.
-    Absorbing,
-    /// Spots leave by drift only (zero diffusive flux).
-    Outflow,
-}
-
-impl BoundaryKind {
-    fn is_wall(&self) -> bool {
-        matches!(self, BoundaryKind::Wall(_))
-    }
-
-    fn is_source(&self) -> bool {
-        matches!(self, BoundaryKind::SourceFlux(_) | BoundaryKind::SourceDensity(_))
-    }
-
-    fn face_bc(&self) -> FaceBc {
-        match *self {
-            BoundaryKind::Wall(_) => FaceBc::Wall,
-            BoundaryKind::SourceFlux(q) => FaceBc::Flux(q),
-            BoundaryKind::SourceDensity(r) => FaceBc::Dirichlet(r),
-            BoundaryKind::Absorbing => FaceBc::Dirichlet(0.0),
-            BoundaryKind::Outflow => FaceBc::Outflow,
-        }
-    }
-
-    fn describe(&self) -> &'static str {
-        match self {
-            BoundaryKind::Wall(_) => "wall",
-            BoundaryKind::SourceFlux(_) | BoundaryKind::SourceDensity(_) => "source",
-            BoundaryKind::Absorbing => "free surface (absorbing)",
-            BoundaryKind::Outflow => "outflow",
-        }
-    }
-}
+pub use crate::boundary::{BoundaryKind, WallMotion};
 
 /// A named boundary.
 #[derive(Debug, Clone, PartialEq)]
@@ -340,16 +248,7 @@ impl Domain {
             if self.boundaries[..a].iter().any(|c| c.name == b.name) {
                 return Err(SfrError::invalid("boundary name", format!("'{}'", b.name), "unique names"));
             }
-            match b.kind {
-                BoundaryKind::Wall(m) => m.check()?,
-                BoundaryKind::SourceFlux(q) => {
-                    positive("source flux", q)?;
-                }
-                BoundaryKind::SourceDensity(r) => {
-                    positive("source density", r)?;
-                }
-                _ => {}
-            }
+            b.kind.validate()?;
         }
         if self.region.len() != g.len() {
             return Err(SfrError::Shape(format!(
@@ -523,10 +422,10 @@ impl Domain {
                         crow[ie] = 1.0;
                         xrow[ie] = u_star.0[q];
                         yrow[ie] = u_star.1[q];
-                    } else if let BoundaryKind::Wall(w) = self.boundaries[(label - 1) as usize].kind {
-                        let x = g.x0 + (i as f64 + 0.5) * g.h;
-                        let y = g.y0 + (j as f64 + 0.5) * g.h;
-                        let (vx, vy) = w.velocity(x, y);
+                    } else if let Some((vx, vy)) = self.boundaries[(label - 1) as usize]
+                        .kind
+                        .bath_velocity(g.x0 + (i as f64 + 0.5) * g.h, g.y0 + (j as f64 + 0.5) * g.h)
+                    {
                         crow[ie] = 1.0;
                         xrow[ie] = vx;
                         yrow[ie] = vy;

@@ -18,6 +18,7 @@
 // negated comparisons are deliberate.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod boundary;
 pub mod cancel;
 pub mod characteristics;
 pub mod convolution;

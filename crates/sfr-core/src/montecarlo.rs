@@ -112,10 +112,11 @@
 //! `2^-40` for velocities and occupation weights), which is associative.
 //! So results are bit-identical for a fixed seed at any thread count.
 
+use crate::boundary::{BoundaryKind, WalkerRule};
 use crate::convolution::{Convolver, DiscreteKernel, Kernel, GAUSSIAN_CUTOFF};
 use crate::error::{all_finite, finite, positive, Result, SfrError};
 use crate::grid::Grid;
-use crate::silo::{SiloParams, SourceRule};
+use crate::silo::SiloParams;
 use crate::spot::{Boundaries, FaceBc};
 use crate::velocity::FaceVelocity;
 use rayon::prelude::*;
@@ -201,39 +202,6 @@ impl Rng {
 // ---------------------------------------------------------------------------------------
 // Geometry
 
-/// How a walker treats a boundary face (derived from the continuum [`FaceBc`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum FaceRule {
-    /// Mirror reflection (walls, and sources once the spot is inside).
-    Reflect,
-    /// Periodic (left/right pairs only): positions wrap, faces are identified.
-    Periodic,
-    /// Leave on crossing; `bridge` adds the Brownian-bridge absorption between substeps.
-    Absorb {
-        /// Brownian-bridge correction (free surfaces, `Dirichlet(0)`).
-        bridge: bool,
-    },
-}
-
-fn face_rule(bc: FaceBc) -> Result<FaceRule> {
-    match bc {
-        FaceBc::Wall => Ok(FaceRule::Reflect),
-        FaceBc::Flux(q) if q >= 0.0 && q.is_finite() => Ok(FaceRule::Reflect),
-        FaceBc::Flux(q) => Err(SfrError::invalid(
-            "boundary flux",
-            q,
-            "a finite injected spot flux >= 0 (the Monte Carlo creates spots, it cannot remove a prescribed flux)",
-        )),
-        FaceBc::Dirichlet(0.0) => Ok(FaceRule::Absorb { bridge: true }),
-        FaceBc::Dirichlet(c) => Err(SfrError::invalid(
-            "boundary spot density",
-            c,
-            "0 (absorbing) in the Monte Carlo; a positive prescribed density has no injection rule, use Flux sources",
-        )),
-        FaceBc::Outflow => Ok(FaceRule::Absorb { bridge: false }),
-    }
-}
-
 /// Sides of the rectangle.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Side {
@@ -267,7 +235,7 @@ pub struct SpotDomain {
     pub norm: Vec<f64>,
     /// Factor applied to every output (a preset's normalisation; 1 = raw continuum units).
     pub scale: f64,
-    rules: [Vec<FaceRule>; 4],
+    rules: [Vec<WalkerRule>; 4],
     /// Left and right faces identified (periodic in `x`).
     pub periodic_x: bool,
     /// `(side, face index, cumulative source strength q h)`.
@@ -298,7 +266,7 @@ impl SpotDomain {
         {
             return Err(SfrError::Shape("boundary face counts do not match the grid".into()));
         }
-        let bath = |bc: FaceBc| if matches!(bc, FaceBc::Wall) { 1.0 } else { 0.0 };
+        let bath = |bc: FaceBc| if bc.kind().is_wall() { 1.0 } else { 0.0 };
         let mut chi = vec![0.0; nxe * nye];
         for je in 0..nye {
             for ie in 0..nxe {
@@ -352,8 +320,8 @@ impl SpotDomain {
         let k = DiscreteKernel::new(Kernel::Disk, spot_size, grid.h)?;
         let chi = vec![1.0; (grid.nx + 2 * k.m) * (grid.ny + 2 * k.m)];
         let mut d = Self::build(grid, dx, dy, bcs, spot_size, Kernel::Disk, &chi, true)?;
-        d.rules[0] = vec![FaceRule::Periodic; grid.ny];
-        d.rules[1] = vec![FaceRule::Periodic; grid.ny];
+        d.rules[0] = vec![WalkerRule::Periodic; grid.ny];
+        d.rules[1] = vec![WalkerRule::Periodic; grid.ny];
         d.periodic_x = true;
         Ok(d)
     }
@@ -408,7 +376,7 @@ impl SpotDomain {
             return Err(SfrError::Shape(format!("chi has {} values, expected ({nye}, {nxe})", chi.len())));
         }
         all_finite("chi", chi)?;
-        let side_rules = |v: &[FaceBc]| v.iter().map(|b| face_rule(*b)).collect::<Result<Vec<_>>>();
+        let side_rules = |v: &[FaceBc]| v.iter().map(|b| b.kind().walker_rule()).collect::<Result<Vec<_>>>();
         if bcs.left.len() != grid.ny
             || bcs.right.len() != grid.ny
             || bcs.bottom.len() != grid.nx
@@ -434,7 +402,7 @@ impl SpotDomain {
         if sources.is_empty() && !closed {
             return Err(SfrError::Singular("no spot source (no Flux face with q > 0): no spots are created".into()));
         }
-        if !closed && !rules.iter().flatten().any(|r| matches!(r, FaceRule::Absorb { .. })) {
+        if !closed && !rules.iter().flatten().any(|r| matches!(r, WalkerRule::Absorb { .. })) {
             return Err(SfrError::Singular(
                 "no absorbing or outflow face: spots never leave and the steady state does not exist".into(),
             ));
@@ -466,7 +434,7 @@ impl SpotDomain {
     /// void mask and normalisation (outflow of `u*` = `w_o`) as [`crate::silo::solve_silo`].
     /// Requires the flux source rule.
     pub fn silo(p: &SiloParams) -> Result<Self> {
-        if p.source != SourceRule::Flux {
+        if !matches!(p.source, BoundaryKind::SourceFlux(_)) {
             return Err(SfrError::invalid(
                 "source",
                 "density",
@@ -540,7 +508,7 @@ impl SpotDomain {
 
     /// Rule of the face of `side` at coordinate `s` along it.
     #[inline]
-    fn rule(&self, side: Side, s: f64) -> FaceRule {
+    fn rule(&self, side: Side, s: f64) -> WalkerRule {
         let g = &self.grid;
         let (v, o, n) = match side {
             Side::Left => (&self.rules[0], g.y0, g.ny),
@@ -684,14 +652,14 @@ impl<'a> Stepper<'a> {
         rng: &mut Rng,
         lo: f64,
         hi: f64,
-        rlo: FaceRule,
-        rhi: FaceRule,
+        rlo: WalkerRule,
+        rhi: WalkerRule,
         a: f64,
         b: f64,
         s2: f64,
         mode: Mode,
     ) -> (Option<f64>, f64, f64) {
-        if matches!(rlo, FaceRule::Periodic) {
+        if matches!(rlo, WalkerRule::Periodic) {
             return (Some(lo + (b - lo).rem_euclid(hi - lo)), 1.0, f64::NAN);
         }
         let reach = 6.0 * s2.sqrt();
@@ -703,8 +671,8 @@ impl<'a> Stepper<'a> {
                 continue;
             }
             match rule {
-                FaceRule::Periodic => {}
-                FaceRule::Reflect => {
+                WalkerRule::Periodic => {}
+                WalkerRule::Reflect => {
                     let m = bridge_extremum(a, b, s2, rng.uniform(), lower);
                     if lower && m < face {
                         e += face - m;
@@ -712,7 +680,7 @@ impl<'a> Stepper<'a> {
                         e -= m - face;
                     }
                 }
-                FaceRule::Absorb { bridge } => {
+                WalkerRule::Absorb { bridge } => {
                     if db <= 0.0 {
                         return (None, 0.0, face);
                     }
@@ -1688,7 +1656,7 @@ mod tests {
         assert!(matches!(run_drain(&dom, &dp), Err(SfrError::InvalidParameter { name: "spot_volume", .. })));
         let dp = DrainParams { spot_volume: 0.2, tracers: vec![(0.0, -1.0)], ..dp };
         assert!(matches!(run_drain(&dom, &dp), Err(SfrError::InvalidParameter { name: "tracer", .. })));
-        let sp = SiloParams { source: SourceRule::Density, ..small() };
+        let sp = SiloParams { source: BoundaryKind::SourceDensity(1.0), ..small() };
         assert!(matches!(SpotDomain::silo(&sp), Err(SfrError::InvalidParameter { name: "source", .. })));
         let g = Grid::new(4, 4, 1.0, 0.0, 0.0).unwrap();
         let z = vec![0.0; 16];

@@ -309,16 +309,7 @@ pub struct Hierarchy {
 fn coarse_bcs(fine: &Boundaries, cnx: usize, cny: usize) -> Boundaries {
     let merge = |v: &[FaceBc], n: usize| -> Vec<FaceBc> {
         (0..n)
-            .map(|c| {
-                let pair = [v[2 * c], v[2 * c + 1]];
-                if pair.iter().any(|b| matches!(b, FaceBc::Dirichlet(_))) {
-                    FaceBc::Dirichlet(0.0)
-                } else if pair.iter().any(|b| matches!(b, FaceBc::Outflow)) {
-                    FaceBc::Outflow
-                } else {
-                    FaceBc::Wall
-                }
-            })
+            .map(|c| crate::boundary::BoundaryKind::coarse_merge(v[2 * c].kind(), v[2 * c + 1].kind()).face_bc())
             .collect()
     };
     Boundaries {

@@ -33,26 +33,6 @@ use crate::velocity::FaceVelocity;
 use rayon::prelude::*;
 use std::time::Instant;
 
-/// Rule at the top free surface.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum TopRule {
-    /// `rho = 0` on the surface.
-    #[default]
-    Absorbing,
-    /// Zero diffusive flux: spots leave by drift only.
-    Outflow,
-}
-
-/// Rule at the orifice.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum SourceRule {
-    /// Uniform injected spot flux.
-    #[default]
-    Flux,
-    /// Prescribed spot density `rho = 1`.
-    Density,
-}
-
 /// Parameters of the silo preset (lengths in d, angles in degrees).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SiloParams {
@@ -72,14 +52,14 @@ pub struct SiloParams {
     pub kernel: Kernel,
     /// Face-flux scheme.
     pub scheme: FluxScheme,
-    /// Top rule.
-    pub top: TopRule,
-    /// Orifice rule.
-    pub source: SourceRule,
-    /// Strength of the source: the injected spot flux per unit length (`Flux`) or the
-    /// prescribed density (`Density`), > 0. The equation is linear and homogeneous, so
-    /// the raw solution scales with it and the normalised fields do not depend on it.
-    pub source_strength: f64,
+    /// The free surface on top: [`BoundaryKind::Absorbing`] (`rho = 0` on the surface)
+    /// or [`BoundaryKind::Outflow`] (zero diffusive flux: spots leave by drift only).
+    pub top: BoundaryKind,
+    /// The orifice: [`BoundaryKind::SourceFlux`] (a uniform injected spot flux per unit
+    /// length) or [`BoundaryKind::SourceDensity`] (a prescribed density), of strength
+    /// > 0. The equation is linear and homogeneous, so the raw solution scales with the
+    /// strength and the normalised fields do not depend on it.
+    pub source: BoundaryKind,
     /// Linear solver of the spot equation.
     pub solver: SolverChoice,
 }
@@ -95,9 +75,8 @@ impl Default for SiloParams {
             cell: 0.5,
             kernel: Kernel::Disk,
             scheme: FluxScheme::ScharfetterGummel,
-            top: TopRule::Absorbing,
-            source: SourceRule::Flux,
-            source_strength: 1.0,
+            top: BoundaryKind::Absorbing,
+            source: BoundaryKind::SourceFlux(1.0),
             solver: SolverChoice::Auto,
         }
     }
@@ -131,7 +110,13 @@ impl SiloParams {
         }
         let nx = cells_along("width", self.width, self.cell)?;
         let ny = cells_along("height", self.height, self.cell)?;
-        positive("source_strength", self.source_strength)?;
+        match self.source {
+            BoundaryKind::SourceFlux(q) | BoundaryKind::SourceDensity(q) => positive("source_strength", q)?,
+            other => return Err(SfrError::invalid("source", other.describe(), "'flux' or 'density'")),
+        };
+        if !matches!(self.top, BoundaryKind::Absorbing | BoundaryKind::Outflow) {
+            return Err(SfrError::invalid("top", self.top.describe(), "'absorbing' or 'outflow'"));
+        }
         finite("orifice", self.orifice)?;
         if self.orifice < 2.0 * self.cell || self.orifice > self.width {
             return Err(SfrError::invalid(
@@ -199,8 +184,8 @@ impl SiloParams {
     }
 
     /// The silo as a labelled [`Domain`]: walls `left wall`, `right wall`, `floor` at
-    /// rest, `free surface` on top, and the `orifice` source (flux
-    /// [`SiloParams::source_strength`]) on the bottom faces whose centre is in the orifice
+    /// rest, `free surface` ([`SiloParams::top`]) on top, and the `orifice`
+    /// ([`SiloParams::source`]) on the bottom faces whose centre is in the orifice
     /// (the preset injects by overlap instead: identical when the orifice edges fall on
     /// faces).
     pub fn domain(&self) -> Result<Domain> {
@@ -211,9 +196,9 @@ impl SiloParams {
             named("left wall", BoundaryKind::Wall(WallMotion::Fixed)),
             named("right wall", BoundaryKind::Wall(WallMotion::Fixed)),
             named("floor", BoundaryKind::Wall(WallMotion::Fixed)),
-            named("free surface", BoundaryKind::Absorbing),
+            named("free surface", self.top),
         );
-        d.boundaries.push(named("orifice", BoundaryKind::SourceFlux(self.source_strength)));
+        d.boundaries.push(named("orifice", self.source));
         for i in 0..g.nx {
             if self.in_orifice(g.xc(i)) {
                 d.bottom[i] = 4;
@@ -228,14 +213,11 @@ impl SiloParams {
         for i in 0..g.nx {
             let f = self.orifice_fraction(g, i);
             b.bottom[i] = match self.source {
-                SourceRule::Flux if f > 0.0 => FaceBc::Flux(f * self.source_strength),
-                SourceRule::Density if f >= 0.5 => FaceBc::Dirichlet(self.source_strength),
+                BoundaryKind::SourceFlux(q) if f > 0.0 => FaceBc::Flux(f * q),
+                BoundaryKind::SourceDensity(r) if f >= 0.5 => FaceBc::Dirichlet(r),
                 _ => FaceBc::Wall,
             };
-            b.top[i] = match self.top {
-                TopRule::Absorbing => FaceBc::Dirichlet(0.0),
-                TopRule::Outflow => FaceBc::Outflow,
-            };
+            b.top[i] = self.top.face_bc();
         }
         b
     }

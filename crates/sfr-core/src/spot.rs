@@ -94,18 +94,7 @@ impl Stencil5 {
     }
 }
 
-/// Condition on one boundary face.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum FaceBc {
-    /// Zero spot flux `J·n = 0` (a wall: no particle flow through it).
-    Wall,
-    /// A spot source: spot flux `q` per unit length injected into the domain.
-    Flux(f64),
-    /// Prescribed spot density on the face (`0` = absorbing: spots leave there).
-    Dirichlet(f64),
-    /// Spots leave by drift only (zero diffusive flux): `J·n = max(d·n, 0) rho`.
-    Outflow,
-}
+pub use crate::boundary::FaceBc;
 
 /// Conditions on the four sides of a rectangular grid: `left`/`right` have one entry
 /// per row (`ny`), `bottom`/`top` one per column (`nx`).

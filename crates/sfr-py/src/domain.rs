@@ -1,66 +1,105 @@
 //! Bindings of the general labelled domains (`sfr_core::domain`): converts the label
-//! arrays and the boundary list, dispatches, returns dicts of numpy arrays.
+//! arrays and the boundary list (typed kinds, [`Kind`]), dispatches, returns dicts of
+//! numpy arrays.
 
 use crate::{kernel, scheme, solver_choice, to_py, vec2};
 use numpy::ndarray::Array3;
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1, PyReadonlyArray2};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt};
 use sfr_core::domain::{run_transient, solve_flow, Boundary, BoundaryKind, Domain, FlowParams, WallMotion};
 use sfr_core::drift::GradientRule;
 use sfr_core::grid::Grid;
 use sfr_core::stress::StressField;
 use sfr_core::transient::TimeScheme;
 
-/// One boundary as passed from Python: `(name, kind, values)`.
-type BoundarySpec = (String, String, Vec<f64>);
+/// A boundary kind read from its Python dataclass (`sfr.Wall`, `sfr.Source`,
+/// `sfr.FreeSurface`, `sfr.Outflow` of `python/sfr/domain.py`) by its attributes, and
+/// validated ([`BoundaryKind::validate`]): the one place a kind crosses into Rust.
+pub(crate) struct Kind(pub BoundaryKind);
 
-fn boundary(spec: &BoundarySpec) -> PyResult<Boundary> {
-    let (name, kind, v) = spec;
-    let want = |n: usize| -> PyResult<()> {
-        if v.len() == n {
-            Ok(())
-        } else {
-            Err(PyValueError::new_err(format!("boundary {name:?} of kind {kind:?} takes {n} values, got {}", v.len())))
-        }
-    };
-    let kind = match kind.as_str() {
-        "wall" => {
-            want(0)?;
-            BoundaryKind::Wall(WallMotion::Fixed)
-        }
-        "translating_wall" => {
-            want(2)?;
-            BoundaryKind::Wall(WallMotion::Translating { vx: v[0], vy: v[1] })
-        }
-        "rotating_wall" => {
-            want(3)?;
-            BoundaryKind::Wall(WallMotion::Rotating { omega: v[0], cx: v[1], cy: v[2] })
-        }
-        "source_flux" => {
-            want(1)?;
-            BoundaryKind::SourceFlux(v[0])
-        }
-        "source_density" => {
-            want(1)?;
-            BoundaryKind::SourceDensity(v[0])
-        }
-        "absorbing" => {
-            want(0)?;
+/// A real number (`bool` and non-numbers refused with a `TypeError`, as `sfr._validate`).
+fn real(v: &Bound<'_, PyAny>, name: &str) -> PyResult<f64> {
+    let np = v.py().import("numpy")?;
+    let numeric = !v.is_instance_of::<PyBool>()
+        && (v.is_instance_of::<PyFloat>()
+            || v.is_instance_of::<PyInt>()
+            || v.is_instance(&np.getattr("integer")?)?
+            || v.is_instance(&np.getattr("floating")?)?);
+    if !numeric {
+        return Err(PyTypeError::new_err(format!("{name} must be a real number, got {}", v.get_type().name()?)));
+    }
+    v.extract::<f64>()
+}
+
+/// A pair of real numbers.
+fn pair(v: &Bound<'_, PyAny>, name: &str) -> PyResult<(f64, f64)> {
+    let items: Vec<Bound<'_, PyAny>> = v.try_iter()?.collect::<PyResult<_>>()?;
+    match items.as_slice() {
+        [a, b] => Ok((real(a, name)?, real(b, name)?)),
+        _ => Err(PyValueError::new_err(format!("invalid {name} = {}: allowed a pair of numbers", v.repr()?))),
+    }
+}
+
+impl<'a, 'py> FromPyObject<'a, 'py> for Kind {
+    type Error = PyErr;
+
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        let m = obj.py().import("sfr.domain")?;
+        let is = |class: &str| -> PyResult<bool> { obj.is_instance(&m.getattr(class)?) };
+        let kind = if is("Wall")? {
+            let (vx, vy) = pair(&obj.getattr("velocity")?, "wall velocity")?;
+            let omega = real(&obj.getattr("omega")?, "omega")?;
+            let centre = obj.getattr("centre")?;
+            if !centre.is_none() || omega != 0.0 {
+                if centre.is_none() {
+                    return Err(PyValueError::new_err(
+                        "invalid centre = None for a rotating wall: allowed a point (x, y) in d",
+                    ));
+                }
+                if (vx, vy) != (0.0, 0.0) {
+                    return Err(PyValueError::new_err(
+                        "a wall either translates (velocity) or rotates (omega, centre), not both",
+                    ));
+                }
+                let (cx, cy) = pair(&centre, "centre")?;
+                BoundaryKind::Wall(WallMotion::Rotating { omega, cx, cy })
+            } else if (vx, vy) != (0.0, 0.0) {
+                BoundaryKind::Wall(WallMotion::Translating { vx, vy })
+            } else {
+                BoundaryKind::Wall(WallMotion::Fixed)
+            }
+        } else if is("Source")? {
+            let (flux, density) = (obj.getattr("flux")?, obj.getattr("density")?);
+            if !density.is_none() {
+                BoundaryKind::SourceDensity(real(&density, "density")?)
+            } else if flux.is_none() {
+                return Err(PyValueError::new_err("invalid Source(): give flux or density"));
+            } else {
+                BoundaryKind::SourceFlux(real(&flux, "flux")?)
+            }
+        } else if is("FreeSurface")? {
             BoundaryKind::Absorbing
-        }
-        "outflow" => {
-            want(0)?;
+        } else if is("Outflow")? {
             BoundaryKind::Outflow
-        }
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "invalid boundary kind = {other:?} for {name:?}: allowed 'wall', 'translating_wall', 'rotating_wall', 'source_flux', 'source_density', 'absorbing', 'outflow'"
-            )))
-        }
-    };
-    Ok(Boundary { name: name.clone(), kind })
+        } else {
+            return Err(PyTypeError::new_err(format!(
+                "boundary kind must be Wall, Source, FreeSurface or Outflow, got {}",
+                obj.get_type().name()?
+            )));
+        };
+        kind.validate().map_err(to_py)?;
+        Ok(Kind(kind))
+    }
+}
+
+/// Validates a boundary kind (`Domain.add` calls it, so that a bad kind fails when it is
+/// declared, not at solve time).
+#[pyfunction]
+pub fn check_boundary_kind(kind: Kind) -> PyResult<()> {
+    let _ = kind.0;
+    Ok(())
 }
 
 fn labels(name: &str, v: impl Iterator<Item = i64>) -> PyResult<Vec<u32>> {
@@ -75,7 +114,7 @@ fn labels(name: &str, v: impl Iterator<Item = i64>) -> PyResult<Vec<u32>> {
 fn build(
     region: &PyReadonlyArray2<'_, i64>,
     edges: [&PyReadonlyArray1<'_, i64>; 4],
-    boundaries: &[BoundarySpec],
+    boundaries: Vec<(String, Kind)>,
     cell: f64,
     origin: (f64, f64),
     p: &PyReadonlyArray2<'_, f64>,
@@ -103,7 +142,7 @@ fn build(
         right: e[1].clone(),
         bottom: e[2].clone(),
         top: e[3].clone(),
-        boundaries: boundaries.iter().map(boundary).collect::<PyResult<_>>()?,
+        boundaries: boundaries.into_iter().map(|(name, k)| Boundary { name, kind: k.0 }).collect(),
     };
     Ok((domain, StressField { p: pv, psi: sv }))
 }
@@ -166,7 +205,7 @@ pub fn flow_solve<'py>(
     right: PyReadonlyArray1<'py, i64>,
     bottom: PyReadonlyArray1<'py, i64>,
     top: PyReadonlyArray1<'py, i64>,
-    boundaries: Vec<BoundarySpec>,
+    boundaries: Vec<(String, Kind)>,
     cell: f64,
     origin: (f64, f64),
     p: PyReadonlyArray2<'py, f64>,
@@ -180,7 +219,7 @@ pub fn flow_solve<'py>(
     gradient: &str,
     shocks: Option<PyReadonlyArray2<'py, bool>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let (dom, st) = build(&region, [&left, &right, &bottom, &top], &boundaries, cell, origin, &p, &psi)?;
+    let (dom, st) = build(&region, [&left, &right, &bottom, &top], boundaries, cell, origin, &p, &psi)?;
     let fp = params(phi, spot_size, body, kernel, scheme, solver, gradient)?;
     let flags = shock_flags(shocks, &dom)?;
     let s = crate::run_interruptible(py, || solve_flow(&dom, &st, &fp, flags.as_deref()))?;
@@ -217,7 +256,7 @@ pub fn flow_transient<'py>(
     right: PyReadonlyArray1<'py, i64>,
     bottom: PyReadonlyArray1<'py, i64>,
     top: PyReadonlyArray1<'py, i64>,
-    boundaries: Vec<BoundarySpec>,
+    boundaries: Vec<(String, Kind)>,
     cell: f64,
     origin: (f64, f64),
     p: PyReadonlyArray2<'py, f64>,
@@ -235,7 +274,7 @@ pub fn flow_transient<'py>(
     shocks: Option<PyReadonlyArray2<'py, bool>>,
     time_scheme: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let (dom, st) = build(&region, [&left, &right, &bottom, &top], &boundaries, cell, origin, &p, &psi)?;
+    let (dom, st) = build(&region, [&left, &right, &bottom, &top], boundaries, cell, origin, &p, &psi)?;
     let fp = params(phi, spot_size, body, None, scheme, solver, gradient)?;
     let flags = shock_flags(shocks, &dom)?;
     let ts = time_scheme_choice(time_scheme)?;
@@ -276,5 +315,6 @@ fn time_scheme_choice(name: &str) -> PyResult<TimeScheme> {
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(flow_solve, m)?)?;
     m.add_function(wrap_pyfunction!(flow_transient, m)?)?;
+    m.add_function(wrap_pyfunction!(check_boundary_kind, m)?)?;
     Ok(())
 }

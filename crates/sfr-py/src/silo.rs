@@ -5,7 +5,8 @@ use numpy::PyArray1;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sfr_core::silo::{silo_system, solve_silo, SiloParams, SourceRule, TopRule};
+use sfr_core::boundary::BoundaryKind;
+use sfr_core::silo::{silo_system, solve_silo, SiloParams};
 
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn silo_params(
@@ -24,13 +25,13 @@ pub(crate) fn silo_params(
 ) -> PyResult<SiloParams> {
     let solver = crate::solver_choice(solver)?;
     let top = match top {
-        "absorbing" => TopRule::Absorbing,
-        "outflow" => TopRule::Outflow,
+        "absorbing" => BoundaryKind::Absorbing,
+        "outflow" => BoundaryKind::Outflow,
         _ => return Err(PyValueError::new_err(format!("invalid top = {top:?}: allowed 'absorbing' or 'outflow'"))),
     };
     let source = match source {
-        "flux" => SourceRule::Flux,
-        "density" => SourceRule::Density,
+        "flux" => BoundaryKind::SourceFlux(source_strength),
+        "density" => BoundaryKind::SourceDensity(source_strength),
         _ => return Err(PyValueError::new_err(format!("invalid source = {source:?}: allowed 'flux' or 'density'"))),
     };
     Ok(SiloParams {
@@ -44,7 +45,6 @@ pub(crate) fn silo_params(
         scheme: scheme(scheme_name)?,
         top,
         source,
-        source_strength,
         solver,
     })
 }
