@@ -216,7 +216,7 @@ impl FaceBc {
         match self {
             FaceBc::Wall => BoundaryKind::Wall(WallMotion::Fixed),
             FaceBc::Flux(q) => BoundaryKind::SourceFlux(q),
-            FaceBc::Dirichlet(r) if r == 0.0 => BoundaryKind::Absorbing,
+            FaceBc::Dirichlet(0.0) => BoundaryKind::Absorbing,
             FaceBc::Dirichlet(r) => BoundaryKind::SourceDensity(r),
             FaceBc::Outflow => BoundaryKind::Outflow,
         }

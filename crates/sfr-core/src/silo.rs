@@ -56,9 +56,9 @@ pub struct SiloParams {
     /// or [`BoundaryKind::Outflow`] (zero diffusive flux: spots leave by drift only).
     pub top: BoundaryKind,
     /// The orifice: [`BoundaryKind::SourceFlux`] (a uniform injected spot flux per unit
-    /// length) or [`BoundaryKind::SourceDensity`] (a prescribed density), of strength
-    /// > 0. The equation is linear and homogeneous, so the raw solution scales with the
-    /// strength and the normalised fields do not depend on it.
+    /// length) or [`BoundaryKind::SourceDensity`] (a prescribed density), of positive
+    /// strength. The equation is linear and homogeneous, so the raw solution scales with
+    /// the strength and the normalised fields do not depend on it.
     pub source: BoundaryKind,
     /// Linear solver of the spot equation.
     pub solver: SolverChoice,
