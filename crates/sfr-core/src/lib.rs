@@ -18,6 +18,7 @@
 // negated comparisons are deliberate.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod boundary;
 pub mod cancel;
 pub mod characteristics;
 pub mod convolution;
@@ -25,6 +26,7 @@ pub mod domain;
 pub mod drift;
 pub mod error;
 pub mod exact;
+pub mod flux;
 pub mod grid;
 pub mod marching;
 pub mod montecarlo;

@@ -23,6 +23,7 @@
 //! mean orifice exit speed, and the spot density in units that make this so.
 
 use crate::convolution::{convolve_masked_window, DiscreteKernel, Kernel, Window};
+use crate::domain::{Boundary, BoundaryKind, Domain, WallMotion};
 use crate::drift::{drift_field, DriftField};
 use crate::error::{finite, positive, Result, SfrError};
 use crate::grid::Grid;
@@ -31,26 +32,6 @@ use crate::stress::{active_silo, MohrCoulomb, StressField};
 use crate::velocity::FaceVelocity;
 use rayon::prelude::*;
 use std::time::Instant;
-
-/// Rule at the top free surface.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum TopRule {
-    /// `rho = 0` on the surface.
-    #[default]
-    Absorbing,
-    /// Zero diffusive flux: spots leave by drift only.
-    Outflow,
-}
-
-/// Rule at the orifice.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum SourceRule {
-    /// Uniform injected spot flux.
-    #[default]
-    Flux,
-    /// Prescribed spot density `rho = 1`.
-    Density,
-}
 
 /// Parameters of the silo preset (lengths in d, angles in degrees).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -71,14 +52,14 @@ pub struct SiloParams {
     pub kernel: Kernel,
     /// Face-flux scheme.
     pub scheme: FluxScheme,
-    /// Top rule.
-    pub top: TopRule,
-    /// Orifice rule.
-    pub source: SourceRule,
-    /// Strength of the source: the injected spot flux per unit length (`Flux`) or the
-    /// prescribed density (`Density`), > 0. The equation is linear and homogeneous, so
-    /// the raw solution scales with it and the normalised fields do not depend on it.
-    pub source_strength: f64,
+    /// The free surface on top: [`BoundaryKind::Absorbing`] (`rho = 0` on the surface)
+    /// or [`BoundaryKind::Outflow`] (zero diffusive flux: spots leave by drift only).
+    pub top: BoundaryKind,
+    /// The orifice: [`BoundaryKind::SourceFlux`] (a uniform injected spot flux per unit
+    /// length) or [`BoundaryKind::SourceDensity`] (a prescribed density), of positive
+    /// strength. The equation is linear and homogeneous, so the raw solution scales with
+    /// the strength and the normalised fields do not depend on it.
+    pub source: BoundaryKind,
     /// Linear solver of the spot equation.
     pub solver: SolverChoice,
 }
@@ -94,9 +75,8 @@ impl Default for SiloParams {
             cell: 0.5,
             kernel: Kernel::Disk,
             scheme: FluxScheme::ScharfetterGummel,
-            top: TopRule::Absorbing,
-            source: SourceRule::Flux,
-            source_strength: 1.0,
+            top: BoundaryKind::Absorbing,
+            source: BoundaryKind::SourceFlux(1.0),
             solver: SolverChoice::Auto,
         }
     }
@@ -130,7 +110,13 @@ impl SiloParams {
         }
         let nx = cells_along("width", self.width, self.cell)?;
         let ny = cells_along("height", self.height, self.cell)?;
-        positive("source_strength", self.source_strength)?;
+        match self.source {
+            BoundaryKind::SourceFlux(q) | BoundaryKind::SourceDensity(q) => positive("source_strength", q)?,
+            other => return Err(SfrError::invalid("source", other.describe(), "'flux' or 'density'")),
+        };
+        if !matches!(self.top, BoundaryKind::Absorbing | BoundaryKind::Outflow) {
+            return Err(SfrError::invalid("top", self.top.describe(), "'absorbing' or 'outflow'"));
+        }
         finite("orifice", self.orifice)?;
         if self.orifice < 2.0 * self.cell || self.orifice > self.width {
             return Err(SfrError::invalid(
@@ -167,20 +153,71 @@ impl SiloParams {
         ((b.min(hi) - a.max(lo)).max(0.0)) / g.h
     }
 
+    /// Whether `x` (d) lies in the orifice, `|x| < w_o/2`: the one definition of the
+    /// orifice for the convolution's void and the labelled [`SiloParams::domain`].
+    #[inline]
+    pub fn in_orifice(&self, x: f64) -> bool {
+        x.abs() < 0.5 * self.orifice
+    }
+
+    /// The silo's convolution mask `chi` on the grid `g` padded by `m` cells on every
+    /// side (row-major, `(ny + 2m) x (nx + 2m)`): 1 on the material and beyond the side
+    /// walls and the floor (walls at rest), 0 (void) below the orifice and above the free
+    /// surface. The one silo void mask: [`convolve_silo`] and the Monte Carlo
+    /// [`crate::montecarlo::SpotDomain::silo`] both use it.
+    pub fn void_mask(&self, g: &Grid, m: usize) -> Vec<f64> {
+        let (nxe, nye) = (g.nx + 2 * m, g.ny + 2 * m);
+        let mut chi = vec![0.0; nxe * nye];
+        chi.par_chunks_mut(nxe).enumerate().for_each(|(je, row)| {
+            if je >= m + g.ny {
+                return; // above the free surface: void
+            }
+            for (ie, c) in row.iter_mut().enumerate() {
+                let inside_x = ie >= m && ie < m + g.nx;
+                let below_orifice = je < m && inside_x && self.in_orifice(g.x0 + (ie as f64 - m as f64 + 0.5) * g.h);
+                if !below_orifice {
+                    *c = 1.0;
+                }
+            }
+        });
+        chi
+    }
+
+    /// The silo as a labelled [`Domain`]: walls `left wall`, `right wall`, `floor` at
+    /// rest, `free surface` ([`SiloParams::top`]) on top, and the `orifice`
+    /// ([`SiloParams::source`]) on the bottom faces whose centre is in the orifice
+    /// (the preset injects by overlap instead: identical when the orifice edges fall on
+    /// faces).
+    pub fn domain(&self) -> Result<Domain> {
+        let g = self.grid()?;
+        let named = |name: &str, kind| Boundary { name: name.into(), kind };
+        let mut d = Domain::rectangle(
+            g,
+            named("left wall", BoundaryKind::Wall(WallMotion::Fixed)),
+            named("right wall", BoundaryKind::Wall(WallMotion::Fixed)),
+            named("floor", BoundaryKind::Wall(WallMotion::Fixed)),
+            named("free surface", self.top),
+        );
+        d.boundaries.push(named("orifice", self.source));
+        for i in 0..g.nx {
+            if self.in_orifice(g.xc(i)) {
+                d.bottom[i] = 4;
+            }
+        }
+        Ok(d)
+    }
+
     /// The boundary conditions of the spot equation.
     pub fn boundaries(&self, g: &Grid) -> Boundaries {
         let mut b = Boundaries::uniform(g, FaceBc::Wall);
         for i in 0..g.nx {
             let f = self.orifice_fraction(g, i);
             b.bottom[i] = match self.source {
-                SourceRule::Flux if f > 0.0 => FaceBc::Flux(f * self.source_strength),
-                SourceRule::Density if f >= 0.5 => FaceBc::Dirichlet(self.source_strength),
+                BoundaryKind::SourceFlux(q) if f > 0.0 => FaceBc::Flux(f * q),
+                BoundaryKind::SourceDensity(r) if f >= 0.5 => FaceBc::Dirichlet(r),
                 _ => FaceBc::Wall,
             };
-            b.top[i] = match self.top {
-                TopRule::Absorbing => FaceBc::Dirichlet(0.0),
-                TopRule::Outflow => FaceBc::Outflow,
-            };
+            b.top[i] = self.top.face_bc();
         }
         b
     }
@@ -322,37 +359,20 @@ pub fn solve_silo(p: &SiloParams) -> Result<SiloSolution> {
     })
 }
 
-/// Convolution of the cell-centred `u*` with the silo's wall/void rule.
+/// Convolution of the cell-centred `u*` with the silo's wall/void rule
+/// ([`SiloParams::void_mask`]).
 pub fn convolve_silo(p: &SiloParams, g: &Grid, u_star: &(Vec<f64>, Vec<f64>)) -> Result<(Vec<f64>, Vec<f64>)> {
     let k = DiscreteKernel::new(p.kernel, p.spot_size, g.h)?;
     let m = k.m;
     let (nxe, nye) = (g.nx + 2 * m, g.ny + 2 * m);
-    let mut chi = vec![0.0; nxe * nye];
+    let chi = p.void_mask(g, m);
     let mut ex = vec![0.0; nxe * nye];
     let mut ey = vec![0.0; nxe * nye];
-    chi.par_chunks_mut(nxe).zip(ex.par_chunks_mut(nxe)).zip(ey.par_chunks_mut(nxe)).enumerate().for_each(
-        |(je, ((crow, xrow), yrow))| {
-            if je >= m + g.ny {
-                return; // above the free surface: void
-            }
-            for ie in 0..nxe {
-                let inside_x = ie >= m && ie < m + g.nx;
-                if je < m {
-                    let x = g.x0 + (ie as f64 - m as f64 + 0.5) * g.h;
-                    if !(inside_x && x.abs() < 0.5 * p.orifice) {
-                        crow[ie] = 1.0; // floor: wall at rest
-                    }
-                    continue;
-                }
-                crow[ie] = 1.0;
-                if inside_x {
-                    let k = g.idx(ie - m, je - m);
-                    xrow[ie] = u_star.0[k];
-                    yrow[ie] = u_star.1[k];
-                }
-            }
-        },
-    );
+    ex.par_chunks_mut(nxe).zip(ey.par_chunks_mut(nxe)).skip(m).take(g.ny).enumerate().for_each(|(j, (xrow, yrow))| {
+        let k = g.idx(0, j);
+        xrow[m..m + g.nx].copy_from_slice(&u_star.0[k..k + g.nx]);
+        yrow[m..m + g.nx].copy_from_slice(&u_star.1[k..k + g.nx]);
+    });
     let mut r = convolve_masked_window(nxe, nye, &[&ex, &ey], &chi, &k, Window { i0: m, j0: m, nx: g.nx, ny: g.ny })?;
     let uy = r.pop().unwrap_or_default();
     let ux = r.pop().unwrap_or_default();
