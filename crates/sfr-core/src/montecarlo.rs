@@ -1045,11 +1045,13 @@ pub fn run_ensemble(
         absorbed: 0,
     });
     let n_batches = n_spots.div_ceil(BATCH);
-    crate::cancel::progress_start(n_spots as u64);
+    // rayon's threads do not see this thread's token: capture it for the batches
+    let tok = crate::cancel::current();
+    tok.progress_start(n_spots as u64);
     (0..n_batches).into_par_iter().for_each_init(
         || Scratch::new(&g, kernel_velocity),
         |sc, b| {
-            if crate::cancel::requested() {
+            if tok.is_cancelled() {
                 return; // the caller reports the interruption after the loop
             }
             sc.clear();
@@ -1098,7 +1100,7 @@ pub fn run_ensemble(
                     absd += 1;
                 }
             }
-            crate::cancel::progress_add((hi - lo) as u64);
+            tok.progress_add((hi - lo) as u64);
             let mut t = totals.lock().unwrap_or_else(|p| p.into_inner());
             t.add(sc);
             t.substeps += subs;
@@ -1187,12 +1189,13 @@ pub fn run_stationary(
         absorbed: 0,
     });
     let n_batches = n_walkers.div_ceil(BATCH);
-    crate::cancel::progress_start(n_walkers as u64);
+    let tok = crate::cancel::current(); // checked on rayon's threads
+    tok.progress_start(n_walkers as u64);
     let (burn_sub, run_sub) = (burn_in * wp.substeps, steps * wp.substeps);
     (0..n_batches).into_par_iter().for_each_init(
         || Scratch::new(&g, false),
         |sc, b| {
-            if crate::cancel::requested() {
+            if tok.is_cancelled() {
                 return; // the caller reports the interruption after the loop
             }
             sc.clear();
@@ -1231,7 +1234,7 @@ pub fn run_stationary(
                     }
                 }
             }
-            crate::cancel::progress_add((hi - lo) as u64);
+            tok.progress_add((hi - lo) as u64);
             let mut t = totals.lock().unwrap_or_else(|p| p.into_inner());
             t.add(sc);
             t.substeps += subs;

@@ -418,6 +418,7 @@ impl Hierarchy {
         let mut mask: Option<Cow<[bool]>> = problem.mask.map(Cow::Borrowed);
         let mut coarse = None;
         for l in 1..nlev {
+            crate::cancel::check()?;
             let (cnx, cny) = (g.nx / 2, g.ny / 2);
             let cg = Grid::new(cnx, cny, 2.0 * g.h, g.x0, g.y0)?;
             let cdx = coarse_drift(&g, &dx, mask.as_deref(), cnx, cny);

@@ -450,6 +450,7 @@ impl<'a> SpotProblem<'a> {
         let (nx, ny, h) = (g.nx, g.ny, g.h);
         let n = g.len();
         let mut st = Stencil5::zeros(nx, ny);
+        let tok = crate::cancel::current(); // checked per block, on rayon's threads
         {
             // blocks of rows: inside a block, a row's north faces are the next row's south
             // faces (roles swapped), so every face but one row per block is evaluated once
@@ -465,6 +466,9 @@ impl<'a> SpotProblem<'a> {
                 .zip(st.rhs.par_chunks_mut(c))
                 .enumerate();
             blocks.for_each(|(blk, (((((diag, w), e), so), no), rhs))| {
+                if tok.is_cancelled() {
+                    return; // reported after the loop
+                }
                 // north faces of the row below, (own, other) for the direction up
                 let mut below: Vec<Option<(f64, f64)>> = vec![None; nx];
                 for r in 0..diag.len() / nx {
@@ -533,6 +537,7 @@ impl<'a> SpotProblem<'a> {
                 }
             });
         }
+        tok.check()?;
         debug_assert_eq!(st.diag.len(), n);
         Ok(st)
     }
@@ -636,8 +641,27 @@ pub struct Solved {
     pub solve_seconds: f64,
 }
 
-/// Sparse LU factorisation (faer, partial pivoting) of a compressed-column system.
+/// Systems up to this many unknowns are factorised on the calling thread (a few tens of
+/// ms at most); larger ones run through [`crate::cancel::abandonable`], on a copy, so that
+/// a cancellation returns at once instead of after the uninterruptible factorisation.
+pub const ABANDONABLE_LU_CELLS: usize = 16_384;
+
+/// Whether an LU of `n` unknowns runs abandonably (large, and a token to abandon it).
+fn lu_abandonable(n: usize) -> bool {
+    n > ABANDONABLE_LU_CELLS && crate::cancel::current_token().is_some()
+}
+
+/// Sparse LU factorisation (faer, partial pivoting) of a compressed-column system
+/// (abandoned on cancellation when large, see [`ABANDONABLE_LU_CELLS`]).
 pub fn factor_lu(sys: &SparseSystem) -> Result<faer::sparse::linalg::solvers::Lu<usize, f64>> {
+    if lu_abandonable(sys.n) {
+        let owned = sys.clone();
+        return crate::cancel::abandonable(move || factor_lu_here(&owned));
+    }
+    factor_lu_here(sys)
+}
+
+fn factor_lu_here(sys: &SparseSystem) -> Result<faer::sparse::linalg::solvers::Lu<usize, f64>> {
     use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
     let n = sys.n;
     if sys.col_ptr.len() != n + 1 || sys.row_idx.len() != sys.values.len() {
@@ -766,8 +790,17 @@ pub fn direct_memory_estimate(n: usize) -> f64 {
 pub const DIRECT_RESIDUAL_TOL: f64 = 1e-8;
 
 /// Solves `A x = b` by faer's sparse LU with partial pivoting, then checks that the
-/// result is finite and its residual is below [`DIRECT_RESIDUAL_TOL`].
+/// result is finite and its residual is below [`DIRECT_RESIDUAL_TOL`]. A large system
+/// runs abandonably ([`ABANDONABLE_LU_CELLS`]): cancelled, it returns at once.
 pub fn solve_lu(sys: &SparseSystem) -> Result<Solved> {
+    if lu_abandonable(sys.n) && sys.n <= DIRECT_MAX_CELLS {
+        let owned = sys.clone();
+        return crate::cancel::abandonable(move || solve_lu_here(&owned));
+    }
+    solve_lu_here(sys)
+}
+
+fn solve_lu_here(sys: &SparseSystem) -> Result<Solved> {
     use faer::linalg::solvers::Solve;
     use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
     let n = sys.n;

@@ -382,6 +382,7 @@ impl Problem {
         self.store(&mut rows, &w0, z)?;
         let mut first = true;
         for _ in 0..MAX_STEPS {
+            crate::cancel::check()?; // between marched rows
             if z >= self.depth {
                 rows.bottom_force = sum_row(&v, dxi);
                 return Ok(rows);
