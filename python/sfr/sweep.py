@@ -25,12 +25,12 @@ import math
 import multiprocessing
 import os
 import sys
-from concurrent.futures import Executor, Future, ProcessPoolExecutor
+from concurrent.futures import Executor, Future, ProcessPoolExecutor, ThreadPoolExecutor, wait
 from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from . import _presets
+from . import _cancel, _presets
 
 __all__ = ["sweep"]
 
@@ -140,8 +140,18 @@ def sweep(
     elif not isinstance(executor, Executor):
         raise TypeError(f"executor must be a concurrent.futures.Executor, got {type(executor).__name__}")
     assert executor is not None
+    # thread-pool workers inherit this sweep's token (a child of the caller's): Ctrl-C here
+    # cancels their running solves too; process-pool workers are terminated instead
+    token = _cancel.CancelToken(_cancel.current())
+    threads = isinstance(executor, ThreadPoolExecutor)
+    futures: list[Future[Any]] = []
+    interrupted = False
     try:
-        futures: list[Future[Any]] = [executor.submit(_solve_point, name, p) for p in points]
+        for p in points:
+            if threads:
+                futures.append(executor.submit(_cancel.run, token, _solve_point, name, p))
+            else:
+                futures.append(executor.submit(_solve_point, name, p))
         bar = None
         if progress_enabled(progress):
             from tqdm.auto import tqdm  # type: ignore[import-untyped]
@@ -151,9 +161,19 @@ def sweep(
                 bar.update(1)
             bar.close()
         results = [f.result() for f in futures]
+    except BaseException as e:
+        interrupted = isinstance(e, KeyboardInterrupt)
+        token.cancel()
+        for f in futures:
+            f.cancel()
+        if interrupted and own:
+            _terminate(executor)
+        elif threads:
+            wait(futures, timeout=2.0)  # the running solves stop at their next check
+        raise
     finally:
         if own:
-            executor.shutdown(wait=True, cancel_futures=True)
+            executor.shutdown(wait=not interrupted, cancel_futures=True)
 
     labelled = []
     for p, ds in zip(points, results):
@@ -192,6 +212,20 @@ def _same(a: Any, b: Any) -> bool:
         return bool(a == b)
     except Exception:
         return False
+
+
+def _terminate(executor: Executor) -> None:
+    """Ends the worker processes of our own pool at once (their solves are abandoned)."""
+    procs = list((getattr(executor, "_processes", None) or {}).values())
+    for p in procs:
+        try:
+            p.terminate()
+        except Exception:  # pragma: no cover - already gone
+            pass
+    for p in procs:
+        p.join(timeout=1.0)
+        if p.is_alive():  # pragma: no cover - ignored SIGTERM
+            p.kill()
 
 
 def _as_completed(futures: list[Future[Any]]) -> Any:

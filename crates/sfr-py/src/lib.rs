@@ -38,10 +38,64 @@ pub(crate) fn to_py(e: SfrError) -> PyErr {
     }
 }
 
-/// Runs long core work with the GIL released, on a worker thread, while this thread
-/// polls Python's signal handlers every 20 ms: on Ctrl-C (or any handler raising) it
-/// asks the core to stop ([`sfr_core::cancel`]), waits for the worker and returns that
-/// exception. Work that has no cancellation points simply runs to completion.
+/// How often a waiting call polls Python's signal handlers and the progress callback.
+const POLL: std::time::Duration = std::time::Duration::from_millis(20);
+
+/// A cancellation token (`sfr_core::cancel::Token`) seen from Python: `cancel()` stops
+/// every call running under it or under one of its children (see `sfr._cancel`).
+#[pyclass(name = "CancelToken", module = "sfr._core", frozen)]
+pub(crate) struct CancelToken {
+    pub(crate) tok: sfr_core::cancel::Token,
+}
+
+#[pymethods]
+impl CancelToken {
+    /// A new token, cancelled with `parent` if one is given.
+    #[new]
+    #[pyo3(signature = (parent=None))]
+    fn new(parent: Option<&CancelToken>) -> Self {
+        CancelToken { tok: parent.map_or_else(sfr_core::cancel::Token::new, |p| p.tok.child()) }
+    }
+
+    /// Cancels the calls running under this token (and its children) at their next check.
+    fn cancel(&self) {
+        self.tok.cancel();
+    }
+
+    /// Whether this token or an ancestor was cancelled.
+    #[getter]
+    fn cancelled(&self) -> bool {
+        self.tok.is_cancelled()
+    }
+
+    /// A child token: cancelled with this one, cancellable alone.
+    fn child(&self) -> CancelToken {
+        CancelToken { tok: self.tok.child() }
+    }
+
+    fn __repr__(&self) -> String {
+        format!("CancelToken(cancelled={})", if self.tok.is_cancelled() { "True" } else { "False" })
+    }
+}
+
+/// The `sfr._cancel._current` context variable (`None` when `sfr._cancel` is missing).
+static CURRENT_VAR: pyo3::sync::PyOnceLock<Option<Py<PyAny>>> = pyo3::sync::PyOnceLock::new();
+
+/// The token the calling Python context inherits (`sfr._cancel.scope`), if any.
+fn inherited(py: Python<'_>) -> Option<sfr_core::cancel::Token> {
+    let var = CURRENT_VAR
+        .get_or_init(py, || py.import("sfr._cancel").and_then(|m| m.getattr("_current")).ok().map(Bound::unbind));
+    let v = var.as_ref()?.bind(py).call_method1("get", (py.None(),)).ok()?;
+    let t = v.cast::<CancelToken>().ok()?;
+    Some(t.get().tok.clone())
+}
+
+/// Runs long core work with the GIL released, on a worker thread, under a token of its
+/// own (a child of the caller's inherited token, `sfr._cancel`), while this thread waits
+/// for it, waking at its end and every 20 ms to run Python's signal handlers: on Ctrl-C
+/// (or any handler raising) it cancels this call's token, waits for the worker and
+/// returns that exception. Other calls, in other threads, are unaffected; work this
+/// call started under the same token stops with it.
 pub(crate) fn run_interruptible<T, F>(py: Python<'_>, f: F) -> PyResult<T>
 where
     T: Send,
@@ -51,24 +105,30 @@ where
 }
 
 /// As [`run_interruptible`], also calling `progress(done, total)` (under the GIL) when
-/// the core's progress counters change; an exception from it cancels the work.
+/// this call's progress counters change; an exception from it cancels this call only.
 pub(crate) fn run_with_progress<T, F>(py: Python<'_>, progress: Option<Py<PyAny>>, f: F) -> PyResult<T>
 where
     T: Send,
     F: FnOnce() -> sfr_core::Result<T> + Send,
 {
+    use std::sync::mpsc::RecvTimeoutError;
+    let tok = inherited(py).map_or_else(sfr_core::cancel::Token::new, |p| p.child());
     let out: Result<sfr_core::Result<T>, PyErr> = py.detach(|| {
-        sfr_core::cancel::reset();
-        sfr_core::cancel::progress_start(0);
         std::thread::scope(|s| {
-            let worker = s.spawn(f);
+            let (tx, rx) = std::sync::mpsc::sync_channel::<()>(1);
+            let wtok = tok.clone();
+            let worker = s.spawn(move || {
+                let r = sfr_core::cancel::with_token(&wtok, f);
+                let _ = tx.send(());
+                r
+            });
             let mut pending: Option<PyErr> = None;
             let mut shown = (u64::MAX, u64::MAX);
             let poll = |pending: &mut Option<PyErr>, shown: &mut (u64, u64)| {
                 if pending.is_some() {
                     return;
                 }
-                let now = sfr_core::cancel::progress();
+                let now = tok.progress();
                 let r = Python::attach(|py| -> PyResult<()> {
                     py.check_signals()?;
                     if let Some(cb) = &progress {
@@ -80,19 +140,18 @@ where
                 });
                 *shown = now;
                 if let Err(e) = r {
-                    sfr_core::cancel::request();
+                    tok.cancel();
                     *pending = Some(e);
                 }
             };
-            while !worker.is_finished() {
-                std::thread::sleep(std::time::Duration::from_millis(20));
+            // woken by the worker's end (or its panic: the sender dropped), else every POLL
+            while let Err(RecvTimeoutError::Timeout) = rx.recv_timeout(POLL) {
                 poll(&mut pending, &mut shown);
             }
             let r = worker.join();
-            if r.as_ref().is_ok_and(|v| v.is_ok()) {
+            if progress.is_some() && r.as_ref().is_ok_and(|v| v.is_ok()) {
                 poll(&mut pending, &mut shown); // the final count
             }
-            sfr_core::cancel::reset();
             match (pending, r) {
                 (Some(e), _) => Err(e),
                 (None, Ok(v)) => Ok(v),
@@ -199,5 +258,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     polar::register(m)?;
     marching::register(m)?;
     m.add_function(wrap_pyfunction!(num_threads, m)?)?;
+    m.add_class::<CancelToken>()?;
     Ok(())
 }
