@@ -71,8 +71,8 @@ def cases() -> dict[str, tuple[str, Callable[[], Any], float]]:
 
     return {
         "march": ("march_bin(30, 20, 20, 160, nx=2000)", lambda: march_bin(30, 20, 20, 160, nx=2000), 0.5),
-        "lu": ("Silo 256x256 d, cell 0.25, direct LU",
-               lambda: sfr.Silo(width=256.0, height=256.0, cell=0.25, solver="direct").solve(), 0.8),
+        "lu": ("Silo 640x640 cells, direct LU",
+               lambda: sfr.Silo(width=160.0, height=160.0, cell=0.25, solver="direct").solve(), 0.8),
         "mg": ("Silo multigrid 2048x1024 cells", lambda: sfr.Silo(**big).solve(), 0.5),  # type: ignore[arg-type]
         "couette2d": ("Couette2D r_outer 60, cell 0.02, cell_t 0.5",
                       lambda: sfr.Couette2D(r_w=20, r_outer=60, cell=0.02, cell_t=0.5).solve(), 0.8),

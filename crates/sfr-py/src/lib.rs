@@ -1,6 +1,9 @@
 //! `sfr._core`: Python bindings of `sfr-core`. This crate only converts arguments and
 //! results and dispatches; every number is computed in `sfr-core`. Long work runs with
-//! the GIL released (`Python::detach`). Core errors become Python exceptions:
+//! the GIL released (`Python::detach`), each call under its own cancellation token
+//! ([`run_interruptible`]: a child of the token of the calling context, `sfr._cancel`;
+//! Ctrl-C or a raising progress callback cancels that call and its children only, and
+//! the call returns as soon as its work ends). Core errors become Python exceptions:
 //! invalid parameters and shapes `ValueError`, an ill-posed spot equation
 //! `SingularSystemError` (a `ValueError`), a failed solve `SolverError` (`RuntimeError`).
 

@@ -109,7 +109,15 @@ impl ConvPlan {
                 format!("a kernel with at most {MAX_WEIGHTS} weights on this grid"),
             ));
         }
-        let rows: Vec<TargetRow> = plan.nodes.par_iter().map(|&s0| plan.target_row(s0)).collect();
+        let tok = crate::cancel::current(); // checked per row, on rayon's threads
+        let rows: Vec<TargetRow> = plan
+            .nodes
+            .par_iter()
+            .map(|&s0| {
+                tok.check()?;
+                Ok(plan.target_row(s0))
+            })
+            .collect::<Result<_>>()?;
         plan.rows = rows;
         Ok(plan)
     }
@@ -322,7 +330,11 @@ impl ConvPlan {
         crate::error::all_finite("uy", uy)?;
         let mut ox = vec![0.0; n];
         let mut oy = vec![0.0; n];
+        let tok = crate::cancel::current(); // checked per row, on rayon's threads
         ox.par_chunks_mut(nt).zip(oy.par_chunks_mut(nt)).zip(&self.rows).for_each(|((rx, ry), row)| {
+            if tok.is_cancelled() {
+                return; // reported after the loop
+            }
             let nw = 2 * row.m + 1;
             for j in 0..nt {
                 let (mut ax, mut ay) = (0.0, 0.0);
@@ -346,6 +358,7 @@ impl ConvPlan {
                 ry[j] = ay;
             }
         });
+        tok.check()?;
         Ok((ox, oy))
     }
 }

@@ -530,6 +530,7 @@ impl<'a> Spot2d<'a> {
             return Err(SfrError::invalid("pin", pin, format!("a cell index < {}", self.grid.len())));
         }
         let sys = self.assemble()?;
+        crate::cancel::check()?;
         let edges = self.edge_faces();
         let sink = edges.iter().any(|e| matches!(e.bc, FaceBc::Dirichlet(_) | FaceBc::Outflow));
         let mut pinned = None;

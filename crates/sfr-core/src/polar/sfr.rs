@@ -191,6 +191,7 @@ impl<'a> Sfr2dProblem<'a> {
             Wall::Hi => g.idx(ns - 1, 0),
         };
         let sol = self.spot.solve_pinned(pin)?;
+        crate::cancel::check()?;
         let fv = FaceVelocity2d::from_fluxes(&sol.fluxes, self.spot.spot_size);
         let raw = fv.cell_centred(&g);
         let wall = WallVelocity::new(&self.spot, &sol);
@@ -362,6 +363,7 @@ fn drift_1d(g: &TensorGrid, faces: FaceDrift, f: &dyn Fn(f64) -> Result<(f64, f6
     let mut ds = Vec::with_capacity(g.len());
     let mut dt = Vec::with_capacity(g.len());
     for i in 0..ns {
+        crate::cancel::check()?;
         let (a, b) = f(g.sc(i))?;
         ds.extend(std::iter::repeat_n(a, nt));
         dt.extend(std::iter::repeat_n(b, nt));
@@ -370,6 +372,7 @@ fn drift_1d(g: &TensorGrid, faces: FaceDrift, f: &dyn Fn(f64) -> Result<(f64, f6
     if faces == FaceDrift::Exact {
         let mut fs = Vec::with_capacity((ns + 1) * nt);
         for i in 0..=ns {
+            crate::cancel::check()?;
             let a = f(g.sf(i))?.0;
             fs.extend(std::iter::repeat_n(a, nt));
         }
