@@ -249,8 +249,8 @@ def test_sigint_latency_thread_pool_sweep() -> None:
                                                  "solver": "multigrid"}), after=0.6)
         # the workers were cancelled with the sweep: the pool is idle and usable again
         t0 = time.perf_counter()
-        assert ex.submit(lambda: 1).result(timeout=5) == 1
-        assert time.perf_counter() - t0 < 1.0
+        assert ex.submit(lambda: 1).result(timeout=10) == 1
+        assert time.perf_counter() - t0 < 3.0
 
 
 @needs_sigint

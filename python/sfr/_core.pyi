@@ -1,6 +1,6 @@
 """Type stubs of the compiled module ``sfr._core`` (checked by ``mypy.stubtest``)."""
 
-from typing import Any
+from typing import Any, final
 
 import numpy as np
 from numpy.typing import NDArray
@@ -10,6 +10,7 @@ __version__: str
 class SingularSystemError(ValueError): ...
 class SolverError(RuntimeError): ...
 
+@final
 class CancelToken:
     def __new__(cls, parent: CancelToken | None = None) -> CancelToken: ...
     def cancel(self) -> None: ...

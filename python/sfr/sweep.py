@@ -164,11 +164,12 @@ def sweep(
     except BaseException as e:
         interrupted = isinstance(e, KeyboardInterrupt)
         token.cancel()
-        for f in futures:
-            f.cancel()
         if interrupted and own:
-            _terminate(executor)
-        elif threads:
+            _terminate(executor)  # its manager fails the pending futures (BrokenProcessPool)
+        else:
+            for f in futures:
+                f.cancel()
+        if threads:
             wait(futures, timeout=2.0)  # the running solves stop at their next check
         raise
     finally:
