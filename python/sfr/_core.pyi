@@ -1,6 +1,6 @@
 """Type stubs of the compiled module ``sfr._core`` (checked by ``mypy.stubtest``)."""
 
-from typing import Any
+from typing import Any, final
 
 import numpy as np
 from numpy.typing import NDArray
@@ -11,6 +11,14 @@ __version__: str
 
 class SingularSystemError(ValueError): ...
 class SolverError(RuntimeError): ...
+
+@final
+class CancelToken:
+    def __new__(cls, parent: CancelToken | None = None) -> CancelToken: ...
+    def cancel(self) -> None: ...
+    @property
+    def cancelled(self) -> bool: ...
+    def child(self) -> CancelToken: ...
 
 def silo_solve(
     phi: float,
