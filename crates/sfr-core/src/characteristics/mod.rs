@@ -52,8 +52,6 @@ use std::f64::consts::PI;
 
 /// Maximum number of predictor–corrector iterations per node.
 const MAX_ITER: usize = 60;
-/// Further half-step (damped) iterations of an interior node whose plain iteration cycles.
-const DAMPED_ITER: usize = 2000;
 /// Relative convergence tolerance of the predictor–corrector.
 const TOL: f64 = 1e-14;
 /// Largest number of mesh nodes an assembly may create.
@@ -299,12 +297,7 @@ impl Moc {
         let (mut pa, mut pb) = (a.p, b.p);
         let mut prev: Option<Node> = None;
         let mut last_change = f64::INFINITY;
-        // Plain fixed-point iteration first; where it cycles instead of contracting (light
-        // surcharges on passive slopes: the p relations nearly degenerate), a damped
-        // continuation (half steps) reaches the same fixed point. Nodes that converge plainly
-        // are untouched by the damping.
-        for it in 0..MAX_ITER + DAMPED_ITER {
-            let damped = it >= MAX_ITER;
+        for _ in 0..MAX_ITER {
             let (sa, ca) = ta.sin_cos();
             let (sb, cb) = tb.sin_cos();
             let det = sa * cb - ca * sb; // sin(ta - tb)
@@ -353,12 +346,10 @@ impl Moc {
                 last_change = (dg / (scale + f64::MIN_POSITIVE)).max(dp / pscale).max(dpsi);
             }
             prev = Some(node);
-            let next = (0.5 * (a.psi + psic) - eps, 0.5 * (bpsi + psic) + eps, 0.5 * (a.p + pc), 0.5 * (b.p + pc));
-            if damped {
-                (ta, tb, pa, pb) = (0.5 * (ta + next.0), 0.5 * (tb + next.1), 0.5 * (pa + next.2), 0.5 * (pb + next.3));
-            } else {
-                (ta, tb, pa, pb) = next;
-            }
+            ta = 0.5 * (a.psi + psic) - eps;
+            tb = 0.5 * (bpsi + psic) + eps;
+            pa = 0.5 * (a.p + pc);
+            pb = 0.5 * (b.p + pc);
         }
         // Roundoff-level limit cycles are accepted; anything larger is a failure. In cells
         // much smaller than their distance from the origin (graded footing meshes near the

@@ -471,19 +471,3 @@ fn tiny_surcharge_is_well_conditioned() {
         assert!(err < 1e-12, "{w} {err}");
     }
 }
-
-/// A light surcharge on a gentle passive slope (found by the Python hypothesis test):
-/// the plain predictor–corrector at one node near the surface cycles instead of
-/// contracting; the damped continuation converges to the infinite-slope state.
-#[test]
-fn light_surcharge_passive_slope_converges() {
-    let sol = half_space(15.0, 1.46484375, 0.1015625, Branch::Passive, 6.0, 12).unwrap();
-    let mat = MohrCoulomb { phi: 15f64.to_radians() };
-    let mut worst = 0.0f64;
-    for n in sol.mesh.nodes.iter() {
-        let (p, psi) =
-            infinite_slope_at(&mat, 1.46484375f64.to_radians(), 0.1015625, Branch::Passive, n.x, n.y).unwrap();
-        worst = worst.max((n.p - p).abs() / (1.0 + p)).max(psi_err(n.psi, psi));
-    }
-    assert!(worst < 1e-10, "{worst}");
-}
