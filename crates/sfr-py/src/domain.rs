@@ -35,10 +35,21 @@ fn real(v: &Bound<'_, PyAny>, name: &str) -> PyResult<f64> {
 
 /// A pair of real numbers.
 fn pair(v: &Bound<'_, PyAny>, name: &str) -> PyResult<(f64, f64)> {
-    let items: Vec<Bound<'_, PyAny>> = v.try_iter()?.collect::<PyResult<_>>()?;
+    const WHAT: &str = "allowed a pair (x, y) of finite numbers";
+    let Ok(iter) = v.try_iter() else {
+        return Err(PyTypeError::new_err(format!(
+            "{name} must be a pair (x, y) of numbers, got {}",
+            v.get_type().name()?
+        )));
+    };
+    let items: Vec<Bound<'_, PyAny>> = iter.collect::<PyResult<_>>()?;
     match items.as_slice() {
         [a, b] => Ok((real(a, name)?, real(b, name)?)),
-        _ => Err(PyValueError::new_err(format!("invalid {name} = {}: allowed a pair of numbers", v.repr()?))),
+        _ => Err(PyValueError::new_err(format!(
+            "invalid {name}: a {} of length {}: {WHAT}",
+            v.get_type().name()?,
+            items.len()
+        ))),
     }
 }
 
@@ -97,9 +108,10 @@ impl<'a, 'py> FromPyObject<'a, 'py> for Kind {
 /// Validates a boundary kind (`Domain.add` calls it, so that a bad kind fails when it is
 /// declared, not at solve time).
 #[pyfunction]
-pub fn check_boundary_kind(kind: Kind) -> PyResult<()> {
-    let _ = kind.0;
-    Ok(())
+pub fn check_boundary_kind(kind: &Bound<'_, PyAny>) -> PyResult<()> {
+    // extracted here rather than as a typed argument: the error then reads as the kind's
+    // own message, without pyo3's argument context appended
+    Kind::extract(kind.as_borrowed()).map(|_| ())
 }
 
 fn labels(name: &str, v: impl Iterator<Item = i64>) -> PyResult<Vec<u32>> {
