@@ -38,7 +38,7 @@ use crate::convolution::{convolve_masked_window, DiscreteKernel, Kernel, Window}
 use crate::drift::{drift_field_masked, DriftField, GradientRule};
 use crate::error::{finite, positive, Result, SfrError};
 use crate::grid::Grid;
-use crate::spot::{solve_spot, Boundaries, FaceBc, FluxScheme, SolverChoice, SpotProblem};
+use crate::spot::{solve_spot_normalised, Boundaries, FaceBc, FluxScheme, SolverChoice, SpotProblem};
 use crate::stress::{MohrCoulomb, StressField};
 use crate::transient::{TimeScheme, Transient};
 use crate::velocity::FaceVelocity;
@@ -655,7 +655,9 @@ pub fn solve_flow(
         mask: Some(&mask),
     };
     let t1 = Instant::now();
-    let solved = solve_spot(&prob, params.solver)?;
+    // solved with the source values divided by `strength` (rate independence, see
+    // crate::spot): the normalised fields are the same for every strength
+    let (solved, strength) = solve_spot_normalised(&prob, params.solver)?;
     t.spot = t1.elapsed().as_secs_f64();
     cancel::check()?;
     let t2 = Instant::now();
@@ -668,10 +670,11 @@ pub fn solve_flow(
             "no outflow through the sources (raw outflow {raw_out:e}): the flow has no amplitude"
         )));
     }
-    let scale = domain.source_length() / raw_out;
-    faces.scale(scale);
+    let scale_normalised = domain.source_length() / raw_out;
+    let scale = crate::silo::reported_scale(scale_normalised, strength, "source strength")?;
+    faces.scale(scale_normalised);
     let mut rho = solved.rho;
-    rho.iter_mut().for_each(|r| *r *= scale);
+    rho.iter_mut().for_each(|r| *r *= scale_normalised);
     let mut u_star = faces.cell_centred(g);
     for (k, on) in mask.iter().enumerate() {
         if !on {
@@ -679,7 +682,7 @@ pub fn solve_flow(
             u_star.1[k] = 0.0;
         }
     }
-    let boundary_outflow = raw.iter().map(|v| v * scale).collect();
+    let boundary_outflow = raw.iter().map(|v| v * scale_normalised).collect();
     t.velocity = t2.elapsed().as_secs_f64();
     let t3 = Instant::now();
     let u = match params.kernel {
@@ -738,6 +741,36 @@ pub fn run_transient(
         scheme: params.scheme,
         mask: Some(&mask),
     };
+    // solved with the source values divided by the largest (the equation is linear):
+    // the steps see O(1) densities for any finite strength, and the reported raw numbers
+    // are the normalised ones times `strength` (an overflow of those is an error)
+    prob.validate()?;
+    let strength = prob.source_strength();
+    let scaled;
+    let prob = if strength > 0.0 && strength != 1.0 {
+        scaled = prob.scaled_boundaries(strength);
+        SpotProblem { bcs: &scaled, ..prob }
+    } else {
+        prob
+    };
+    let raw = |v: f64, what: &str, s: usize| -> Result<f64> {
+        let r = if strength > 0.0 && strength != 1.0 { v * strength } else { v };
+        if r.is_finite() {
+            return Ok(r);
+        }
+        Err(if v.is_finite() {
+            SfrError::invalid(
+                "source strength",
+                crate::error::fmt_f64(strength),
+                format!(
+                    "a strength below {:e}: at time step {s} the raw {what} (strength x {v:e}) overflows the float range",
+                    f64::MAX / v.abs().max(1.0)
+                ),
+            )
+        } else {
+            SfrError::Solver(format!("non-finite {what} at time step {s}"))
+        })
+    };
     let t0 = std::time::Instant::now();
     let mut tr = Transient::new(prob, dt, params.solver, time_scheme)?;
     let setup_seconds = t0.elapsed().as_secs_f64();
@@ -759,14 +792,24 @@ pub fn run_transient(
         let rep = tr.step()?;
         run.step_seconds.push(t.elapsed().as_secs_f64());
         cancel::progress_add(1);
+        if !rep.residual.is_finite() {
+            return Err(SfrError::Solver(format!("non-finite residual at time step {s}")));
+        }
         run.times.push(tr.time);
-        run.totals.push(rep.total);
-        run.injected.push(rep.injected);
-        run.exited.push(rep.exited);
+        run.totals.push(raw(rep.total, "spot number", s)?);
+        run.injected.push(raw(rep.injected, "injected spot number", s)?);
+        run.exited.push(raw(rep.exited, "exited spot number", s)?);
         run.residuals.push(rep.residual);
         run.iterations.push(rep.iterations);
         if s % every == 0 || s == steps {
-            run.snapshots.push((s, tr.rho.clone()));
+            let mut snap = tr.rho.clone();
+            if strength > 0.0 && strength != 1.0 {
+                snap.par_iter_mut().for_each(|r| *r *= strength);
+                if let Some(k) = snap.iter().position(|r| !r.is_finite()) {
+                    raw(tr.rho[k], "spot density", s)?;
+                }
+            }
+            run.snapshots.push((s, snap));
         }
     }
     Ok(run)
@@ -776,6 +819,7 @@ pub fn run_transient(
 mod tests {
     use super::*;
     use crate::silo::{solve_silo, SiloParams};
+    use crate::spot::solve_spot;
     use crate::stress::active_silo;
 
     fn b(name: &str, kind: BoundaryKind) -> Boundary {
@@ -941,6 +985,102 @@ mod tests {
         for k in 0..g.len() {
             assert!((cx[k] - fx[k]).abs() < 1e-10 && (cy[k] - fy[k]).abs() < 1e-10);
         }
+    }
+
+    /// Issue 15 items 5 and 6: with a density source the inflow is counted as injected
+    /// (the balance is round-off relative to it), and the run is scaled internally: any
+    /// finite strength gives raw numbers proportional to it, never NaN; a raw number
+    /// beyond the float range is refused naming the step.
+    #[test]
+    fn transient_density_source_balance_and_extreme_strengths() {
+        let p = SiloParams { width: 16.0, height: 16.0, cell: 0.5, ..Default::default() };
+        let mat = MohrCoulomb::from_degrees(30.0).unwrap();
+        let fp = FlowParams { solver: SolverChoice::Direct, ..Default::default() };
+        for scheme in [TimeScheme::ImplicitEuler, TimeScheme::PeacemanRachford] {
+            let mut reference: Option<Vec<f64>> = None;
+            for (q, density) in [(1.0, true), (1e-310, true), (1e200, true), (1e300, true), (1e200, false)] {
+                let mut d = silo_domain(&p);
+                d.boundaries[4].kind =
+                    if density { BoundaryKind::SourceDensity(q) } else { BoundaryKind::SourceFlux(q) };
+                let st = active_silo(&d.grid, &mat, p.height).unwrap();
+                let run = run_transient(&d, &st, &fp, 0.5, 20, 20, None, scheme).unwrap();
+                let mut worst = 0.0f64;
+                let mut prev = 0.0;
+                for s in 0..run.times.len() {
+                    assert!(run.injected[s] > 0.0 && run.residuals[s].is_finite(), "{scheme:?} {q:e}");
+                    let bal = (run.totals[s] - prev) - (run.injected[s] - run.exited[s]);
+                    worst = worst.max(bal.abs() / run.injected[s]);
+                    prev = run.totals[s];
+                }
+                eprintln!("transient {scheme:?} density={density} q = {q:e}: balance {worst:e}");
+                if q >= 1e-300 {
+                    assert!(worst < 1e-11, "{scheme:?} {q:e}: {worst:e}");
+                }
+                if density {
+                    let snap: Vec<f64> = run.snapshots[0].1.iter().map(|r| r / q).collect();
+                    match &reference {
+                        None => reference = Some(snap),
+                        Some(r) if q >= 1e-300 => {
+                            assert!(r.iter().zip(&snap).all(|(a, b)| (a - b).abs() <= 1e-13 * a.abs()), "{q:e}")
+                        }
+                        Some(_) => {}
+                    }
+                }
+            }
+            let mut d = silo_domain(&p);
+            d.boundaries[4].kind = BoundaryKind::SourceFlux(f64::MAX);
+            let st = active_silo(&d.grid, &mat, p.height).unwrap();
+            match run_transient(&d, &st, &fp, 0.5, 20, 20, None, scheme) {
+                Err(e @ SfrError::InvalidParameter { name: "source strength", .. }) => {
+                    assert!(e.to_string().contains("time step"), "{e}")
+                }
+                other => panic!("{other:?}"),
+            }
+        }
+    }
+
+    /// Issue 15 item 1 through the general pipeline: a density source on the floor and
+    /// walls elsewhere (the issue's reproducer: it returned with scale 3e9) is refused.
+    #[test]
+    fn density_source_without_sink_is_refused() {
+        let g = Grid::new(40, 40, 0.5, 0.0, 0.0).unwrap();
+        let w = || b("wall", BoundaryKind::Wall(WallMotion::Fixed));
+        let mut d = Domain::rectangle(
+            g,
+            w(),
+            b("r", BoundaryKind::Wall(WallMotion::Fixed)),
+            b("src", BoundaryKind::SourceDensity(1.0)),
+            b("t", BoundaryKind::Wall(WallMotion::Fixed)),
+        );
+        let st = StressField {
+            p: (0..g.len()).map(|k| (20.0 - g.yc(k / 40)) / 1.5).collect(),
+            psi: vec![std::f64::consts::FRAC_PI_2; g.len()],
+        };
+        match solve_flow(&d, &st, &FlowParams::default(), None) {
+            Err(SfrError::Singular(m)) => assert!(m.contains("no net spot flux through the sources"), "{m}"),
+            other => panic!("{other:?}"),
+        }
+        let dr = domain_drift(&d, &st, &FlowParams::default(), None).unwrap();
+        assert!(dr.dy[0] == 1.0 && dr.dx[0] > 0.0 && dr.dx[0] < 1e-16, "{} {}", dr.dx[0], dr.dy[0]);
+        // an outflow on the left, where the drift (4e-17, 1) never points
+        // out: refused before the solve; on the right, where it points out at round-off
+        // level: refused by the balance check after the solve
+        for side in [0, 1] {
+            let mut o = d.clone();
+            o.boundaries[side].kind = BoundaryKind::Outflow;
+            match solve_flow(&o, &st, &FlowParams::default(), None) {
+                Err(SfrError::Singular(m)) | Err(SfrError::Solver(m)) => {
+                    eprintln!("outflow on side {side}: {m}");
+                    assert!(m.contains("no sink is reached") || m.contains("sink"), "{m}")
+                }
+                other => panic!("{other:?}"),
+            }
+        }
+        // an absorbing top: a valid flow whose boundary outflows sum to zero
+        d.boundaries[3].kind = BoundaryKind::Absorbing;
+        let f = solve_flow(&d, &st, &FlowParams::default(), None).unwrap();
+        let net: f64 = f.boundary_outflow.iter().sum();
+        assert!(net.abs() < 1e-10 * f.boundary_outflow[2].abs(), "{:?}", f.boundary_outflow);
     }
 
     #[test]

@@ -26,7 +26,7 @@ use crate::convolution::{convolve_masked_window, DiscreteKernel, Kernel, Window}
 use crate::drift::{drift_field, DriftField};
 use crate::error::{finite, positive, Result, SfrError};
 use crate::grid::Grid;
-use crate::spot::{solve_spot, Boundaries, FaceBc, FluxScheme, SolverChoice, SparseSystem, SpotProblem};
+use crate::spot::{solve_spot_normalised, Boundaries, FaceBc, FluxScheme, SolverChoice, SparseSystem, SpotProblem};
 use crate::stress::{active_silo, MohrCoulomb, StressField};
 use crate::velocity::FaceVelocity;
 use rayon::prelude::*;
@@ -286,7 +286,9 @@ pub fn solve_silo(p: &SiloParams) -> Result<SiloSolution> {
         scheme: p.scheme,
         mask: None,
     };
-    let solved = solve_spot(&prob, p.solver)?;
+    // solved with the source values divided by `strength` (rate independence: the
+    // normalised fields do not depend on it, see crate::spot)
+    let (solved, strength) = solve_spot_normalised(&prob, p.solver)?;
     t.assembly = solved.assembly_seconds;
     t.factor = solved.setup_seconds;
     t.solve = solved.solve_seconds;
@@ -297,10 +299,11 @@ pub fn solve_silo(p: &SiloParams) -> Result<SiloSolution> {
     if !(raw_outflow > 0.0) || !raw_outflow.is_finite() {
         return Err(SfrError::Solver(format!("no outflow through the orifice (raw outflow {raw_outflow:e})")));
     }
-    let scale = p.orifice / raw_outflow;
-    faces.scale(scale);
+    let scale_normalised = p.orifice / raw_outflow;
+    let scale = reported_scale(scale_normalised, strength, "source_strength")?;
+    faces.scale(scale_normalised);
     let mut rho = solved.rho;
-    rho.iter_mut().for_each(|r| *r *= scale);
+    rho.iter_mut().for_each(|r| *r *= scale_normalised);
     let u_star = faces.cell_centred(&g);
     t.velocity = t3.elapsed().as_secs_f64();
     let t4 = Instant::now();
@@ -320,6 +323,29 @@ pub fn solve_silo(p: &SiloParams) -> Result<SiloSolution> {
         scale,
         timings: t,
     })
+}
+
+/// The factor from the raw solution (source strength `strength`) to the normalised
+/// one, `scale_normalised / strength`, given the factor from the solution with the
+/// source values divided by `strength`. Refused where it leaves the float range (a
+/// strength below about `1e-308`, subnormal): the normalised fields are fine, but the
+/// reported raw scale is not representable.
+pub(crate) fn reported_scale(scale_normalised: f64, strength: f64, name: &'static str) -> Result<f64> {
+    let scale = scale_normalised / strength;
+    if scale.is_finite() && scale > 0.0 {
+        return Ok(scale);
+    }
+    Err(SfrError::invalid(
+        name,
+        crate::error::fmt_f64(strength),
+        format!(
+            "a strength in [{:e}, {:e}] for this problem: the factor from the raw solution to the normalised one \
+             ({scale_normalised:e} / strength) must be a finite positive float (the normalised fields themselves \
+             do not depend on the strength)",
+            scale_normalised / f64::MAX,
+            f64::MAX
+        ),
+    ))
 }
 
 /// Convolution of the cell-centred `u*` with the silo's wall/void rule.

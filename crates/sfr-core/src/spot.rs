@@ -10,6 +10,28 @@
 //!
 //! Because `u* = -L_s J` is evaluated from the very same face fluxes, the discrete
 //! divergence of `u*` is the equation's residual: zero to round-off.
+//!
+//! Every steady solve goes through [`solve_spot`], which enforces three rules:
+//!
+//! - **A sink must be reached.** Before solving, some grid-edge face of the material
+//!   must let spots leave: an absorbing face (`Dirichlet(0)`) or an `Outflow` face the
+//!   drift points out of (`d·n > 0`). Without one the steady problem is singular (flux
+//!   sources only: no solution) or carries no net flux (density sources only: they are
+//!   then source and sink at once), and normalising by its round-off outflow would
+//!   return noise scaled by 1e9–1e12: [`SfrError::Singular`].
+//! - **Internal scaling (rate independence).** The equation is linear in the source
+//!   values, so it is solved with every source value divided by the largest one
+//!   ([`solve_spot_normalised`]); the fields a preset normalises by its outflow are then
+//!   the same for every finite positive strength, subnormal or near overflow.
+//! - **The spot balance is checked after every solve** ([`SpotBalance`]): the spot flux
+//!   injected through the sources must equal the flux out through the sinks within
+//!   `delta = ||A rho - b||_1 + 16 eps G`, where `G = || |A| |rho| + |b| ||_1` is the sum
+//!   of the magnitudes of every term of the cell balances (the scale of their
+//!   round-off; `sum_k (A rho - b)_k` is exactly the imbalance, interior faces
+//!   cancelling), and the outflow must be resolved: `delta <= BALANCE_TOL * outflow`
+//!   ([`BALANCE_TOL`] = 1e-6), i.e. the flux the fields are normalised by is known to
+//!   six digits. Legitimate flows have `delta / outflow` of 1e-13 (direct) to 1e-9
+//!   (multigrid); a flow whose only sink is not reached has `delta / outflow >= 1`.
 
 use crate::error::{positive, Result, SfrError};
 use crate::grid::Grid;
@@ -693,11 +715,257 @@ pub struct SpotSolve {
     pub setup_seconds: f64,
     /// Seconds: triangular solves or iterations.
     pub solve_seconds: f64,
+    /// Spot balance of the solve (of the normalised problem for
+    /// [`solve_spot_normalised`]), checked.
+    pub balance: SpotBalance,
 }
 
-/// Solves a validated spot problem with the chosen solver.
+/// Largest `delta / outflow` accepted by the balance check of [`solve_spot`] (see the
+/// module docs): the outflow that normalises the fields must be known to 1e-6 relative.
+pub const BALANCE_TOL: f64 = 1e-6;
+
+/// Spot balance of a steady solution, of the problem as solved (for
+/// [`solve_spot_normalised`]: with the normalised source values). Fluxes are spot
+/// fluxes times the face length.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SpotBalance {
+    /// Net spot flux into the material through the source faces (`Flux`, and
+    /// `Dirichlet` with a positive density).
+    pub injected: f64,
+    /// Net spot flux out of the material through the sink faces (absorbing
+    /// `Dirichlet(0)` and `Outflow`).
+    pub exited: f64,
+    /// Gross flux `G = sum_k (|A| |rho| + |b|)_k`: the scale of the round-off of the
+    /// cell balances.
+    pub gross: f64,
+    /// Bound on `|injected - exited|` from the solve and round-off:
+    /// `||A rho - b||_1 + 16 eps G`.
+    pub bound: f64,
+}
+
+impl SpotBalance {
+    /// `|injected - exited| / exited`.
+    pub fn relative_imbalance(&self) -> f64 {
+        (self.injected - self.exited).abs() / self.exited.abs()
+    }
+
+    /// Enforces the rule of the module docs: finite, `|injected - exited| <= bound` and
+    /// `bound <= BALANCE_TOL * exited`.
+    pub fn check(&self) -> Result<()> {
+        let SpotBalance { injected, exited, gross, bound } = *self;
+        if ![injected, exited, gross, bound].iter().all(|v| v.is_finite()) {
+            return Err(SfrError::Solver(format!(
+                "the spot balance is not finite (injected {injected:e}, out through the sinks {exited:e})"
+            )));
+        }
+        if !(bound <= BALANCE_TOL * exited) {
+            let cause = if injected.abs() <= bound / BALANCE_TOL {
+                "no net spot flux through the sources"
+            } else {
+                "no sink is reached"
+            };
+            return Err(SfrError::Singular(format!(
+                "{cause}: the spot flux out through the sinks is {exited:e} (through the sources {injected:e}) \
+                 against a round-off/residual bound of {bound:e} (gross flux {gross:e}), so the steady flow has no \
+                 determined amplitude; add a sink the spots reach: a free surface, an absorbing opening or an \
+                 outflow the drift points out of"
+            )));
+        }
+        if !((injected - exited).abs() <= bound) {
+            return Err(SfrError::Solver(format!(
+                "the spot balance does not close: {injected:e} injected through the sources, {exited:e} out \
+                 through the sinks, difference {:e} above the bound {bound:e} of the solve",
+                (injected - exited).abs()
+            )));
+        }
+        Ok(())
+    }
+}
+
+impl<'a> SpotProblem<'a> {
+    /// Grid-edge faces of material cells with their outward drift: `(cell, condition,
+    /// d·n, on the left/right edge)`, as the stencil sees them.
+    pub(crate) fn edge_faces_drift_sides(&self) -> Vec<(usize, FaceBc, f64, bool)> {
+        let g = self.grid;
+        let mut v = Vec::with_capacity(2 * (g.nx + g.ny));
+        for i in 0..g.nx {
+            let (b, t) = (g.idx(i, 0), g.idx(i, g.ny - 1));
+            v.push((b, self.bcs.bottom[i], -self.dy[b], false));
+            v.push((t, self.bcs.top[i], self.dy[t], false));
+        }
+        for j in 0..g.ny {
+            let (l, r) = (g.idx(0, j), g.idx(g.nx - 1, j));
+            v.push((l, self.bcs.left[j], -self.dx[l], true));
+            v.push((r, self.bcs.right[j], self.dx[r], true));
+        }
+        v.retain(|(k, _, _, _)| self.active(*k));
+        v
+    }
+
+    fn edge_faces_drift(&self) -> Vec<(usize, FaceBc, f64)> {
+        self.edge_faces_drift_sides().into_iter().map(|(k, b, d, _)| (k, b, d)).collect()
+    }
+
+    /// Steady rule 1 of the module docs: some face of the material is absorbing, or an
+    /// outflow the drift points out of. Transients do not need one (spots accumulate).
+    pub fn check_sink_reached(&self) -> Result<()> {
+        let faces = self.edge_faces_drift();
+        let sink = faces.iter().any(|(_, b, dn)| match b {
+            FaceBc::Dirichlet(r) => *r == 0.0,
+            FaceBc::Outflow => *dn > 0.0,
+            _ => false,
+        });
+        if sink {
+            return Ok(());
+        }
+        let outflows = faces.iter().filter(|(_, b, _)| matches!(b, FaceBc::Outflow)).count();
+        let density = faces.iter().any(|(_, b, _)| matches!(b, FaceBc::Dirichlet(r) if *r > 0.0));
+        let what = if outflows > 0 {
+            format!("no sink is reached: the drift points out of none of the {outflows} outflow faces")
+        } else if density {
+            "no net spot flux through the sources: the only faces that let spots leave are the density sources \
+             themselves, so no spot leaves"
+                .to_string()
+        } else {
+            "no sink: no face lets spots leave".to_string()
+        };
+        Err(SfrError::Singular(format!(
+            "{what}, and the steady spot density is undetermined; add a sink the spots reach: a free surface, an \
+             absorbing opening or an outflow the drift points out of"
+        )))
+    }
+
+    /// Largest source value (`|q|` of `Flux` faces, `rho` of `Dirichlet` faces) on the
+    /// material's edge faces: the strength [`solve_spot_normalised`] divides by.
+    pub fn source_strength(&self) -> f64 {
+        self.edge_faces_drift().iter().fold(0.0f64, |a, (_, b, _)| match *b {
+            FaceBc::Flux(q) | FaceBc::Dirichlet(q) => a.max(q.abs()),
+            _ => a,
+        })
+    }
+
+    /// The spot balance of `rho` against the operator `st` of this problem (its
+    /// [`Self::stencil`]), see [`SpotBalance`].
+    pub fn balance(&self, st: &Stencil5, rho: &[f64]) -> Result<SpotBalance> {
+        self.grid.check_field("rho", rho)?;
+        let (nx, ny) = (st.nx, st.ny);
+        // ||A rho - b||_1 and G, row by row
+        let (res1, gross) = (0..ny)
+            .into_par_iter()
+            .map(|j| {
+                let (mut r1, mut g1) = (0.0, 0.0);
+                for i in 0..nx {
+                    let k = j * nx + i;
+                    let mut terms = [st.diag[k] * rho[k], 0.0, 0.0, 0.0, 0.0];
+                    if i > 0 {
+                        terms[1] = st.w[k] * rho[k - 1];
+                    }
+                    if i + 1 < nx {
+                        terms[2] = st.e[k] * rho[k + 1];
+                    }
+                    if j > 0 {
+                        terms[3] = st.s[k] * rho[k - nx];
+                    }
+                    if j + 1 < ny {
+                        terms[4] = st.n[k] * rho[k + nx];
+                    }
+                    let ax: f64 = terms.iter().sum();
+                    r1 += (ax - st.rhs[k]).abs();
+                    g1 += terms.iter().map(|t| t.abs()).sum::<f64>() + st.rhs[k].abs();
+                }
+                (r1, g1)
+            })
+            .reduce(|| (0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1));
+        let (mut injected, mut exited) = (0.0, 0.0);
+        for (k, bc, dn) in self.edge_faces_drift() {
+            let (d, r) = self.boundary_coeffs(bc, dn);
+            let out = d * rho[k] - r;
+            match bc {
+                FaceBc::Flux(_) => injected -= out,
+                FaceBc::Dirichlet(rb) if rb > 0.0 => injected -= out,
+                FaceBc::Dirichlet(_) | FaceBc::Outflow => exited += out,
+                FaceBc::Wall => {}
+            }
+        }
+        Ok(SpotBalance { injected, exited, gross, bound: res1 + 16.0 * f64::EPSILON * gross })
+    }
+
+    /// This problem with every source value divided by `s` (conditions of inactive
+    /// faces are scaled too: they are ignored).
+    pub fn scaled_boundaries(&self, s: f64) -> Boundaries {
+        let f = |v: &Vec<FaceBc>| {
+            v.iter()
+                .map(|b| match *b {
+                    FaceBc::Flux(q) => FaceBc::Flux(q / s),
+                    FaceBc::Dirichlet(r) => FaceBc::Dirichlet(r / s),
+                    other => other,
+                })
+                .collect()
+        };
+        Boundaries {
+            left: f(&self.bcs.left),
+            right: f(&self.bcs.right),
+            bottom: f(&self.bcs.bottom),
+            top: f(&self.bcs.top),
+        }
+    }
+}
+
+/// Solves a validated spot problem with the chosen solver; `rho` is the raw density
+/// (for the problem's own source values). Goes through [`solve_spot_normalised`] (sink
+/// check, internal scaling, balance check) and scales back: a raw density beyond the
+/// float range is an [`SfrError::InvalidParameter`] naming the source strength.
 pub fn solve_spot(problem: &SpotProblem<'_>, choice: SolverChoice) -> Result<SpotSolve> {
+    let (mut s, strength) = solve_spot_normalised(problem, choice)?;
+    if strength != 1.0 {
+        s.rho.par_iter_mut().for_each(|r| *r *= strength);
+        if let Err(e) = crate::error::all_finite("rho", &s.rho) {
+            let m = s.rho.iter().fold(0.0f64, |a, v| if v.is_finite() { a.max(*v / strength) } else { a });
+            return Err(SfrError::invalid(
+                "source strength",
+                crate::error::fmt_f64(strength),
+                format!(
+                    "a strength below {:e}: the raw spot density (strength x {m:e}) overflows the float range ({e})",
+                    f64::MAX / m.max(1.0)
+                ),
+            ));
+        }
+    }
+    Ok(s)
+}
+
+/// Solves the spot problem with every source value divided by its largest
+/// ([`SpotProblem::source_strength`], returned with the solve): the density is that of
+/// the normalised problem (the raw one is `strength * rho`), the same for every finite
+/// positive strength. Refuses a problem whose sink is not reached
+/// ([`SpotProblem::check_sink_reached`]) and checks the spot balance of the solution
+/// ([`SpotBalance::check`], returned in [`SpotSolve::balance`]).
+pub fn solve_spot_normalised(problem: &SpotProblem<'_>, choice: SolverChoice) -> Result<(SpotSolve, f64)> {
     problem.validate()?;
+    problem.check_sink_reached()?;
+    let strength = problem.source_strength();
+    if !(strength > 0.0) {
+        return Err(SfrError::Singular("no spot source: the only steady solution is rho = 0".into()));
+    }
+    let scaled;
+    let normalised = if strength == 1.0 {
+        problem.clone()
+    } else {
+        scaled = problem.scaled_boundaries(strength);
+        SpotProblem { bcs: &scaled, ..problem.clone() }
+    };
+    let s = solve_spot_raw(&normalised, choice).map_err(|e| match e {
+        SfrError::Solver(m) => SfrError::Solver(format!(
+            "{m} (if no sink is effectively reached, e.g. an outflow the drift barely points out of, add a sink the \
+             spots reach: a free surface, an absorbing opening or an outflow the drift points out of)"
+        )),
+        e => e,
+    })?;
+    Ok((s, strength))
+}
+
+/// The solve of [`solve_spot_normalised`] on the problem as given, with its balance check.
+fn solve_spot_raw(problem: &SpotProblem<'_>, choice: SolverChoice) -> Result<SpotSolve> {
     let g = problem.grid;
     let mg_ok = crate::multigrid::plan_levels(g.nx, g.ny, crate::multigrid::COARSEST_MAX).is_some();
     let use_mg = match choice {
@@ -724,7 +992,10 @@ pub fn solve_spot(problem: &SpotProblem<'_>, choice: SolverChoice) -> Result<Spo
         let b = h.operator().rhs.clone();
         let mut x = vec![0.0; g.len()];
         let st = h.solve(&b, &mut x, ITERATIVE_TOL, 500)?;
+        let balance = problem.balance(h.operator(), &x)?;
+        balance.check()?;
         Ok(SpotSolve {
+            balance,
             rho: x,
             residual: st.residual,
             method: "multigrid",
@@ -735,10 +1006,14 @@ pub fn solve_spot(problem: &SpotProblem<'_>, choice: SolverChoice) -> Result<Spo
         })
     } else {
         let t0 = std::time::Instant::now();
-        let sys = problem.assemble()?;
+        let st = problem.stencil()?;
+        let sys = st.to_csc();
         let assembly = t0.elapsed().as_secs_f64();
         let s = solve_lu(&sys)?;
+        let balance = problem.balance(&st, &s.x)?;
+        balance.check()?;
         Ok(SpotSolve {
+            balance,
             rho: s.x,
             residual: s.residual,
             method: "direct",
@@ -955,6 +1230,168 @@ mod tests {
         let none = vec![false; g.len()];
         let prob4 = SpotProblem { mask: Some(&none), ..prob };
         assert!(matches!(prob4.assemble(), Err(SfrError::InvalidParameter { name: "mask", .. })));
+    }
+
+    /// A square with walls except `bottom` (and optionally an outflow on the right),
+    /// drift `(dx, 1)`.
+    fn box_problem(nx: usize, bottom: FaceBc, right: FaceBc, dx: f64) -> (Grid, Vec<f64>, Vec<f64>, Boundaries) {
+        let g = Grid::new(nx, nx, 0.5, 0.0, 0.0).unwrap();
+        let mut bcs = Boundaries::uniform(&g, FaceBc::Wall);
+        bcs.bottom = vec![bottom; nx];
+        bcs.right = vec![right; nx];
+        (g, vec![dx; g.len()], vec![1.0; g.len()], bcs)
+    }
+
+    /// Issue 15 item 1: density sources alone, or an outflow the drift never reaches,
+    /// are refused with the cause instead of normalising round-off.
+    #[test]
+    fn flows_without_a_reached_sink_are_refused() {
+        let cases = [
+            (FaceBc::Dirichlet(1.0), FaceBc::Wall, 0.0, "no net spot flux through the sources"),
+            (FaceBc::Flux(1.0), FaceBc::Outflow, 0.0, "no sink is reached"),
+            (FaceBc::Flux(1.0), FaceBc::Outflow, -0.5, "no sink is reached"),
+            (FaceBc::Dirichlet(1.0), FaceBc::Outflow, -0.5, "no sink is reached"),
+        ];
+        for (bottom, right, dx, cause) in cases {
+            let (g, dxv, dyv, bcs) = box_problem(64, bottom, right, dx);
+            let prob = SpotProblem {
+                grid: &g,
+                dx: &dxv,
+                dy: &dyv,
+                spot_size: 3.0,
+                bcs: &bcs,
+                scheme: FluxScheme::ScharfetterGummel,
+                mask: None,
+            };
+            for solver in [SolverChoice::Direct, SolverChoice::Multigrid] {
+                match solve_spot(&prob, solver) {
+                    Err(SfrError::Singular(m)) => {
+                        assert!(m.contains(cause) && m.contains("free surface"), "{m}")
+                    }
+                    other => panic!("{bottom:?} {right:?} {dx}: {other:?}"),
+                }
+            }
+        }
+    }
+
+    /// The post-solve balance check: the drift reaches the outflow only at round-off
+    /// level (`d·n = 1e-300`), which the structural check lets through, and the solve
+    /// is refused; a weak but real outflow (`d·n = 1e-3`) is accepted with a closing
+    /// balance, and so is the plain silo. Prints `bound / outflow` (the criterion).
+    #[test]
+    fn balance_is_checked_after_every_solve() {
+        let mut ratios = Vec::new();
+        for (dx, ok) in [(1e-300, false), (1e-12, false), (1e-3, true), (0.5, true)] {
+            let (g, dxv, dyv, bcs) = box_problem(64, FaceBc::Flux(1.0), FaceBc::Outflow, dx);
+            let prob = SpotProblem {
+                grid: &g,
+                dx: &dxv,
+                dy: &dyv,
+                spot_size: 3.0,
+                bcs: &bcs,
+                scheme: FluxScheme::ScharfetterGummel,
+                mask: None,
+            };
+            for solver in [SolverChoice::Direct, SolverChoice::Multigrid] {
+                let r = solve_spot(&prob, solver);
+                if let Err(SfrError::InvalidParameter { name: "solver", .. }) = r {
+                    continue;
+                }
+                eprintln!("outflow d.n = {dx:e}, {solver:?}: {:?}", r.as_ref().map(|s| s.balance));
+                match r {
+                    Ok(s) => {
+                        assert!(ok, "{dx:e}: accepted {:?}", s.balance);
+                        let b = s.balance;
+                        assert!(b.relative_imbalance() < 1e-9 && b.bound < BALANCE_TOL * b.exited, "{b:?}");
+                        ratios.push(b.bound / b.exited);
+                    }
+                    Err(SfrError::Singular(_)) | Err(SfrError::Solver(_)) => assert!(!ok, "{dx:e}: {r:?}"),
+                    Err(e) => panic!("{e:?}"),
+                }
+            }
+        }
+        use crate::silo::{silo_problem, SiloParams};
+        for top in [crate::silo::TopRule::Absorbing, crate::silo::TopRule::Outflow] {
+            let p = SiloParams { width: 64.0, height: 64.0, top, ..Default::default() };
+            let (g, _, d, bcs) = silo_problem(&p).unwrap();
+            let prob = SpotProblem {
+                grid: &g,
+                dx: &d.dx,
+                dy: &d.dy,
+                spot_size: 3.0,
+                bcs: &bcs,
+                scheme: FluxScheme::ScharfetterGummel,
+                mask: None,
+            };
+            for solver in [SolverChoice::Direct, SolverChoice::Multigrid] {
+                let b = solve_spot(&prob, solver).unwrap().balance;
+                eprintln!("silo 128^2 {top:?} {solver:?}: {b:?}, bound/outflow {:e}", b.bound / b.exited);
+                ratios.push(b.bound / b.exited);
+            }
+        }
+        assert!(ratios.iter().all(|r| *r < 1e-2 * BALANCE_TOL), "{ratios:?}");
+        // the check itself, at its boundaries
+        let at = |bound: f64| SpotBalance { injected: 1.0, exited: 1.0, gross: 1e3, bound };
+        assert!(at(0.99 * BALANCE_TOL).check().is_ok());
+        assert!(matches!(at(1.01 * BALANCE_TOL).check(), Err(SfrError::Singular(_))));
+        let off = SpotBalance { injected: 1.0, exited: 1.0 - 2e-7, gross: 1e3, bound: 1e-7 };
+        assert!(matches!(off.check(), Err(SfrError::Solver(_))));
+        let nan = SpotBalance { exited: f64::NAN, ..at(0.0) };
+        assert!(matches!(nan.check(), Err(SfrError::Solver(_))));
+    }
+
+    /// Issue 15 item 6: the solve is scaled internally, so every finite positive
+    /// strength gives the same normalised density (bit for bit: `q / q = 1`), and the
+    /// raw density is refused where it would overflow.
+    #[test]
+    fn any_strength_gives_the_same_normalised_solve() {
+        let mut first: Option<Vec<f64>> = None;
+        for q in [1e-300, 1e-310, 5e-324, 1.0, 1e200, 1e300, f64::MAX] {
+            for bottom in [FaceBc::Flux(q), FaceBc::Dirichlet(q)] {
+                let (g, dxv, dyv, mut bcs) = box_problem(16, bottom, FaceBc::Wall, 0.0);
+                bcs.top = vec![FaceBc::Dirichlet(0.0); 16];
+                let prob = SpotProblem {
+                    grid: &g,
+                    dx: &dxv,
+                    dy: &dyv,
+                    spot_size: 3.0,
+                    bcs: &bcs,
+                    scheme: FluxScheme::ScharfetterGummel,
+                    mask: None,
+                };
+                let (s, strength) = solve_spot_normalised(&prob, SolverChoice::Direct).unwrap();
+                assert_eq!(strength, q);
+                if matches!(bottom, FaceBc::Flux(_)) {
+                    match &first {
+                        None => first = Some(s.rho.clone()),
+                        Some(r) => assert_eq!(r, &s.rho, "{q:e}"),
+                    }
+                }
+                let raw = solve_spot(&prob, SolverChoice::Direct);
+                let raw = raw.unwrap().rho;
+                if q >= 1e-300 {
+                    assert!(raw.iter().zip(&s.rho).all(|(a, b)| (a - q * b).abs() <= 1e-15 * (q * b).abs()));
+                }
+            }
+        }
+        // a weak outflow: rho ~ 1e4 per unit flux, so a raw density beyond 1e304 overflows
+        let (g, dxv, dyv, bcs) = box_problem(16, FaceBc::Flux(1e306), FaceBc::Outflow, 1e-3);
+        let prob = SpotProblem {
+            grid: &g,
+            dx: &dxv,
+            dy: &dyv,
+            spot_size: 3.0,
+            bcs: &bcs,
+            scheme: FluxScheme::ScharfetterGummel,
+            mask: None,
+        };
+        assert!(solve_spot_normalised(&prob, SolverChoice::Direct).is_ok());
+        match solve_spot(&prob, SolverChoice::Direct) {
+            Err(e @ SfrError::InvalidParameter { name: "source strength", .. }) => {
+                assert!(e.to_string().contains("overflows"), "{e}")
+            }
+            other => panic!("{other:?}"),
+        }
     }
 
     #[test]

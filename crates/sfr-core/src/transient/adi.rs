@@ -36,7 +36,7 @@
 
 use crate::error::Result;
 use crate::par::SyncPtr;
-use crate::spot::{SpotProblem, Stencil5};
+use crate::spot::{FaceBc, SpotProblem, Stencil5};
 use rayon::prelude::*;
 
 /// Rows per task of the row sweep.
@@ -212,6 +212,11 @@ pub struct Adi {
     right: Vec<f64>,
     bottom: Vec<f64>,
     top: Vec<f64>,
+    /// Density-source edge faces (`Dirichlet` with a positive density): `(cell, on a
+    /// left/right edge, diagonal contribution)`, for the inflow bookkeeping.
+    density_faces: Vec<(usize, bool, f64)>,
+    /// Right-hand-side contributions of the density-source faces.
+    density_b: f64,
     fx: Tridiag,
     fy: Tridiag,
     zeros: Vec<f64>,
@@ -229,6 +234,9 @@ pub struct AdiBalance {
     pub outflow: f64,
     /// `sum rho` after the step (summed in a fixed order: the same for any thread count).
     pub sum: f64,
+    /// Net inflow through the density-source faces during the step (part of
+    /// `inflow - outflow`; 0 without density sources).
+    pub density_inflow: f64,
 }
 
 impl Adi {
@@ -273,6 +281,17 @@ impl Adi {
                 top[i] = problem.boundary_coeffs(problem.bcs.top[i], problem.dy[kt]).0;
             }
         }
+        let mut density_faces = Vec::new();
+        let mut density_b = 0.0;
+        for (k, bc, dn, along_x) in problem.edge_faces_drift_sides() {
+            if let FaceBc::Dirichlet(rb) = bc {
+                if rb > 0.0 {
+                    let (d, r) = problem.boundary_coeffs(bc, dn);
+                    density_faces.push((k, along_x, d));
+                    density_b += r;
+                }
+            }
+        }
         let Stencil5 { w, e, s, n, rhs, .. } = a;
         let mut adi = Adi {
             nx,
@@ -287,6 +306,8 @@ impl Adi {
             right,
             bottom,
             top,
+            density_faces,
+            density_b,
             fx: Tridiag { il: Vec::new(), m: Vec::new(), u: Vec::new() },
             fy: Tridiag { il: Vec::new(), m: Vec::new(), u: Vec::new() },
             zeros: vec![0.0; nx],
@@ -405,6 +426,12 @@ impl Adi {
     fn out_y(&self, v: &[f64]) -> f64 {
         let top = (self.ny - 1) * self.nx;
         (0..self.nx).map(|i| self.bottom[i] * v[i] + self.top[i] * v[top + i]).sum()
+    }
+
+    /// Outflow through the density-source faces on the left/right (`x`) or bottom/top
+    /// edges, at density `v`.
+    fn density_out(&self, v: &[f64], x: bool) -> f64 {
+        self.density_faces.iter().filter(|f| f.1 == x).map(|(k, _, d)| d * v[*k]).sum()
     }
 
     fn b_sum(&self) -> f64 {
@@ -589,14 +616,23 @@ impl Adi {
     /// in/outflow (density units times `h²`-free face sums: multiply by `h²` for spots).
     pub fn step(&mut self, rho: &mut [f64]) -> AdiBalance {
         let out0 = self.out_y(rho);
+        let mut dens = if self.density_faces.is_empty() { 0.0 } else { self.density_out(rho, false) };
         let mut mid = std::mem::take(&mut self.mid);
         self.sweep_rows(rho, &mut mid, true, true);
         let out_mid = self.out_x(&mid);
         let sum = self.sweep_columns(&mid, rho, true, true);
         let out1 = self.out_y(rho);
+        if !self.density_faces.is_empty() {
+            dens += 2.0 * self.density_out(&mid, true) + self.density_out(rho, false);
+        }
         self.mid = mid;
         let tk = self.tk;
-        AdiBalance { inflow: 2.0 * tk * self.b_sum(), outflow: tk * (out0 + 2.0 * out_mid + out1), sum }
+        AdiBalance {
+            inflow: 2.0 * tk * self.b_sum(),
+            outflow: tk * (out0 + 2.0 * out_mid + out1),
+            sum,
+            density_inflow: 2.0 * tk * self.density_b - tk * dens,
+        }
     }
 
     /// One first-order step of `dt` by two split implicit-Euler substeps of `dt/2`
@@ -605,15 +641,18 @@ impl Adi {
     pub fn lie_step(&mut self, rho: &mut [f64]) -> AdiBalance {
         let mut mid = std::mem::take(&mut self.mid);
         let tk = self.tk;
-        let (mut outflow, mut sum) = (0.0, 0.0);
+        let (mut outflow, mut sum, mut dens) = (0.0, 0.0, 0.0);
         for _ in 0..2 {
             self.sweep_rows(rho, &mut mid, false, true);
             outflow += tk * self.out_x(&mid);
             sum = self.sweep_columns(&mid, rho, false, false);
             outflow += tk * self.out_y(rho);
+            if !self.density_faces.is_empty() {
+                dens += tk * (self.density_out(&mid, true) + self.density_out(rho, false));
+            }
         }
         self.mid = mid;
-        AdiBalance { inflow: 2.0 * tk * self.b_sum(), outflow, sum }
+        AdiBalance { inflow: 2.0 * tk * self.b_sum(), outflow, sum, density_inflow: 2.0 * tk * self.density_b - dens }
     }
 
     /// `(A_x v, A_y v)` (tests: the split must add up to the assembled operator).

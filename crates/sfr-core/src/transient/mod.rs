@@ -193,8 +193,12 @@ impl<'a> Transient<'a> {
         crate::cancel::check()?;
         let h2 = self.problem.grid.h * self.problem.grid.h;
         let ls = self.problem.spot_size;
+        // spots entering through the flux sources; the density sources' net inflow is
+        // added below (it depends on the new density)
         let injected = ls * self.dt * self.problem.injected_rate();
-        let non_finite = || SfrError::Singular("non-finite density after a time step".into());
+        let step = self.steps + 1;
+        let non_finite =
+            || SfrError::Solver(format!("non-finite density at time step {step} (t = {})", self.time + self.dt));
         let (a, solver) = match &mut self.backend {
             Backend::Adi(adi) => {
                 let bal =
@@ -205,8 +209,10 @@ impl<'a> Transient<'a> {
                 }
                 self.steps += 1;
                 self.time += self.dt;
-                // exited: the injected spots minus what the edge-face fluxes of the
-                // step's stages added (the inflow also holds the Dirichlet data)
+                // injected: flux sources plus the density sources' net inflow; exited:
+                // the injected spots minus what the edge-face fluxes of the step's
+                // stages added (the inflow also holds the Dirichlet data)
+                let injected = injected + h2 * bal.density_inflow;
                 let exited = injected - h2 * (bal.inflow - bal.outflow);
                 return Ok(StepReport { total: bal.sum * h2, injected, exited, iterations: 0, residual: 0.0 });
             }
@@ -243,6 +249,9 @@ impl<'a> Transient<'a> {
                 (st.iterations, st.residual)
             }
         };
+        if !residual.is_finite() {
+            return Err(non_finite());
+        }
         self.steps += 1;
         self.time += self.dt;
         // exited: the rest of the balance of the unshifted operator,
@@ -250,6 +259,19 @@ impl<'a> Transient<'a> {
         let mut arho = vec![0.0; n];
         a.apply(&self.rho, &mut arho);
         let net_out: f64 = arho.iter().sum::<f64>() - a.rhs.iter().sum::<f64>();
+        // the density sources' net inflow at the new density counts as injected (not as
+        // negative exited)
+        let density_in: f64 = self
+            .problem
+            .edge_faces_drift_sides()
+            .into_iter()
+            .filter(|(_, b, _, _)| matches!(b, crate::spot::FaceBc::Dirichlet(r) if *r > 0.0))
+            .map(|(k, b, dn, _)| {
+                let (d, r) = self.problem.boundary_coeffs(b, dn);
+                r - d * self.rho[k]
+            })
+            .sum();
+        let injected = injected + ls * self.dt * density_in;
         let exited = injected + ls * self.dt * net_out;
         Ok(StepReport { total: self.total(), injected, exited, iterations, residual })
     }
