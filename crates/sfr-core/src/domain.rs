@@ -661,7 +661,9 @@ pub fn solve_flow(
     t.spot = t1.elapsed().as_secs_f64();
     cancel::check()?;
     let t2 = Instant::now();
-    let fl = prob.fluxes(&solved.rho)?;
+    // the fluxes of the problem as solved (source values divided by `strength`)
+    let scaled = prob.scaled_boundaries(strength);
+    let fl = SpotProblem { bcs: &scaled, ..prob }.fluxes(&solved.rho)?;
     let mut faces = FaceVelocity::from_fluxes(&fl, params.spot_size);
     let raw = domain.boundary_outflow(&faces);
     let raw_out: f64 = raw.iter().zip(&domain.boundaries).filter(|(_, b)| b.kind.is_source()).map(|(v, _)| *v).sum();

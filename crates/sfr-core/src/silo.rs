@@ -293,7 +293,9 @@ pub fn solve_silo(p: &SiloParams) -> Result<SiloSolution> {
     t.factor = solved.setup_seconds;
     t.solve = solved.solve_seconds;
     let t3 = Instant::now();
-    let fl = prob.fluxes(&solved.rho)?;
+    // the fluxes of the problem as solved (source values divided by `strength`)
+    let scaled = prob.scaled_boundaries(strength);
+    let fl = SpotProblem { bcs: &scaled, ..prob }.fluxes(&solved.rho)?;
     let mut faces = FaceVelocity::from_fluxes(&fl, p.spot_size);
     let raw_outflow: f64 = -faces.uy[..g.nx].iter().sum::<f64>() * g.h;
     if !(raw_outflow > 0.0) || !raw_outflow.is_finite() {
@@ -407,6 +409,35 @@ mod tests {
                 assert!((s.rho[a] - s.rho[b]).abs() < 1e-10 * s.rho[a].abs().max(1e-30) + 1e-14);
                 assert!((s.u.1[a] - s.u.1[b]).abs() < 1e-10);
                 assert!((s.u.0[a] + s.u.0[b]).abs() < 1e-10);
+            }
+        }
+    }
+
+    /// Issue 15 item 6: the normalised fields do not depend on the source strength,
+    /// from 1e-300 to 1e300 (they were NaN at 1e200); below ~1.9e-309 (subnormal) the
+    /// reported scale 1/strength overflows and the strength is refused with its range.
+    #[test]
+    fn normalised_fields_are_independent_of_the_strength() {
+        for source in [SourceRule::Flux, SourceRule::Density] {
+            let base = SiloParams { width: 20.0, height: 20.0, source, ..Default::default() };
+            let r = solve_silo(&base).unwrap();
+            for q in [1e-300, 1e-200, 7.25, 1e200, 1e300, f64::MAX] {
+                let s = solve_silo(&SiloParams { source_strength: q, ..base }).unwrap();
+                let m = r.u.1.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                let worst =
+                    s.u.1
+                        .iter()
+                        .zip(&r.u.1)
+                        .chain(s.rho.iter().zip(&r.rho))
+                        .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+                assert!(worst <= 1e-13 * m, "{source:?} {q:e}: {worst:e}");
+                assert!(((s.scale * q) / r.scale - 1.0).abs() < 1e-12, "{q:e}");
+            }
+            match solve_silo(&SiloParams { source_strength: 1e-310, ..base }) {
+                Err(SfrError::InvalidParameter { name: "source_strength", allowed, .. }) => {
+                    assert!(allowed.contains("e-309"), "{allowed}")
+                }
+                other => panic!("{other:?}"),
             }
         }
     }
