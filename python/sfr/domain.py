@@ -266,7 +266,15 @@ class Domain:
         cells of the stress, kept (with their neighbours) out of the drift's ``grad p``
         so that the drift jumps across a shock by the difference of the two sides'
         drifts; ``"auto"`` takes ``stress.shock_cells()`` when the stress has them (a
-        ``MarchedStress``), ``None`` differences across everything."""
+        ``MarchedStress``), ``None`` differences across everything.
+
+        Raises ``SingularSystemError`` without a source, or without a sink the spots
+        reach (a free surface, an absorbing opening or an outflow the drift points out
+        of: density sources alone carry no net flux); the spot balance (in through the
+        sources = out through the sinks) is checked after the solve to the solver's
+        residual, and the outflow that normalises the fields must be resolved to 1e-6
+        (see docs/usage.md, "Limits and errors"). Source strengths are divided out
+        before the solve: any finite strength gives the same normalised fields."""
         phi = friction(phi)
         spot_size = positive("spot_size", spot_size)
         p, psi = _stress_arrays(stress, (self.ny, self.nx), self.material)
@@ -323,7 +331,9 @@ class Domain:
         ``method`` says which (``"adi"``, ``"direct"`` or ``"multigrid"``).
         ``progress``: ``True`` a progress bar (tqdm), ``None`` one when
         stderr is a terminal, or a callable ``f(done, total)``. ``shocks`` as in
-        :meth:`flow`."""
+        :meth:`flow`. The run is solved with the source strengths divided out and
+        reported raw (times the strength): a raw value beyond the float range raises
+        ``ValueError`` naming the step, a non-finite step ``SolverError`` naming it."""
         choice("time_scheme", time_scheme, ("auto", "adi", "euler"))
         phi = friction(phi)
         spot_size = positive("spot_size", spot_size)
@@ -437,7 +447,8 @@ class Flow(RawFields):
 @dataclass
 class TransientFlow(RawFields):
     """A transient run: ``times``, ``totals`` (spot number ``sum rho h²``), ``injected``
-    and ``exited`` (per step), ``residuals`` and ``iterations`` (of implicit-Euler
+    (through the sources, the net inflow of density sources included) and ``exited``
+    (through the sinks) per step, ``residuals`` and ``iterations`` (of implicit-Euler
     solves; 0 for ADI's direct tridiagonal solves), ``snapshots`` ``(k, ny, nx)`` at
     ``snapshot_steps``, ``method`` (``"adi"``, ``"direct"`` or ``"multigrid"``),
     ``setup_seconds`` and ``step_seconds`` (wall time of the preparation and of each
@@ -448,10 +459,13 @@ class TransientFlow(RawFields):
     raw: dict[str, Any] = field(repr=False)
 
     def balance_error(self) -> float:
-        """Largest ``|ΔN - (injected - exited)| / injected`` over the steps (round-off)."""
+        """Largest ``|ΔN - (injected - exited)| / max(|injected|, |exited|)`` over the
+        steps (round-off). ``injected`` counts the density sources' net inflow (it used to
+        appear as negative ``exited``, and the ratio as 1e286)."""
         tot = np.concatenate([[0.0], self.raw["totals"]])
-        d = np.diff(tot) - (self.raw["injected"] - self.raw["exited"])
-        return float(np.max(np.abs(d) / np.maximum(self.raw["injected"], 1e-300)))
+        inj, ext = self.raw["injected"], self.raw["exited"]
+        d = np.diff(tot) - (inj - ext)
+        return float(np.max(np.abs(d) / np.maximum(np.maximum(np.abs(inj), np.abs(ext)), 1e-300)))
 
 
 def silo_domain(width: float, height: float, orifice: float, cell: float, source: Source | None = None) -> Domain:

@@ -56,7 +56,10 @@ class Silo:
     source_strength : injected spot flux per unit length (``"flux"``) or prescribed
         density (``"density"``), > 0. Default 1. The spot equation is linear and
         homogeneous, so the raw solution scales with it while every normalised field
-        (``rho``, ``u_star``, ``u``) is independent of it: rate independence.
+        (``rho``, ``u_star``, ``u``) is independent of it: rate independence. The core
+        solves with the strength divided out, so this holds for any finite strength;
+        one below about 2e-309 (subnormal) is refused because the reported ``scale``
+        (about ``1 / (L_s strength)``) would exceed the float range.
     solver : linear solver of the spot equation: ``"direct"`` (faer sparse LU),
         ``"multigrid"`` (geometric multigrid-preconditioned BiCGStab to a relative
         residual of 1e-10; needs grid sizes that halve down to at most 131072 cells) or
@@ -163,7 +166,8 @@ class SiloResult:
     residual : relative residual of the linear solve.
     method, iterations : the solver used (``"direct"``/``"multigrid"``) and its iterations.
     scale : factor applied to the raw solution to normalise it (the raw outflow of
-        ``u*`` is ``orifice / scale``; it is proportional to ``source_strength``).
+        ``u*`` is ``orifice / scale``; it is inversely proportional to
+        ``source_strength``).
     timings : seconds per stage (core), plus ``"total"`` (wall time seen from Python).
     """
 

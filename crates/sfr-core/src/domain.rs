@@ -25,7 +25,12 @@
 //!
 //! Velocities are normalised so that the mean speed of `u*` out through the source
 //! boundaries is 1 (for a silo or hopper: the mean exit speed at the orifice), which is
-//! the free amplitude of the homogeneous spot equation (rate independence). Wall-driven
+//! the free amplitude of the homogeneous spot equation (rate independence; the spot
+//! equation is solved with the source values divided by the largest, so any finite
+//! strength gives the same normalised fields). A flow needs a sink the spots reach, and
+//! its spot balance is checked after the solve ([`crate::spot`]'s rules: otherwise
+//! [`SfrError::Singular`]). Transients ([`run_transient`]) are solved normalised too and
+//! reported raw; a raw value beyond the float range is refused naming the step. Wall-driven
 //! flows without sources (Couette, plate dragging) use [`crate::annular`]-type grids
 //! where the frame rule of spec §4 applies.
 //!

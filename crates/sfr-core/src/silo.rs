@@ -20,7 +20,10 @@
 //! Normalisation (rate independence): the equation is homogeneous, so `rho` and `u*`
 //! are scaled so that the mean downward speed of `u*` across the orifice is 1, i.e. the
 //! outflow rate (per unit thickness) equals `w_o`. Velocities are then in units of the
-//! mean orifice exit speed, and the spot density in units that make this so.
+//! mean orifice exit speed, and the spot density in units that make this so. The solve
+//! divides the source strength out ([`crate::spot::solve_spot_normalised`]), so this holds
+//! for any finite strength; only the reported `scale` (`~1/(L_s strength)`) can leave the
+//! float range (strength below ~2e-309), and is then refused.
 
 use crate::convolution::{convolve_masked_window, DiscreteKernel, Kernel, Window};
 use crate::drift::{drift_field, DriftField};
