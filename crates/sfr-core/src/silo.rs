@@ -20,14 +20,17 @@
 //! Normalisation (rate independence): the equation is homogeneous, so `rho` and `u*`
 //! are scaled so that the mean downward speed of `u*` across the orifice is 1, i.e. the
 //! outflow rate (per unit thickness) equals `w_o`. Velocities are then in units of the
-//! mean orifice exit speed, and the spot density in units that make this so.
+//! mean orifice exit speed, and the spot density in units that make this so. The solve
+//! divides the source strength out ([`crate::spot::solve_spot_normalised`]), so this holds
+//! for any finite strength; only the reported `scale` (`~1/(L_s strength)`) can leave the
+//! float range (strength below ~2e-309), and is then refused.
 
 use crate::convolution::{convolve_masked_window, DiscreteKernel, Kernel, Window};
 use crate::domain::{Boundary, BoundaryKind, Domain, WallMotion};
 use crate::drift::{drift_field, DriftField};
 use crate::error::{finite, positive, Result, SfrError};
 use crate::grid::Grid;
-use crate::spot::{solve_spot, Boundaries, FaceBc, FluxScheme, SolverChoice, SparseSystem, SpotProblem};
+use crate::spot::{solve_spot_normalised, Boundaries, FaceBc, FluxScheme, SolverChoice, SparseSystem, SpotProblem};
 use crate::stress::{active_silo, MohrCoulomb, StressField};
 use crate::velocity::FaceVelocity;
 use rayon::prelude::*;
@@ -323,21 +326,26 @@ pub fn solve_silo(p: &SiloParams) -> Result<SiloSolution> {
         scheme: p.scheme,
         mask: None,
     };
-    let solved = solve_spot(&prob, p.solver)?;
+    // solved with the source values divided by `strength` (rate independence: the
+    // normalised fields do not depend on it, see crate::spot)
+    let (solved, strength) = solve_spot_normalised(&prob, p.solver)?;
     t.assembly = solved.assembly_seconds;
     t.factor = solved.setup_seconds;
     t.solve = solved.solve_seconds;
     let t3 = Instant::now();
-    let fl = prob.fluxes(&solved.rho)?;
+    // the fluxes of the problem as solved (source values divided by `strength`)
+    let scaled = prob.scaled_boundaries(strength);
+    let fl = SpotProblem { bcs: &scaled, ..prob }.fluxes(&solved.rho)?;
     let mut faces = FaceVelocity::from_fluxes(&fl, p.spot_size);
     let raw_outflow: f64 = -faces.uy[..g.nx].iter().sum::<f64>() * g.h;
     if !(raw_outflow > 0.0) || !raw_outflow.is_finite() {
         return Err(SfrError::Solver(format!("no outflow through the orifice (raw outflow {raw_outflow:e})")));
     }
-    let scale = p.orifice / raw_outflow;
-    faces.scale(scale);
+    let scale_normalised = p.orifice / raw_outflow;
+    let scale = reported_scale(scale_normalised, strength, "source_strength")?;
+    faces.scale(scale_normalised);
     let mut rho = solved.rho;
-    rho.iter_mut().for_each(|r| *r *= scale);
+    rho.iter_mut().for_each(|r| *r *= scale_normalised);
     let u_star = faces.cell_centred(&g);
     t.velocity = t3.elapsed().as_secs_f64();
     let t4 = Instant::now();
@@ -357,6 +365,29 @@ pub fn solve_silo(p: &SiloParams) -> Result<SiloSolution> {
         scale,
         timings: t,
     })
+}
+
+/// The factor from the raw solution (source strength `strength`) to the normalised
+/// one, `scale_normalised / strength`, given the factor from the solution with the
+/// source values divided by `strength`. Refused where it leaves the float range (a
+/// strength below about `1e-308`, subnormal): the normalised fields are fine, but the
+/// reported raw scale is not representable.
+pub(crate) fn reported_scale(scale_normalised: f64, strength: f64, name: &'static str) -> Result<f64> {
+    let scale = scale_normalised / strength;
+    if scale.is_finite() && scale > 0.0 {
+        return Ok(scale);
+    }
+    Err(SfrError::invalid(
+        name,
+        crate::error::fmt_f64(strength),
+        format!(
+            "a strength in [{:e}, {:e}] for this problem: the factor from the raw solution to the normalised one \
+             ({scale_normalised:e} / strength) must be a finite positive float (the normalised fields themselves \
+             do not depend on the strength)",
+            scale_normalised / f64::MAX,
+            f64::MAX
+        ),
+    ))
 }
 
 /// Convolution of the cell-centred `u*` with the silo's wall/void rule
@@ -401,6 +432,36 @@ mod tests {
                 assert!((s.rho[a] - s.rho[b]).abs() < 1e-10 * s.rho[a].abs().max(1e-30) + 1e-14);
                 assert!((s.u.1[a] - s.u.1[b]).abs() < 1e-10);
                 assert!((s.u.0[a] + s.u.0[b]).abs() < 1e-10);
+            }
+        }
+    }
+
+    /// Issue 15 item 6: the normalised fields do not depend on the source strength,
+    /// from 1e-300 to 1e300 (they were NaN at 1e200); below ~1.9e-309 (subnormal) the
+    /// reported scale 1/strength overflows and the strength is refused with its range.
+    #[test]
+    fn normalised_fields_are_independent_of_the_strength() {
+        let kinds: [fn(f64) -> BoundaryKind; 2] = [BoundaryKind::SourceFlux, BoundaryKind::SourceDensity];
+        for kind in kinds {
+            let base = SiloParams { width: 20.0, height: 20.0, source: kind(1.0), ..Default::default() };
+            let r = solve_silo(&base).unwrap();
+            for q in [1e-300, 1e-200, 7.25, 1e200, 1e300, f64::MAX] {
+                let s = solve_silo(&SiloParams { source: kind(q), ..base }).unwrap();
+                let m = r.u.1.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                let worst =
+                    s.u.1
+                        .iter()
+                        .zip(&r.u.1)
+                        .chain(s.rho.iter().zip(&r.rho))
+                        .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+                assert!(worst <= 1e-13 * m, "{:?} {q:e}: {worst:e}", kind(q));
+                assert!(((s.scale * q) / r.scale - 1.0).abs() < 1e-12, "{q:e}");
+            }
+            match solve_silo(&SiloParams { source: kind(1e-310), ..base }) {
+                Err(SfrError::InvalidParameter { name: "source_strength", allowed, .. }) => {
+                    assert!(allowed.contains("e-309"), "{allowed}")
+                }
+                other => panic!("{other:?}"),
             }
         }
     }
