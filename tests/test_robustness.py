@@ -419,18 +419,20 @@ def test_sweep(preset: Any, grid: Any) -> None:
 def test_memory_guard_refuses_before_allocating(monkeypatch: pytest.MonkeyPatch) -> None:
     free = _memory.available_bytes()
     assert free is not None and free > 0
-    # 2000 x 2000 cells on multigrid: ~200 B per cell = 0.8 GB; pretend 0.1 GB are free
+    # 2000 x 2000 cells on multigrid: the core's estimate (sfr_core::memory::flow_bytes,
+    # ~170 B per cell) is 0.676 GB; pretend 0.1 GB are free
     monkeypatch.setattr(_memory, "available_bytes", lambda: 100_000_000)
     silo = sfr.Silo(width=1000, height=1000, cell=0.5, solver="multigrid")
     real = sfr.silo._core.silo_solve
     monkeypatch.setattr(sfr.silo._core, "silo_solve", lambda *a, **k: pytest.fail("the guard let the grid through"))
-    with pytest.raises(ValueError, match=r"invalid cell = 0.5: the silo grid of 2000 x 2000 = 4000000 cells "
-                       r"\(multigrid solver\) would need about 0\.8 GB, more than the 0\.1 GB"):
+    with pytest.raises(sfr.MemoryLimitError, match=r"invalid cell = 0.5: the silo grid of 2000 x 2000 = 4000000 cells "
+                       r"\(multigrid solver\) would need about 0\.676 GB, more than the 0\.1 GB") as e:
         silo.solve()
+    assert isinstance(e.value, ValueError) and isinstance(e.value, MemoryError)
     # the direct solver's estimate includes the LU fill: 7.75 n log2 n 16 B
     est, method = _memory.silo_estimate(2000, 2000, "direct")
     assert method == "direct"
-    assert est == pytest.approx(200 * 4e6 + 7.75 * 4e6 * math.log2(4e6) * 16)
+    assert est > 7.75 * 4e6 * math.log2(4e6) * 16
     # auto picks the solver as the core does: multigrid where the grid halves down
     assert _memory.silo_estimate(2000, 2000, "auto")[1] == "multigrid"
     assert _memory.silo_estimate(2001, 2000, "auto")[1] == "direct"
@@ -441,17 +443,18 @@ def test_memory_guard_refuses_before_allocating(monkeypatch: pytest.MonkeyPatch)
 
 
 def test_memory_guard_real_free_memory(monkeypatch: pytest.MonkeyPatch) -> None:
-    # a grid within the core's cell limit (2^27) whose estimate exceeds the memory of this
-    # machine class (24 GiB): 8192 x 16384 = 2^27 cells on multigrid, 26.8 GB
+    # a grid within the core's cell limit (2^27) whose estimate may exceed the memory of
+    # this machine: 8192 x 16384 = 2^27 cells on multigrid, 21.7 GB
+    monkeypatch.delenv(_memory.ENV, raising=False)
     free = _memory.available_bytes()
     assert free is not None
     silo = sfr.Silo(width=4096, height=8192, cell=0.5, solver="multigrid")
     est, method = _memory.silo_estimate(8192, 16384, "multigrid")
-    assert method == "multigrid" and est == pytest.approx(200 * 2**27)
+    assert method == "multigrid" and est == pytest.approx(sfr._core.memory_flow(8192, 16384, "multigrid")[0])
     if est <= free:
         pytest.skip(f"this machine has {free / 1e9:.0f} GB free")
 
-    def never(*a: Any, **k: Any) -> Any:  # never allocate 27 GB, even if the guard failed
+    def never(*a: Any, **k: Any) -> Any:  # never allocate 22 GB, even if the guard failed
         raise AssertionError("the memory guard let the grid through")
 
     monkeypatch.setattr(sfr.silo._core, "silo_solve", never)
@@ -459,19 +462,18 @@ def test_memory_guard_real_free_memory(monkeypatch: pytest.MonkeyPatch) -> None:
         silo.solve()
 
 
-def test_meminfo_fallback(monkeypatch: pytest.MonkeyPatch) -> None:
-    import builtins
-
-    real_open = builtins.open
-
-    def no_proc(path: Any, *a: Any, **k: Any) -> Any:
-        if str(path) == "/proc/meminfo":
-            raise OSError("no /proc")
-        return real_open(path, *a, **k)
-
-    monkeypatch.setattr(builtins, "open", no_proc)
+def test_memory_limit_variable(monkeypatch: pytest.MonkeyPatch) -> None:
+    # SFR_MEMORY_LIMIT overrides psutil's figure; 0/off switches the guard off
+    monkeypatch.setenv(_memory.ENV, "1e6")
+    assert _memory.available_bytes() == 1_000_000
+    monkeypatch.setenv(_memory.ENV, "off")
+    assert _memory.available_bytes() is None
+    monkeypatch.setenv(_memory.ENV, "lots")
+    with pytest.raises(ValueError, match="SFR_MEMORY_LIMIT"):
+        _memory.available_bytes()
+    monkeypatch.delenv(_memory.ENV)
     free = _memory.available_bytes()
-    assert free is None or free > 0
+    assert free is not None and free > 0
 
 
 # ------------------------------------------------------ sfr.stress (characteristics)

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from . import _core
 from ._core import SingularSystemError, SolverError
+from ._memory import MemoryLimitError
 from .fields import convolve, drift
 from .kinematic import fit_kinematic_b, kinematic_velocity, profile_variance
 from .silo import Silo, SiloResult
@@ -46,6 +47,7 @@ __all__ = [
     "heap_decay_length",
     "SingularSystemError",
     "SolverError",
+    "MemoryLimitError",
     "kinematic_velocity",
     "fit_kinematic_b",
     "profile_variance",

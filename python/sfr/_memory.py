@@ -1,80 +1,129 @@
-"""Memory guard: refuse up front a grid whose estimated memory exceeds what is free.
+"""The memory guard: every entry point whose memory grows with its inputs estimates its
+peak memory *from the core's own plan* (``sfr._core.memory_*``: the solver the core
+would pick, its multigrid levels or LU fill, the rows a march keeps, the snapshots and
+frames a run records; ``sfr_core::memory``) and refuses up front, before allocating,
+when the estimate exceeds the memory available, with :class:`MemoryLimitError` (a
+``ValueError`` and a ``MemoryError``) giving the estimate, the memory available and what
+to change.
 
-Estimates (bytes), for a silo grid of ``n = nx ny`` cells:
+Memory available: ``psutil.virtual_memory().available`` (Linux, macOS, Windows), or the
+environment variable ``SFR_MEMORY_LIMIT`` (bytes; ``0`` or ``off`` disables the guard),
+which takes precedence — for tests, batch jobs with a memory cap, containers whose
+limit the OS figure does not show.
 
-- multigrid (and everything around the solve: stresses, drift, fields, FFT
-  convolution): about ``200 n`` (the fine level's matrix in CSR f64 plus the f32
-  hierarchy, vectors of BiCGStab, the output fields);
-- direct sparse LU: ``7.75 n log2(n) * 16`` (fill of nested-dissection LU on a 5-point
-  stencil, measured; ``sfr_core::spot::direct_memory_estimate``) plus the ``200 n`` above.
-
-Free memory: ``MemAvailable`` of ``/proc/meminfo`` (Linux), else
-``os.sysconf("SC_AVPHYS_PAGES") * SC_PAGE_SIZE``; if neither is readable the guard
-does not refuse. Grids beyond the core's own limits (``2^27`` cells, ``2^22`` for the
-direct solver) are left to the core, which refuses them with its message and estimate.
+The check is made once per call, at the outermost entry point: a preset
+(``RoughSilo.solve``) checks its whole pipeline and the calls it makes under that check
+(``Domain``, ``Domain.flow``) do not check again (:func:`covered`).
 """
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import math
 import os
+from collections.abc import Iterator
 
-__all__ = ["available_bytes", "silo_estimate", "check"]
+from . import _core
 
-BYTES_PER_CELL = 200.0
-COARSEST_MAX = 4096  # sfr_core::multigrid::COARSEST_MAX
-COARSEST_LIMIT = 1 << 17  # sfr_core::multigrid::COARSEST_LIMIT
-MAX_CELLS = 1 << 27  # sfr_core::grid::MAX_CELLS
-DIRECT_MAX_CELLS = 1 << 22  # sfr_core::spot::DIRECT_MAX_CELLS
+__all__ = ["MemoryLimitError", "available_bytes", "check", "covered", "silo_estimate", "check_silo"]
+
+ENV = "SFR_MEMORY_LIMIT"
+
+_covered: contextvars.ContextVar[bool] = contextvars.ContextVar("sfr_memory_covered", default=False)
+
+
+class MemoryLimitError(ValueError, MemoryError):
+    """A request whose estimated peak memory exceeds the memory available, refused before
+    allocating. ``estimate`` and ``available`` are in bytes."""
+
+    def __init__(self, message: str, estimate: float = math.nan, available: float = math.nan) -> None:
+        super().__init__(message)
+        self.estimate = estimate
+        self.available = available
 
 
 def available_bytes() -> int | None:
-    """Free memory in bytes (``None`` if unknown)."""
+    """Memory available in bytes: ``SFR_MEMORY_LIMIT`` if set (``None`` when it is ``0``
+    or ``off``: no guard), else ``psutil.virtual_memory().available``."""
+    env = os.environ.get(ENV, "").strip()
+    if env:
+        if env.lower() in ("0", "off", "none"):
+            return None
+        try:
+            v = float(env)
+        except ValueError:
+            raise ValueError(f"invalid {ENV} = {env!r}: allowed a number of bytes, or 0/off") from None
+        if not (math.isfinite(v) and v > 0):
+            raise ValueError(f"invalid {ENV} = {env!r}: allowed a number of bytes > 0, or 0/off")
+        return int(v)
     try:
-        with open("/proc/meminfo") as f:
-            for line in f:
-                if line.startswith("MemAvailable:"):
-                    return int(line.split()[1]) * 1024
-    except (OSError, ValueError, IndexError):
-        pass
-    try:
-        return int(os.sysconf("SC_AVPHYS_PAGES")) * int(os.sysconf("SC_PAGE_SIZE"))
-    except (AttributeError, ValueError, OSError):
+        import psutil
+    except ImportError:  # psutil is a dependency; a broken install must not block every solve
         return None
+    return int(psutil.virtual_memory().available)
 
 
-def multigrid_applies(nx: int, ny: int) -> bool:
-    """Mirror of ``sfr_core::multigrid::plan_levels(nx, ny, COARSEST_MAX).is_some()``."""
-    a, b, levels = nx, ny, 1
-    while a * b > COARSEST_MAX and a % 2 == 0 and b % 2 == 0 and a >= 4 and b >= 4:
-        a //= 2
-        b //= 2
-        levels += 1
-    return levels > 1 and a * b <= COARSEST_LIMIT
+def _gb(b: float) -> str:
+    return f"{b / 1e9:.3g}"
 
 
-def direct_estimate(n: int) -> float:
-    nf = float(max(n, 2))
-    return 7.75 * nf * math.log2(nf) * 16.0
+def check(estimate: float, what: str, advice: str = "use a coarser cell or a smaller domain") -> None:
+    """:class:`MemoryLimitError` if ``estimate`` (bytes) exceeds the memory available;
+    ``what`` names the request, ``advice`` says what to change. Skipped under
+    :func:`covered` (an outer entry point has checked the whole call)."""
+    if _covered.get():
+        return
+    free = available_bytes()
+    if free is not None and estimate > free:
+        raise MemoryLimitError(
+            f"{what} would need about {_gb(estimate)} GB, more than the {_gb(free)} GB of memory available: {advice} "
+            f"(the limit is {ENV} if set, else the memory the system reports available)",
+            estimate=float(estimate), available=float(free),
+        )
+
+
+@contextlib.contextmanager
+def covered() -> Iterator[None]:
+    """Within this context the guard does not check again: the caller has checked the
+    whole call's estimate."""
+    tok = _covered.set(True)
+    try:
+        yield
+    finally:
+        _covered.reset(tok)
+
+
+def limits() -> tuple[int, int, int, int]:
+    """The core's hard limits ``(max_cells, direct_max_cells, march_max_cells, max_nodes)``."""
+    return _core.memory_limits()
 
 
 def silo_estimate(nx: int, ny: int, solver: str) -> tuple[float, str]:
     """``(bytes, method)`` for a silo grid ``nx x ny`` with ``solver`` in
-    ``auto``/``direct``/``multigrid``."""
+    ``auto``/``direct``/``multigrid`` (``sfr_core::memory::flow_bytes``)."""
+    return _core.memory_flow(int(nx), int(ny), solver)
+
+
+def flow_check(nx: int, ny: int, solver: str, what: str, extra: float = 0.0) -> None:
+    """The guard of a steady flow on ``nx x ny`` cells (plus ``extra`` bytes of the
+    caller's own: labels, stress). Grids beyond the core's limits get, up front, the
+    ``ValueError`` the core would raise (with the same wording) only after building."""
+    if _covered.get():
+        return
+    max_cells, direct_max, _, _ = limits()
     n = nx * ny
-    direct = solver == "direct" or (solver == "auto" and not multigrid_applies(nx, ny))
-    est = BYTES_PER_CELL * n + (direct_estimate(n) if direct else 0.0)
-    return est, "direct" if direct else "multigrid"
-
-
-def check(estimate: float, what: str, available: int | None = None) -> None:
-    """``ValueError`` giving the estimate if it exceeds the free memory."""
-    free = available_bytes() if available is None else available
-    if free is not None and estimate > free:
-        raise ValueError(
-            f"{what} would need about {estimate / 1e9:.3g} GB, more than the {free / 1e9:.3g} GB of memory "
-            "available: use a coarser cell or a smaller domain"
-        )
+    if n > max_cells:
+        raise ValueError(f"invalid cells = {n}: allowed at most {max_cells} cells ({what} of {nx} x {ny}); "
+                         "use a coarser cell or a smaller domain")
+    try:
+        est, method = silo_estimate(nx, ny, solver)
+    except (ValueError, OverflowError):
+        return  # an invalid solver name: the core rejects it with its own message
+    if method == "direct" and n > direct_max:
+        raise ValueError(f"invalid cells = {n}: allowed at most {direct_max} unknowns for the direct solver (this grid "
+                         f"would need about {est / 1e9:.1f} GB); use a coarser cell")
+    check(est + extra, f"{what} of {nx} x {ny} = {n} cells ({method} solver)")
 
 
 def check_silo(silo: object) -> None:
@@ -83,7 +132,4 @@ def check_silo(silo: object) -> None:
     if not (math.isfinite(w) and math.isfinite(h) and 1 <= w < 2**40 and 1 <= h < 2**40 and c > 0):
         return  # invalid sizes: the core rejects them with its own message
     nx, ny = round(w), round(h)
-    est, method = silo_estimate(nx, ny, silo.solver)  # type: ignore[attr-defined]
-    if nx * ny > MAX_CELLS or (method == "direct" and nx * ny > DIRECT_MAX_CELLS):
-        return  # beyond the core's grid limits: it refuses them with its own message (and estimate)
-    check(est, f"invalid cell = {c}: the silo grid of {nx} x {ny} = {nx * ny} cells ({method} solver)")
+    flow_check(nx, ny, silo.solver, f"invalid cell = {c}: the silo grid")  # type: ignore[attr-defined]

@@ -40,7 +40,7 @@ from typing import Any, Callable, Literal, Union
 import numpy as np
 from numpy.typing import NDArray
 
-from . import _core
+from . import _core, _memory
 from ._raw import RawFields
 from ._progress import _close, _progress_callback
 from ._validate import choice, finite, friction, positive, real_array
@@ -155,6 +155,7 @@ class Domain:
                 raise ValueError(f"invalid {name} = {n!r}: allowed an integer >= 2")
         self.nx, self.ny = int(nx), int(ny)
         self.cell = positive("cell", cell)
+        _check_labels(self.nx, self.ny, self.cell)
         self.origin = (finite("origin", origin[0]), finite("origin", origin[1]))
         self._names: list[str] = []
         self._kinds: list[BoundaryKind] = []
@@ -273,6 +274,7 @@ class Domain:
         if kernel is not None:
             choice("kernel", kernel, ("disk", "gaussian"))
         shocks = self._shocks(shocks, stress)
+        _memory.flow_check(self.nx, self.ny, solver, f"the flow on the domain (cell = {self.cell})")
         raw = _core.flow_solve(
             **self._args(), p=p, psi=psi, phi=phi, spot_size=spot_size,
             body=(finite("body", body[0]), finite("body", body[1])),
@@ -333,6 +335,13 @@ class Domain:
                 raise ValueError(f"invalid {name} = {v!r}: allowed an integer in [1, 1000000]")
         p, psi = _stress_arrays(stress, (self.ny, self.nx), self.material)
         shocks = self._shocks(shocks, stress)
+        try:
+            est, method = _core.memory_transient(self.nx, self.ny, int(steps), int(every), solver, time_scheme)
+        except ValueError:
+            est, method = 0.0, solver  # an invalid solver name: the core rejects it with its own message
+        _memory.check(est, f"the transient of {int(steps)} steps keeping {int(steps) // int(every) + 1} snapshots of "
+                      f"{self.nx} x {self.ny} cells ({method})",
+                      "keep fewer snapshots (a larger every), take fewer steps, or use a coarser cell")
         cb = _progress_callback(progress, "transient", "step")
         try:
             raw = _core.flow_transient(
@@ -452,6 +461,14 @@ class TransientFlow(RawFields):
         tot = np.concatenate([[0.0], self.raw["totals"]])
         d = np.diff(tot) - (self.raw["injected"] - self.raw["exited"])
         return float(np.max(np.abs(d) / np.maximum(self.raw["injected"], 1e-300)))
+
+
+def _check_labels(nx: int, ny: int, cell: float) -> None:
+    """The guard of a new domain's label arrays: the core's cell limit, then memory."""
+    max_cells = _memory.limits()[0]
+    if nx * ny > max_cells:
+        raise ValueError(f"invalid cells = {nx * ny} ({nx} x {ny}): allowed at most {max_cells} cells")
+    _memory.check(_core.memory_labels(nx, ny), f"the domain of {nx} x {ny} = {nx * ny} cells (cell = {cell})")
 
 
 def silo_domain(width: float, height: float, orifice: float, cell: float, source: Source | None = None) -> Domain:

@@ -24,6 +24,7 @@ from typing import Any, Literal
 
 import numpy as np
 
+from . import _core, _memory
 from . import stress as _stress
 from ._validate import choice, finite, friction, positive
 from .domain import Domain, Flow, silo_domain, wedge_domain
@@ -76,11 +77,44 @@ class _Preset:
     def stress_field(self, dom: Domain | None = None) -> Any:
         raise NotImplementedError
 
+    def shape(self) -> tuple[int, int]:
+        """Grid shape ``(ny, nx)`` of :meth:`domain` (computed without building it)."""
+        raise NotImplementedError
+
+    def memory_estimate(self, solver: str = "auto") -> tuple[float, str]:
+        """``(bytes, method)``: the estimated peak memory of :meth:`solve` (labels, stress
+        field, flow), from the core's plan (``sfr_core::memory``)."""
+        ny, nx = self.shape()
+        n = nx * ny
+        flow, method = _core.memory_flow(nx, ny, solver)
+        if getattr(self, "stress", "moc") == "march":
+            stress = _core.memory_march(nx, 2 * ny + 2, n)
+        else:
+            nodes = int(getattr(self, "nodes", 80))
+            stress = _core.memory_mesh(nodes * nodes) + _core.memory_march(0, 0, n)
+        return flow + stress + _core.memory_labels(nx, ny), method
+
+    def _guard(self, solver: str) -> None:
+        """Refuses (before building anything) a preset whose estimate exceeds the memory
+        available; grids beyond the core's cell limit get the core's ``ValueError``."""
+        ny, nx = self.shape()
+        try:
+            est, method = self.memory_estimate(solver)
+            flow, _ = _core.memory_flow(nx, ny, solver)
+        except ValueError:
+            return  # an invalid solver name: Domain.flow rejects it with its message
+        _memory.flow_check(nx, ny, solver, f"invalid cell = {self.cell}: {type(self).__name__} (stress "  # type: ignore[attr-defined]
+                           f"{getattr(self, 'stress', 'moc')!r}) on the grid", extra=est - flow)
+
     def solve(self, **kw: Any) -> Flow:
         """Stress → drift → spot equation → ``u*`` → convolution; keyword arguments go to
-        :meth:`Domain.flow` (``solver``, ``gradient``, ``scheme``)."""
-        dom = self.domain()
-        f = dom.flow(self.stress_field(dom), phi=self.phi, spot_size=self.spot_size, kernel=self.kernel, **kw)
+        :meth:`Domain.flow` (``solver``, ``gradient``, ``scheme``). A request whose memory
+        estimate (:meth:`memory_estimate`) exceeds the memory available is refused first
+        (:class:`sfr.MemoryLimitError`, before anything is built)."""
+        self._guard(kw.get("solver", "auto"))
+        with _memory.covered():
+            dom = self.domain()
+            f = dom.flow(self.stress_field(dom), phi=self.phi, spot_size=self.spot_size, kernel=self.kernel, **kw)
         f.params = self
         f.options = {k: v for k, v in kw.items() if isinstance(v, (str, int, float))}
         return f
@@ -111,6 +145,10 @@ class RoughSilo(_Preset):
         for n in ("width", "height"):
             if getattr(self, n) < 2 * self.cell:
                 raise ValueError(f"invalid {n} = {getattr(self, n)}: allowed at least 2 cells = {2 * self.cell} (d)")
+
+    def shape(self) -> tuple[int, int]:
+        """Grid shape ``(ny, nx)``."""
+        return (round(self.height / self.cell), round(self.width / self.cell))
 
     def domain(self) -> Domain:
         """The labelled domain: walls ``left``, ``right``, ``floor``; ``orifice``;
@@ -156,6 +194,11 @@ class Hopper(_Preset):
     def apex(self) -> float:
         """Height of the virtual apex (d, below the orifice)."""
         return -self.orifice / (2 * math.tan(math.radians(self.theta_w)))
+
+    def shape(self) -> tuple[int, int]:
+        """Grid shape ``(ny, nx)`` (as :func:`sfr.domain.wedge_domain` builds it)."""
+        top = self.orifice / 2 + self.height * math.tan(math.radians(self.theta_w))
+        return (round(self.height / self.cell), 2 * math.ceil(top / self.cell - 1e-9))
 
     def domain(self) -> Domain:
         """The labelled staircase domain: walls ``left``, ``right``; ``orifice``;

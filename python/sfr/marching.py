@@ -25,7 +25,7 @@ from typing import Any, ClassVar, Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from . import _core
+from . import _core, _memory
 from ._raw import RawFields
 from ._validate import choice, finite, friction, positive, real_array
 
@@ -82,17 +82,22 @@ def march_bin(
     nx: int = 80,
     limiter: Limiter = "minmod",
     grid: Any = None,
+    depths: Any = None,
+    all_rows: bool = False,
 ) -> MarchedStress:
     """Vertical bin ``-width/2 <= x <= width/2`` filled to ``y = height`` (d), walls of
     friction ``phi_w`` (degrees, ``0 <= phi_w <= phi``; ``phi_w = phi`` allowed), principal
     surcharge ``surcharge`` (``f_g d``), ``nx`` cells across; interpolated onto ``grid`` (a
-    :class:`sfr.Domain`, same frame) when given."""
+    :class:`sfr.Domain`, same frame) when given. Rows kept (see :func:`_keep`): with a
+    ``grid`` only those its interpolation needs, with ``depths`` those bracketing them,
+    else (or with ``all_rows``) every marched row; the estimated memory is checked first."""
     friction(phi)
     choice("limiter", limiter, ("minmod", "mc"))
-    raw = _core.march_bin(float(phi), finite("phi_w", phi_w), positive("width", width), positive("height", height),
-                          surcharge=finite("surcharge", surcharge), nx=_cells(nx), limiter=limiter,
-                          grid=_grid(grid, (0.0, 0.0)))
-    return MarchedStress(raw)
+    args = (float(phi), finite("phi_w", phi_w), positive("width", width), positive("height", height))
+    kw = dict(surcharge=finite("surcharge", surcharge), nx=_cells(nx), limiter=limiter, grid=_grid(grid, (0.0, 0.0)),
+              **_keep(depths, all_rows))
+    _guard(_core.march_bin, args, kw, "march_bin")
+    return MarchedStress(_core.march_bin(*args, **kw))
 
 
 def march_hopper(
@@ -106,17 +111,22 @@ def march_hopper(
     limiter: Limiter = "minmod",
     grid: Any = None,
     shift: tuple[float, float] = (0.0, 0.0),
+    depths: Any = None,
+    all_rows: bool = False,
 ) -> MarchedStress:
     """Wedge hopper with its apex at the origin, walls at ``theta_w`` degrees from the
     vertical, free surface at ``y = height``, marched down to ``y = bottom`` (d above the
     apex). ``grid`` (a :class:`sfr.Domain`) is in a frame whose origin is at ``shift`` in
-    the apex frame (``Hopper`` passes the apex height)."""
+    the apex frame (``Hopper`` passes the apex height). Rows kept and memory guard as in
+    :func:`march_bin`."""
     friction(phi)
     choice("limiter", limiter, ("minmod", "mc"))
-    raw = _core.march_hopper(float(phi), finite("phi_w", phi_w), finite("theta_w", theta_w), positive("height", height),
-                             finite("bottom", bottom), surcharge=finite("surcharge", surcharge), nx=_cells(nx),
-                             limiter=limiter, grid=_grid(grid, (-shift[0], -shift[1])))
-    return MarchedStress(raw)
+    args = (float(phi), finite("phi_w", phi_w), finite("theta_w", theta_w), positive("height", height),
+            finite("bottom", bottom))
+    kw = dict(surcharge=finite("surcharge", surcharge), nx=_cells(nx), limiter=limiter,
+              grid=_grid(grid, (-shift[0], -shift[1])), **_keep(depths, all_rows))
+    _guard(_core.march_hopper, args, kw, "march_hopper")
+    return MarchedStress(_core.march_hopper(*args, **kw))
 
 
 def march_strip(
@@ -129,19 +139,45 @@ def march_strip(
     periodic: bool = False,
     limiter: Limiter = "minmod",
     grid: Any = None,
+    depths: Any = None,
+    all_rows: bool = False,
 ) -> MarchedStress:
     """A strip ``-width/2 <= x <= width/2`` with its top at ``y = depth`` (d), marched down
     from Cauchy data ``(p_top, psi_top)`` per cell (``f_g d``, rad; ``nx = len(p_top)``) with
     open (zero-gradient) or periodic ends, gravity ``gravity`` (``f_g``, >= 0): the test bed
-    for stress discontinuities (piecewise-constant data from :func:`jump_partner`)."""
+    for stress discontinuities (piecewise-constant data from :func:`jump_partner`). Rows
+    kept and memory guard as in :func:`march_bin`."""
     friction(phi)
     choice("limiter", limiter, ("minmod", "mc"))
     pt = real_array("p_top", p_top).ravel()
     st = real_array("psi_top", psi_top).ravel()
-    raw = _core.march_strip(float(phi), positive("width", width), positive("depth", depth), pt, st,
-                            gravity=finite("gravity", gravity), periodic=bool(periodic), limiter=limiter,
-                            grid=_grid(grid, (0.0, 0.0)))
-    return MarchedStress(raw)
+    args = (float(phi), positive("width", width), positive("depth", depth), pt, st)
+    kw = dict(gravity=finite("gravity", gravity), periodic=bool(periodic), limiter=limiter, grid=_grid(grid, (0.0, 0.0)),
+              **_keep(depths, all_rows))
+    _guard(_core.march_strip, args, kw, "march_strip")
+    return MarchedStress(_core.march_strip(*args, **kw))
+
+
+def _keep(depths: Any, all_rows: bool) -> dict[str, Any]:
+    """The rows a march keeps: ``depths`` (d below the free surface; the two rows
+    bracketing each, with the first and last rows), or every row (``all_rows``, or
+    neither ``depths`` nor a grid); with a grid and neither, the rows its interpolation
+    needs (at most ``2 ny + 2``: the grid fields are identical to those from every row)."""
+    d = None if depths is None else [float(v) for v in real_array("depths", depths).ravel()]
+    return {"depths": d, "all_rows": bool(all_rows)}
+
+
+def _guard(march: Any, args: tuple[Any, ...], kw: dict[str, Any], what: str) -> None:
+    """Refuses a march whose planned rows (the core's plan: the depth over its first
+    step) would not fit in the memory available."""
+    if _memory._covered.get():
+        return  # a preset has checked the whole pipeline
+    rows, nx = march(*args, **kw, plan=True)
+    g = kw.get("grid")
+    cells = 0 if g is None else g[0] * g[1]
+    _memory.check(_core.memory_march(nx, rows, cells), f"{what} keeping {rows} rows of {nx} cells",
+                  "interpolate onto a grid (grid=) or sample depths (depths=) instead of keeping every row, "
+                  "or use fewer cells (nx)")
 
 
 def jump_partner(phi: float, p_a: float, psi_a: float, c: float) -> tuple[float, float]:

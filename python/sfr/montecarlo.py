@@ -33,7 +33,7 @@ from typing import Any, Callable
 import numpy as np
 from numpy.typing import NDArray
 
-from . import _core
+from . import _core, _memory
 from .silo import Silo, SiloResult, _real
 
 
@@ -73,6 +73,11 @@ def _int(name: str, value: Any, lo: int, hi: int | None = None) -> int:
         rng = f"[{lo}, {hi}]" if hi is not None else f">= {lo}"
         raise ValueError(f"invalid {name} = {v}: allowed an integer {rng}")
     return v
+
+
+# spots alive in a filled drain, per (orifice x height / spot_volume): calibrated on
+# the 20 x 20 d silo (tests/test_memory.py measures the count)
+DRAIN_ALIVE_FACTOR = 1.0
 
 
 @dataclass(frozen=True)
@@ -123,6 +128,9 @@ class SpotSimulation:
         n = _int("n_spots", n_spots, 1)
         sd = _int("seed", seed, 0, 2**64 - 1)
         th = None if threads is None else _int("threads", threads, 1, 1024)
+        ny, nx = self.silo.cells
+        _memory.check(_core.memory_ensemble(nx, ny, th or _core.num_threads()),
+                      f"the spot ensemble on {nx} x {ny} cells", "use a coarser cell or a smaller silo")
         cb = _progress_callback(progress, "spot walks", "walk")
         try:
             raw = _core.mc_silo_ensemble(
@@ -133,6 +141,14 @@ class SpotSimulation:
         finally:
             _close(cb)
         return SpotEnsemble._from_raw(self, raw)
+
+    def drain_memory(self, steps: int, tracers: int, spot_volume: float = 0.25, record_every: int = 1) -> float:
+        """Estimated peak memory (bytes) of :meth:`drain`: the recorded frames of tracer
+        positions and of the spots alive (about ``orifice height / spot_volume`` of them
+        once the silo has filled), the spot domain (``sfr_core::memory::drain_bytes``)."""
+        ny, nx = self.silo.cells
+        alive = DRAIN_ALIVE_FACTOR * self.silo.orifice * self.silo.height / spot_volume
+        return float(_core.memory_drain(nx, ny, steps // record_every + 1, tracers, alive))
 
     def drain(
         self,
@@ -162,11 +178,16 @@ class SpotSimulation:
         t = np.ascontiguousarray(tracers, dtype=np.float64)
         if t.ndim != 2 or t.shape[1] != 2:
             raise ValueError(f"tracers must have shape (n, 2), got {t.shape}")
+        every = _int("record_every", record_every, 1)
+        _memory.check(self.drain_memory(n, len(t), v, every),
+                      f"the drain of {n} steps recording {n // every + 1} frames of {len(t)} tracers and the spots alive",
+                      "record fewer frames (a larger record_every), take fewer steps, use fewer tracers or a larger "
+                      "spot_volume")
         cb = _progress_callback(progress, "spot drain", "step")
         try:
             raw = _core.mc_silo_drain(
                 *self._geom(), n, t, kernel=self.silo.kernel, top=self.silo.top, substeps=self.substeps,
-                spot_volume=v, record_every=_int("record_every", record_every, 1), seed=_int("seed", seed, 0, 2**64 - 1),
+                spot_volume=v, record_every=every, seed=_int("seed", seed, 0, 2**64 - 1),
                 threads=None if threads is None else _int("threads", threads, 1, 1024),
                 progress=cb,
             )

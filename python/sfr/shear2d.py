@@ -22,7 +22,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from . import _core
+from . import _core, _memory
 from ._raw import RawFields
 from ._validate import choice, finite, friction, positive
 
@@ -68,6 +68,17 @@ def _kernel(k: str) -> str:
     return choice("kernel", k, ("disk", "gaussian", "none"))
 
 
+def _tensor_guard(estimate: Any, args: tuple[float, ...], what: str) -> None:
+    """The memory guard of a tensor-grid preset (invalid sizes and grids beyond the core's
+    cell limit are left to the core's own messages)."""
+    try:
+        est, ns, nt = estimate(*(float(a) for a in args))
+    except (ValueError, OverflowError, TypeError):
+        return
+    if ns * nt <= _memory.limits()[1]:
+        _memory.check(est, f"{what} on {ns} x {nt} = {ns * nt} cells (direct solver)", "use a coarser cell or cell_t")
+
+
 @dataclass(frozen=True)
 class Couette2D:
     """Annular Couette cell on a polar grid: rough inner cylinder of radius ``r_w`` (d)
@@ -107,6 +118,9 @@ class Couette2D:
         return float(self.r_outer) if self.r_outer is not None else self.r_w + 10.0
 
     def solve(self) -> Shear2DResult:
+        """Solves on the polar grid (direct LU); a grid whose memory estimate exceeds the
+        memory available is refused first (:class:`sfr.MemoryLimitError`)."""
+        _tensor_guard(_core.memory_couette2d, (self.r_w, self.outer, self.cell, self.cell_t), "Couette2D")
         raw = _core.couette2d_solve(
             self.phi, self.spot_size, self.r_w, self.outer, self.cell, self.cell_t,
             v_inner=self.v_inner, v_outer=self.v_outer, kernel=self.kernel,
@@ -158,6 +172,9 @@ class PlateDrag2D:
         choice("faces", self.faces, ("exact", "cell_mean"))
 
     def solve(self) -> Shear2DResult:
+        """Solves on the periodic grid (direct LU); a grid whose memory estimate exceeds
+        the memory available is refused first (:class:`sfr.MemoryLimitError`)."""
+        _tensor_guard(_core.memory_plate_drag2d, (self.depth, self.width, self.cell, self.cell_t), "PlateDrag2D")
         raw = _core.plate_drag2d_solve(
             self.phi, self.spot_size, self.q0, self.depth, self.width, self.cell, self.cell_t,
             v_plate=self.v_plate, v_base=self.v_base, kernel=self.kernel,

@@ -33,7 +33,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from . import _core
+from . import _core, _memory
 
 __all__ = [
     "CharacteristicMesh",
@@ -126,6 +126,8 @@ class CharacteristicMesh:
         """Linear interpolation on the mesh triangles at the cell centres of the grid
         (``nx`` by ``ny`` cells of side ``cell``, lower-left corner ``(x0, y0)``).
         ``psi`` is reduced to ``(-pi/2, pi/2]``. Where triangles overlap the last wins."""
+        if isinstance(nx, (int, np.integer)) and isinstance(ny, (int, np.integer)) and nx > 0 and ny > 0:
+            _memory.check(_core.memory_march(0, 0, int(nx) * int(ny)), f"the stress grid of {nx} x {ny} cells")
         p, psi, m = _core.moc_to_grid(
             np.ascontiguousarray(self.x),
             np.ascontiguousarray(self.y),
@@ -147,6 +149,9 @@ def _n(n: Any) -> int:
         raise TypeError(f"n must be an integer, got {type(n).__name__}")
     if not 1 <= int(n) <= 1_000_000:
         raise ValueError(f"invalid n = {n}: allowed an integer in [1, 1000000]")
+    # the mesh of n surface nodes has up to about n² nodes (capped by the core's limit)
+    _memory.check(_core.memory_mesh(int(n) ** 2), f"the characteristic mesh of n = {int(n)} surface nodes",
+                  "use fewer nodes")
     return int(n)
 
 

@@ -27,6 +27,7 @@ pub mod error;
 pub mod exact;
 pub mod grid;
 pub mod marching;
+pub mod memory;
 pub mod montecarlo;
 pub mod multigrid;
 pub mod oned;

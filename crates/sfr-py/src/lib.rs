@@ -20,6 +20,7 @@ use sfr_core::SfrError;
 mod domain;
 mod fields;
 mod marching;
+mod memory;
 mod montecarlo;
 mod oned;
 mod polar;
@@ -198,6 +199,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     oned::register(m)?;
     polar::register(m)?;
     marching::register(m)?;
+    memory::register(m)?;
     m.add_function(wrap_pyfunction!(num_threads, m)?)?;
     Ok(())
 }

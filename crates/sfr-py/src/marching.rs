@@ -6,10 +6,12 @@ use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use pyo3::IntoPyObjectExt;
 use sfr_core::grid::Grid;
 use sfr_core::marching::{
-    jump_partner, march_bin, march_cauchy, march_hopper, radial_hopper_field, shock_states, BinParams, CauchyParams,
-    HopperParams, Limiter, MarchOptions, MarchSolution,
+    jump_partner, march_bin_keeping, march_bin_plan, march_cauchy_keeping, march_cauchy_plan, march_hopper_keeping,
+    march_hopper_plan, radial_hopper_field, shock_states, BinParams, CauchyParams, HopperParams, Keep, Limiter,
+    MarchOptions, MarchSolution,
 };
 
 /// `(nx, ny, cell, x0, y0)` of a grid to interpolate onto.
@@ -24,14 +26,21 @@ fn options(nx: usize, cfl: f64, limiter: &str) -> PyResult<MarchOptions> {
     Ok(MarchOptions { nx, cfl, limiter })
 }
 
-fn result<'py>(py: Python<'py>, s: &MarchSolution, grid: Option<&Grid>) -> PyResult<Bound<'py, PyDict>> {
+fn result<'py>(py: Python<'py>, mut s: MarchSolution, grid: Option<&Grid>) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
+    if let Some(g) = grid {
+        let (st, mask, jump) = s.to_grid(g).map_err(to_py)?;
+        d.set_item("grid_p", arr2(py, g.ny, g.nx, st.p)?)?;
+        d.set_item("grid_psi", arr2(py, g.ny, g.nx, st.psi)?)?;
+        d.set_item("grid_mask", arr2(py, g.ny, g.nx, mask.iter().map(|m| if *m { 1.0 } else { 0.0 }).collect())?)?;
+        d.set_item("grid_jump", arr2(py, g.ny, g.nx, jump)?)?;
+    }
     let rows = s.zeta.len();
-    d.set_item("zeta", PyArray1::from_vec(py, s.zeta.clone()))?;
-    d.set_item("xi", PyArray1::from_vec(py, s.xi.clone()))?;
-    d.set_item("p", arr2(py, rows, s.nx, s.p.clone())?)?;
-    d.set_item("psi", arr2(py, rows, s.nx, s.psi.clone())?)?;
-    d.set_item("jump", arr2(py, rows, s.nx, s.jump.clone())?)?;
+    d.set_item("zeta", PyArray1::from_vec(py, std::mem::take(&mut s.zeta)))?;
+    d.set_item("xi", PyArray1::from_vec(py, std::mem::take(&mut s.xi)))?;
+    d.set_item("p", arr2(py, rows, s.nx, std::mem::take(&mut s.p))?)?;
+    d.set_item("psi", arr2(py, rows, s.nx, std::mem::take(&mut s.psi))?)?;
+    d.set_item("jump", arr2(py, rows, s.nx, std::mem::take(&mut s.jump))?)?;
     for (k, v) in [("top", s.top), ("b0", s.b0), ("db", s.db), ("xc", s.xc)] {
         d.set_item(k, v)?;
     }
@@ -53,13 +62,6 @@ fn result<'py>(py: Python<'py>, s: &MarchSolution, grid: Option<&Grid>) -> PyRes
         f.set_item(k, (v[0], v[1]))?;
     }
     d.set_item("forces", f)?;
-    if let Some(g) = grid {
-        let (st, mask, jump) = s.to_grid(g).map_err(to_py)?;
-        d.set_item("grid_p", arr2(py, g.ny, g.nx, st.p)?)?;
-        d.set_item("grid_psi", arr2(py, g.ny, g.nx, st.psi)?)?;
-        d.set_item("grid_mask", arr2(py, g.ny, g.nx, mask.iter().map(|m| if *m { 1.0 } else { 0.0 }).collect())?)?;
-        d.set_item("grid_jump", arr2(py, g.ny, g.nx, jump)?)?;
-    }
     Ok(d)
 }
 
@@ -67,11 +69,27 @@ fn grid(spec: Option<GridSpec>) -> PyResult<Option<Grid>> {
     spec.map(|(nx, ny, h, x0, y0)| Grid::new(nx, ny, h, x0, y0).map_err(to_py)).transpose()
 }
 
+/// The rows to keep: every row (`all_rows`, or neither a grid nor depths), those
+/// bracketing `depths`, else those the grid needs.
+fn keep(grid: Option<&Grid>, depths: Option<Vec<f64>>, all_rows: bool) -> Keep {
+    match (all_rows, depths, grid) {
+        (true, _, _) => Keep::All,
+        (false, Some(d), _) => Keep::Depths(d),
+        (false, None, Some(g)) => Keep::Grid(*g),
+        (false, None, None) => Keep::All,
+    }
+}
+
+/// `(rows, nx)` a march would keep (rows planned from the first depth step).
+fn plan_tuple(p: sfr_core::marching::MarchPlan) -> (usize, usize) {
+    (p.rows, p.nx)
+}
+
 /// Marches a vertical bin `-width/2 <= x <= width/2` filled to `height` (active,
 /// walls of friction `phi_w` dragging the material up); optionally interpolated onto
 /// `grid = (nx, ny, cell, x0, y0)`.
 #[pyfunction(name = "march_bin")]
-#[pyo3(signature = (phi, phi_w, width, height, surcharge=0.0, nx=80, cfl=0.4, limiter="minmod", grid=None))]
+#[pyo3(signature = (phi, phi_w, width, height, surcharge=0.0, nx=80, cfl=0.4, limiter="minmod", grid=None, depths=None, all_rows=false, plan=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn py_march_bin<'py>(
     py: Python<'py>,
@@ -84,17 +102,24 @@ pub fn py_march_bin<'py>(
     cfl: f64,
     limiter: &str,
     grid: Option<GridSpec>,
-) -> PyResult<Bound<'py, PyDict>> {
+    depths: Option<Vec<f64>>,
+    all_rows: bool,
+    plan: bool,
+) -> PyResult<Bound<'py, PyAny>> {
     let p = BinParams { phi_deg: phi, phi_w_deg: phi_w, width, height, surcharge, opts: options(nx, cfl, limiter)? };
     let g = self::grid(grid)?;
-    let s = crate::run_interruptible(py, || march_bin(&p))?;
-    result(py, &s, g.as_ref())
+    let k = keep(g.as_ref(), depths, all_rows);
+    if plan {
+        return plan_tuple(march_bin_plan(&p, &k).map_err(to_py)?).into_bound_py_any(py);
+    }
+    let s = crate::run_interruptible(py, || march_bin_keeping(&p, &k))?;
+    Ok(result(py, s, g.as_ref())?.into_any())
 }
 
 /// Marches a wedge hopper (apex at the origin, walls at `theta_w` from the vertical)
 /// from the free surface at `y = height` down to `y = bottom`.
 #[pyfunction(name = "march_hopper")]
-#[pyo3(signature = (phi, phi_w, theta_w, height, bottom, surcharge=0.0, nx=80, cfl=0.4, limiter="minmod", grid=None))]
+#[pyo3(signature = (phi, phi_w, theta_w, height, bottom, surcharge=0.0, nx=80, cfl=0.4, limiter="minmod", grid=None, depths=None, all_rows=false, plan=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn py_march_hopper<'py>(
     py: Python<'py>,
@@ -108,7 +133,10 @@ pub fn py_march_hopper<'py>(
     cfl: f64,
     limiter: &str,
     grid: Option<GridSpec>,
-) -> PyResult<Bound<'py, PyDict>> {
+    depths: Option<Vec<f64>>,
+    all_rows: bool,
+    plan: bool,
+) -> PyResult<Bound<'py, PyAny>> {
     let p = HopperParams {
         phi_deg: phi,
         phi_w_deg: phi_w,
@@ -119,8 +147,12 @@ pub fn py_march_hopper<'py>(
         opts: options(nx, cfl, limiter)?,
     };
     let g = self::grid(grid)?;
-    let s = crate::run_interruptible(py, || march_hopper(&p))?;
-    result(py, &s, g.as_ref())
+    let k = keep(g.as_ref(), depths, all_rows);
+    if plan {
+        return plan_tuple(march_hopper_plan(&p, &k).map_err(to_py)?).into_bound_py_any(py);
+    }
+    let s = crate::run_interruptible(py, || march_hopper_keeping(&p, &k))?;
+    Ok(result(py, s, g.as_ref())?.into_any())
 }
 
 /// The states `((p, psi) left, (p, psi) right)` of a Lax stress shock along
@@ -140,7 +172,7 @@ pub fn py_shock_states(phi: f64, p_a: f64, psi_a: f64, c: f64) -> PyResult<((f64
 /// `(p, psi)` per cell on the top row (one value per cell: `nx = len(p_top)`), with
 /// open or periodic ends and gravity `gravity` (units of `f_g`, >= 0).
 #[pyfunction(name = "march_strip")]
-#[pyo3(signature = (phi, width, depth, p_top, psi_top, gravity=1.0, periodic=false, branch="active", cfl=0.4, limiter="minmod", grid=None))]
+#[pyo3(signature = (phi, width, depth, p_top, psi_top, gravity=1.0, periodic=false, branch="active", cfl=0.4, limiter="minmod", grid=None, depths=None, all_rows=false, plan=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn py_march_strip<'py>(
     py: Python<'py>,
@@ -155,7 +187,10 @@ pub fn py_march_strip<'py>(
     cfl: f64,
     limiter: &str,
     grid: Option<GridSpec>,
-) -> PyResult<Bound<'py, PyDict>> {
+    depths: Option<Vec<f64>>,
+    all_rows: bool,
+    plan: bool,
+) -> PyResult<Bound<'py, PyAny>> {
     let branch = crate::stress::branch(branch)?;
     let (pt, st): (Vec<f64>, Vec<f64>) =
         (p_top.as_array().iter().copied().collect(), psi_top.as_array().iter().copied().collect());
@@ -173,8 +208,12 @@ pub fn py_march_strip<'py>(
         opts: options(pt.len(), cfl, limiter)?,
     };
     let g = self::grid(grid)?;
-    let s = crate::run_interruptible(py, || march_cauchy(&p))?;
-    result(py, &s, g.as_ref())
+    let k = keep(g.as_ref(), depths, all_rows);
+    if plan {
+        return plan_tuple(march_cauchy_plan(&p, &k).map_err(to_py)?).into_bound_py_any(py);
+    }
+    let s = crate::run_interruptible(py, || march_cauchy_keeping(&p, &k))?;
+    Ok(result(py, s, g.as_ref())?.into_any())
 }
 
 /// The state `(p, psi)` across a straight stress discontinuity `x = x0 + c zeta` from

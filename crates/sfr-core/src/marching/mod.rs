@@ -416,6 +416,20 @@ fn solution(pb: &Problem, rows: Rows, top: f64, periodic: bool) -> MarchSolution
 /// `psi = pi/2`, `p = (q_s + zeta)/(1 + s)`; rough walls a Janssen-like saturation of
 /// the wall stresses with depth, with stress discontinuities from the top corners.
 pub fn march_bin(prm: &BinParams) -> Result<MarchSolution> {
+    march_bin_keeping(prm, &Keep::All)
+}
+
+/// As [`march_bin`], keeping the rows `keep` asks for.
+pub fn march_bin_keeping(prm: &BinParams, keep: &Keep) -> Result<MarchSolution> {
+    run(bin_problem(prm)?, keep)
+}
+
+/// The plan of [`march_bin_keeping`] (for the memory estimate).
+pub fn march_bin_plan(prm: &BinParams, keep: &Keep) -> Result<MarchPlan> {
+    plan(bin_problem(prm)?, keep)
+}
+
+fn bin_problem(prm: &BinParams) -> Result<(Problem, Vec<[f64; 2]>, f64, bool)> {
     let mat = MohrCoulomb::from_degrees(prm.phi_deg)?;
     let phi_w = wall_angle(prm.phi_w_deg, mat.phi)?;
     let w = positive("width", prm.width)?;
@@ -436,8 +450,8 @@ pub fn march_bin(prm: &BinParams) -> Result<MarchSolution> {
         depth: h,
         xc: 0.0,
     };
-    let rows = pb.march(&vec![[0.0, q]; pb.n])?;
-    Ok(solution(&pb, rows, h, false))
+    let u0 = vec![[0.0, q]; pb.n];
+    Ok((pb, u0, h, false))
 }
 
 /// Largest hopper half-angle (rad) whose active wall state keeps both slip lines
@@ -451,6 +465,20 @@ pub fn max_hopper_angle(mat: &MohrCoulomb, phi_w: f64) -> Result<f64> {
 /// `xi = x / ((height - zeta) tan theta_w)`. `theta_w` must lie in
 /// `(0, min(90°, max_hopper_angle))` (see [`max_hopper_angle`]).
 pub fn march_hopper(prm: &HopperParams) -> Result<MarchSolution> {
+    march_hopper_keeping(prm, &Keep::All)
+}
+
+/// As [`march_hopper`], keeping the rows `keep` asks for.
+pub fn march_hopper_keeping(prm: &HopperParams, keep: &Keep) -> Result<MarchSolution> {
+    run(hopper_problem(prm)?, keep)
+}
+
+/// The plan of [`march_hopper_keeping`] (for the memory estimate).
+pub fn march_hopper_plan(prm: &HopperParams, keep: &Keep) -> Result<MarchPlan> {
+    plan(hopper_problem(prm)?, keep)
+}
+
+fn hopper_problem(prm: &HopperParams) -> Result<(Problem, Vec<[f64; 2]>, f64, bool)> {
     let mat = MohrCoulomb::from_degrees(prm.phi_deg)?;
     let phi_w = wall_angle(prm.phi_w_deg, mat.phi)?;
     let th = friction_angle("theta_w", prm.theta_w_deg)?;
@@ -483,8 +511,8 @@ pub fn march_hopper(prm: &HopperParams) -> Result<MarchSolution> {
         depth: h - prm.bottom,
         xc: 0.0,
     };
-    let rows = pb.march(&vec![[0.0, q]; pb.n])?;
-    Ok(solution(&pb, rows, h, false))
+    let u0 = vec![[0.0, q]; pb.n];
+    Ok((pb, u0, h, false))
 }
 
 /// Marches an inclined layer (see [`LayerParams`]), periodic along the surface. With
@@ -538,6 +566,20 @@ pub fn march_layer(prm: &LayerParams) -> Result<MarchSolution> {
 
 /// Marches Cauchy data given per cell on the top row (see [`CauchyParams`]).
 pub fn march_cauchy(prm: &CauchyParams) -> Result<MarchSolution> {
+    march_cauchy_keeping(prm, &Keep::All)
+}
+
+/// As [`march_cauchy`], keeping the rows `keep` asks for.
+pub fn march_cauchy_keeping(prm: &CauchyParams, keep: &Keep) -> Result<MarchSolution> {
+    run(cauchy_problem(prm)?, keep)
+}
+
+/// The plan of [`march_cauchy_keeping`] (for the memory estimate).
+pub fn march_cauchy_plan(prm: &CauchyParams, keep: &Keep) -> Result<MarchPlan> {
+    plan(cauchy_problem(prm)?, keep)
+}
+
+fn cauchy_problem(prm: &CauchyParams) -> Result<(Problem, Vec<[f64; 2]>, f64, bool)> {
     let mat = MohrCoulomb::from_degrees(prm.phi_deg)?;
     let w = positive("width", prm.width)?;
     let depth = positive("depth", prm.depth)?;
@@ -575,8 +617,61 @@ pub fn march_cauchy(prm: &CauchyParams) -> Result<MarchSolution> {
         }
         u0.push([sxy, syy]);
     }
-    let rows = pb.march(&u0)?;
-    Ok(solution(&pb, rows, depth, prm.periodic))
+    Ok((pb, u0, depth, prm.periodic))
+}
+
+/// Which marched rows a march keeps: all of them, or only those the interpolation onto
+/// a grid (or at given depths below the free surface) needs — the first and last rows
+/// and the two rows bracketing each depth. Interpolating the kept rows at those depths
+/// gives the same numbers as interpolating all of them.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Keep {
+    /// Every row (the march's own output).
+    All,
+    /// The rows [`MarchSolution::to_grid`] needs for this grid (solution frame).
+    Grid(Grid),
+    /// The rows bracketing these depths `zeta` (d below the free surface).
+    Depths(Vec<f64>),
+}
+
+impl Keep {
+    /// The sorted depths to keep rows around (`None`: every row); `top` is the free
+    /// surface's `y` in the solution frame.
+    fn depths(&self, top: f64) -> Option<Vec<f64>> {
+        let mut d: Vec<f64> = match self {
+            Keep::All => return None,
+            Keep::Grid(g) => (0..g.ny).map(|j| top - g.yc(j)).collect(),
+            Keep::Depths(d) => d.clone(),
+        };
+        d.retain(|z| z.is_finite());
+        d.sort_by(f64::total_cmp);
+        Some(d)
+    }
+}
+
+/// What a march will hold: `rows` (an estimate when every row is kept: the depth over
+/// the first step; an upper bound otherwise) of `nx` cells.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct MarchPlan {
+    /// Cells per row.
+    pub nx: usize,
+    /// Rows kept.
+    pub rows: usize,
+}
+
+fn run((pb, u0, top, periodic): (Problem, Vec<[f64; 2]>, f64, bool), keep: &Keep) -> Result<MarchSolution> {
+    let depths = keep.depths(top);
+    let rows = pb.march_keeping(&u0, depths.as_deref())?;
+    Ok(solution(&pb, rows, top, periodic))
+}
+
+fn plan((pb, u0, top, _): (Problem, Vec<[f64; 2]>, f64, bool), keep: &Keep) -> Result<MarchPlan> {
+    let full = pb.planned_rows(&u0)?;
+    let rows = match keep.depths(top) {
+        None => full,
+        Some(d) => (2 * d.len() + 2).min(full.saturating_mul(2)),
+    };
+    Ok(MarchPlan { nx: pb.n, rows })
 }
 
 /// The state `B = (p, psi)` across a straight stress discontinuity `x = x0 + c zeta`

@@ -362,8 +362,20 @@ impl Problem {
         u0.iter().map(|u| [b * u[0], b * u[1]]).collect()
     }
 
-    /// Marches from `zeta = 0` (initial `U` per cell) to `zeta = depth`.
+    /// Marches from `zeta = 0` (initial `U` per cell) to `zeta = depth`, keeping every
+    /// row.
+    #[allow(dead_code)]
     pub fn march(&self, u0: &[[f64; 2]]) -> Result<Rows> {
+        self.march_keeping(u0, None)
+    }
+
+    /// As [`Problem::march`], keeping only the first and last rows and, for each depth
+    /// of `keep` (sorted ascending), the two consecutive rows whose depths bracket it
+    /// (`keep = None`: every row). Interpolation between the kept rows at those depths
+    /// is then identical to interpolation in the full march. Every row is still
+    /// recovered and its wall state checked: a march fails exactly where it would
+    /// keeping every row.
+    pub fn march_keeping(&self, u0: &[[f64; 2]], keep: Option<&[f64]>) -> Result<Rows> {
         let n = self.n;
         let dxi = self.dxi();
         let mut v = self.initial(u0);
@@ -379,7 +391,18 @@ impl Problem {
             bottom_force: [0.0; 2],
         };
         let w0 = self.recover_row(&v, z, true)?;
-        self.store(&mut rows, &w0, z)?;
+        let wr0 = self.wall_row(&w0, z)?;
+        self.store(&mut rows, &w0, wr0, z);
+        // the previous row (and whether it is stored), kept until the next row says
+        // whether a requested depth lies between them
+        let mut prev: (Vec<(f64, f64)>, [f64; 4], bool) = (w0, wr0, true);
+        let wanted = |a: f64, b: f64| match keep {
+            None => true,
+            Some(d) => {
+                let i = d.partition_point(|&x| x < a);
+                i < d.len() && d[i] <= b
+            }
+        };
         let mut first = true;
         for _ in 0..MAX_STEPS {
             if z >= self.depth {
@@ -407,22 +430,45 @@ impl Problem {
                 rows.wall_force[0][c] -= 0.5 * dz * (r1.g_left[c] + r2.g_left[c]);
                 rows.wall_force[1][c] += 0.5 * dz * (r1.g_right[c] + r2.g_right[c]);
             }
+            let z0 = z;
             z = z1;
             first = false;
             let w = self.recover_row(&v, z, false)?;
-            self.store(&mut rows, &w, z)?;
+            let wr = self.wall_row(&w, z)?;
+            let need = wanted(z0, z);
+            if need && !prev.2 {
+                self.store(&mut rows, &prev.0, prev.1, z0);
+            }
+            let stored = need || last;
+            if stored {
+                self.store(&mut rows, &w, wr, z);
+            }
+            prev = (w, wr, stored);
         }
         Err(SfrError::Solver(format!("march: more than {MAX_STEPS} depth steps before zeta = {} d", self.depth)))
     }
 
-    fn store(&self, rows: &mut Rows, w: &[(f64, f64)], z: f64) -> Result<()> {
+    fn store(&self, rows: &mut Rows, w: &[(f64, f64)], wr: [f64; 4], z: f64) {
         rows.zeta.push(z);
         rows.p.extend(w.iter().map(|c| c.0));
         rows.psi.extend(w.iter().map(|c| c.1));
         rows.jump.extend(self.jump_row(w));
-        let wr = self.wall_row(w, z)?;
         rows.wall.push(wr);
-        Ok(())
+    }
+
+    /// Rows a march keeping every row would produce, planned from the first depth step
+    /// (the characteristic speeds of the initial row; the estimate used by the memory
+    /// guard, [`crate::memory::march_bytes`]).
+    pub fn planned_rows(&self, u0: &[[f64; 2]]) -> Result<usize> {
+        let v = self.initial(u0);
+        let r1 = self.rhs(&v, 0.0, true)?;
+        let dz = self.cfl * self.dxi() / r1.speed.max(f64::MIN_POSITIVE);
+        // the mapped speeds scale like 1 / b(zeta): a narrowing row (hopper) takes
+        // steps shrinking with its half-width, int_0^depth b0 / b(z) dz in all
+        let (b0, b1) = (self.b(0.0), self.b(self.depth));
+        let depth = if self.db != 0.0 && b1 > 0.0 { b0 * (b0 / b1).ln() / -self.db } else { self.depth };
+        let rows = (depth / dz).ceil() + 2.0;
+        Ok(if rows.is_finite() && rows < MAX_STEPS as f64 { rows as usize } else { MAX_STEPS })
     }
 }
 

@@ -739,3 +739,46 @@ fn sfr_velocity_is_continuous_across_a_stress_shock() {
     assert!(vel_jump[1] < 0.7 * vel_jump[0], "{vel_jump:?}");
     assert!(vel_jump_excl[1] < 0.7 * vel_jump_excl[0] && vel_jump_excl[1] < vel_jump[1], "{vel_jump_excl:?}");
 }
+
+/// Keeping only the rows a grid needs gives the same grid fields, the same forces, and
+/// far fewer rows; the plan bounds the rows kept and estimates the full march.
+#[test]
+fn keeping_grid_rows_gives_the_same_grid() {
+    let prm = BinParams { phi_deg: 30.0, phi_w_deg: 20.0, width: 20.0, height: 40.0, surcharge: 0.0, opts: opts(400) };
+    let g = Grid::new(40, 80, 0.5, -10.0, 0.0).unwrap();
+    let full = march_bin(&prm).unwrap();
+    let kept = march_bin_keeping(&prm, &Keep::Grid(g)).unwrap();
+    assert_eq!(full.to_grid(&g).unwrap(), kept.to_grid(&g).unwrap());
+    assert_eq!(full.forces, kept.forces);
+    assert_eq!(kept.wall.len(), kept.zeta.len());
+    assert!(
+        kept.zeta.len() <= 2 * g.ny + 2 && kept.zeta.len() * 4 < full.zeta.len(),
+        "{} of {}",
+        kept.zeta.len(),
+        full.zeta.len()
+    );
+    let plan = march_bin_plan(&prm, &Keep::All).unwrap();
+    let r = plan.rows as f64 / full.zeta.len() as f64;
+    eprintln!("planned rows {} for {} marched (ratio {r:.3}); kept {}", plan.rows, full.zeta.len(), kept.zeta.len());
+    assert!((0.5..=2.0).contains(&r));
+    assert!(march_bin_plan(&prm, &Keep::Grid(g)).unwrap().rows >= kept.zeta.len());
+    // a hopper and a Cauchy strip with explicit depths
+    let hp = HopperParams {
+        phi_deg: 30.0,
+        phi_w_deg: 20.0,
+        theta_w_deg: 10.0,
+        height: 40.0,
+        bottom: 5.0,
+        surcharge: 0.0,
+        opts: opts(200),
+    };
+    let hg = Grid::new(30, 60, 0.5, -7.5, 5.0).unwrap();
+    let hf = march_hopper(&hp).unwrap();
+    let hk = march_hopper_keeping(&hp, &Keep::Grid(hg)).unwrap();
+    assert_eq!(hf.to_grid(&hg).unwrap(), hk.to_grid(&hg).unwrap());
+    let hr = march_hopper_plan(&hp, &Keep::All).unwrap().rows as f64 / hf.zeta.len() as f64;
+    eprintln!("hopper: planned/marched rows {hr:.3}");
+    assert!((0.5..=2.0).contains(&hr));
+    let kd = march_bin_keeping(&prm, &Keep::Depths(vec![3.3, 17.0])).unwrap();
+    assert!(kd.zeta.len() <= 6);
+}

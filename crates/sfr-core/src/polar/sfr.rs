@@ -420,6 +420,21 @@ pub struct Couette2dParams {
     pub faces: FaceDrift,
 }
 
+/// `(radial, azimuthal)` cells of the annular Couette grid (the plan of [`couette_2d`],
+/// also used by the memory estimate).
+pub fn couette_2d_shape(r_w: f64, r_outer: f64, cell: f64, cell_t: f64) -> Result<(usize, usize)> {
+    let nr = cells("cell", r_outer - r_w, cell)?;
+    positive("cell_t", cell_t)?;
+    let nth = ((std::f64::consts::TAU * r_outer / cell_t).ceil() as usize).max(3);
+    Ok((nr, nth))
+}
+
+/// `(cells along y, cells along x)` of the plate-drag grid (the plan of
+/// [`plate_drag_2d`]).
+pub fn plate_drag_2d_shape(depth: f64, width: f64, cell: f64, cell_t: f64) -> Result<(usize, usize)> {
+    Ok((cells("cell", depth, cell)?, cells("cell_t", width, cell_t)?))
+}
+
 /// Solves [`Couette2dParams`]; the reference wall is the inner one.
 pub fn couette_2d(c: &Couette2dParams) -> Result<Sfr2dSolution> {
     let st = CouetteState::new(c.phi_deg, c.r_w, 1.0)?;
@@ -427,9 +442,7 @@ pub fn couette_2d(c: &Couette2dParams) -> Result<Sfr2dSolution> {
     if c.r_outer <= c.r_w {
         return Err(SfrError::invalid("r_outer", c.r_outer, format!("> r_w = {}", c.r_w)));
     }
-    let nr = cells("cell", c.r_outer - c.r_w, c.cell)?;
-    positive("cell_t", c.cell_t)?;
-    let nth = ((std::f64::consts::TAU * c.r_outer / c.cell_t).ceil() as usize).max(3);
+    let (nr, nth) = couette_2d_shape(c.r_w, c.r_outer, c.cell, c.cell_t)?;
     let g = TensorGrid::annulus(c.r_w, c.r_outer, nr, nth)?;
     let mat = st.mat;
     let f = move |r: f64| -> Result<(f64, f64)> { couette_drift(&mat, st.at_radius(r.max(c.r_w))?.1) };
@@ -473,8 +486,7 @@ pub fn plate_drag_2d(c: &Plate2dParams) -> Result<Sfr2dSolution> {
     let st = PlateDragState::new(c.phi_deg, c.q0, 1.0)?;
     positive("depth", c.depth)?;
     positive("width", c.width)?;
-    let ny = cells("cell", c.depth, c.cell)?;
-    let nx = cells("cell_t", c.width, c.cell_t)?;
+    let (ny, nx) = plate_drag_2d_shape(c.depth, c.width, c.cell, c.cell_t)?;
     let g = TensorGrid::planar(-c.depth, 0.0, 0.0, c.width, ny, nx, true)?;
     let mat = st.mat;
     let f = move |y: f64| -> Result<(f64, f64)> {

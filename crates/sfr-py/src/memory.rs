@@ -1,0 +1,113 @@
+//! Peak-memory estimates of the entry points (`sfr_core::memory`), for the guard of
+//! the Python layer (`sfr._memory.check`): every estimate is computed by the core from
+//! its own plan of the work; nothing is mirrored in Python.
+
+use crate::solver_choice;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use sfr_core::memory;
+
+/// `(bytes, method)` of a steady flow (silo preset or labelled domain) on `nx` x `ny`.
+#[pyfunction]
+#[pyo3(signature = (nx, ny, solver="auto"))]
+fn memory_flow(nx: usize, ny: usize, solver: &str) -> PyResult<(f64, &'static str)> {
+    Ok(memory::flow_bytes(nx, ny, solver_choice(solver)?))
+}
+
+/// Bytes of the labels of an `nx` x `ny` domain (region, geometry temporaries).
+#[pyfunction]
+fn memory_labels(nx: usize, ny: usize) -> f64 {
+    memory::label_bytes(nx, ny)
+}
+
+/// `(bytes, method)` of a transient run.
+#[pyfunction]
+#[pyo3(signature = (nx, ny, steps, every, solver="auto", time_scheme="auto"))]
+fn memory_transient(
+    nx: usize,
+    ny: usize,
+    steps: usize,
+    every: usize,
+    solver: &str,
+    time_scheme: &str,
+) -> PyResult<(f64, &'static str)> {
+    Ok(memory::transient_bytes(nx, ny, steps, every, solver_choice(solver)?, time_scheme))
+}
+
+/// `(bytes, ns, nt)` of the 2D annular Couette preset.
+#[pyfunction]
+fn memory_couette2d(r_w: f64, r_outer: f64, cell: f64, cell_t: f64) -> PyResult<(f64, usize, usize)> {
+    let (ns, nt) = sfr_core::polar::sfr::couette_2d_shape(r_w, r_outer, cell, cell_t).map_err(crate::to_py)?;
+    Ok((memory::tensor_flow_bytes(ns, nt), ns, nt))
+}
+
+/// `(bytes, ns, nt)` of the 2D plate-drag preset.
+#[pyfunction]
+fn memory_plate_drag2d(depth: f64, width: f64, cell: f64, cell_t: f64) -> PyResult<(f64, usize, usize)> {
+    let (ns, nt) = sfr_core::polar::sfr::plate_drag_2d_shape(depth, width, cell, cell_t).map_err(crate::to_py)?;
+    Ok((memory::tensor_flow_bytes(ns, nt), ns, nt))
+}
+
+/// Bytes of a characteristic mesh of about `nodes` nodes.
+#[pyfunction]
+fn memory_mesh(nodes: usize) -> f64 {
+    memory::mesh_bytes(nodes)
+}
+
+/// Bytes of a marched field keeping `rows` rows of `nx` cells, interpolated onto
+/// `grid_cells` cells.
+#[pyfunction]
+fn memory_march(nx: usize, rows: usize, grid_cells: usize) -> f64 {
+    memory::march_bytes(nx, rows, grid_cells)
+}
+
+/// Bytes of a Monte Carlo ensemble on an `nx` x `ny` grid with `threads` workers.
+#[pyfunction]
+fn memory_ensemble(nx: usize, ny: usize, threads: usize) -> f64 {
+    memory::ensemble_bytes(nx, ny, threads)
+}
+
+/// Bytes of a Monte Carlo drain recording `frames` frames of `tracers` tracers and about
+/// `alive` spots.
+#[pyfunction]
+fn memory_drain(nx: usize, ny: usize, frames: usize, tracers: usize, alive: f64) -> PyResult<f64> {
+    if !(alive.is_finite() && alive >= 0.0) {
+        return Err(PyValueError::new_err(format!("invalid alive = {alive}: allowed a finite number >= 0")));
+    }
+    Ok(memory::drain_bytes(nx, ny, frames, tracers, alive))
+}
+
+/// Levels of the multigrid hierarchy of an `nx` x `ny` grid
+/// (`sfr_core::multigrid::plan_levels`), `None` where multigrid does not apply.
+#[pyfunction]
+fn multigrid_levels(nx: usize, ny: usize) -> Option<usize> {
+    sfr_core::multigrid::plan_levels(nx, ny, sfr_core::multigrid::COARSEST_MAX)
+}
+
+/// The core's hard limits: `max_cells` (any grid), `direct_max_cells` (the direct
+/// solver), `march_max_cells` (cells across a marched row), `max_nodes` (a
+/// characteristic mesh).
+#[pyfunction]
+fn memory_limits() -> (usize, usize, usize, usize) {
+    (
+        sfr_core::grid::MAX_CELLS,
+        sfr_core::spot::DIRECT_MAX_CELLS,
+        sfr_core::marching::MAX_CELLS,
+        sfr_core::characteristics::MAX_NODES,
+    )
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(memory_flow, m)?)?;
+    m.add_function(wrap_pyfunction!(memory_labels, m)?)?;
+    m.add_function(wrap_pyfunction!(memory_transient, m)?)?;
+    m.add_function(wrap_pyfunction!(memory_couette2d, m)?)?;
+    m.add_function(wrap_pyfunction!(memory_plate_drag2d, m)?)?;
+    m.add_function(wrap_pyfunction!(memory_mesh, m)?)?;
+    m.add_function(wrap_pyfunction!(memory_march, m)?)?;
+    m.add_function(wrap_pyfunction!(memory_ensemble, m)?)?;
+    m.add_function(wrap_pyfunction!(memory_drain, m)?)?;
+    m.add_function(wrap_pyfunction!(multigrid_levels, m)?)?;
+    m.add_function(wrap_pyfunction!(memory_limits, m)?)?;
+    Ok(())
+}
