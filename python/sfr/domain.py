@@ -139,7 +139,10 @@ class Domain:
     """A labelled Cartesian grid of ``nx`` by ``ny`` square cells of side ``cell`` (d),
     lower-left corner ``origin`` (d). Every edge face starts on the boundary named
     ``default`` (a wall at rest unless ``default_kind`` says otherwise); every cell
-    starts as material."""
+    starts as material. Grids beyond the core's ``2^27`` cells are refused
+    (``ValueError``), and so are label arrays larger than the memory available
+    (:class:`sfr.MemoryLimitError`); :meth:`flow` and :meth:`transient` check their own
+    estimates before calling the core."""
 
     def __init__(
         self,
@@ -267,7 +270,9 @@ class Domain:
         cells of the stress, kept (with their neighbours) out of the drift's ``grad p``
         so that the drift jumps across a shock by the difference of the two sides'
         drifts; ``"auto"`` takes ``stress.shock_cells()`` when the stress has them (a
-        ``MarchedStress``), ``None`` differences across everything."""
+        ``MarchedStress``), ``None`` differences across everything. A flow whose memory
+        estimate exceeds the memory available is refused first
+        (:class:`sfr.MemoryLimitError`)."""
         phi = friction(phi)
         spot_size = positive("spot_size", spot_size)
         p, psi = _stress_arrays(stress, (self.ny, self.nx), self.material)
@@ -325,7 +330,8 @@ class Domain:
         ``method`` says which (``"adi"``, ``"direct"`` or ``"multigrid"``).
         ``progress``: ``True`` a progress bar (tqdm), ``None`` one when
         stderr is a terminal, or a callable ``f(done, total)``. ``shocks`` as in
-        :meth:`flow`."""
+        :meth:`flow`. The run holds ``steps // every + 1`` snapshots: its memory estimate
+        is checked first (:class:`sfr.MemoryLimitError`)."""
         choice("time_scheme", time_scheme, ("auto", "adi", "euler"))
         phi = friction(phi)
         spot_size = positive("spot_size", spot_size)

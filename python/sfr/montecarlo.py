@@ -165,7 +165,8 @@ class SpotSimulation:
         ``spot_volume``, d²), tracers displaced by every spot. ``tracers``: ``(n, 2)``
         positions (d); default a lattice of spacing 2 d over the lower half above the
         orifice region. Positions are recorded every ``record_every`` steps.
-        ``progress`` as in :meth:`run`, counting time steps."""
+        ``progress`` as in :meth:`run`, counting time steps. The recorded frames' memory
+        (:meth:`drain_memory`) is checked first (:class:`sfr.MemoryLimitError`)."""
         n = _int("steps", steps, 0, 10_000_000)
         v = _real("spot_volume", spot_volume)
         if not (math.isfinite(v) and v > 0):

@@ -112,7 +112,8 @@ class Silo:
 
     def solve(self) -> "SiloResult":
         """Runs stress → drift → spot equation → ``u*`` → convolution. A grid whose memory
-        estimate exceeds the free memory is refused first (``ValueError``, ``sfr._memory``)."""
+        estimate (``sfr_core::memory``) exceeds the memory available is refused first
+        (:class:`sfr.MemoryLimitError`, a ``ValueError``; see ``sfr._memory``)."""
         from ._memory import check_silo
 
         check_silo(self)

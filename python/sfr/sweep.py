@@ -14,8 +14,8 @@ back from the worker through the executor's own serialisation (pickle for proces
 and dask); nothing is pickled to files.
 
 Memory: each solve holds its own grid; with ``k`` workers at once the peak is about
-``k`` times one solve's (the silo's estimate is checked against free memory in every
-solve, see ``sfr._memory``).
+``k`` times one solve's (each solve checks its own estimate against the memory
+available, see ``sfr._memory``).
 """
 
 from __future__ import annotations
