@@ -167,15 +167,17 @@ def test_marching_keeps_only_the_grid_rows(monkeypatch: pytest.MonkeyPatch) -> N
 
 
 # ------------------------------------------------------- estimates vs measured peaks
+# the peak is VmHWM of the child's own address space (getrusage's ru_maxrss would be
+# inherited from this pytest process across fork and exec)
 PEAK = """
-import os, resource, numpy as np, sfr
+import os, numpy as np, sfr
 from sfr.domain import silo_domain
 os.environ['SFR_MEMORY_LIMIT'] = 'off'
-def rss():
-    return int(open('/proc/self/status').read().split('VmRSS:')[1].split()[0]) * 1024
-base = rss()
+def status(key):
+    return int(open('/proc/self/status').read().split(key + ':')[1].split()[0]) * 1024
+base = status('VmRSS')
 {run}
-print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024 - base, {est})
+print(status('VmHWM') - base, {est})
 """
 CASES = {
     "silo direct 512x512": ("sfr.Silo(width=256, height=256, solver='direct').solve()",

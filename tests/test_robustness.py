@@ -533,7 +533,7 @@ def test_every_public_name_is_covered() -> None:
                "marching",
                "heap_decay_length", "kinematic_velocity", "fit_kinematic_b", "profile_variance", "drift", "convolve",
                "io", "sweep", "stress"}
-    not_callables = {"__version__", "SingularSystemError", "SolverError"}  # data and exception classes
+    not_callables = {"__version__", "SingularSystemError", "SolverError", "MemoryLimitError"}  # data and exception classes
     # results are outputs: built by solve()/run() (whose fields are checked finite above),
     # their methods with user arguments are fuzzed (silo, composite/excess)
     results = {"SiloResult", "SpotEnsemble", "SpotDrain", "Flow", "TransientFlow"}

@@ -132,4 +132,7 @@ def check_silo(silo: object) -> None:
     if not (math.isfinite(w) and math.isfinite(h) and 1 <= w < 2**40 and 1 <= h < 2**40 and c > 0):
         return  # invalid sizes: the core rejects them with its own message
     nx, ny = round(w), round(h)
+    max_cells, direct_max, _, _ = limits()
+    if nx * ny > max_cells or (silo.solver == "direct" and nx * ny > direct_max):  # type: ignore[attr-defined]
+        return  # beyond the core's grid limits: it refuses them (before building) with its own message
     flow_check(nx, ny, silo.solver, f"invalid cell = {c}: the silo grid")  # type: ignore[attr-defined]
