@@ -40,7 +40,7 @@ from typing import Any, Callable, Literal, Union
 import numpy as np
 from numpy.typing import NDArray
 
-from . import _core
+from . import _core, _memory
 from ._raw import RawFields
 from ._result import Result, no_options, coord, dataset, grid_coords, var
 from ._progress import _close, _progress_callback
@@ -137,7 +137,10 @@ class Domain:
     """A labelled Cartesian grid of ``nx`` by ``ny`` square cells of side ``cell`` (d),
     lower-left corner ``origin`` (d). Every edge face starts on the boundary named
     ``default`` (a wall at rest unless ``default_kind`` says otherwise); every cell
-    starts as material."""
+    starts as material. Grids beyond the core's ``2^27`` cells are refused
+    (``ValueError``), and so are label arrays larger than the memory available
+    (:class:`sfr.MemoryLimitError`); :meth:`flow` and :meth:`transient` check their own
+    estimates before calling the core."""
 
     def __init__(
         self,
@@ -153,6 +156,7 @@ class Domain:
                 raise ValueError(f"invalid {name} = {n!r}: allowed an integer >= 2")
         self.nx, self.ny = int(nx), int(ny)
         self.cell = positive("cell", cell)
+        _check_labels(self.nx, self.ny, self.cell)
         self.origin = _pair("origin", origin)
         self._names: list[str] = []
         self._kinds: list[BoundaryKind] = []
@@ -262,21 +266,15 @@ class Domain:
         cells of the stress, kept (with their neighbours) out of the drift's ``grad p``
         so that the drift jumps across a shock by the difference of the two sides'
         drifts; ``"auto"`` takes ``stress.shock_cells()`` when the stress has them (a
-        ``MarchedStress``), ``None`` differences across everything.
-
-        Raises ``SingularSystemError`` without a source, or without a sink the spots
-        reach (a free surface, an absorbing opening or an outflow the drift points out
-        of: density sources alone carry no net flux); the spot balance (in through the
-        sources = out through the sinks) is checked after the solve to the solver's
-        residual, and the outflow that normalises the fields must be resolved to 1e-6
-        (see docs/usage.md, "Limits and errors"). Source strengths are divided out
-        before the solve: any finite strength gives the same normalised fields."""
+        _check_labels(self.nx, self.ny, self.cell)
+        self.origin = _pair("origin", origin)
         phi = friction(phi)
         spot_size = positive("spot_size", spot_size)
         p, psi = _stress_arrays(stress, (self.ny, self.nx), self.material)
         if kernel is not None:
             choice("kernel", kernel, ("disk", "gaussian"))
         shocks = self._shocks(shocks, stress)
+        _memory.flow_check(self.nx, self.ny, solver, f"the flow on the domain (cell = {self.cell})")
         raw = _core.flow_solve(
             **self._args(), p=p, psi=psi, phi=phi, spot_size=spot_size,
             body=_pair("body", body, "a force (fx, fy) of finite numbers"),
@@ -327,9 +325,8 @@ class Domain:
         ``method`` says which (``"adi"``, ``"direct"`` or ``"multigrid"``).
         ``progress``: ``True`` a progress bar (tqdm), ``None`` one when
         stderr is a terminal, or a callable ``f(done, total)``. ``shocks`` as in
-        :meth:`flow`. The run is solved with the source strengths divided out and
-        reported raw (times the strength): a raw value beyond the float range raises
-        ``ValueError`` naming the step, a non-finite step ``SolverError`` naming it."""
+        _check_labels(self.nx, self.ny, self.cell)
+        self.origin = _pair("origin", origin)
         choice("time_scheme", time_scheme, ("auto", "adi", "euler"))
         phi = friction(phi)
         spot_size = positive("spot_size", spot_size)
@@ -339,6 +336,13 @@ class Domain:
                 raise ValueError(f"invalid {name} = {v!r}: allowed an integer in [1, 1000000]")
         p, psi = _stress_arrays(stress, (self.ny, self.nx), self.material)
         shocks = self._shocks(shocks, stress)
+        try:
+            est, method = _core.memory_transient(self.nx, self.ny, int(steps), int(every), solver, time_scheme)
+        except ValueError:
+            est, method = 0.0, solver  # an invalid solver name: the core rejects it with its own message
+        _memory.check(est, f"the transient of {int(steps)} steps keeping {int(steps) // int(every) + 1} snapshots of "
+                      f"{self.nx} x {self.ny} cells ({method})",
+                      "keep fewer snapshots (a larger every), take fewer steps, or use a coarser cell")
         cb = _progress_callback(progress, "transient", "step")
         try:
             raw = _core.flow_transient(
@@ -531,6 +535,14 @@ class TransientFlow(RawFields, Result):
         extra = {"solver_method": str(r["method"]), "boundaries": " | ".join(d.boundaries),
                  "timing_setup_s": float(r["setup_seconds"])}
         return dataset(data, coords, "transient", params, extra)
+
+
+def _check_labels(nx: int, ny: int, cell: float) -> None:
+    """The guard of a new domain's label arrays: the core's cell limit, then memory."""
+    max_cells = _memory.limits()[0]
+    if nx * ny > max_cells:
+        raise ValueError(f"invalid cells = {nx * ny} ({nx} x {ny}): allowed at most {max_cells} cells")
+    _memory.check(_core.memory_labels(nx, ny), f"the domain of {nx} x {ny} = {nx * ny} cells (cell = {cell})")
 
 
 def silo_domain(width: float, height: float, orifice: float, cell: float, source: Source | None = None) -> Domain:

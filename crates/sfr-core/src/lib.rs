@@ -29,6 +29,7 @@ pub mod exact;
 pub mod flux;
 pub mod grid;
 pub mod marching;
+pub mod memory;
 pub mod montecarlo;
 pub mod multigrid;
 pub mod oned;

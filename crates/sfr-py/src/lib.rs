@@ -23,6 +23,7 @@ use sfr_core::SfrError;
 mod domain;
 mod fields;
 mod marching;
+mod memory;
 mod montecarlo;
 mod oned;
 mod polar;
@@ -260,6 +261,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     oned::register(m)?;
     polar::register(m)?;
     marching::register(m)?;
+    memory::register(m)?;
     m.add_function(wrap_pyfunction!(num_threads, m)?)?;
     m.add_class::<CancelToken>()?;
     Ok(())
