@@ -272,7 +272,7 @@ def test_curved_insert_as_documented():
 def test_review_findings_stay_fixed(tmp_path):
     from sfr.cli import main
 
-    # no fluidisation force anywhere: the SFR velocity is zero (spec §3), not diffusion
+    # no fluidisation force anywhere: the SFR velocity is zero (theory §3), not diffusion
     d = silo_domain(10, 10, 4, 0.5)
     f = d.flow((np.ones((d.ny, d.nx)), np.full((d.ny, d.nx), 1.0)), phi=30, spot_size=3, body=(0.0, 0.0))
     assert f.zero_drift and f.method == "none" and not f.u_y.any() and not f.rho.any()

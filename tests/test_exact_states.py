@@ -1,6 +1,6 @@
 """Exact / ODE limit-state stresses of the presets (issue 3, first bullet): equilibrium
 (finite-difference residual converging under refinement), yield, Couette torque balance,
-and the ODEs of spec §2 integrated independently (scipy) against the exact solutions."""
+and the ODEs of theory §2 integrated independently (scipy) against the exact solutions."""
 
 from __future__ import annotations
 
@@ -87,7 +87,7 @@ def test_couette_equilibrium_converges(phi: float) -> None:
 
 @pytest.mark.parametrize("phi", [20.0, 30.0, 45.0])
 def test_couette_matches_ode_integrated_in_psi(phi: float) -> None:
-    """The ODE of spec §2, integrated in psi* from the wall (r and ln p as functions of
+    """The ODE of theory §2, integrated in psi* from the wall (r and ln p as functions of
     psi*: regular there), lands on the implicit exact solution."""
     r_w = 25.0
     s = math.sin(math.radians(phi))
@@ -132,7 +132,7 @@ def test_plate_drag_exact_state(q0: float, phi: float) -> None:
 
 @pytest.mark.parametrize("q0", [1.0, 50.0])
 def test_plate_drag_matches_ode(q0: float) -> None:
-    """spec §2 ODE in |psi| (regular at the plate): dy'/da = 2q(s - cos 2a)/sin 2a,
+    """theory §2 ODE in |psi| (regular at the plate): dy'/da = 2q(s - cos 2a)/sin 2a,
     dq/da = -2q cos 2a / sin 2a, from a = eps, q = q0."""
     phi = 30.0
     ph = math.radians(phi)

@@ -1,5 +1,5 @@
-"""The paper's quantitative claims (spec §8, issue 5), with the default normalisation of
-spec §5 (amplitude and rigid motion on u*, disk kernel, profiles normalised by the
+"""The paper's quantitative claims (theory §8, issue 5), with the default normalisation of
+theory §5 (amplitude and rigid motion on u*, disk kernel, profiles normalised by the
 convolved wall value). Measured values are in the comments; tolerances leave room for
 the grid (cell 0.05 d, half-widths converged to ~1e-4 d), not for tuning."""
 
@@ -89,7 +89,7 @@ def test_couette_excess_region_width() -> None:
 
 
 def test_couette_u_star_decay_length() -> None:
-    # spec §8: the fitted decay length of u* is closer to L_s/2 than to L_s (1.64 d at L_s = 3)
+    # theory §8: the fitted decay length of u* is closer to L_s/2 than to L_s (1.64 d at L_s = 3)
     lam = sfr.Couette(spot_size=3.0).solve().decay_length()
     assert abs(lam - 1.5) < 0.2
 

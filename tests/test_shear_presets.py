@@ -32,7 +32,7 @@ def test_couette_walls_frame_and_flux(couette: sfr.shear.CouetteResult) -> None:
     # the rigid rotation is the one that cancels the (tiny) raw u* at the outer wall
     assert abs(r.rigid_rotation) < 1e-8
     assert r.flux_residual < 1e-12
-    # drift inward (spec §3) and spots drifting against the wall's motion
+    # drift inward (theory §3) and spots drifting against the wall's motion
     assert np.all(r.drift_r < 0) and np.all(r.drift_theta < 0)
     np.testing.assert_allclose(np.hypot(r.drift_r, r.drift_theta), 1.0, rtol=1e-13)
     # at the wall d = (-cos phi, -sin phi)
@@ -46,7 +46,7 @@ def test_couette_walls_frame_and_flux(couette: sfr.shear.CouetteResult) -> None:
 
 
 def test_couette_decay_of_u_star_is_about_half_L_s(couette: sfr.shear.CouetteResult) -> None:
-    # spec §8: the fitted decay length of u* is closer to L_s/2 than to L_s
+    # theory §8: the fitted decay length of u* is closer to L_s/2 than to L_s
     lam = couette.decay_length()
     assert abs(lam - 1.5) < abs(lam - 3.0)
     assert 1.4 < lam < 1.9
@@ -110,7 +110,7 @@ def test_plate_drag_walls_and_drift() -> None:
     assert r.u_star[0] == pytest.approx(1.0, abs=1e-12) and abs(r.u_star[-1]) < 1e-12
     assert abs(r.translation) < 1e-6
     assert r.flux_residual < 1e-12
-    # spots drift up toward the plate and against its motion (spec §3 / paper)
+    # spots drift up toward the plate and against its motion (theory §3 / paper)
     assert np.all(r.drift_depth < 0) and np.all(r.drift_x < 0)
     # q from the exact state
     ph = math.radians(30.0)
@@ -154,7 +154,7 @@ def test_heap_sg_exact_and_central_second_order() -> None:
     err = [abs(sfr.Heap(cell=h, scheme="central").solve().decay_length_fit - lam) for h in (0.2, 0.1, 0.05)]
     o1, o2 = math.log2(err[0] / err[1]), math.log2(err[1] / err[2])
     assert abs(o1 - 2) < 0.1 and abs(o2 - 2) < 0.1, err
-    # drift of spec §3 in the heap frame: (-(1 + s²), s cos phi) normalised, i.e.
+    # drift of theory §3 in the heap frame: (-(1 + s²), s cos phi) normalised, i.e.
     # d_depth = -s cos(phi)/|.|, d_x = -(1 + s²)/|.|
     s, c = math.sin(math.radians(30)), math.cos(math.radians(30))
     n = math.hypot(1 + s * s, s * c)

@@ -101,7 +101,7 @@ def test_rate_independence_linear_in_the_source() -> None:
 
 def _exact_orifice_velocity(x: np.ndarray, z: float, w: float, ls: float) -> np.ndarray:
     """Downward velocity of a uniform injected flux over |x'| < w/2 in a zero-flux
-    floor (spec §6): v = ∫ G(x - x', z) dx' with total flux w, where
+    floor (theory §6): v = ∫ G(x - x', z) dx' with total flux w, where
     G = (z/(pi L_s)) e^{z/L_s} K1(R/L_s)/R."""
     from scipy.special import k1e
 

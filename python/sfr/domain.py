@@ -11,13 +11,13 @@ sources is 1 (a silo's or hopper's mean exit speed). Arrays are ``(ny, nx)``, ce
 Rules (see ``sfr_core::domain``):
 
 - a wall has zero spot flux; beyond it the convolution sees the wall's rigid velocity
-  (the paper's bath of non-diffusive spots, spec §5);
+  (the paper's bath of non-diffusive spots, theory §5);
 - sources, free surfaces and outflows lie on grid-edge faces; beyond them the convolution
   kernel is renormalised over the material and the wall baths ("void");
 - walls may also be staircases of solid cells inside the grid (inclined, curved walls);
 - where ``sigma F_net`` vanishes the drift is undefined: ``d = 0`` there (pure diffusion),
   counted in ``Flow.drift_undefined``; where it vanishes on every material cell (no body
-  force, uniform ``p``) the SFR velocity is zero (spec §3): ``Flow.zero_drift``, all fields 0;
+  force, uniform ``p``) the SFR velocity is zero (theory §3): ``Flow.zero_drift``, all fields 0;
 - ``p`` must be >= 0 on the material (compression positive);
 - ``grad p`` uses limited slopes by default, so a stress discontinuity gives a bounded
   drift jump (``gradient="central"`` for plain central differences).
@@ -413,7 +413,7 @@ class Flow(RawFields, Result):
         """Volume flux of ``u*`` out of the material through each named boundary
         (normalised: the sources' total equals their discretised length, the faces they
         hold times the cell). All zero when ``zero_drift`` (no fluidisation force
-        anywhere: the SFR velocity is zero, spec §3)."""
+        anywhere: the SFR velocity is zero, theory §3)."""
         return dict(self.raw["boundary_outflow"])
 
     def divergence(self) -> FArray:

@@ -24,7 +24,7 @@ def _grid2(name: str, a: ArrayLike) -> Array:
 def drift(
     p: ArrayLike, psi: ArrayLike, phi: float, cell: float, body: tuple[float, float] = (0.0, -1.0)
 ) -> tuple[Array, Array, int]:
-    """Spot drift direction from gridded stresses (spec §3).
+    """Spot drift direction from gridded stresses (theory §3).
 
     Parameters
     ----------

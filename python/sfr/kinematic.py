@@ -1,4 +1,4 @@
-"""The Kinematic Model of Nedderman & Tüzün (spec §6), as a comparator.
+"""The Kinematic Model of Nedderman & Tüzün (theory §6), as a comparator.
 
 Lengths in grain diameters ``d``; ``z`` is the height above a point orifice and
 ``b`` the kinematic (diffusion) length. The downward velocity of a point orifice is

@@ -426,7 +426,7 @@ def heap_stationary(
 
     Returns ``depth`` (cell-centre depths, d), row-averaged ``rho`` (number density per
     walker), ``u_star_x`` (tangential spot-flux velocity, ``V_s = 1``), the fitted decay
-    length ``lambda_mc`` of ``rho`` (d) and the exact ``lambda`` (spec §8: 4.58 d at
+    length ``lambda_mc`` of ``rho`` (d) and the exact ``lambda`` (theory §8: 4.58 d at
     ``L_s = 3 d``, ``phi = 30°``), the drift, and the raw 2-D fields."""
     raw = _core.mc_heap_stationary(
         _real("phi", phi), _real("spot_size", spot_size), _real("depth", depth), _real("width", width),

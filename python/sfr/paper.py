@@ -3,7 +3,7 @@
 ``write_figures(outdir)`` writes PNG files (dpi 120) and ``paper_numbers.json``;
 ``python -m sfr.paper OUTDIR`` does the same from the command line.
 
-Every profile uses the default matching of spec §5 (the paper's figures): amplitude and
+Every profile uses the default matching of theory §5 (the paper's figures): amplitude and
 rigid motion fixed on ``u*``, convolution with the uniform disk of diameter ``L_s`` and
 the walls' rigid velocity beyond them, profiles normalised by the convolved value at the
 moving wall. Heap and inclined plane: ``u = u*`` (no convolution at a free surface).
@@ -322,7 +322,7 @@ def hopper(out: Path) -> Path:
 
 
 def paper_numbers() -> dict[str, Any]:
-    """The measured values of spec §8 (default normalisation)."""
+    """The measured values of theory §8 (default normalisation)."""
     hw = {p: Couette(phi=p, r_w=80.0).solve().half_width for p in (20.0, 25.0, 30.0, 50.0)}
     r15 = Couette(r_w=15.0).solve()
     r100 = Couette(r_w=100.0).solve()

@@ -1,17 +1,17 @@
 """Shear presets of the paper (§IV.B–D, V): annular Couette, plate dragging, heap,
-inclined plane, planar shear, and the composite SFR/Bagnold model (spec §4, §5, §7).
+inclined plane, planar shear, and the composite SFR/Bagnold model (theory §4, §5, §7).
 
 Each preset is a 1D reduction of the spot equation solved in the Rust core
 (``sfr._core``): conservative finite volumes in the distance ``s`` from the moving
 boundary (``r - r_w`` in the Couette cell, depth below the plate or the free surface),
-with the exact limit-state stress of spec §2 giving the drift.
+with the exact limit-state stress of theory §2 giving the drift.
 
 Units: lengths in grain diameters ``d``; angles in degrees; stresses in units of
 ``f_g d`` (Couette: of the wall mean stress ``p_w``, there is no gravity); velocities in
 units of the moving wall's speed (Couette, plate) or of the surface speed (heap,
 inclined plane): the SFR is rate independent.
 
-Normalisation and matching (spec §5) — every result says which it used:
+Normalisation and matching (theory §5) — every result says which it used:
 
 - ``normalisation="ustar"`` (default; **the paper's figures**): the free amplitude and
   the rigid motion (rotation ``Omega r`` for Couette, translation for plate dragging)
@@ -125,7 +125,7 @@ class ExcessResult:
 
 @dataclass(frozen=True)
 class CompositeResult:
-    """Composite ``u = alpha u_SFR + beta u_Bag`` (spec §7).
+    """Composite ``u = alpha u_SFR + beta u_Bag`` (theory §7).
 
     ``u_sfr`` is the SFR profile normalised to 1 at the moving wall (the preset's own
     normalisation), ``u_bag`` the Bagnold velocity (``gamma_dot = beta sqrt(excess)``
@@ -212,7 +212,7 @@ class Couette:
     kernel, normalisation : see the module docstring (defaults: the paper's).
     scheme : face fluxes, ``"sg"`` (Scharfetter–Gummel) or ``"central"``.
 
-    Stress: the exact implicit solution of spec §2 (branch with ``psi*`` decreasing
+    Stress: the exact implicit solution of theory §2 (branch with ``psi*`` decreasing
     outward). The drift uses the exact direction of ``F_net`` (``+r``: ``p`` falls
     outward), so the singular gradient at the wall never enters. Rigid motion: the
     rotation ``Omega r`` found with the amplitude from the two walls.
@@ -253,7 +253,7 @@ class Couette:
                s: Array | None = None) -> ExcessResult:
         """Excess ``sigma_rt + Delta tau (r_w/r)^k - mu sigma_rr`` on the circles with a
         wall boost ``Delta tau = fraction * tau_w``: ``law="torque"`` (``k = 2``, torque
-        balance, default, spec §7) or ``"linear"`` (``k = 1``, as the paper writes)."""
+        balance, default, theory §7) or ``"linear"`` (``k = 1``, as the paper writes)."""
         _choice("law", law, ("torque", "linear"))
         assert self.r_outer is not None
         if s is None:
@@ -372,7 +372,7 @@ class PlateDrag:
         rough floor at rest at ``depth``, the translation found from plate and floor.
     kernel, normalisation, scheme : see the module docstring (defaults: the paper's).
 
-    Stress: the exact solution of spec §2. ``F_net`` points straight down everywhere
+    Stress: the exact solution of theory §2. ``F_net`` points straight down everywhere
     (its magnitude is singular at the plate, its direction is not): that direction gives
     the drift. Rigid motion: a translation, found with the amplitude from plate and floor.
     """
@@ -533,7 +533,7 @@ class Heap:
 @dataclass(frozen=True, repr=False)
 class HeapResult(_Profile):
     """depth (d), u (``u/u(0)``), rho, drift ``(d_depth, d_x)`` (heap frame),
-    decay_length_fit (least squares on ``ln u``), decay_length (spec §8 formula)."""
+    decay_length_fit (least squares on ``ln u``), decay_length (theory §8 formula)."""
 
     params: Heap
     depth: Array

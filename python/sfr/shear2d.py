@@ -5,12 +5,12 @@ Units: lengths in grain diameters ``d``, angles in degrees, velocities in units 
 moving wall's speed. Fields are ``(ns, nt)`` arrays: rows along the normal coordinate
 ``s`` (radius, or height ``y``), columns along ``t`` (polar angle, or ``x``).
 
-Frames (spec §4): with two walls (``v_outer`` / ``v_base`` given) the free amplitude and
+Frames (theory §4): with two walls (``v_outer`` / ``v_base`` given) the free amplitude and
 a rigid motion (rotation ``Omega r`` about the axis, or a translation along ``x``) are fixed
 so that ``u*`` matches both walls; with one (``None``) there is no rigid motion and the
 medium beyond the far wall is at rest. The answer does not depend on the frame the
 problem is posed in: adding the same rigid motion to both walls adds it to ``u`` exactly
-(tested to 1e-14). Convolution (spec §5): Cartesian components, each wall's rigid velocity
+(tested to 1e-14). Convolution (theory §5): Cartesian components, each wall's rigid velocity
 beyond it. These grids are solved with the sparse LU (no multigrid on them).
 """
 
@@ -153,7 +153,7 @@ class Couette2D:
     moving at ``v_inner``, outer cylinder at ``r_outer`` (d, default ``r_w + 10``) moving at
     ``v_outer`` (``None``: one wall, no rigid rotation); radial cell ``cell`` (d) and
     azimuthal cell ``cell_t`` (d, at the outer radius; both at most ``spot_size/2``).
-    Stress and drift: the exact Couette state (spec §2) on the faces (``faces="exact"``) or
+    Stress and drift: the exact Couette state (theory §2) on the faces (``faces="exact"``) or
     averaged from the cells (``"cell_mean"``)."""
 
     phi: float = 30.0

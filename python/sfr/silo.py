@@ -285,7 +285,7 @@ class SiloResult(Result):
         - ``"fit"``: least-squares fit of the Kinematic-Model Gaussian with a point
           orifice at the floor (``z`` = height), amplitude free.
 
-        The SFR predicts ``b = L_s/2`` (spec §6).
+        The SFR predicts ``b = L_s/2`` (theory §6).
         """
         slope, fit = [], []
         dz = 2.0

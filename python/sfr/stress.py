@@ -3,11 +3,11 @@
 Units: lengths in grain diameters ``d``, angles in **degrees** (``psi`` arrays are in
 radians, the angle of the major principal stress from ``+x``), stresses in units of
 ``f_g d`` (weight density times ``d``); gravity is ``(0, -1)``, ``y`` up, compression
-positive (spec §1–2). Every function returns numpy arrays; errors in the parameters
+positive (theory §1–2). Every function returns numpy arrays; errors in the parameters
 raise ``ValueError``, crossing characteristics (a forming stress discontinuity, which
 the solver does not construct) raise ``sfr.SolverError`` with the location.
 
-Branches (spec §2) are chosen explicitly: ``"active"`` / ``"passive"`` in the Rankine
+Branches (theory §2) are chosen explicitly: ``"active"`` / ``"passive"`` in the Rankine
 sense — on a free surface active puts the major stress along the surface normal
 (``p = q_s/(1 + sin phi)``), on a wall active puts it along the wall tangent.
 

@@ -2,7 +2,7 @@
 //!
 //! | kind | spot equation ([`FaceBc`]) | convolution beyond it | multigrid coarse face | Monte Carlo walker |
 //! |---|---|---|---|---|
-//! | [`BoundaryKind::Wall`] | zero spot flux | the wall's rigid velocity (the bath, spec §5) | wall | reflect |
+//! | [`BoundaryKind::Wall`] | zero spot flux | the wall's rigid velocity (the bath, theory §5) | wall | reflect |
 //! | [`BoundaryKind::SourceFlux`] | injected spot flux per unit length | void | wall (homogeneous) | reflect (spots are created on it) |
 //! | [`BoundaryKind::SourceDensity`] | prescribed spot density | void | `rho = 0` | refused |
 //! | [`BoundaryKind::Absorbing`] | `rho = 0` (free surface, opening) | void | `rho = 0` | absorb, Brownian bridge |

@@ -1,4 +1,4 @@
-//! Convolution with the spot influence function (spec §5), by FFT.
+//! Convolution with the spot influence function (theory §5), by FFT.
 //!
 //! `u = w * u~` with `w` of unit integral: the uniform disk of diameter `L_s`
 //! (default) or the Gaussian `(2/(pi L_s²)) exp(-2 r²/L_s²)`. Near boundaries the

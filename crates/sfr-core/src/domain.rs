@@ -9,7 +9,7 @@
 //!
 //! | kind | spot equation | convolution (`u~` beyond it) |
 //! |---|---|---|
-//! | [`BoundaryKind::Wall`] | zero spot flux | the wall's rigid velocity (the "bath", spec §5) |
+//! | [`BoundaryKind::Wall`] | zero spot flux | the wall's rigid velocity (the "bath", theory §5) |
 //! | [`BoundaryKind::SourceFlux`] | injected spot flux per unit length | void |
 //! | [`BoundaryKind::SourceDensity`] | prescribed spot density | void |
 //! | [`BoundaryKind::Absorbing`] | `rho = 0` (free surface, opening) | void |
@@ -32,7 +32,7 @@
 //! [`SfrError::Singular`]). Transients ([`run_transient`]) are solved normalised too and
 //! reported raw; a raw value beyond the float range is refused naming the step. Wall-driven
 //! flows without sources (Couette, plate dragging) use [`crate::annular`]-type grids
-//! where the frame rule of spec §4 applies.
+//! where the frame rule of theory §4 applies.
 //!
 //! Where `sigma F_net` vanishes the drift is undefined: `d = 0` there and the spot
 //! equation is pure diffusion; the count is reported ([`DriftField::undefined`]).
@@ -167,7 +167,7 @@ pub struct FlowSolution {
     /// Volume flux of `u*` out through each boundary (after scaling), per boundary.
     pub boundary_outflow: Vec<f64>,
     /// `true` when the fluidisation force vanishes on every material cell: the SFR
-    /// velocity is then zero (spec §3), every field is 0 and `method` is `"none"`.
+    /// velocity is then zero (theory §3), every field is 0 and `method` is `"none"`.
     pub zero_drift: bool,
     /// Stage timings.
     pub timings: FlowTimings,
@@ -532,7 +532,7 @@ pub fn solve_flow(
     let g = &domain.grid;
     let (bcs, mask) = domain.spot_conditions();
     if drift.undefined == mask.iter().filter(|m| **m).count() {
-        // F_net = 0 on the whole material (e.g. no body force, uniform p): u = 0 (spec §3)
+        // F_net = 0 on the whole material (e.g. no body force, uniform p): u = 0 (theory §3)
         let z = vec![0.0; g.len()];
         return Ok(FlowSolution {
             drift,

@@ -1,5 +1,5 @@
 //! Spot drift from the fluidisation force projected on the slip lines
-//! (the paper's eqs. `fnet` and `bias`, spec §3).
+//! (the paper's eqs. `fnet` and `bias`, theory §3).
 //!
 //! `F_net ∝ F_body - cos²(phi) grad p`; the drift is minus `F_net` projected on both
 //! slip-line directions `n(psi ± eps)` and summed with equal weight, then normalised.

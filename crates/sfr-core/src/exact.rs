@@ -1,4 +1,4 @@
-//! Exact and ODE limit-state stresses of the presets (spec §2, "Stress states used by the
+//! Exact and ODE limit-state stresses of the presets (theory §2, "Stress states used by the
 //! presets"), evaluated at given points.
 //!
 //! Every function returns the Sokolovskii variables `(p, psi)`: `p` the mean stress in
@@ -50,7 +50,7 @@ pub fn silo_at(mat: &MohrCoulomb, top: f64, y: f64) -> Result<(f64, f64)> {
     Ok(((top - y) / (1.0 + mat.s()), FRAC_PI_2))
 }
 
-/// Heap / inclined layer at the repose angle `phi` (spec §2). Heap frame: `x` along the
+/// Heap / inclined layer at the repose angle `phi` (theory §2). Heap frame: `x` along the
 /// surface downhill, `y` the outward normal, surface at `y = 0`, depth `zeta = -y`;
 /// gravity there is `(sin phi, -cos phi)` (units of `f_g`). The lab frame is the heap
 /// frame turned by `+phi`... i.e. heap axes `x^ = (cos phi, -sin phi)`,
@@ -146,7 +146,7 @@ impl CouetteState {
         let (p, ps) = self.at_radius(r)?;
         Ok(self.mat.sigma(p, ps))
     }
-    /// The ODE of spec §2 integrated in `|psi*|` (regular at the wall, where `dr/dpsi* = 0`)
+    /// The ODE of theory §2 integrated in `|psi*|` (regular at the wall, where `dr/dpsi* = 0`)
     /// by classical RK4 from the wall down to `psi_end` in `steps` steps:
     /// `dr/dpsi = -r (cos 2psi + s)/sin 2psi`, `d ln p/dpsi = 2 s/sin 2psi`.
     /// Returns `(r, p, |psi*|)` at every step (an independent check of the implicit form).
@@ -179,7 +179,7 @@ impl CouetteState {
         }
         Ok(out)
     }
-    /// The derivative `dpsi*/dr` of the ODE (spec §2), infinite at the wall.
+    /// The derivative `dpsi*/dr` of the ODE (theory §2), infinite at the wall.
     pub fn dpsi_dr(&self, r: f64) -> Result<f64> {
         let (_, ps) = self.at_radius(r)?;
         let a = ps.abs();
@@ -187,7 +187,7 @@ impl CouetteState {
     }
 }
 
-/// Rough plate dragged over a deep bed (spec §2). Lab frame `y` up, plate at `y = 0`,
+/// Rough plate dragged over a deep bed (theory §2). Lab frame `y` up, plate at `y = 0`,
 /// depth `y' = -y`, `q = p/f_g` (d). `direction = +1`: the plate moves toward `+x`
 /// (`psi(0) = -eps`); `-1`: toward `-x` (`psi(0) = +eps`). `q0` is `q` at the plate; the
 /// plate's normal pressure is `q0 cos² phi`.
@@ -232,7 +232,7 @@ impl PlateDragState {
         finite("x", x)?;
         self.at_depth(-y)
     }
-    /// `dq/dy'` from the ODE (spec §2), `-inf` at the plate.
+    /// `dq/dy'` from the ODE (theory §2), `-inf` at the plate.
     pub fn dq_ddepth(&self, depth: f64) -> Result<f64> {
         let (_, psi) = self.at_depth(depth)?;
         let c2 = (2.0 * psi).cos();

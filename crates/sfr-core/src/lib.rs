@@ -10,7 +10,7 @@
 //! 5. [`convolution`] — the spot influence function, FFT convolution with wall baths;
 //!
 //! and the presets that chain them ([`silo`]). Conventions are those of the project's
-//! `spec/physics.md`: lengths in grain diameters, `y` up, gravity `(0, -1)` in units of
+//! theory page (`docs/theory.md`, cited as "theory §N"): lengths in grain diameters, `y` up, gravity `(0, -1)` in units of
 //! the weight density, compression positive. No function panics on bad input: every
 //! fallible call returns [`error::Result`].
 

@@ -1,6 +1,6 @@
 //! The discrete Spot Model (paper §III.B, Bazant 2006, Rycroft et al. 2006): Monte Carlo
 //! random walks of spots that drive tracer particles. Its mean is the continuum SFR
-//! (the transient spot equation `spotfp` and the flow rule `u`, spec §4–§5), so it is an
+//! (the transient spot equation `spotfp` and the flow rule `u`, theory §4–§5), so it is an
 //! independent check of the continuum solver and lets users watch individual grains.
 //!
 //! # The spot walk
@@ -63,7 +63,7 @@
 //! the **centred (Stratonovich) rule** of the paper (the influence is centred on the
 //! displacement; the line integral is its exact form along the piecewise-linear path, and
 //! it makes the displacement field of every walk exactly divergence-free away from its
-//! creation and absorption points, since the sum telescopes). `w` is the influence function of spec §5 (disk of diameter `L_s`,
+//! creation and absorption points, since the sum telescopes). `w` is the influence function of theory §5 (disk of diameter `L_s`,
 //! `4/(π L_s²)` inside, or the Gaussian `(2/(π L_s²)) exp(-2 r²/L_s²)` cut at
 //! `2.5 L_s`), `V_s` the spot's free volume (area, d²), and `N(r) = (w*chi)(r)` the
 //! continuum's kernel renormalisation over material and wall baths (`chi = 1`; voids —
@@ -75,7 +75,7 @@
 //!
 //! `u = -V_s w * J_phys / N = w * u* / N`, `u* = -L_s (d ρ - (L_s/2) ∇ρ)`, `ρ = V_s ρ_n`:
 //!
-//! the paper's eq. `u` (spec §4–5) with the continuum density read as the spot
+//! the paper's eq. `u` (theory §4–5) with the continuum density read as the spot
 //! free-volume fraction `ρ = V_s ρ_n`. (The end-point, reverse-Itô rule would double the
 //! diffusive term; the start-point, Itô rule would drop it.)
 //!

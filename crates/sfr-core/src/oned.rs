@@ -1,6 +1,6 @@
-//! One-dimensional reductions of the spot equation (spec §4) for the shear presets
+//! One-dimensional reductions of the spot equation (theory §4) for the shear presets
 //! (paper §IV.B–D, V): annular Couette, plate dragging, heap, inclined plane, planar shear,
-//! and the Bagnold part and composite model (spec §7).
+//! and the Bagnold part and composite model (theory §7).
 //!
 //! ## Coordinate and discretisation
 //! Every preset is solved in the distance `s` from the *moving* boundary (inner wall,
@@ -17,14 +17,14 @@
 //! (the `(L_s²/2) d_t rho` term vanishes by symmetry).
 //! Values at the two ends are log-linear extrapolations of `rho` from the first two cells.
 //!
-//! ## Frame indifference and amplitude (spec §4–5)
+//! ## Frame indifference and amplitude (theory §4–5)
 //! `u = A u* + U_rigid`, with `U_rigid = Omega r` (polar) or `U` (planar). The two
 //! unknowns are fixed by the two walls ([`Frame::TwoWalls`]): `u(0) = v_moving`,
 //! `u(gap) = v_far`. A free surface has no rigid motion ([`Frame::FreeSurface`]:
 //! `u(0) = 1`), an inclined layer on a rough base at rest takes the translation that puts
 //! the base at rest ([`Frame::BaseAtRest`]).
 //!
-//! ## Convolution (spec §5)
+//! ## Convolution (theory §5)
 //! Done on the 2D Cartesian vector field, reduced exactly to a 1D integral by symmetry:
 //! the tangential component at distance `s0` is `∫ K(s; s0) u~(s) ds` with
 //! `K = r ∫ w(|x - x0|) cos(theta) dtheta` (polar: the `cos theta` is the projection of the
@@ -98,7 +98,7 @@ pub enum Frame {
     BaseAtRest,
 }
 
-/// Which field the amplitude and the rigid motion are matched on (spec §5).
+/// Which field the amplitude and the rigid motion are matched on (theory §5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Normalisation {
     /// On `u*` (the paper's figures): then convolve; profiles divided by `u_conv(0)`.
@@ -743,7 +743,7 @@ pub fn plate_drag(c: &PlateParams) -> Result<PlateSolution> {
     Ok(PlateSolution { profile, q, psi })
 }
 
-/// SFR part of the inclined plane (spec §7): the heap drift on a layer of thickness `h`
+/// SFR part of the inclined plane (theory §7): the heap drift on a layer of thickness `h`
 /// over a rough base at rest, `u = u*` (no convolution, as the heap), the translation that
 /// puts the base at rest, `u(0) = 1` at the free surface.
 pub fn inclined_sfr(phi_deg: f64, spot_size: f64, h: f64, cell: f64, scheme: FluxScheme) -> Result<Profile1d> {
@@ -781,7 +781,7 @@ pub fn planar_shear_sfr(phi_deg: f64, spot_size: f64, gap: f64, cell: f64) -> Re
     pr.solve(&move |_s| Ok(drift_at(&mat, -eps, 0.0, 0.0, (0.0, 0.0)).map_or((0.0, 0.0), |(a, b)| (-b, a))))
 }
 
-/// The heap decay length of spec §8: `L_s / (sin 2phi sqrt(2/(5 - 3 cos 2phi)))` (d).
+/// The heap decay length of theory §8: `L_s / (sin 2phi sqrt(2/(5 - 3 cos 2phi)))` (d).
 pub fn heap_decay_length(phi_deg: f64, spot_size: f64) -> Result<f64> {
     let phi = friction_angle("phi", phi_deg)?;
     positive("spot_size", spot_size)?;
@@ -844,7 +844,7 @@ pub fn fit_decay(s: &[f64], u: &[f64]) -> Result<f64> {
     Ok(-1.0 / slope)
 }
 
-/// Bagnold velocity (spec §7): `gamma_dot = beta sqrt(max(excess, 0))` integrated over
+/// Bagnold velocity (theory §7): `gamma_dot = beta sqrt(max(excess, 0))` integrated over
 /// the shear planes from the far (fixed) end `s = s[last]` where `u = 0`. Planar:
 /// `u(s) = ∫_s^gap gamma_dot`, exact for the piecewise-linear interpolant of the excess.
 /// Polar (`r = r_w + s`): angular velocity `omega(r) = ∫_r^R gamma_dot/r' dr'`
@@ -886,7 +886,7 @@ pub fn bagnold(geometry: Geometry, s: &[f64], excess: &[f64], beta: f64) -> Resu
     Ok(acc)
 }
 
-/// How the wall shear boost spreads in the Couette cell (spec §7).
+/// How the wall shear boost spreads in the Couette cell (theory §7).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum BoostLaw {
     /// `Delta tau (r_w/r)²` (torque balance; default).
@@ -956,7 +956,7 @@ pub fn plate_excess(phi_deg: f64, q0: f64, delta_tau: f64, s: &[f64]) -> Result<
         .collect()
 }
 
-/// Composite `u = alpha u_sfr + beta_u_bag` (spec §7), `u_sfr` normalised to 1 at the
+/// Composite `u = alpha u_sfr + beta_u_bag` (theory §7), `u_sfr` normalised to 1 at the
 /// moving wall (index 0), `alpha` fixed so that `u(0) = v_wall`. Error if `alpha < 0`
 /// (the Bagnold part alone overshoots the wall speed).
 pub fn composite(u_sfr: &[f64], u_bag: &[f64], v_wall: f64) -> Result<(f64, Vec<f64>)> {

@@ -8,7 +8,7 @@
 //! Boundary rules of the spot equation:
 //! - side walls and the floor outside the orifice: zero spot flux (walls);
 //! - orifice: a uniform injected spot flux (default; the rule under which the
-//!   point-source solution is `v = L_s Q G`, spec §6) or a prescribed density `rho = 1`;
+//!   point-source solution is `v = L_s Q G`, theory §6) or a prescribed density `rho = 1`;
 //!   bottom faces cut by the orifice edge receive the flux in proportion to overlap;
 //! - top free surface: absorbing (`rho = 0` on the surface: spots leave; default) or
 //!   outflow (spots leave by drift only).

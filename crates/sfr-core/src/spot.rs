@@ -1,5 +1,5 @@
 //! The steady spot drift-diffusion equation `div(d rho) = (L_s/2) lap(rho)`
-//! (the paper's eq. `rhofield`, spec §4) by conservative finite volumes.
+//! (the paper's eq. `rhofield`, theory §4) by conservative finite volumes.
 //!
 //! Unknowns: `rho` at cell centres. Equation of cell `k`: the sum over its four faces
 //! of the outward spot flux `J·n` (flux per unit length, times the face length `h`)

@@ -1,6 +1,6 @@
 //! Mohr–Coulomb limit-state stresses in the Sokolovskii variables `(p, psi)`.
 //!
-//! Conventions (spec §1–2): compression positive, `y` up, stresses in units of
+//! Conventions (theory §1–2): compression positive, `y` up, stresses in units of
 //! `f_g d` (so `p` is a length), `psi` the angle of the major principal stress from
 //! `+x`, anticlockwise, and `sigma = p (I + sin(phi) R(2 psi))` with
 //! `R(a) = [[cos a, sin a], [sin a, -cos a]]`.
@@ -51,7 +51,7 @@ pub struct StressField {
 }
 
 /// The active state of a wide silo with smooth walls and a level free surface at
-/// height `top` (spec §2): `psi = pi/2`, `p = (top - y)/(1 + sin phi)`.
+/// height `top` (theory §2): `psi = pi/2`, `p = (top - y)/(1 + sin phi)`.
 pub fn active_silo(grid: &Grid, mat: &MohrCoulomb, top: f64) -> Result<StressField> {
     finite("height", top)?;
     let s = mat.s();

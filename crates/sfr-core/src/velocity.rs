@@ -1,4 +1,4 @@
-//! The unconvolved velocity `u* = -L_s J` (spec §4) from the face spot fluxes.
+//! The unconvolved velocity `u* = -L_s J` (theory §4) from the face spot fluxes.
 //!
 //! `u*` lives on the faces (a staggered, MAC layout), where it is exactly
 //! divergence-free; cell-centred values are the mean of the two opposite faces.

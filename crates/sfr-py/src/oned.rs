@@ -220,7 +220,7 @@ fn heap_solve<'py>(
     Ok(d)
 }
 
-/// The heap decay length of spec §8 (d).
+/// The heap decay length of theory §8 (d).
 #[pyfunction]
 fn heap_decay_length(phi: f64, spot_size: f64) -> PyResult<f64> {
     oned::heap_decay_length(phi, spot_size).map_err(to_py)

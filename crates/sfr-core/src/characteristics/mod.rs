@@ -1,7 +1,7 @@
 //! The method of characteristics (Sokolovskii) for Mohr–Coulomb limit-state stresses
 //! with a uniform body force.
 //!
-//! Conventions (spec §1–2): `y` up, compression positive, lengths in grain diameters
+//! Conventions (theory §1–2): `y` up, compression positive, lengths in grain diameters
 //! `d`, stresses in units of `f_g d`, body force in units of `f_g` (gravity is
 //! `(0, -1)`), angles in **radians** inside this module. The unknowns are the
 //! Sokolovskii variables `(p, psi)`, `sigma = p (I + sin(phi) R(2 psi))`.
@@ -82,7 +82,7 @@ pub enum Family {
     Beta,
 }
 
-/// Branch of a stress boundary condition (spec §2), named after the state of the
+/// Branch of a stress boundary condition (theory §2), named after the state of the
 /// material (Rankine): **active** = the material is held by the boundary and tends to
 /// expand along it (silo fill, Rankine active), **passive** = it is compressed along
 /// the boundary (footing neighbourhood, Rankine passive).
@@ -91,7 +91,7 @@ pub enum Family {
 ///   tangent, passive nearer the wall normal.
 /// - On a **free surface** ([`Moc::traction_node`]) the roles swap: active puts the
 ///   major stress nearer the surface normal (`p = q_s/(1 + s)` on a principal surface,
-///   the silo), passive nearer the surface (`p = q_s/(1 - s)`), as in spec §2.
+///   the silo), passive nearer the surface (`p = q_s/(1 - s)`), as in theory §2.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Branch {
     /// Rankine active (see the enum docs).
@@ -118,7 +118,7 @@ pub fn unwrap_pi(x: f64, reference: f64) -> f64 {
 
 /// The `psi` fixed on a boundary with inward normal at angle `alpha` (rad) on which the
 /// traction has obliquity `delta` (rad, `|delta| <= phi`; the shear `tau = t·sigma·n`,
-/// `t` = `n` turned by +90°, has the sign of `delta`), spec §2, with the **wall**
+/// `t` = `n` turned by +90°, has the sign of `delta`), theory §2, with the **wall**
 /// meaning of `branch` (passive = major stress nearer the normal):
 /// passive `psi = alpha + sgn (|delta| + D)/2`, active `psi = alpha + sgn (pi + |delta| - D)/2`,
 /// `sin D = sin|delta| / sin phi`. Returns `(psi, sigma_n/p)`.

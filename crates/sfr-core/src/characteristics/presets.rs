@@ -9,7 +9,7 @@
 //! - [`retaining_wall`]: material behind a vertical wall of friction angle `phi_w`
 //!   (mixed problem at the wall); smooth wall → Rankine `K_a`, `K_p`.
 //! - [`silo`]: finite-width silo, walls of friction angle `phi_w`, active (filling)
-//!   state, material sliding down the walls; smooth walls → the active state of spec §2.
+//!   state, material sliding down the walls; smooth walls → the active state of theory §2.
 //! - [`hopper`]: wedge hopper of half-angle `theta_w` from the vertical, walls of
 //!   friction angle `phi_w`, active or passive. Limitation (measured): with a level top
 //!   most hopper geometries (e.g. `theta_w = 20°`), and passive silos with rough walls,
@@ -91,7 +91,7 @@ pub fn infinite_slope_at(mat: &MohrCoulomb, beta: f64, w: f64, branch: Branch, x
 /// (`|slope| < phi`, descending toward `+x`), surface from `x = 0` to `x = length`
 /// (horizontal extent) with `n + 1` data nodes, vertical surcharge `surcharge` per unit
 /// horizontal length (obliquity `slope` on the surface: the weight of a layer; on a
-/// level surface this is the principal surcharge `q_s` of spec §2), branch explicit.
+/// level surface this is the principal surcharge `q_s` of theory §2), branch explicit.
 /// The solution fills the triangle of dependence below the surface.
 pub fn half_space(
     phi_deg: f64,

@@ -67,7 +67,7 @@ fn inclined_surface_is_the_infinite_slope_state() {
 #[test]
 fn infinite_slope_state_approaches_the_heap_state() {
     // At the repose angle the surface is a slip line (no Cauchy problem); the exact
-    // infinite-slope state must tend to the heap state of spec §2 as beta -> phi.
+    // infinite-slope state must tend to the heap state of theory §2 as beta -> phi.
     let heap = HeapState::new(30.0).unwrap();
     let mat = heap.mat;
     let (x, y) = (1.0, -3.0);

@@ -35,7 +35,7 @@
 //! Wall face flux from a wall state: `psi_w` from [`boundary_psi`] (wall friction fully
 //! mobilised), `p_w` from the Riemann invariant of the slip-line family that reaches the
 //! wall from the interior (`ln p - 2 mu psi` along alpha, `ln p + 2 mu psi` along beta;
-//! spec §2 without body terms, exact at the face), evaluated at the interior face state.
+//! theory §2 without body terms, exact at the face), evaluated at the interior face state.
 //! A fully rough wall (`phi_w = phi`) is a slip line of the outgoing family (zero
 //! relative speed); the incoming family still carries `p`. **Shear sign rule**: the
 //! walls drag the material upward (material sliding down the walls, filling or flowing

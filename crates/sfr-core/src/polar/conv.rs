@@ -1,4 +1,4 @@
-//! Convolution with the spot influence function on a tensor grid (spec §5).
+//! Convolution with the spot influence function on a tensor grid (theory §5).
 //!
 //! The Cartesian components of `u~` are convolved (not the polar ones) with the kernel
 //! `w` of unit integral ([`Kernel::Disk`] `4/(pi L_s²)` on the disk of radius `L_s/2`,

@@ -1,4 +1,4 @@
-//! The SFR on 2D orthogonal tensor grids (spec §§4–5): polar grids (annulus, sector) and
+//! The SFR on 2D orthogonal tensor grids (theory §§4–5): polar grids (annulus, sector) and
 //! planar grids (periodic in `x` or with side walls).
 //!
 //! ## Grid and index order
@@ -13,7 +13,7 @@
 //! volume `g(s_i) h_s h_t` (exact for the annular sector), `s`-face length
 //! `g(s_face) h_t`, `t`-face length `h_s`, distance between `t`-neighbours `g(s_i) h_t`.
 //! The physical components `(e_s, e_t)` are `(e_r, e_theta)` (polar) or `(e_y, e_x)`
-//! (planar); Cartesian components are in the lab frame of spec §1.
+//! (planar); Cartesian components are in the lab frame of theory §1.
 //!
 //! ## Spot equation
 //! Conservative finite volumes for `div J = 0`, `J = d rho - (L_s/2) grad rho`, with
@@ -33,7 +33,7 @@
 //! ## Velocity
 //! `u* = -L_s J` on the faces (exactly divergence-free with the metric: the discrete
 //! divergence is the row residual); cell-centred components are the means of opposite
-//! faces ([`FaceVelocity2d`]). Submodules: [`conv`] (the convolution of spec §5 with exact
+//! faces ([`FaceVelocity2d`]). Submodules: [`conv`] (the convolution of theory §5 with exact
 //! rotational / translational invariance), [`sfr`] (frames, presets).
 
 pub mod conv;

@@ -1,5 +1,5 @@
 //! The SFR pipeline on a tensor grid: spot equation, frame (amplitude and rigid motion,
-//! spec §4), convolution with the wall baths (spec §5), and the presets
+//! theory §4), convolution with the wall baths (theory §5), and the presets
 //! [`couette_2d`] and [`plate_drag_2d`].
 //!
 //! ## Frame
@@ -397,7 +397,7 @@ fn cells(name: &'static str, len: f64, cell: f64) -> Result<usize> {
     Ok(n as usize)
 }
 
-/// Annular Couette on a full annulus (paper §IV.B, spec §2): fully rough inner wall of
+/// Annular Couette on a full annulus (paper §IV.B, theory §2): fully rough inner wall of
 /// radius `r_w` (d), outer wall at `r_outer`, no gravity; stress state
 /// [`CouetteState`] (inner wall turning anticlockwise relative to the material: the
 /// drift of [`couette_drift`]).
@@ -455,7 +455,7 @@ pub fn couette_2d(c: &Couette2dParams) -> Result<Sfr2dSolution> {
     Sfr2dProblem { spot, frame: c.frame, reference: Wall::Lo, convolution: c.convolution }.solve()
 }
 
-/// Plate dragging (paper §IV.C, spec §2) on a planar grid periodic in `x`: rough plate at
+/// Plate dragging (paper §IV.C, theory §2) on a planar grid periodic in `x`: rough plate at
 /// `y = 0` moving along `+x` ([`PlateDragState`] with direction `+1`), bed below down to
 /// `y = -depth`.
 #[derive(Debug, Clone, Copy)]

@@ -1,4 +1,4 @@
-//! The transient spot equation (the paper's eq. `spotfp`, spec §4):
+//! The transient spot equation (the paper's eq. `spotfp`, theory §4):
 //! `d(rho)/dt + div(|D1| d rho) = lap(D2 rho)`, `|D1| = L_s/dt_s`, `D2 = L_s²/(2 dt_s)`.
 //!
 //! Time is measured in units of the spot step time `dt_s`, so the equation reads
