@@ -266,8 +266,17 @@ class Domain:
         cells of the stress, kept (with their neighbours) out of the drift's ``grad p``
         so that the drift jumps across a shock by the difference of the two sides'
         drifts; ``"auto"`` takes ``stress.shock_cells()`` when the stress has them (a
-        _check_labels(self.nx, self.ny, self.cell)
-        self.origin = _pair("origin", origin)
+        ``MarchedStress``), ``None`` differences across everything. A flow whose memory
+        estimate exceeds the memory available is refused first
+        (:class:`sfr.MemoryLimitError`).
+
+        Raises ``SingularSystemError`` without a source, or without a sink the spots
+        reach (a free surface, an absorbing opening or an outflow the drift points out
+        of: density sources alone carry no net flux); the spot balance (in through the
+        sources = out through the sinks) is checked after the solve to the solver's
+        residual, and the outflow that normalises the fields must be resolved to 1e-6
+        (see docs/usage.md, "Limits and errors"). Source strengths are divided out
+        before the solve: any finite strength gives the same normalised fields."""
         phi = friction(phi)
         spot_size = positive("spot_size", spot_size)
         p, psi = _stress_arrays(stress, (self.ny, self.nx), self.material)
@@ -325,8 +334,11 @@ class Domain:
         ``method`` says which (``"adi"``, ``"direct"`` or ``"multigrid"``).
         ``progress``: ``True`` a progress bar (tqdm), ``None`` one when
         stderr is a terminal, or a callable ``f(done, total)``. ``shocks`` as in
-        _check_labels(self.nx, self.ny, self.cell)
-        self.origin = _pair("origin", origin)
+        :meth:`flow`. The run holds ``steps // every + 1`` snapshots: its memory estimate
+        is checked first (:class:`sfr.MemoryLimitError`). The run is solved with the source
+        strengths divided out and reported raw (times the strength): a raw value beyond the
+        float range raises ``ValueError`` naming the step, a non-finite step ``SolverError``
+        naming it."""
         choice("time_scheme", time_scheme, ("auto", "adi", "euler"))
         phi = friction(phi)
         spot_size = positive("spot_size", spot_size)

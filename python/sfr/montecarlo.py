@@ -353,21 +353,10 @@ class SpotDrain(Result):
         nf = len(self.times)
         picks = np.unique(np.linspace(0, nf - 1, max(1, frames)).round().astype(int))
         fig, axes = plt.subplots(1, len(picks), figsize=(3.2 * len(picks), 3.4), squeeze=False)
-        colour = (self.positions[0, :, 1] // 4) % 2
-        for ax, k in zip(axes[0], picks):
-            p = self.positions[k]
-            ax.scatter(p[:, 0], p[:, 1], c=colour, cmap="coolwarm", s=4, lw=0)
-            sp = self.spots[k]
-            if sp.size:
-                ax.scatter(sp[:, 0], sp[:, 1], s=10, facecolors="none", edgecolors="k", lw=0.4)
-            ax.plot([-s.width / 2, -s.orifice / 2], [0, 0], "k", lw=2)
-            ax.plot([s.orifice / 2, s.width / 2], [0, 0], "k", lw=2)
-            ax.set_xlim(-s.width / 2, s.width / 2)
-            ax.set_ylim(-1, s.height)
-            ax.set_aspect("equal")
-            ax.set_title(f"t = {self.times[k]:.0f} dt, {len(sp)} spots", fontsize=9)
-            ax.set_xlabel("x (d)")
-        axes[0][0].set_ylabel("height (d)")
+        for i, (ax, k) in enumerate(zip(axes[0], picks)):
+            self._draw(ax, frame=int(k))
+            if i:
+                ax.set_ylabel("")
         fig.suptitle(f"Spot Model silo drain (L_s = {s.spot_size} d, V_s = {self.spot_volume} d²)", fontsize=10)
         fig.tight_layout()
         if path is not None:
