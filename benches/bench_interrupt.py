@@ -57,7 +57,7 @@ def cases() -> dict[str, tuple[str, Callable[[], Any], float]]:
         import numpy as np
 
         p = (128 - d.y[:, None]) / 1.5 * np.ones((1, d.nx))
-        return d.transient((p, np.full_like(p, np.pi / 2)), phi=30, spot_size=3, dt=1.0, steps=100_000,
+        return d.transient((p, np.full_like(p, np.pi / 2)), phi=30, spot_size=3, dt=1.0, steps=100_000, every=100_000,
                            progress=False)
 
     big = {"width": 1024.0, "height": 512.0, "cell": 0.5, "solver": "multigrid"}
@@ -76,6 +76,7 @@ def cases() -> dict[str, tuple[str, Callable[[], Any], float]]:
         "mg": ("Silo multigrid 2048x1024 cells", lambda: sfr.Silo(**big).solve(), 0.5),  # type: ignore[arg-type]
         "couette2d": ("Couette2D r_outer 60, cell 0.02, cell_t 0.5",
                       lambda: sfr.Couette2D(r_w=20, r_outer=60, cell=0.02, cell_t=0.5).solve(), 0.8),
+        "moc": ("RoughSilo(nodes=65536), characteristic mesh", lambda: sfr.RoughSilo(nodes=65536).solve(), 0.6),
         "transient": ("Domain.transient 256x256 cells, 1e5 steps", transient, 0.5),
         "montecarlo": ("SpotSimulation.run(5e7)", lambda: sfr.SpotSimulation(sfr.Silo(width=40.0, height=40.0))
                        .run(50_000_000, seed=1, kernel_velocity=False), 0.5),

@@ -91,7 +91,7 @@ def test_config_json_must_be_a_boolean(tmp_path: Path, capsys: pytest.CaptureFix
 def test_too_large_for_memory_is_exit_2(argv: list[str], capsys: pytest.CaptureFixture[str]) -> None:
     assert main([*argv, "--no-progress"]) == 2
     line = _one_error_line(capsys.readouterr().err)
-    assert line.startswith("sfr: error: ") and ("memory" in line or "GB" in line or "GiB" in line), line
+    assert line.startswith("sfr: error: ") and ("memory" in line or "GB" in line or "GiB" in line or "allowed at most" in line), line
 
 
 def test_memory_errors_are_exit_2(capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch) -> None:

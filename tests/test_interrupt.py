@@ -203,7 +203,8 @@ def test_sigint_stops_the_main_threads_solve_not_a_background_loop_of_small_solv
         stress = (p, np.full_like(p, np.pi / 2))
         time.sleep(0.2)
         before = len(done)
-        _sigint_latency(lambda: d.transient(stress, phi=30, spot_size=3, dt=1.0, steps=100_000, progress=False),
+        _sigint_latency(lambda: d.transient(stress, phi=30, spot_size=3, dt=1.0, steps=100_000, every=100_000,
+                                              progress=False),
                         after=0.5, bound=2.0)
         n_at_interrupt = len(done)
         time.sleep(0.3)
@@ -233,10 +234,15 @@ def test_sigint_latency_multigrid_2048x1024() -> None:
 
 
 @needs_sigint
-@pytest.mark.xfail(reason="measured 7.5-8.6 s: an uninterruptible stage of the polar pipeline before the LU remains "
-                          "(issue #15 item 4, open)", strict=False)
 def test_sigint_latency_couette2d_big() -> None:
+    # the polar assembly and LU run abandonably; the drift and convolution check per row
     _sigint_latency(lambda: sfr.Couette2D(r_w=20, r_outer=60, cell=0.02, cell_t=0.5).solve(), after=0.6)
+
+
+@needs_sigint
+def test_sigint_latency_characteristic_mesh() -> None:
+    # 65536 surface nodes: the mesh grows for ~10 s before its node budget; checked per line
+    _sigint_latency(lambda: sfr.RoughSilo(nodes=65536).solve(), after=0.6)
 
 
 @needs_sigint

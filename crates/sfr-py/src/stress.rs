@@ -53,7 +53,7 @@ pub fn moc_half_space<'py>(
     n: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
     let b = self::branch(branch)?;
-    let s = py.detach(|| presets::half_space(phi, slope, surcharge, b, length, n)).map_err(to_py)?;
+    let s = crate::run_interruptible(py, || presets::half_space(phi, slope, surcharge, b, length, n))?;
     mesh_dict(py, &s.mesh)
 }
 
@@ -70,7 +70,7 @@ pub fn moc_retaining_wall<'py>(
     n: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
     let b = self::branch(branch)?;
-    let s = py.detach(|| presets::retaining_wall(phi, phi_w, surcharge, b, length, n)).map_err(to_py)?;
+    let s = crate::run_interruptible(py, || presets::retaining_wall(phi, phi_w, surcharge, b, length, n))?;
     mesh_dict(py, &s.mesh)
 }
 
@@ -89,7 +89,7 @@ pub fn moc_silo<'py>(
     branch: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let b = self::branch(branch)?;
-    let s = py.detach(|| presets::silo(phi, phi_w, width, height, surcharge, n, b)).map_err(to_py)?;
+    let s = crate::run_interruptible(py, || presets::silo(phi, phi_w, width, height, surcharge, n, b))?;
     mesh_dict(py, &s.mesh)
 }
 
@@ -109,7 +109,7 @@ pub fn moc_hopper<'py>(
     branch: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let b = self::branch(branch)?;
-    let s = py.detach(|| presets::hopper(phi, phi_w, theta_w, height, bottom, surcharge, n, b)).map_err(to_py)?;
+    let s = crate::run_interruptible(py, || presets::hopper(phi, phi_w, theta_w, height, bottom, surcharge, n, b))?;
     mesh_dict(py, &s.mesh)
 }
 
@@ -198,7 +198,7 @@ pub fn moc_to_grid<'py>(
         mesh.triangles.push(tri);
     }
     let g = Grid::new(nx, ny, cell, x0, y0).map_err(to_py)?;
-    let (field, mask) = py.detach(|| mesh.to_grid(&g)).map_err(to_py)?;
+    let (field, mask) = crate::run_interruptible(py, || mesh.to_grid(&g))?;
     let m: Vec<f64> = mask.iter().map(|&b| if b { 1.0 } else { 0.0 }).collect();
     Ok((arr2(py, ny, nx, field.p)?, arr2(py, ny, nx, field.psi)?, arr2(py, ny, nx, m)?))
 }
@@ -256,7 +256,7 @@ pub fn moc_cauchy<'py>(
         y_min: f64::NEG_INFINITY,
         max_nodes: MAX_NODES,
     };
-    let mesh = py.detach(|| presets::march_either(&moc, &spec)).map_err(to_py)?;
+    let mesh = crate::run_interruptible(py, || presets::march_either(&moc, &spec))?;
     mesh_dict(py, &mesh)
 }
 
@@ -283,7 +283,7 @@ pub fn moc_goursat<'py>(
     let b = nodes("beta line", &bx, &by, &bp, &bpsi)?;
     let mat = MohrCoulomb::from_degrees(phi).map_err(to_py)?;
     let moc = Moc::new(mat, body).map_err(to_py)?;
-    let mesh = py.detach(|| goursat(&moc, &a, &b)).map_err(to_py)?;
+    let mesh = crate::run_interruptible(py, || goursat(&moc, &a, &b))?;
     mesh_dict(py, &mesh)
 }
 

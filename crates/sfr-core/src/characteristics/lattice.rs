@@ -218,6 +218,7 @@ fn march_mesh(moc: &Moc, spec: &March) -> Result<CharMesh> {
         if stop_after {
             break;
         }
+        crate::cancel::check()?; // once per characteristic line: Ctrl-C within one line's work
         let Some(prev) = lines.last() else { break };
         let (pb_hi, pb_lo) = (prev.b_hi, prev.b_lo());
         // Start node of line a.

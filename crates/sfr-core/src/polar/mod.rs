@@ -528,7 +528,12 @@ impl<'a> Spot2d<'a> {
         if pin >= self.grid.len() {
             return Err(SfrError::invalid("pin", pin, format!("a cell index < {}", self.grid.len())));
         }
-        let sys = self.assemble()?;
+        // the assembly (a serial sort of ~5 triplets per cell) cannot check for
+        // cancellation: on its own copy of the inputs it runs where abandoning it is safe
+        let sys = {
+            let (g, d, b, ls) = (*self.grid, self.drift.clone(), self.bcs.clone(), self.spot_size);
+            crate::cancel::abandonable(move || Spot2d { grid: &g, drift: &d, spot_size: ls, bcs: &b }.assemble())?
+        };
         crate::cancel::check()?;
         let edges = self.edge_faces();
         let sink = edges.iter().any(|e| matches!(e.bc, FaceBc::Dirichlet(_) | FaceBc::Outflow));
