@@ -9,6 +9,7 @@
 use crate::error::{all_finite, Result};
 use crate::grid::Grid;
 use crate::stress::{MohrCoulomb, StressField};
+use crate::tensor::{limit_stress, Vec2};
 use rayon::prelude::*;
 
 /// A unit drift field per cell, with the cells where it is undefined.
@@ -241,11 +242,9 @@ pub fn drift_at(mat: &MohrCoulomb, psi: f64, gpx: f64, gpy: f64, body: (f64, f64
     let c2 = mat.phi.cos().powi(2);
     let fx = body.0 - c2 * gpx;
     let fy = body.1 - c2 * gpy;
-    let s = mat.s();
-    let (s2, cc2) = (2.0 * psi).sin_cos();
-    // -(I + s R(2 psi)) F
-    let vx = -((1.0 + s * cc2) * fx + s * s2 * fy);
-    let vy = -(s * s2 * fx + (1.0 - s * cc2) * fy);
+    // -(I + s R(2 psi)) F = -(sigma / p) F
+    let v = -(limit_stress(1.0, mat.s(), psi) * Vec2::new(fx, fy));
+    let (vx, vy) = (v.x, v.y);
     let norm = vx.hypot(vy);
     let scale = body.0.hypot(body.1) + c2 * gpx.hypot(gpy);
     if !(norm > UNDEFINED_TOL * scale) || scale == 0.0 {

@@ -21,6 +21,7 @@
 
 use crate::error::{finite, friction_angle, positive, Result, SfrError};
 use crate::stress::MohrCoulomb;
+use crate::tensor::{rotate, Tensor2, Vec2};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 
 /// Bisection iterations: enough to reach adjacent floating-point numbers on `[0, pi/2]`.
@@ -68,8 +69,8 @@ impl HeapState {
     }
     /// Gravity in the heap frame (units of `f_g`).
     pub fn body(&self) -> (f64, f64) {
-        let (s, c) = self.mat.phi.sin_cos();
-        (s, -c)
+        let g = rotate(&Vec2::new(0.0, -1.0), self.mat.phi);
+        (g.x, g.y)
     }
     /// `(p, psi)` in the heap frame at heap coordinates `(x, y)`, `y <= 0`:
     /// `p = -y / cos phi`, `psi = -eps`.
@@ -84,8 +85,8 @@ impl HeapState {
     /// `(p, psi)` at lab coordinates `(x, y)` (surface through the origin, descending
     /// toward `+x` at the angle `phi`); `psi` measured from the lab `+x`: `-eps - phi`.
     pub fn at_lab(&self, x: f64, y: f64) -> Result<(f64, f64)> {
-        let (s, c) = self.mat.phi.sin_cos();
-        let (p, psi) = self.at(x * c - y * s, x * s + y * c)?;
+        let h = rotate(&Vec2::new(x, y), self.mat.phi);
+        let (p, psi) = self.at(h.x, h.y)?;
         Ok((p, psi - self.mat.phi))
     }
 }
@@ -252,14 +253,14 @@ pub fn fd_residual(
     body: (f64, f64),
 ) -> Result<(f64, f64)> {
     positive("h", h)?;
-    let s = |xx: f64, yy: f64| -> Result<(f64, f64, f64)> {
+    let s = |xx: f64, yy: f64| -> Result<Tensor2> {
         let (p, psi) = f(xx, yy)?;
-        Ok(mat.sigma(p, psi))
+        Ok(mat.tensor(p, psi))
     };
     let (e, w, n, so) = (s(x + h, y)?, s(x - h, y)?, s(x, y + h)?, s(x, y - h)?);
-    let rx = (e.0 - w.0) / (2.0 * h) + (n.2 - so.2) / (2.0 * h) - body.0;
-    let ry = (e.2 - w.2) / (2.0 * h) + (n.1 - so.1) / (2.0 * h) - body.1;
-    Ok((rx, ry))
+    // div sigma - F: the x-derivative of the first column plus the y-derivative of the second
+    let r = (e - w).column(0) / (2.0 * h) + (n - so).column(1) / (2.0 * h) - Vec2::new(body.0, body.1);
+    Ok((r.x, r.y))
 }
 
 #[cfg(test)]

@@ -38,6 +38,7 @@ pub mod polar;
 pub mod silo;
 pub mod spot;
 pub mod stress;
+pub mod tensor;
 pub mod transient;
 pub mod velocity;
 

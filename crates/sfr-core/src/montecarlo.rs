@@ -193,9 +193,9 @@ impl Rng {
             return z;
         }
         let r = (-2.0 * self.uniform().ln()).sqrt();
-        let (s, c) = (std::f64::consts::TAU * self.uniform()).sin_cos();
-        self.spare = Some(r * s);
-        r * c
+        let e = crate::tensor::unit(std::f64::consts::TAU * self.uniform());
+        self.spare = Some(r * e.y);
+        r * e.x
     }
 }
 

@@ -44,6 +44,7 @@ use crate::error::{friction_angle, positive, Result, SfrError};
 use crate::exact::{CouetteState, HeapState, PlateDragState};
 use crate::flux::{face_coefficients, FluxScheme};
 use crate::stress::MohrCoulomb;
+use crate::tensor::{Tensor2, Vec2};
 use rayon::prelude::*;
 
 /// Largest number of cells of a 1D problem.
@@ -566,11 +567,10 @@ impl Problem1d {
 /// Solves `[[a, b], [c, d]] (x, y) = (e, f)`: the frame system (amplitude, rigid motion)
 /// of the 1D and tensor-grid presets.
 pub(crate) fn solve2(a: f64, b: f64, c: f64, d: f64, e: f64, f: f64) -> Result<(f64, f64)> {
-    let det = a * d - b * c;
-    if det.is_nan() || det.abs() <= 1e-300 || !det.is_finite() {
-        return Err(SfrError::Singular("the frame-indifference system (amplitude, rigid motion) is singular".into()));
-    }
-    Ok(((e * d - b * f) / det, (a * f - e * c) / det))
+    let x = crate::tensor::solve2(&Tensor2::new(a, b, c, d), &Vec2::new(e, f), 1e-300).ok_or_else(|| {
+        SfrError::Singular("the frame-indifference system (amplitude, rigid motion) is singular".into())
+    })?;
+    Ok((x.x, x.y))
 }
 
 /// Support radius of the kernel (d).

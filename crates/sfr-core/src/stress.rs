@@ -7,6 +7,7 @@
 
 use crate::error::{finite, friction_angle, positive, Result};
 use crate::grid::Grid;
+use crate::tensor::{self, Tensor2};
 
 /// Material at incipient yield: internal friction angle `phi` (radians).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -32,12 +33,15 @@ impl MohrCoulomb {
     pub fn eps(&self) -> f64 {
         std::f64::consts::FRAC_PI_4 - 0.5 * self.phi
     }
+    /// The limit-state stress tensor `p (I + sin(phi) R(2 psi))` of `(p, psi)`.
+    #[inline]
+    pub fn tensor(&self, p: f64, psi: f64) -> Tensor2 {
+        tensor::limit_stress(p, self.s(), psi)
+    }
     /// `(sigma_xx, sigma_yy, sigma_xy)` of the limit state `(p, psi)`.
     #[inline]
     pub fn sigma(&self, p: f64, psi: f64) -> (f64, f64, f64) {
-        let s = self.s();
-        let (s2, c2) = (2.0 * psi).sin_cos();
-        (p * (1.0 + s * c2), p * (1.0 - s * c2), p * s * s2)
+        tensor::components(&self.tensor(p, psi))
     }
 }
 

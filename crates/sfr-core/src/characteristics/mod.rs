@@ -48,6 +48,7 @@ mod tests;
 use crate::error::{finite, positive, Result, SfrError};
 use crate::grid::Grid;
 use crate::stress::{MohrCoulomb, StressField};
+use crate::tensor::{det, normal_ratio, perp, ray_intersection, solve2, unit, Tensor2, Vec2};
 use std::f64::consts::PI;
 
 /// Maximum number of predictor–corrector iterations per node.
@@ -141,8 +142,7 @@ pub fn boundary_psi(mat: &MohrCoulomb, alpha: f64, delta: f64, branch: Branch) -
         Branch::Active => 0.5 * (PI + d - big_d),
     };
     let psi = alpha + sgn * half;
-    let ratio = 1.0 + mat.s() * (2.0 * (psi - alpha)).cos();
-    Ok((psi, ratio))
+    Ok((psi, normal_ratio(mat.s(), psi, alpha)))
 }
 
 /// A straight wall through `(x0, y0)` with inward normal (into the material) at angle
@@ -195,8 +195,8 @@ impl Wall {
 
     /// Unit tangent `t` (the inward normal turned by +90°).
     pub fn tangent(&self) -> (f64, f64) {
-        let (s, c) = self.alpha.sin_cos();
-        (-s, c)
+        let t = perp(&unit(self.alpha));
+        (t.x, t.y)
     }
 
     /// Signed coordinate of `(x, y)` along the tangent from the wall point.
@@ -298,19 +298,18 @@ impl Moc {
         let mut prev: Option<Node> = None;
         let mut last_change = f64::INFINITY;
         for _ in 0..MAX_ITER {
-            let (sa, ca) = ta.sin_cos();
-            let (sb, cb) = tb.sin_cos();
-            let det = sa * cb - ca * sb; // sin(ta - tb)
-            if det.abs() < 1e-12 {
+            // the alpha line from a meets the beta line from b (parallel: sin(ta - tb) ~ 0)
+            let (ua, ub) = (unit(ta), unit(tb));
+            let pos_a = Vec2::new(a.x, a.y);
+            let Some(st) = ray_intersection(&pos_a, &ua, &Vec2::new(b.x, b.y), &ub, 1e-12) else {
                 return Err(SfrError::Solver(format!(
                     "characteristics parallel at the node between ({:.6}, {:.6}) and ({:.6}, {:.6})",
                     a.x, a.y, b.x, b.y
                 )));
-            }
-            let (dx, dy) = (b.x - a.x, b.y - a.y);
-            let s1 = (-dx * sb + dy * cb) / det;
-            let s2 = (ca * dy - sa * dx) / det;
-            let (xc, yc) = (a.x + s1 * ca, a.y + s1 * sa);
+            };
+            let (s1, s2) = (st.x, st.y);
+            let c = pos_a + ua * s1;
+            let (xc, yc) = (c.x, c.y);
             let ra = self.rhs_alpha(xc - a.x, yc - a.y);
             let rb = self.rhs_beta(xc - b.x, yc - b.y);
             let (ka, kb) = (2.0 * mu * pa, 2.0 * mu * pb);
@@ -358,8 +357,9 @@ impl Moc {
             let amplification = (node.x.abs() + node.y.abs()) / (scale + f64::MIN_POSITIVE);
             if last_change < 1e-10 + 1e-12 * amplification {
                 let (ta, tb) = (0.5 * (a.psi + node.psi) - eps, 0.5 * (bpsi + node.psi) + eps);
-                let s1 = (node.x - a.x) * ta.cos() + (node.y - a.y) * ta.sin();
-                let s2 = (node.x - b.x) * tb.cos() + (node.y - b.y) * tb.sin();
+                let nd = Vec2::new(node.x, node.y);
+                let s1 = (nd - Vec2::new(a.x, a.y)).dot(&unit(ta));
+                let s2 = (nd - Vec2::new(b.x, b.y)).dot(&unit(tb));
                 return Ok(Step { node, s_alpha: s1, s_beta: s2 });
             }
         }
@@ -382,23 +382,26 @@ impl Moc {
             Family::Alpha => -1.0,
             Family::Beta => 1.0,
         };
-        let (tx, ty) = wall.tangent();
+        let tw = {
+            let (tx, ty) = wall.tangent();
+            Vec2::new(tx, ty)
+        };
+        let (pf, w0) = (Vec2::new(from.x, from.y), Vec2::new(wall.x0, wall.y0));
         let mut ang = 0.5 * (from.psi + psiw) + sgn * self.eps;
         let dpsi = psiw - from.psi;
         let mut prev: Option<(f64, f64)> = None;
         for _ in 0..MAX_ITER {
-            let (sa, ca) = ang.sin_cos();
-            // from + t (ca, sa) = w0 + u (tx, ty)
-            let det = -ca * ty + sa * tx;
-            if det.abs() < 1e-12 {
+            // from + t u = w0 + v tw
+            let u = unit(ang);
+            let Some(tv) = ray_intersection(&pf, &u, &w0, &tw, 1e-12) else {
                 return Err(SfrError::Solver(format!(
                     "characteristic from ({:.6}, {:.6}) is parallel to the wall",
                     from.x, from.y
                 )));
-            }
-            let (dx, dy) = (wall.x0 - from.x, wall.y0 - from.y);
-            let t = (-dx * ty + dy * tx) / det;
-            let (xw, yw) = (from.x + t * ca, from.y + t * sa);
+            };
+            let t = tv.x;
+            let hit = pf + u * t;
+            let (xw, yw) = (hit.x, hit.y);
             if let Some((px, py)) = prev {
                 let sc = t.abs() + f64::MIN_POSITIVE;
                 if (px - xw).abs() + (py - yw).abs() <= TOL * sc {
@@ -546,8 +549,10 @@ impl CharMesh {
             else {
                 return Err(SfrError::Shape("triangle refers to a missing node".into()));
             };
-            let det = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
-            if det == 0.0 {
+            // barycentric coordinates (l1, l2) solve [b - a, c - a] l = x - a
+            let pos_a = Vec2::new(a.x, a.y);
+            let edges = Tensor2::from_columns(&[Vec2::new(b.x, b.y) - pos_a, Vec2::new(c.x, c.y) - pos_a]);
+            if det(&edges) == 0.0 {
                 continue;
             }
             let (xmin, xmax) = (a.x.min(b.x).min(c.x), a.x.max(b.x).max(c.x));
@@ -566,8 +571,10 @@ impl CharMesh {
                 let y = grid.yc(j);
                 for i in (i0 as usize)..=(i1 as usize) {
                     let x = grid.xc(i);
-                    let l1 = ((x - a.x) * (c.y - a.y) - (c.x - a.x) * (y - a.y)) / det;
-                    let l2 = ((b.x - a.x) * (y - a.y) - (x - a.x) * (b.y - a.y)) / det;
+                    let Some(l) = solve2(&edges, &(Vec2::new(x, y) - pos_a), 0.0) else {
+                        continue;
+                    };
+                    let (l1, l2) = (l.x, l.y);
                     let l0 = 1.0 - l1 - l2;
                     if l0 >= tol && l1 >= tol && l2 >= tol {
                         let k = grid.idx(i, j);

@@ -24,6 +24,7 @@ use super::lattice::{march, End, March, WallEnd};
 use super::{unwrap_pi, Branch, CharMesh, Moc, Node, SurfaceLoad, Wall};
 use crate::error::{friction_angle, positive, Result, SfrError};
 use crate::stress::MohrCoulomb;
+use crate::tensor::{normal_ratio, traction, unit, Vec2};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// A solved stress geometry: the solver and its characteristic mesh.
@@ -120,7 +121,10 @@ pub fn half_space(
     }
     let spec = March {
         data,
-        inward: (alpha.cos(), alpha.sin()),
+        inward: {
+            let n = unit(alpha);
+            (n.x, n.y)
+        },
         first: End::default(),
         last: End::default(),
         fan_density: 50.0,
@@ -236,7 +240,8 @@ fn two_walls(
             for (i, d) in s2.data.iter_mut().enumerate() {
                 let t = i as f64 / n as f64;
                 let psi = pl + (pr - pl) * t;
-                let ratio = 1.0 + mat.s() * (2.0 * (psi + FRAC_PI_2)).cos();
+                // sigma_n / p on the level surface (normal -y)
+                let ratio = normal_ratio(mat.s(), psi, -FRAC_PI_2);
                 *d = Node { x: d.x, y: d.y, p: surcharge / ratio, psi };
             }
             march_either(&moc, &s2).map(|mesh| Solution { moc, mesh }).map_err(|e| match e {
@@ -536,7 +541,6 @@ fn wedge_boundary(moc: &Moc, mut line: Vec<Node>) -> Option<(Node, f64, f64)> {
     };
     line.truncate(kc);
     line.push(cross);
-    let s = moc.mat.s();
     let (mut fy, mut area) = (0.0, 0.0);
     for w in line.windows(2) {
         let (a, b) = (w[0], w[1]);
@@ -544,10 +548,7 @@ fn wedge_boundary(moc: &Moc, mut line: Vec<Node>) -> Option<(Node, f64, f64)> {
         // segment from the edge toward the centreline; its normal times length, turned
         // to point up into the wedge
         let (nx, ny) = if dx > 0.0 { (-dy, dx) } else { (dy, -dx) };
-        let ty = |nd: &Node| {
-            let (s2, c2) = (2.0 * nd.psi).sin_cos();
-            nd.p * s * s2 * nx + nd.p * (1.0 - s * c2) * ny
-        };
+        let ty = |nd: &Node| traction(&moc.mat.tensor(nd.p, nd.psi), &Vec2::new(nx, ny)).y;
         fy += 0.5 * (ty(&a) + ty(&b));
         area += 0.5 * (a.y + b.y) * dx; // (negative y) * (negative dx) > 0
     }

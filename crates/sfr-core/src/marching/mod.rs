@@ -63,6 +63,7 @@ use crate::characteristics::{boundary_psi, Branch};
 use crate::error::{finite, friction_angle, positive, Result, SfrError};
 use crate::grid::Grid;
 use crate::stress::{MohrCoulomb, StressField};
+use crate::tensor::{perp, plane_tractions, unit};
 use scheme::{Ends, Problem, Rows, WallBc};
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -544,7 +545,8 @@ pub fn march_layer(prm: &LayerParams) -> Result<MarchSolution> {
     // Frame psi of the infinite-slope state: lab psi + beta (lab = frame turned by -beta).
     let (_, psi_lab) = crate::characteristics::presets::infinite_slope_at(&mat, beta, 0.0, Branch::Active, 0.0, -1.0)?;
     let psi0 = crate::characteristics::unwrap_pi(psi_lab + beta, FRAC_PI_2);
-    let (sb, cb) = beta.sin_cos();
+    // the frame's depth direction: the downslope unit vector turned by +90°
+    let src = perp(&unit(beta));
     let pb = Problem {
         mat,
         branch: Branch::Active,
@@ -552,7 +554,7 @@ pub fn march_layer(prm: &LayerParams) -> Result<MarchSolution> {
         b0: 0.5 * len,
         db: 0.0,
         ends: Ends::Periodic,
-        src: (-sb, cb),
+        src: (src.x, src.y),
         psi0,
         cfl: prm.opts.cfl,
         limiter: prm.opts.limiter,
@@ -697,8 +699,7 @@ pub fn jump_partner(mat: &MohrCoulomb, pa: f64, psia: f64, c: f64) -> (f64, f64)
 
 /// `(sigma_n, tau)` (units of `p`) on a line whose normal is at angle `an` (rad from `+x`).
 pub fn traction(mat: &MohrCoulomb, p: f64, psi: f64, an: f64) -> (f64, f64) {
-    let s = mat.s();
-    (p * (1.0 + s * (2.0 * (psi - an)).cos()), p * s * (2.0 * (psi - an)).sin())
+    plane_tractions(p, mat.s(), psi, an)
 }
 
 /// The two states of a straight stress shock `x = x0 + c zeta` through `(pa, psia)`:

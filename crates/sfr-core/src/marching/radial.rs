@@ -24,6 +24,7 @@
 use crate::characteristics::{boundary_psi, unwrap_pi, Branch};
 use crate::error::{finite, friction_angle, Result, SfrError};
 use crate::stress::MohrCoulomb;
+use crate::tensor::{solve2, Tensor2, Vec2};
 use std::f64::consts::FRAC_PI_2;
 
 /// RK4 steps across the half-wedge.
@@ -54,12 +55,9 @@ fn rhs(s: f64, w: f64, q: f64, psi: f64) -> Option<(f64, f64)> {
     let (sw, cw) = w.sin_cos();
     let (a11, a12, b1) = (-sw + s * sn, 2.0 * q * s * cs, -q * (cw + s * cs));
     let (a21, a22, b2) = (cw - s * cs, 2.0 * q * s * sn, -1.0 - q * (sw + s * sn));
-    let det = a11 * a22 - a12 * a21;
     // det = 2 q s (s - cos 2(psi - w)): refuse the neighbourhood of a radial slip line.
-    if !(det.abs() > 1e-3 * 2.0 * q.abs() * s) {
-        return None;
-    }
-    Some(((b1 * a22 - a12 * b2) / det, (a11 * b2 - a21 * b1) / det))
+    let x = solve2(&Tensor2::new(a11, a12, a21, a22), &Vec2::new(b1, b2), 1e-3 * 2.0 * q.abs() * s)?;
+    Some((x.x, x.y))
 }
 
 /// Integrates from the centreline with `q(0) = q0`; `None` if the ODE turns singular.

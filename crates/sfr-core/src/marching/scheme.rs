@@ -10,6 +10,7 @@ use super::Limiter;
 use crate::characteristics::{unwrap_pi, Branch};
 use crate::error::{Result, SfrError};
 use crate::stress::MohrCoulomb;
+use crate::tensor::{plane_tractions, unit};
 use rayon::prelude::*;
 
 /// Rows at least this long evaluate recovery and fluxes in parallel (deterministic:
@@ -148,8 +149,9 @@ impl Problem {
     /// naming the depth where a slip line turns horizontal.
     pub fn speeds(&self, psi: f64, z: f64, x: f64) -> Result<(f64, f64)> {
         let e = self.mat.eps();
-        let (sa, ca) = (psi - e).sin_cos();
-        let (sb, cb) = (psi + e).sin_cos();
+        // the alpha and beta slip-line directions
+        let (ua, ub) = (unit(psi - e), unit(psi + e));
+        let (sa, ca, sb, cb) = (ua.y, ua.x, ub.y, ub.x);
         if sa.abs() < HORIZONTAL_TOL || sb.abs() < HORIZONTAL_TOL {
             return Err(SfrError::Solver(format!(
                 "march: a slip line is horizontal at depth zeta = {z:.6} d, x = {x:.6} d \
@@ -250,9 +252,8 @@ impl Problem {
         let (u, f) = self.u_f(p_w, psi_w);
         let (la, lb) = self.speeds(psi_w, z, x)?;
         let rel = (la - xi * self.db).abs().max((lb - xi * self.db).abs());
-        let s = self.s();
-        let d = 2.0 * (psi_w - wall.alpha);
-        Ok((self.g(u, f, xi), p_w * (1.0 + s * d.cos()), p_w * s * d.sin(), rel))
+        let (sigma_n, tau) = plane_tractions(p_w, self.s(), psi_w, wall.alpha);
+        Ok((self.g(u, f, xi), sigma_n, tau, rel))
     }
 
     /// Wall stresses `[sigma_n_l, tau_l, sigma_n_r, tau_r]` of a recovered row.
