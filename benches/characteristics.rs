@@ -1,8 +1,8 @@
 //! Timing of the method-of-characteristics solver at 1e4–1e6 nodes: time per node
 //! should stay flat (linear cost). Run: `cargo bench -p sfr-core --bench characteristics`.
 
-use sfr_core::characteristics::presets::{half_space, silo};
-use sfr_core::characteristics::Branch;
+use sfr_core::stress::characteristics::presets::{half_space, silo};
+use sfr_core::stress::characteristics::Branch;
 use std::time::Instant;
 
 fn main() {

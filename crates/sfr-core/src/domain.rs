@@ -516,8 +516,8 @@ pub fn domain_drift(
 
 /// Runs the SFR on a domain with a given stress field (`p`, `psi` per cell; values
 /// outside the material are ignored but must be finite). `shocks` flags the jump cells
-/// of a stress field with discontinuities (e.g. [`crate::marching::MarchSolution::to_grid`]'s
-/// indicator above [`crate::marching::SHOCK_THRESHOLD`]), which the drift's `grad p` does
+/// of a stress field with discontinuities (e.g. [`crate::stress::marching::MarchSolution::to_grid`]'s
+/// indicator above [`crate::stress::marching::SHOCK_THRESHOLD`]), which the drift's `grad p` does
 /// not difference across; `None` for smooth fields.
 pub fn solve_flow(
     domain: &Domain,

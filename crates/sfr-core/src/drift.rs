@@ -8,8 +8,8 @@
 
 use crate::error::{all_finite, Result};
 use crate::grid::Grid;
+use crate::stress::tensor::{limit_stress, Vec2};
 use crate::stress::{MohrCoulomb, StressField};
-use crate::tensor::{limit_stress, Vec2};
 use rayon::prelude::*;
 
 /// A unit drift field per cell, with the cells where it is undefined.

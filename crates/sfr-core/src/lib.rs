@@ -20,15 +20,12 @@
 
 pub mod boundary;
 pub mod cancel;
-pub mod characteristics;
 pub mod convolution;
 pub mod domain;
 pub mod drift;
 pub mod error;
-pub mod exact;
 pub mod flux;
 pub mod grid;
-pub mod marching;
 pub mod memory;
 pub mod montecarlo;
 pub mod multigrid;
@@ -38,7 +35,6 @@ pub mod polar;
 pub mod silo;
 pub mod spot;
 pub mod stress;
-pub mod tensor;
 pub mod transient;
 pub mod velocity;
 

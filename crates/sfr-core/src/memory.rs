@@ -139,9 +139,9 @@ pub fn tensor_flow_bytes(ns: usize, nt: usize) -> f64 {
 
 /// Bytes of a characteristic mesh of at most `nodes` nodes (each node's position,
 /// stress, parents, and the arrays handed to Python), capped by the solver's
-/// [`crate::characteristics::MAX_NODES`].
+/// [`crate::stress::characteristics::MAX_NODES`].
 pub fn mesh_bytes(nodes: usize) -> f64 {
-    nodes.min(crate::characteristics::MAX_NODES) as f64 * 160.0
+    nodes.min(crate::stress::characteristics::MAX_NODES) as f64 * 160.0
 }
 
 /// Bytes of a marched stress field keeping `rows` rows of `nx` cells (`p`, `psi`,

@@ -193,7 +193,7 @@ impl Rng {
             return z;
         }
         let r = (-2.0 * self.uniform().ln()).sqrt();
-        let e = crate::tensor::unit(std::f64::consts::TAU * self.uniform());
+        let e = crate::stress::tensor::unit(std::f64::consts::TAU * self.uniform());
         self.spare = Some(r * e.y);
         r * e.x
     }
@@ -331,7 +331,7 @@ impl SpotDomain {
     /// `y = 0`, base at `y = -depth`, zero spot flux at both (as the 1D preset); the drift
     /// is the exact heap drift (uniform). `width` and `depth` multiples of `cell` (d).
     pub fn heap(phi_deg: f64, spot_size: f64, depth: f64, width: f64, cell: f64) -> Result<Self> {
-        let st = crate::exact::HeapState::new(phi_deg)?;
+        let st = crate::stress::exact::HeapState::new(phi_deg)?;
         let (d_depth, d_x) = crate::oned::heap_drift(&st)?;
         positive("cell", cell)?;
         let nx = (width / cell).round();

@@ -11,7 +11,7 @@
 //! through both ends: `A J` telescopes, so `J_s = 0` on every face and the tridiagonal
 //! system (row 0 replaced by `rho_0 = 1`, the equation being homogeneous) is solved by the
 //! Thomas algorithm. The flux residual is reported. The drift is evaluated exactly at
-//! faces from the exact stress state (module [`crate::exact`]): near a rough wall the
+//! faces from the exact stress state (module [`crate::stress::exact`]): near a rough wall the
 //! direction of `F_net` is its limit (the gradient of `p` is singular there, its
 //! direction is not). The unconvolved tangential velocity is `u*_t = -L_s d_t rho`
 //! (the `(L_s²/2) d_t rho` term vanishes by symmetry).
@@ -41,10 +41,10 @@
 use crate::convolution::{Kernel, GAUSSIAN_CUTOFF};
 use crate::drift::drift_at;
 use crate::error::{friction_angle, positive, Result, SfrError};
-use crate::exact::{CouetteState, HeapState, PlateDragState};
 use crate::flux::{face_coefficients, FluxScheme};
+use crate::stress::exact::{CouetteState, HeapState, PlateDragState};
+use crate::stress::tensor::{Tensor2, Vec2};
 use crate::stress::MohrCoulomb;
-use crate::tensor::{Tensor2, Vec2};
 use rayon::prelude::*;
 
 /// Largest number of cells of a 1D problem.
@@ -567,7 +567,7 @@ impl Problem1d {
 /// Solves `[[a, b], [c, d]] (x, y) = (e, f)`: the frame system (amplitude, rigid motion)
 /// of the 1D and tensor-grid presets.
 pub(crate) fn solve2(a: f64, b: f64, c: f64, d: f64, e: f64, f: f64) -> Result<(f64, f64)> {
-    let x = crate::tensor::solve2(&Tensor2::new(a, b, c, d), &Vec2::new(e, f), 1e-300).ok_or_else(|| {
+    let x = crate::stress::tensor::solve2(&Tensor2::new(a, b, c, d), &Vec2::new(e, f), 1e-300).ok_or_else(|| {
         SfrError::Singular("the frame-indifference system (amplitude, rigid motion) is singular".into())
     })?;
     Ok((x.x, x.y))

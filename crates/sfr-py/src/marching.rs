@@ -1,4 +1,4 @@
-//! Bindings of the conservative marching stress solver (`sfr_core::marching`) and the
+//! Bindings of the conservative marching stress solver (`sfr_core::stress::marching`) and the
 //! radial (Jenike) hopper field.
 
 use crate::{arr2, to_py};
@@ -8,7 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use pyo3::IntoPyObjectExt;
 use sfr_core::grid::Grid;
-use sfr_core::marching::{
+use sfr_core::stress::marching::{
     jump_partner, march_bin_keeping, march_bin_plan, march_cauchy_keeping, march_cauchy_plan, march_hopper_keeping,
     march_hopper_plan, radial_hopper_field, shock_states, BinParams, CauchyParams, HopperParams, Keep, Limiter,
     MarchOptions, MarchSolution,
@@ -44,7 +44,8 @@ fn result<'py>(py: Python<'py>, mut s: MarchSolution, grid: Option<&Grid>) -> Py
     for (k, v) in [("top", s.top), ("b0", s.b0), ("db", s.db), ("xc", s.xc)] {
         d.set_item(k, v)?;
     }
-    let w = |f: fn(&sfr_core::marching::WallStress) -> f64| PyArray1::from_vec(py, s.wall.iter().map(f).collect());
+    let w =
+        |f: fn(&sfr_core::stress::marching::WallStress) -> f64| PyArray1::from_vec(py, s.wall.iter().map(f).collect());
     d.set_item("sigma_n_left", w(|x| x.sigma_n_left))?;
     d.set_item("tau_left", w(|x| x.tau_left))?;
     d.set_item("sigma_n_right", w(|x| x.sigma_n_right))?;
@@ -81,7 +82,7 @@ fn keep(grid: Option<&Grid>, depths: Option<Vec<f64>>, all_rows: bool) -> Keep {
 }
 
 /// `(rows, nx)` a march would keep (rows planned from the first depth step).
-fn plan_tuple(p: sfr_core::marching::MarchPlan) -> (usize, usize) {
+fn plan_tuple(p: sfr_core::stress::marching::MarchPlan) -> (usize, usize) {
     (p.rows, p.nx)
 }
 

@@ -92,8 +92,8 @@ fn memory_limits() -> (usize, usize, usize, usize) {
     (
         sfr_core::grid::MAX_CELLS,
         sfr_core::spot::DIRECT_MAX_CELLS,
-        sfr_core::marching::MAX_CELLS,
-        sfr_core::characteristics::MAX_NODES,
+        sfr_core::stress::marching::MAX_CELLS,
+        sfr_core::stress::characteristics::MAX_NODES,
     )
 }
 

@@ -7,8 +7,8 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sfr_core::convolution::Kernel;
-use sfr_core::exact::{CouetteState, HeapState, PlateDragState};
 use sfr_core::oned::{self, BoostLaw, CouetteParams, Normalisation, PlateParams, Profile1d};
+use sfr_core::stress::exact::{CouetteState, HeapState, PlateDragState};
 use sfr_core::stress::MohrCoulomb;
 use sfr_core::SfrError;
 
@@ -111,7 +111,7 @@ fn exact_silo<'py>(
     y: PyReadonlyArray1<'py, f64>,
 ) -> PyResult<Pair<'py>> {
     let mat = MohrCoulomb::from_degrees(phi).map_err(to_py)?;
-    points(py, &x, &y, &|_a, b| sfr_core::exact::silo_at(&mat, top, b))
+    points(py, &x, &y, &|_a, b| sfr_core::stress::exact::silo_at(&mat, top, b))
 }
 
 fn profile_dict<'py>(py: Python<'py>, p: Profile1d) -> PyResult<Bound<'py, PyDict>> {

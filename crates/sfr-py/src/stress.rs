@@ -1,4 +1,4 @@
-//! Bindings of the method-of-characteristics stress solver (`sfr_core::characteristics`).
+//! Bindings of the method-of-characteristics stress solver (`sfr_core::stress::characteristics`).
 //! Angles in degrees, lengths in d, stresses in units of `f_g d`. Meshes are returned
 //! as dicts of 1-D numpy arrays (`triangles` flat, 3 indices per triangle).
 
@@ -7,11 +7,11 @@ use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sfr_core::characteristics::goursat::goursat;
-use sfr_core::characteristics::lattice::{End, March};
-use sfr_core::characteristics::presets::{self, Base};
-use sfr_core::characteristics::{Branch, CharMesh, Moc, Node, MAX_NODES};
 use sfr_core::grid::Grid;
+use sfr_core::stress::characteristics::goursat::goursat;
+use sfr_core::stress::characteristics::lattice::{End, March};
+use sfr_core::stress::characteristics::presets::{self, Base};
+use sfr_core::stress::characteristics::{Branch, CharMesh, Moc, Node, MAX_NODES};
 use sfr_core::stress::MohrCoulomb;
 
 pub(crate) fn branch(name: &str) -> PyResult<Branch> {

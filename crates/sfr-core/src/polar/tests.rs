@@ -151,7 +151,7 @@ fn couette_frame_indifference() {
     }
     let d_rig = (b.rigid - a.rigid - omega).abs();
     // against oned's TwoWalls
-    let st = crate::exact::CouetteState::new(30.0, 20.0, 1.0).unwrap();
+    let st = crate::stress::exact::CouetteState::new(30.0, 20.0, 1.0).unwrap();
     let mat = st.mat;
     let drift = move |s: f64| couette_drift(&mat, st.at_radius(20.0 + s.max(0.0)).unwrap().1);
     let pr = oned::Problem1d {
@@ -186,7 +186,7 @@ fn plate_frame_indifference() {
         plate_drag_2d(&plate_params(Some(Kernel::Disk), Frame2d::TwoWalls { v_lo: 0.2 + u0, v_hi: 1.0 + u0 })).unwrap();
     let dev = a.u.ux.iter().zip(&b.u.ux).fold(0.0f64, |m, (x, y)| m.max((y - x - u0).abs()));
     let devy = a.u.uy.iter().zip(&b.u.uy).fold(0.0f64, |m, (x, y)| m.max((y - x).abs()));
-    let st = crate::exact::PlateDragState::new(30.0, 10.0, 1.0).unwrap();
+    let st = crate::stress::exact::PlateDragState::new(30.0, 10.0, 1.0).unwrap();
     let mat = st.mat;
     let drift = move |s: f64| plate_drift(&mat, st.at_depth(s.max(0.0)).unwrap().1);
     let pr = oned::Problem1d {
@@ -378,7 +378,7 @@ fn sector_couette_non_axisymmetric() {
     // spot flux through every radial section vanishes.
     let (r_in, r_out) = (20.0, 30.0);
     let g = TensorGrid::sector(r_in, r_out, 0.0, 0.5, 100, 24).unwrap();
-    let st = crate::exact::CouetteState::new(30.0, r_in, 1.0).unwrap();
+    let st = crate::stress::exact::CouetteState::new(30.0, r_in, 1.0).unwrap();
     let mat = st.mat;
     let mut ds = vec![0.0; g.len()];
     let mut dt = vec![0.0; g.len()];

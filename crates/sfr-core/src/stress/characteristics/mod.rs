@@ -47,8 +47,8 @@ mod tests;
 
 use crate::error::{finite, positive, Result, SfrError};
 use crate::grid::Grid;
+use crate::stress::tensor::{det, normal_ratio, perp, ray_intersection, solve2, unit, Tensor2, Vec2};
 use crate::stress::{MohrCoulomb, StressField};
-use crate::tensor::{det, normal_ratio, perp, ray_intersection, solve2, unit, Tensor2, Vec2};
 use std::f64::consts::PI;
 
 /// Maximum number of predictor–corrector iterations per node.

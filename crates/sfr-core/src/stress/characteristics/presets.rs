@@ -23,8 +23,8 @@
 use super::lattice::{march, End, March, WallEnd};
 use super::{unwrap_pi, Branch, CharMesh, Moc, Node, SurfaceLoad, Wall};
 use crate::error::{friction_angle, positive, Result, SfrError};
+use crate::stress::tensor::{normal_ratio, traction, unit, Vec2};
 use crate::stress::MohrCoulomb;
-use crate::tensor::{normal_ratio, traction, unit, Vec2};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// A solved stress geometry: the solver and its characteristic mesh.

@@ -3,7 +3,7 @@
 use super::lattice::{march, End, March};
 use super::presets::{footing, half_space, hopper, infinite_slope_at, retaining_wall, silo, Base};
 use super::*;
-use crate::exact::{HeapState, PlateDragState};
+use crate::stress::exact::{HeapState, PlateDragState};
 use std::f64::consts::FRAC_PI_2;
 
 fn nq_exact(phi_deg: f64) -> f64 {

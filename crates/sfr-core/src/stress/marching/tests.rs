@@ -57,7 +57,8 @@ fn janssen(phi_w: f64, nx: usize) -> (f64, f64, f64, f64, MarchSolution) {
     let efold = sol.zeta[r];
     // K = sxx/syy at the wall from the wall state
     let mat = sol.mat;
-    let (psi_w, _) = crate::characteristics::boundary_psi(&mat, 0.0, phi_w.to_radians(), Branch::Active).unwrap();
+    let (psi_w, _) =
+        crate::stress::characteristics::boundary_psi(&mat, 0.0, phi_w.to_radians(), Branch::Active).unwrap();
     let (sxx, syy, _) = mat.sigma(1.0, psi_w);
     let k = sxx / syy;
     (sat, efold, k, w / (2.0 * mu_w), sol)
@@ -115,12 +116,18 @@ fn inclined_layer_is_infinite_slope() {
             for i in 0..sol.nx {
                 let (xf, yf) = (sol.x(r, i), -z);
                 let (xl, yl) = (xf * cb + yf * sb, -xf * sb + yf * cb);
-                let (pe, qe) =
-                    crate::characteristics::presets::infinite_slope_at(&sol.mat, beta, 0.0, Branch::Active, xl, yl)
-                        .unwrap();
+                let (pe, qe) = crate::stress::characteristics::presets::infinite_slope_at(
+                    &sol.mat,
+                    beta,
+                    0.0,
+                    Branch::Active,
+                    xl,
+                    yl,
+                )
+                .unwrap();
                 let (p, psi) = sol.at(r, i).unwrap();
                 ep = ep.max((p / pe - 1.0).abs());
-                eq = eq.max((crate::characteristics::unwrap_pi(psi - beta, qe) - qe).abs());
+                eq = eq.max((crate::stress::characteristics::unwrap_pi(psi - beta, qe) - qe).abs());
             }
         }
         let res = sol.forces.residual();
@@ -346,8 +353,9 @@ fn radial_field_is_in_equilibrium_and_meets_the_wall() {
         let (rx, ry) =
             crate::stress::equilibrium_residual(&grid, &rf.mat, &StressField { p, psi }, (0.0, -1.0)).unwrap();
         let res = rx.iter().chain(ry.iter()).fold(0.0f64, |m, v| m.max(v.abs()));
-        let (pw, _) = crate::characteristics::boundary_psi(&rf.mat, rf.theta_w, rf.phi_w, branch).unwrap();
-        let wall_err = (crate::characteristics::unwrap_pi(pw, *rf.psi.last().unwrap()) - rf.psi.last().unwrap()).abs();
+        let (pw, _) = crate::stress::characteristics::boundary_psi(&rf.mat, rf.theta_w, rf.phi_w, branch).unwrap();
+        let wall_err =
+            (crate::stress::characteristics::unwrap_pi(pw, *rf.psi.last().unwrap()) - rf.psi.last().unwrap()).abs();
         eprintln!(
             "radial {branch:?} phi_w={phi_w} theta_w={th}: q0 = {:.6}, q(wall) = {:.6}, psi(wall) = {:.4} deg, wall psi error {wall_err:.2e}, FD equilibrium residual {res:.2e} (units f_g)",
             rf.q0(), rf.q.last().unwrap(), rf.psi.last().unwrap().to_degrees()

@@ -20,8 +20,8 @@
 //! [`fd_residual`] is the finite-difference force-balance residual of any of them.
 
 use crate::error::{finite, friction_angle, positive, Result, SfrError};
+use crate::stress::tensor::{rotate, Tensor2, Vec2};
 use crate::stress::MohrCoulomb;
-use crate::tensor::{rotate, Tensor2, Vec2};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 
 /// Bisection iterations: enough to reach adjacent floating-point numbers on `[0, pi/2]`.

@@ -59,11 +59,11 @@ mod tests;
 
 pub use radial::{radial_hopper_field, RadialField};
 
-use crate::characteristics::{boundary_psi, Branch};
 use crate::error::{finite, friction_angle, positive, Result, SfrError};
 use crate::grid::Grid;
+use crate::stress::characteristics::{boundary_psi, Branch};
+use crate::stress::tensor::{perp, plane_tractions, unit};
 use crate::stress::{MohrCoulomb, StressField};
-use crate::tensor::{perp, plane_tractions, unit};
 use scheme::{Ends, Problem, Rows, WallBc};
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -518,7 +518,7 @@ fn hopper_problem(prm: &HopperParams) -> Result<(Problem, Vec<[f64; 2]>, f64, bo
 
 /// Marches an inclined layer (see [`LayerParams`]), periodic along the surface. With
 /// `beta > 0` (surcharge 0) the exact state is the infinite slope
-/// ([`crate::characteristics::presets::infinite_slope_at`]); the march starts from its
+/// ([`crate::stress::characteristics::presets::infinite_slope_at`]); the march starts from its
 /// `psi` on the first row.
 pub fn march_layer(prm: &LayerParams) -> Result<MarchSolution> {
     let mat = MohrCoulomb::from_degrees(prm.phi_deg)?;
@@ -543,8 +543,9 @@ pub fn march_layer(prm: &LayerParams) -> Result<MarchSolution> {
         return Err(SfrError::invalid("surcharge", "nonzero", "0 on an inclined layer (beta > 0)"));
     }
     // Frame psi of the infinite-slope state: lab psi + beta (lab = frame turned by -beta).
-    let (_, psi_lab) = crate::characteristics::presets::infinite_slope_at(&mat, beta, 0.0, Branch::Active, 0.0, -1.0)?;
-    let psi0 = crate::characteristics::unwrap_pi(psi_lab + beta, FRAC_PI_2);
+    let (_, psi_lab) =
+        crate::stress::characteristics::presets::infinite_slope_at(&mat, beta, 0.0, Branch::Active, 0.0, -1.0)?;
+    let psi0 = crate::stress::characteristics::unwrap_pi(psi_lab + beta, FRAC_PI_2);
     // the frame's depth direction: the downslope unit vector turned by +90°
     let src = perp(&unit(beta));
     let pb = Problem {
@@ -693,7 +694,7 @@ pub fn jump_partner(mat: &MohrCoulomb, pa: f64, psia: f64, c: f64) -> (f64, f64)
     let two_b = if wrap(cands[0]).abs() > wrap(cands[1]).abs() { cands[0] } else { cands[1] };
     let pb = pa * (2.0 * xa).sin() / two_b.sin();
     let mut psib = an + 0.5 * two_b;
-    psib = crate::characteristics::unwrap_pi(psib, FRAC_PI_2);
+    psib = crate::stress::characteristics::unwrap_pi(psib, FRAC_PI_2);
     (pb, psib)
 }
 

@@ -21,10 +21,10 @@
 //! `theta` and bisection on `q0`. The right half is the mirror: `q(-theta) = q(theta)`,
 //! `psi(-theta) = pi - psi(theta)`.
 
-use crate::characteristics::{boundary_psi, unwrap_pi, Branch};
 use crate::error::{finite, friction_angle, Result, SfrError};
+use crate::stress::characteristics::{boundary_psi, unwrap_pi, Branch};
+use crate::stress::tensor::{solve2, Tensor2, Vec2};
 use crate::stress::MohrCoulomb;
-use crate::tensor::{solve2, Tensor2, Vec2};
 use std::f64::consts::FRAC_PI_2;
 
 /// RK4 steps across the half-wedge.

@@ -7,7 +7,7 @@
 
 use crate::error::{finite, friction_angle, positive, Result};
 use crate::grid::Grid;
-use crate::tensor::{self, Tensor2};
+use crate::stress::tensor::{self, Tensor2};
 
 /// Material at incipient yield: internal friction angle `phi` (radians).
 #[derive(Debug, Clone, Copy, PartialEq)]

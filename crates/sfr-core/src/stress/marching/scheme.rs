@@ -7,10 +7,10 @@
 //! flux at walls, SSP-RK2 (Heun) in `zeta`.
 
 use super::Limiter;
-use crate::characteristics::{unwrap_pi, Branch};
 use crate::error::{Result, SfrError};
+use crate::stress::characteristics::{unwrap_pi, Branch};
+use crate::stress::tensor::{plane_tractions, unit};
 use crate::stress::MohrCoulomb;
-use crate::tensor::{plane_tractions, unit};
 use rayon::prelude::*;
 
 /// Rows at least this long evaluate recovery and fluxes in parallel (deterministic:
