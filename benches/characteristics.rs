@@ -1,7 +1,7 @@
 //! Timing of the method-of-characteristics solver at 1e4–1e6 nodes: time per node
 //! should stay flat (linear cost). Run: `cargo bench -p sfr-core --bench characteristics`.
 
-use sfr_core::stress::characteristics::presets::{half_space, silo};
+use sfr_core::presets::stress_fields::{half_space, silo};
 use sfr_core::stress::characteristics::Branch;
 use std::time::Instant;
 

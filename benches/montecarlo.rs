@@ -12,7 +12,7 @@
 //! Run: `cargo bench -p sfr-core --bench montecarlo` (`-- quick` skips part 2).
 
 use sfr_core::montecarlo::{relative_l2, run_ensemble, SpotDomain, WalkParams};
-use sfr_core::silo::{solve_silo, SiloParams};
+use sfr_core::presets::{solve_silo, SiloParams};
 use std::time::Instant;
 
 fn main() {

@@ -5,7 +5,7 @@
 //! `-- 2048 --threads [--reps 3]` compares 1 and 2 threads on the solve and the
 //! convolution (alternating, best of the repetitions).
 
-use sfr_core::silo::{solve_silo, SiloParams};
+use sfr_core::presets::{solve_silo, SiloParams};
 use std::time::Instant;
 
 fn peak_rss_bytes() -> Option<f64> {

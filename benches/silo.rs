@@ -4,9 +4,9 @@
 //! Run: `cargo bench -p sfr-core --bench silo` (add `-- 256 512` to pick sizes).
 //! Prints the best of `REPEATS` runs of each stage, in seconds.
 
-use sfr_core::convolution::{convolve_masked, DiscreteKernel, Kernel};
-use sfr_core::silo::{convolve_silo, silo_system, SiloParams};
+use sfr_core::presets::{convolve_silo, silo_system, SiloParams};
 use sfr_core::spot::solve_lu;
+use sfr_core::velocity::{convolve_masked, DiscreteKernel, Kernel};
 use std::time::Instant;
 
 const REPEATS: usize = 3;

@@ -8,7 +8,7 @@
 //! 1-thread and a 2-thread pool.
 
 use sfr_core::multigrid::Hierarchy;
-use sfr_core::silo::{silo_problem, SiloParams};
+use sfr_core::presets::{silo_problem, SiloParams};
 use sfr_core::spot::{solve_lu, SolverChoice, SpotProblem};
 use sfr_core::transient::{TimeScheme, Transient};
 use std::time::Instant;

@@ -39,7 +39,6 @@
 //! Lengths are in grain diameters `d`, stresses in `f_g d`, body force in `f_g`.
 
 use crate::cancel;
-use crate::convolution::{convolve_masked_window, DiscreteKernel, Kernel, Window};
 use crate::drift::{drift_field_masked, DriftField, GradientRule};
 use crate::error::{finite, positive, Result, SfrError};
 use crate::grid::Grid;
@@ -47,6 +46,7 @@ use crate::spot::{solve_spot_normalised, Boundaries, FluxScheme, SolverChoice, S
 use crate::stress::{MohrCoulomb, StressField};
 use crate::transient::{TimeScheme, Transient};
 use crate::velocity::FaceVelocity;
+use crate::velocity::{convolve_masked_window, DiscreteKernel, Kernel, Window};
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -577,7 +577,7 @@ pub fn solve_flow(
         )));
     }
     let scale_normalised = domain.source_length() / raw_out;
-    let scale = crate::silo::reported_scale(scale_normalised, strength, "source strength")?;
+    let scale = crate::presets::reported_scale(scale_normalised, strength, "source strength")?;
     faces.scale(scale_normalised);
     let mut rho = solved.rho;
     rho.iter_mut().for_each(|r| *r *= scale_normalised);
@@ -724,7 +724,7 @@ pub fn run_transient(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::silo::{solve_silo, SiloParams};
+    use crate::presets::{solve_silo, SiloParams};
     use crate::spot::solve_spot;
     use crate::stress::active_silo;
 

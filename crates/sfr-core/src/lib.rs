@@ -20,7 +20,6 @@
 
 pub mod boundary;
 pub mod cancel;
-pub mod convolution;
 pub mod domain;
 pub mod drift;
 pub mod error;
@@ -32,7 +31,7 @@ pub mod multigrid;
 pub mod oned;
 mod par;
 pub mod polar;
-pub mod silo;
+pub mod presets;
 pub mod spot;
 pub mod stress;
 pub mod transient;

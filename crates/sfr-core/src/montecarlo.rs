@@ -113,12 +113,12 @@
 //! So results are bit-identical for a fixed seed at any thread count.
 
 use crate::boundary::{BoundaryKind, WalkerRule};
-use crate::convolution::{Convolver, DiscreteKernel, Kernel, GAUSSIAN_CUTOFF};
 use crate::error::{all_finite, finite, positive, Result, SfrError};
 use crate::grid::Grid;
-use crate::silo::SiloParams;
+use crate::presets::SiloParams;
 use crate::spot::{Boundaries, FaceBc};
 use crate::velocity::FaceVelocity;
+use crate::velocity::{Convolver, DiscreteKernel, Kernel, GAUSSIAN_CUTOFF};
 use rayon::prelude::*;
 use std::sync::Mutex;
 
@@ -430,8 +430,8 @@ impl SpotDomain {
         })
     }
 
-    /// The silo preset ([`crate::silo`]): the same grid, drift, boundary conditions,
-    /// void mask and normalisation (outflow of `u*` = `w_o`) as [`crate::silo::solve_silo`].
+    /// The silo preset ([`crate::presets`]): the same grid, drift, boundary conditions,
+    /// void mask and normalisation (outflow of `u*` = `w_o`) as [`crate::presets::solve_silo`].
     /// Requires the flux source rule.
     pub fn silo(p: &SiloParams) -> Result<Self> {
         if !matches!(p.source, BoundaryKind::SourceFlux(_)) {
@@ -441,7 +441,7 @@ impl SpotDomain {
                 "'flux' in the Monte Carlo (spots are injected at the orifice)",
             ));
         }
-        let (g, _, drift, bcs, _) = crate::silo::silo_system(p)?;
+        let (g, _, drift, bcs, _) = crate::presets::silo_system(p)?;
         let k = DiscreteKernel::new(p.kernel, p.spot_size, g.h)?;
         let m = k.m;
         let chi = p.void_mask(&g, m);
@@ -1440,7 +1440,7 @@ pub fn relative_l2(a: &[f64], b: &[f64], mask: &[bool]) -> Result<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::silo::solve_silo;
+    use crate::presets::solve_silo;
 
     fn small() -> SiloParams {
         SiloParams { width: 16.0, height: 16.0, orifice: 4.0, cell: 0.5, ..Default::default() }

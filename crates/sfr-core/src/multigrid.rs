@@ -644,12 +644,12 @@ impl Hierarchy {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::silo::SiloParams;
+    use crate::presets::SiloParams;
     use crate::spot::solve_lu;
 
     fn silo_problem(n: usize) -> (Grid, Vec<f64>, Vec<f64>, Boundaries, f64) {
         let p = SiloParams { width: n as f64 * 0.5, height: n as f64 * 0.5, ..Default::default() };
-        let (g, _, d, b, _) = crate::silo::silo_system(&p).unwrap();
+        let (g, _, d, b, _) = crate::presets::silo_system(&p).unwrap();
         (g, d.dx, d.dy, b, p.spot_size)
     }
 
@@ -743,7 +743,7 @@ mod tests {
         // sweep of smoothing and strong drift (L_s small against the coarse cells) the
         // answer must still reach the tolerance and match the direct solve
         let p = SiloParams { width: 64.0, height: 64.0, spot_size: 1.0, cell: 0.5, ..Default::default() };
-        let (g, _, d, bcs) = crate::silo::silo_problem(&p).unwrap();
+        let (g, _, d, bcs) = crate::presets::silo_problem(&p).unwrap();
         let prob = SpotProblem {
             grid: &g,
             dx: &d.dx,

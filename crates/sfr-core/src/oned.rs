@@ -38,13 +38,13 @@
 //! wall; [`Normalisation::Convolved`] instead fixes `A` and the rigid motion so that the
 //! *convolved* field matches both walls. The slip ratio `u_conv(0)/v_moving` is reported.
 
-use crate::convolution::{Kernel, GAUSSIAN_CUTOFF};
 use crate::drift::drift_at;
 use crate::error::{friction_angle, positive, Result, SfrError};
 use crate::flux::{face_coefficients, FluxScheme};
 use crate::stress::exact::{CouetteState, HeapState, PlateDragState};
 use crate::stress::tensor::{Tensor2, Vec2};
 use crate::stress::MohrCoulomb;
+use crate::velocity::{Kernel, GAUSSIAN_CUTOFF};
 use rayon::prelude::*;
 
 /// Largest number of cells of a 1D problem.

@@ -1122,7 +1122,7 @@ mod tests {
     /// (direct and multigrid), with u* divergence-free on every face.
     #[test]
     fn masked_embedded_silo_equals_plain_silo() {
-        use crate::silo::{silo_problem, SiloParams};
+        use crate::presets::{silo_problem, SiloParams};
         let p = SiloParams { width: 32.0, height: 32.0, ..Default::default() };
         let (g, _, d, bcs) = silo_problem(&p).unwrap();
         let plain = SpotProblem {
@@ -1291,7 +1291,7 @@ mod tests {
                 }
             }
         }
-        use crate::silo::{silo_problem, SiloParams};
+        use crate::presets::{silo_problem, SiloParams};
         for top in [crate::boundary::BoundaryKind::Absorbing, crate::boundary::BoundaryKind::Outflow] {
             let p = SiloParams { width: 64.0, height: 64.0, top, ..Default::default() };
             let (g, _, d, bcs) = silo_problem(&p).unwrap();

@@ -4,10 +4,10 @@ use crate::{arr2, to_py, vec2};
 use numpy::{PyArray2, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use sfr_core::convolution::{convolve_masked, DiscreteKernel};
 use sfr_core::drift::drift_field;
 use sfr_core::grid::Grid;
 use sfr_core::stress::{MohrCoulomb, StressField};
+use sfr_core::velocity::{convolve_masked, DiscreteKernel};
 
 /// Drift direction from gridded `(p, psi)` (shape `(ny, nx)`, cell size `cell` in d)
 /// and a uniform body force; returns `(dx, dy, n_undefined)`.

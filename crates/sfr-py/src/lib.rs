@@ -16,8 +16,8 @@ use numpy::{IntoPyArray, PyArray2, PyReadonlyArray2};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
-use sfr_core::convolution::Kernel;
 use sfr_core::spot::FluxScheme;
+use sfr_core::velocity::Kernel;
 use sfr_core::SfrError;
 
 mod domain;

@@ -6,10 +6,10 @@ use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sfr_core::convolution::Kernel;
 use sfr_core::oned::{self, BoostLaw, CouetteParams, Normalisation, PlateParams, Profile1d};
 use sfr_core::stress::exact::{CouetteState, HeapState, PlateDragState};
 use sfr_core::stress::MohrCoulomb;
+use sfr_core::velocity::Kernel;
 use sfr_core::SfrError;
 
 type Pair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);

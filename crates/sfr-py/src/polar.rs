@@ -98,9 +98,9 @@ pub fn couette2d_solve<'py>(
 }
 
 fn normalisation_pair(
-    k: sfr_core::convolution::Kernel,
+    k: sfr_core::velocity::Kernel,
     name: &str,
-) -> PyResult<(sfr_core::convolution::Kernel, sfr_core::oned::Normalisation)> {
+) -> PyResult<(sfr_core::velocity::Kernel, sfr_core::oned::Normalisation)> {
     Ok((k, normalisation(name)?))
 }
 

@@ -6,7 +6,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sfr_core::boundary::BoundaryKind;
-use sfr_core::silo::{silo_system, solve_silo, SiloParams};
+use sfr_core::presets::{silo_system, solve_silo, SiloParams};
 
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn silo_params(

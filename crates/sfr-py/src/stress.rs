@@ -8,9 +8,9 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sfr_core::grid::Grid;
+use sfr_core::presets::stress_fields::{self as presets, Base};
 use sfr_core::stress::characteristics::goursat::goursat;
 use sfr_core::stress::characteristics::lattice::{End, March};
-use sfr_core::stress::characteristics::presets::{self, Base};
 use sfr_core::stress::characteristics::{Branch, CharMesh, Moc, Node, MAX_NODES};
 use sfr_core::stress::MohrCoulomb;
 

@@ -27,9 +27,9 @@
 //! Application is parallel over targets (rayon) and deterministic.
 
 use super::{Metric, TensorGrid};
-use crate::convolution::{Kernel, GAUSSIAN_CUTOFF};
 use crate::error::{positive, Result, SfrError};
 use crate::oned::{gauss_legendre, kernel_reach};
+use crate::velocity::{Kernel, GAUSSIAN_CUTOFF};
 use rayon::prelude::*;
 use std::f64::consts::PI;
 

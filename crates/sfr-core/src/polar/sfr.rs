@@ -23,10 +23,10 @@
 
 use super::conv::{nodes, ConvPlan};
 use super::{Bcs2d, CellVelocity, Drift2d, FaceVelocity2d, Metric, Spot2d, TensorGrid, WallVelocity};
-use crate::convolution::Kernel;
 use crate::error::{finite, positive, Result, SfrError};
 use crate::oned::{couette_drift, plate_drift, solve2, Normalisation};
 use crate::stress::exact::{CouetteState, PlateDragState};
+use crate::velocity::Kernel;
 
 /// One of the two `s`-walls.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

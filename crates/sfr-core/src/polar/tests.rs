@@ -3,9 +3,9 @@
 use super::conv::ConvPlan;
 use super::sfr::*;
 use super::*;
-use crate::convolution::Kernel;
 use crate::oned::{self, couette_drift, plate_drift, Normalisation};
 use crate::spot::FluxScheme;
+use crate::velocity::Kernel;
 
 fn maxdiff(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).fold(0.0, |m, (x, y)| m.max((x - y).abs()))

@@ -687,7 +687,7 @@ impl Adi {
 mod tests {
     use super::*;
     use crate::grid::Grid;
-    use crate::silo::{silo_problem, SiloParams};
+    use crate::presets::{silo_problem, SiloParams};
     use crate::spot::{solve_spot, Boundaries, FaceBc, FluxScheme, SolverChoice};
 
     fn max_abs(v: &[f64]) -> f64 {

@@ -280,7 +280,7 @@ impl<'a> Transient<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::silo::{silo_problem, SiloParams};
+    use crate::presets::{silo_problem, SiloParams};
     use crate::spot::solve_spot;
 
     fn run(solver: SolverChoice, n: usize, dt: f64, steps: usize) -> (Vec<f64>, Vec<f64>, f64) {

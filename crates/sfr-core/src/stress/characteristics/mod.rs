@@ -33,13 +33,12 @@
 //! solver does not construct) are detected from the sign of the step lengths along each
 //! line, and reported as [`SfrError::Solver`] with the location, instead of continuing.
 //!
-//! The presets ([`presets`]) build the stress geometries used by the spot solver.
+//! The presets ([`crate::presets::stress_fields`]) build the stress geometries used by the spot solver.
 
 pub mod goursat;
 pub mod lattice;
 #[cfg(test)]
 mod ngamma_tests;
-pub mod presets;
 #[cfg(test)]
 mod rough_tests;
 #[cfg(test)]

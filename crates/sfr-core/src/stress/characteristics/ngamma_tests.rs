@@ -12,8 +12,8 @@
 //! numbers from memory.
 
 use super::lattice::{march, End, March};
-use super::presets::{footing, Base};
 use super::*;
+use crate::presets::stress_fields::{footing, Base};
 use std::f64::consts::FRAC_PI_2;
 
 /// Martin (2005) smooth-base `N_gamma` at phi = 30 deg (issue #3).

@@ -4,7 +4,7 @@
 //! `[x_w, edge]`, rigid wedge above the alpha line leaving the base at `x_w` that meets the
 //! centreline with `psi = -pi/2`).
 
-use super::presets::{footing, Base};
+use crate::presets::stress_fields::{footing, Base};
 use std::f64::consts::PI;
 
 const MARTIN_ROUGH_30: f64 = 14.75;

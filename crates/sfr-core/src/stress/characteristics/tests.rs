@@ -1,8 +1,8 @@
 //! Checks of the characteristic solver against exact solutions nobody here wrote.
 
 use super::lattice::{march, End, March};
-use super::presets::{footing, half_space, hopper, infinite_slope_at, retaining_wall, silo, Base};
 use super::*;
+use crate::presets::stress_fields::{footing, half_space, hopper, infinite_slope_at, retaining_wall, silo, Base};
 use crate::stress::exact::{HeapState, PlateDragState};
 use std::f64::consts::FRAC_PI_2;
 
@@ -93,7 +93,7 @@ fn vertical_cauchy(moc: &Moc, f: &dyn Fn(f64, f64) -> (f64, f64), y0: f64, y1: f
         y_min: f64::NEG_INFINITY,
         max_nodes: MAX_NODES,
     };
-    super::presets::march_either(moc, &spec).unwrap()
+    crate::presets::stress_fields::march_either(moc, &spec).unwrap()
 }
 
 #[test]
@@ -119,7 +119,7 @@ fn general_solver_reproduces_the_heap_state() {
         y_min: f64::NEG_INFINITY,
         max_nodes: MAX_NODES,
     };
-    let mesh = super::presets::march_either(&moc, &spec).unwrap();
+    let mesh = crate::presets::stress_fields::march_either(&moc, &spec).unwrap();
     let mut err: f64 = 0.0;
     for nd in &mesh.nodes {
         let (p, psi) = heap.at_lab(nd.x, nd.y).unwrap();

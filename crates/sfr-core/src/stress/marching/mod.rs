@@ -518,7 +518,7 @@ fn hopper_problem(prm: &HopperParams) -> Result<(Problem, Vec<[f64; 2]>, f64, bo
 
 /// Marches an inclined layer (see [`LayerParams`]), periodic along the surface. With
 /// `beta > 0` (surcharge 0) the exact state is the infinite slope
-/// ([`crate::stress::characteristics::presets::infinite_slope_at`]); the march starts from its
+/// ([`crate::presets::stress_fields::infinite_slope_at`]); the march starts from its
 /// `psi` on the first row.
 pub fn march_layer(prm: &LayerParams) -> Result<MarchSolution> {
     let mat = MohrCoulomb::from_degrees(prm.phi_deg)?;
@@ -543,8 +543,7 @@ pub fn march_layer(prm: &LayerParams) -> Result<MarchSolution> {
         return Err(SfrError::invalid("surcharge", "nonzero", "0 on an inclined layer (beta > 0)"));
     }
     // Frame psi of the infinite-slope state: lab psi + beta (lab = frame turned by -beta).
-    let (_, psi_lab) =
-        crate::stress::characteristics::presets::infinite_slope_at(&mat, beta, 0.0, Branch::Active, 0.0, -1.0)?;
+    let (_, psi_lab) = crate::presets::stress_fields::infinite_slope_at(&mat, beta, 0.0, Branch::Active, 0.0, -1.0)?;
     let psi0 = crate::stress::characteristics::unwrap_pi(psi_lab + beta, FRAC_PI_2);
     // the frame's depth direction: the downslope unit vector turned by +90°
     let src = perp(&unit(beta));

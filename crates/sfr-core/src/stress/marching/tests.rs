@@ -116,15 +116,9 @@ fn inclined_layer_is_infinite_slope() {
             for i in 0..sol.nx {
                 let (xf, yf) = (sol.x(r, i), -z);
                 let (xl, yl) = (xf * cb + yf * sb, -xf * sb + yf * cb);
-                let (pe, qe) = crate::stress::characteristics::presets::infinite_slope_at(
-                    &sol.mat,
-                    beta,
-                    0.0,
-                    Branch::Active,
-                    xl,
-                    yl,
-                )
-                .unwrap();
+                let (pe, qe) =
+                    crate::presets::stress_fields::infinite_slope_at(&sol.mat, beta, 0.0, Branch::Active, xl, yl)
+                        .unwrap();
                 let (p, psi) = sol.at(r, i).unwrap();
                 ep = ep.max((p / pe - 1.0).abs());
                 eq = eq.max((crate::stress::characteristics::unwrap_pi(psi - beta, qe) - qe).abs());

@@ -13,7 +13,7 @@
 //! - top free surface: absorbing (`rho = 0` on the surface: spots leave; default) or
 //!   outflow (spots leave by drift only).
 //!
-//! Convolution rule (see [`crate::convolution`]): beyond the side walls and the floor
+//! Convolution rule (see [`crate::velocity`]): beyond the side walls and the floor
 //! `u~ = 0` (the walls are at rest), below the orifice and above the free surface is
 //! void: the kernel is renormalised over material and walls.
 //!
@@ -25,7 +25,6 @@
 //! for any finite strength; only the reported `scale` (`~1/(L_s strength)`) can leave the
 //! float range (strength below ~2e-309), and is then refused.
 
-use crate::convolution::{convolve_masked_window, DiscreteKernel, Kernel, Window};
 use crate::domain::{Boundary, BoundaryKind, Domain, WallMotion};
 use crate::drift::{drift_field, DriftField};
 use crate::error::{finite, positive, Result, SfrError};
@@ -33,6 +32,7 @@ use crate::grid::Grid;
 use crate::spot::{solve_spot_normalised, Boundaries, FaceBc, FluxScheme, SolverChoice, SparseSystem, SpotProblem};
 use crate::stress::{active_silo, MohrCoulomb, StressField};
 use crate::velocity::FaceVelocity;
+use crate::velocity::{convolve_masked_window, DiscreteKernel, Kernel, Window};
 use rayon::prelude::*;
 use std::time::Instant;
 

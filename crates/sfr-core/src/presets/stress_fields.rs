@@ -20,9 +20,9 @@
 //! - [`footing`]: strip footing on the half-space (Prandtl, with or without weight,
 //!   smooth or fully rough base), bearing capacity.
 
-use super::lattice::{march, End, March, WallEnd};
-use super::{unwrap_pi, Branch, CharMesh, Moc, Node, SurfaceLoad, Wall};
 use crate::error::{friction_angle, positive, Result, SfrError};
+use crate::stress::characteristics::lattice::{march, End, March, WallEnd};
+use crate::stress::characteristics::{unwrap_pi, Branch, CharMesh, Moc, Node, SurfaceLoad, Wall};
 use crate::stress::tensor::{normal_ratio, traction, unit, Vec2};
 use crate::stress::MohrCoulomb;
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -77,12 +77,12 @@ pub fn march_either(moc: &Moc, spec: &March) -> Result<CharMesh> {
 /// (descending toward `+x`) carrying a vertical surcharge `w` per unit horizontal
 /// length: traction on planes parallel to the surface vertical, of obliquity `beta`,
 /// `sigma_n = (z + w) cos² beta` with `z = -x tan(beta) - y` the vertical depth;
-/// `psi` from [`super::boundary_psi`] with inward normal `-pi/2 - beta` (surface
+/// `psi` from [`crate::stress::characteristics::boundary_psi`] with inward normal `-pi/2 - beta` (surface
 /// meaning of the branch: active = major stress nearer the surface normal). Returns
 /// `(p, psi)`.
 pub fn infinite_slope_at(mat: &MohrCoulomb, beta: f64, w: f64, branch: Branch, x: f64, y: f64) -> Result<(f64, f64)> {
     let alpha = -FRAC_PI_2 - beta;
-    let (psi, ratio) = super::boundary_psi(mat, alpha, beta, branch.flip())?;
+    let (psi, ratio) = crate::stress::characteristics::boundary_psi(mat, alpha, beta, branch.flip())?;
     let z = -x * beta.tan() - y;
     let c = beta.cos();
     Ok(((z + w) * c * c / ratio, psi))
@@ -129,7 +129,7 @@ pub fn half_space(
         last: End::default(),
         fan_density: 50.0,
         y_min: f64::NEG_INFINITY,
-        max_nodes: super::MAX_NODES,
+        max_nodes: crate::stress::characteristics::MAX_NODES,
     };
     Ok(Solution { moc, mesh: march_either(&moc, &spec)? })
 }
@@ -178,7 +178,7 @@ pub fn retaining_wall(
         last: End::default(),
         fan_density: 50.0,
         y_min: f64::NEG_INFINITY,
-        max_nodes: super::MAX_NODES,
+        max_nodes: crate::stress::characteristics::MAX_NODES,
     };
     match march(&moc, &spec) {
         Ok(mesh) => Ok(Solution { moc, mesh }),
@@ -223,7 +223,7 @@ fn two_walls(
         last: End { fan_to: None, wall: Some(WallEnd { wall: rw, max_len: f64::INFINITY }), corner_jump: false },
         fan_density: 40.0,
         y_min,
-        max_nodes: super::MAX_NODES,
+        max_nodes: crate::stress::characteristics::MAX_NODES,
     };
     match march_either(&moc, &spec) {
         Err(SfrError::Solver(m)) if m.contains("cross") => {
@@ -445,17 +445,22 @@ fn smooth_base(
         last: End { fan_to: Some(-FRAC_PI_2), wall: Some(WallEnd { wall, max_len: edge }), corner_jump: false },
         fan_density,
         y_min: f64::NEG_INFINITY,
-        max_nodes: super::MAX_NODES,
+        max_nodes: crate::stress::characteristics::MAX_NODES,
     };
     let mesh = march(moc, &spec)?;
     // Base nodes, from the edge inward: the fan centre, then the wall nodes.
     let mut base: Vec<(f64, f64)> = Vec::new();
-    let last_fan = mesh.nodes.iter().zip(mesh.kind.iter()).rfind(|(_, k)| **k == super::NodeKind::Fan).map(|(n, _)| *n);
+    let last_fan = mesh
+        .nodes
+        .iter()
+        .zip(mesh.kind.iter())
+        .rfind(|(_, k)| **k == crate::stress::characteristics::NodeKind::Fan)
+        .map(|(n, _)| *n);
     if let Some(f) = last_fan {
         base.push((f.x, f.p * (1.0 + s)));
     }
     for (nd, k) in mesh.nodes.iter().zip(mesh.kind.iter()) {
-        if *k == super::NodeKind::Wall {
+        if *k == crate::stress::characteristics::NodeKind::Wall {
             base.push((nd.x, nd.p * (1.0 + s)));
         }
     }
@@ -502,7 +507,7 @@ pub(crate) fn wedge_line(
         last: End { fan_to: Some(psi_end), wall: None, corner_jump: false },
         fan_density,
         y_min: f64::NEG_INFINITY,
-        max_nodes: super::MAX_NODES,
+        max_nodes: crate::stress::characteristics::MAX_NODES,
     };
     let mesh = march(moc, &spec)?;
     let amax = mesh.ia.iter().copied().max().unwrap_or(0);
@@ -624,16 +629,17 @@ fn rough_base_weight(moc: &Moc, data: &[Node], edge: f64, fan_density: f64, shif
         last: End { fan_to: Some(eps - PI), wall: Some(WallEnd { wall, max_len: edge }), corner_jump: false },
         fan_density,
         y_min: f64::NEG_INFINITY,
-        max_nodes: super::MAX_NODES,
+        max_nodes: crate::stress::characteristics::MAX_NODES,
     };
     let mesh = march(moc, &spec)?;
-    let Some(fan_last) = (0..mesh.len()).rev().find(|&k| mesh.kind[k] == super::NodeKind::Fan) else {
+    let Some(fan_last) = (0..mesh.len()).rev().find(|&k| mesh.kind[k] == crate::stress::characteristics::NodeKind::Fan)
+    else {
         return Ok(Type3::Short);
     };
     // Base stations from the edge inward: (x, sigma_n*, alpha line index).
     let mut stations = vec![(edge, mesh.nodes[fan_last].p * wall.normal_ratio, mesh.ia[fan_last])];
     for k in 0..mesh.len() {
-        if mesh.kind[k] == super::NodeKind::Wall {
+        if mesh.kind[k] == crate::stress::characteristics::NodeKind::Wall {
             stations.push((mesh.nodes[k].x, mesh.nodes[k].p * wall.normal_ratio, mesh.ia[k]));
         }
     }

@@ -1,0 +1,12 @@
+//! Presets that chain the stages for one geometry.
+//!
+//! - the SFR silo (theory §6.3): stress, drift, spot equation, `u*` and convolution on a
+//!   rectangular grid ([`SiloParams`], [`solve_silo`]);
+//! - [`stress_fields`] — slip-line stress fields built with the method of characteristics
+//!   (half space, infinite slope, retaining wall, silo, hopper, strip footing and `N_gamma`).
+
+mod silo;
+pub mod stress_fields;
+
+pub(crate) use silo::reported_scale;
+pub use silo::{convolve_silo, silo_problem, silo_system, solve_silo, SiloParams, SiloSolution, Timings};
