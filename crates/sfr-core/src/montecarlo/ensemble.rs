@@ -1,0 +1,483 @@
+//! Ensembles of independent walks: influence-function deposits, fixed-point totals
+//! (bitwise reproducible for any thread count), the transient and stationary runs, and
+//! the relative L2 comparison with the continuum.
+
+use super::rng::Rng;
+use super::spot_domain::SpotDomain;
+use super::walker::{Move, Segment, Stepper, WalkParams};
+use super::{BATCH, FIXED};
+use crate::error::{Result, SfrError};
+use crate::grid::Grid;
+use crate::velocity::FaceVelocity;
+use crate::velocity::{Kernel, GAUSSIAN_CUTOFF};
+use rayon::prelude::*;
+use std::sync::Mutex;
+
+/// Influence-function deposit of one straight segment into `(ux, uy)` at cell centres,
+/// un-normalised: `ΔX ∫_0^1 w(r_c - a - t ΔX) dt`, the centred (Stratonovich) rule
+/// applied exactly along the segment (disk: the chord length inside the disk around
+/// `r_c`; Gaussian: 5-point Gauss–Legendre along the segment). Summed over a walk it
+/// telescopes: its divergence in `r_c` is `w(r_c - start) - w(r_c - end)` exactly.
+fn deposit_kernel(dom: &SpotDomain, s: &Segment, ux: &mut [f64], uy: &mut [f64]) {
+    let g = &dom.grid;
+    let (ddx, ddy) = (s.b.0 - s.a.0, s.b.1 - s.a.1);
+    let len2 = ddx * ddx + ddy * ddy;
+    if len2 == 0.0 {
+        return;
+    }
+    let ls = dom.spot_size;
+    let gauss = matches!(dom.kernel, Kernel::Gaussian);
+    let (reach, amp) = if gauss {
+        (GAUSSIAN_CUTOFF * ls, 2.0 / (std::f64::consts::PI * ls * ls))
+    } else {
+        (0.5 * ls, 4.0 / (std::f64::consts::PI * ls * ls))
+    };
+    let col = |x: f64| (x - g.x0) / g.h - 0.5;
+    let row = |y: f64| (y - g.y0) / g.h - 0.5;
+    let j_lo = row(s.a.1.min(s.b.1) - reach).ceil().max(0.0);
+    let j_hi = row(s.a.1.max(s.b.1) + reach).floor().min((g.ny - 1) as f64);
+    let i_lo = col(s.a.0.min(s.b.0) - reach).ceil().max(0.0);
+    let i_hi = col(s.a.0.max(s.b.0) + reach).floor().min((g.nx - 1) as f64);
+    if j_hi < j_lo || i_hi < i_lo {
+        return;
+    }
+    const GL_X: [f64; 5] =
+        [0.046_910_077_030_668, 0.230_765_344_947_158, 0.5, 0.769_234_655_052_842, 0.953_089_922_969_332];
+    const GL_W: [f64; 5] = [
+        0.118_463_442_528_095,
+        0.239_314_335_249_683,
+        0.284_444_444_444_444,
+        0.239_314_335_249_683,
+        0.118_463_442_528_095,
+    ];
+    let r2 = reach * reach;
+    for j in (j_lo as usize)..=(j_hi as usize) {
+        let py = s.a.1 - g.yc(j);
+        let base = j * g.nx;
+        for i in (i_lo as usize)..=(i_hi as usize) {
+            let px = s.a.0 - g.xc(i);
+            // |p + t Δ|² = len2 t² + 2 b t + c
+            let b = px * ddx + py * ddy;
+            let c = px * px + py * py;
+            let frac = if gauss {
+                let k = 2.0 / (ls * ls);
+                let mut acc = 0.0;
+                for q in 0..5 {
+                    let t = GL_X[q];
+                    let d2 = len2 * t * t + 2.0 * b * t + c;
+                    if d2 <= r2 {
+                        acc += GL_W[q] * (-k * d2).exp();
+                    }
+                }
+                acc
+            } else {
+                let disc = b * b - len2 * (c - r2);
+                if disc <= 0.0 {
+                    continue;
+                }
+                let sq = disc.sqrt();
+                let t1 = ((-b - sq) / len2).max(0.0);
+                let t2 = ((-b + sq) / len2).min(1.0);
+                if t2 <= t1 {
+                    continue;
+                }
+                t2 - t1
+            };
+            ux[base + i] += amp * frac * ddx;
+            uy[base + i] += amp * frac * ddy;
+        }
+    }
+}
+
+/// Signed crossings of the grid's face lines by a straight segment (half-open rule: a
+/// line at `L` is crossed when `a < L <= b` or `b < L <= a`), added to the face counts
+/// `fx` (vertical faces, `ny (nx + 1)`) and `fy` (horizontal faces, `(ny + 1) nx`).
+fn deposit_crossings(g: &Grid, s: &Segment, fx: &mut [f64], fy: &mut [f64], periodic: bool) {
+    let width = g.nx as f64 * g.h;
+    let wrap = |x: f64| if periodic { g.x0 + (x - g.x0).rem_euclid(width) } else { x };
+    let (ax, ay, bx, by) = (s.a.0, s.a.1, s.b.0, s.b.1);
+    // vertical lines x = x0 + i h
+    let (lo, hi, sign) = if bx > ax { (ax, bx, 1.0) } else { (bx, ax, -1.0) };
+    if bx != ax {
+        // lines L with lo < L <= hi (a point on a line counts as beyond it)
+        let ua = (lo - g.x0) / g.h;
+        let ub = (hi - g.x0) / g.h;
+        let (first, last) = (ua.floor() + 1.0, ub.floor());
+        let (mut l, end) = if periodic { (first, last) } else { (first.max(0.0), last.min(g.nx as f64)) };
+        while l <= end {
+            let x = g.x0 + l * g.h;
+            let t = (x - ax) / (bx - ax);
+            let y = ay + t * (by - ay);
+            let j = (((y - g.y0) / g.h).floor().max(0.0) as usize).min(g.ny - 1);
+            if periodic {
+                // faces 0 and nx are the same face
+                let li = (l as i64).rem_euclid(g.nx as i64) as usize;
+                fx[j * (g.nx + 1) + li] += sign;
+                if li == 0 {
+                    fx[j * (g.nx + 1) + g.nx] += sign;
+                }
+            } else {
+                fx[j * (g.nx + 1) + l as usize] += sign;
+            }
+            l += 1.0;
+        }
+    }
+    let (lo, hi, sign) = if by > ay { (ay, by, 1.0) } else { (by, ay, -1.0) };
+    if by != ay {
+        let ua = (lo - g.y0) / g.h;
+        let ub = (hi - g.y0) / g.h;
+        let (first, last) = (ua.floor() + 1.0, ub.floor());
+        let mut l = first.max(0.0);
+        while l <= last.min(g.ny as f64) {
+            let y = g.y0 + l * g.h;
+            let t = (y - ay) / (by - ay);
+            let x = wrap(ax + t * (bx - ax));
+            let i = (((x - g.x0) / g.h).floor().max(0.0) as usize).min(g.nx - 1);
+            fy[l as usize * g.nx + i] += sign;
+            l += 1.0;
+        }
+    }
+}
+
+/// Per-batch sums (sequential, deterministic).
+struct Scratch {
+    visits: Vec<f64>,
+    sx: Vec<f64>,
+    sy: Vec<f64>,
+    kx: Vec<f64>,
+    ky: Vec<f64>,
+}
+
+impl Scratch {
+    fn new(g: &Grid, kernel: bool) -> Self {
+        let n = g.len();
+        let nk = if kernel { n } else { 0 };
+        Scratch {
+            visits: vec![0.0; n],
+            sx: vec![0.0; g.ny * (g.nx + 1)],
+            sy: vec![0.0; (g.ny + 1) * g.nx],
+            kx: vec![0.0; nk],
+            ky: vec![0.0; nk],
+        }
+    }
+    fn clear(&mut self) {
+        self.visits.iter_mut().for_each(|v| *v = 0.0);
+        for v in [&mut self.sx, &mut self.sy, &mut self.kx, &mut self.ky] {
+            v.iter_mut().for_each(|a| *a = 0.0);
+        }
+    }
+}
+
+/// Global sums (integers: order-independent).
+struct Totals {
+    visits: Vec<i128>,
+    sx: Vec<i128>,
+    sy: Vec<i128>,
+    kx: Vec<i128>,
+    ky: Vec<i128>,
+    substeps: u64,
+    truncated: u64,
+    absorbed: u64,
+}
+
+#[inline]
+fn fixed(v: f64) -> i128 {
+    (v * FIXED).round() as i128
+}
+
+impl Totals {
+    fn add(&mut self, s: &Scratch) {
+        self.visits.iter_mut().zip(&s.visits).for_each(|(a, b)| *a += fixed(*b));
+        for (t, v) in [(&mut self.sx, &s.sx), (&mut self.sy, &s.sy), (&mut self.kx, &s.kx), (&mut self.ky, &s.ky)] {
+            t.iter_mut().zip(v.iter()).for_each(|(a, b)| *a += fixed(*b));
+        }
+    }
+}
+
+/// Output of [`run_ensemble`]: fields per cell (flat `j nx + i`), in the domain's scaled
+/// continuum units (see the module docs).
+#[derive(Debug, Clone)]
+pub struct EnsembleResult {
+    /// The grid.
+    pub grid: Grid,
+    /// Number of walks.
+    pub n_spots: usize,
+    /// Spot density (the continuum `rho`, same normalisation).
+    pub rho: Vec<f64>,
+    /// `u* = -L_s J` on the faces (MAC layout of [`FaceVelocity`]): net crossings.
+    pub faces: FaceVelocity,
+    /// Cell-centred `u*` (mean of opposite faces).
+    pub u_star: (Vec<f64>, Vec<f64>),
+    /// Mean particle velocity from the influence function (empty if not computed).
+    pub u: (Vec<f64>, Vec<f64>),
+    /// Total substeps taken.
+    pub substeps: u64,
+    /// Walks that ended through an absorbing/outflow face.
+    pub absorbed: u64,
+    /// Walks stopped at `max_steps`.
+    pub truncated: u64,
+}
+
+/// `N` independent walks from creation to absorption (module docs: estimators).
+/// `kernel_velocity` turns the influence-function estimator of `u` on (it costs a
+/// deposit over the kernel's support per substep).
+pub fn run_ensemble(
+    dom: &SpotDomain,
+    n_spots: usize,
+    wp: &WalkParams,
+    kernel_velocity: bool,
+) -> Result<EnsembleResult> {
+    wp.validate()?;
+    if n_spots == 0 {
+        return Err(SfrError::invalid("n_spots", n_spots, "an integer >= 1"));
+    }
+    let g = dom.grid;
+    let n = g.len();
+    let max_sub = wp.max_steps.saturating_mul(wp.substeps);
+    let stepper = Stepper::new(dom, wp.substeps);
+    let totals = Mutex::new(Totals {
+        visits: vec![0; n],
+        sx: vec![0; g.ny * (g.nx + 1)],
+        sy: vec![0; (g.ny + 1) * g.nx],
+        kx: vec![0; if kernel_velocity { n } else { 0 }],
+        ky: vec![0; if kernel_velocity { n } else { 0 }],
+        substeps: 0,
+        truncated: 0,
+        absorbed: 0,
+    });
+    let n_batches = n_spots.div_ceil(BATCH);
+    // rayon's threads do not see this thread's token: capture it for the batches
+    let tok = crate::cancel::current();
+    tok.progress_start(n_spots as u64);
+    (0..n_batches).into_par_iter().for_each_init(
+        || Scratch::new(&g, kernel_velocity),
+        |sc, b| {
+            if tok.is_cancelled() {
+                return; // the caller reports the interruption after the loop
+            }
+            sc.clear();
+            let (mut subs, mut trunc, mut absd) = (0u64, 0u64, 0u64);
+            let lo = b * BATCH;
+            let hi = (lo + BATCH).min(n_spots);
+            for id in lo..hi {
+                let mut rng = Rng::stream(wp.seed, id as u64);
+                let ((mut x, mut y), (vertical, f, sign)) = dom.sample_source_face(&mut rng);
+                if vertical {
+                    sc.sx[f] += sign;
+                } else {
+                    sc.sy[f] += sign;
+                }
+                let mut alive = true;
+                let mut k = 0usize;
+                while k < max_sub {
+                    k += 1;
+                    let Scratch { sx, sy, kx, ky, .. } = sc;
+                    let mut on_seg = |s: Segment| {
+                        deposit_crossings(&g, &s, sx, sy, dom.periodic_x);
+                        if kernel_velocity {
+                            deposit_kernel(dom, &s, kx, ky);
+                        }
+                    };
+                    let mut occ = None;
+                    let mv = stepper.step(&mut rng, x, y, &mut on_seg, &mut occ);
+                    if let Some((ox, oy, w)) = occ {
+                        sc.visits[dom.cell_of(ox, oy)] += w;
+                    }
+                    match mv {
+                        Move::Alive(ex, ey) => {
+                            x = ex;
+                            y = ey;
+                        }
+                        Move::Absorbed => {
+                            alive = false;
+                            break;
+                        }
+                    }
+                }
+                subs += k as u64;
+                if alive {
+                    trunc += 1;
+                } else {
+                    absd += 1;
+                }
+            }
+            tok.progress_add((hi - lo) as u64);
+            let mut t = totals.lock().unwrap_or_else(|p| p.into_inner());
+            t.add(sc);
+            t.substeps += subs;
+            t.truncated += trunc;
+            t.absorbed += absd;
+        },
+    );
+    crate::cancel::check()?;
+    let t = totals.into_inner().unwrap_or_else(|p| p.into_inner());
+    let rate = dom.free_volume_rate();
+    let per = rate / n_spots as f64;
+    let area = g.h * g.h;
+    let dt_sub = 1.0 / wp.substeps as f64;
+    let rho: Vec<f64> = t.visits.iter().map(|&c| per * (c as f64 / FIXED) * dt_sub / area).collect();
+    let conv = |v: &[i128], norm: Option<&[f64]>| -> Vec<f64> {
+        v.iter()
+            .enumerate()
+            .map(|(k, &s)| {
+                let base = -per * (s as f64 / FIXED);
+                match norm {
+                    None => base / area,
+                    Some(nv) => {
+                        if nv[k] > 1e-9 {
+                            base / nv[k]
+                        } else {
+                            0.0
+                        }
+                    }
+                }
+            })
+            .collect()
+    };
+    let fc = |v: &[i128]| -> Vec<f64> { v.iter().map(|&s| -per * (s as f64 / FIXED) / g.h).collect() };
+    let faces = FaceVelocity { ux: fc(&t.sx), uy: fc(&t.sy) };
+    let u_star = faces.cell_centred(&g);
+    let u = if kernel_velocity {
+        (conv(&t.kx, Some(&dom.norm)), conv(&t.ky, Some(&dom.norm)))
+    } else {
+        (Vec::new(), Vec::new())
+    };
+    Ok(EnsembleResult {
+        grid: g,
+        n_spots,
+        rho,
+        faces,
+        u_star,
+        u,
+        substeps: t.substeps,
+        absorbed: t.absorbed,
+        truncated: t.truncated,
+    })
+}
+
+/// Stationary mode for closed layers (no sources or sinks, e.g. [`SpotDomain::heap`]):
+/// `n_walkers` independent walkers start uniformly in the domain, run `burn_in` steps,
+/// then accumulate for `steps` steps. Outputs are per walker and per `dt`: `rho` the
+/// time-averaged number density (integrating to 1 over the domain), `u*` on the faces
+/// `-(net crossings)/(N T h)` (the spot number flux with `V_s = 1`, so that
+/// `u*_t = -L_s d_t rho` is the continuum relation). The influence-function velocity
+/// is not computed (`u` empty).
+pub fn run_stationary(
+    dom: &SpotDomain,
+    n_walkers: usize,
+    burn_in: usize,
+    steps: usize,
+    wp: &WalkParams,
+) -> Result<EnsembleResult> {
+    wp.validate()?;
+    if n_walkers == 0 {
+        return Err(SfrError::invalid("n_walkers", n_walkers, "an integer >= 1"));
+    }
+    if steps == 0 || steps > (1usize << 32) || burn_in > (1usize << 32) {
+        return Err(SfrError::invalid("steps", steps, "an integer in [1, 2^32] (burn_in in [0, 2^32])"));
+    }
+    let g = dom.grid;
+    let n = g.len();
+    let stepper = Stepper::new(dom, wp.substeps);
+    let totals = Mutex::new(Totals {
+        visits: vec![0; n],
+        sx: vec![0; g.ny * (g.nx + 1)],
+        sy: vec![0; (g.ny + 1) * g.nx],
+        kx: Vec::new(),
+        ky: Vec::new(),
+        substeps: 0,
+        truncated: 0,
+        absorbed: 0,
+    });
+    let n_batches = n_walkers.div_ceil(BATCH);
+    let tok = crate::cancel::current(); // checked on rayon's threads
+    tok.progress_start(n_walkers as u64);
+    let (burn_sub, run_sub) = (burn_in * wp.substeps, steps * wp.substeps);
+    (0..n_batches).into_par_iter().for_each_init(
+        || Scratch::new(&g, false),
+        |sc, b| {
+            if tok.is_cancelled() {
+                return; // the caller reports the interruption after the loop
+            }
+            sc.clear();
+            let (mut subs, mut absd) = (0u64, 0u64);
+            let lo = b * BATCH;
+            let hi = (lo + BATCH).min(n_walkers);
+            for id in lo..hi {
+                let mut rng = Rng::stream(wp.seed, id as u64);
+                let mut x = dom.xmin() + rng.uniform() * (dom.xmax() - dom.xmin());
+                let mut y = dom.ymin() + rng.uniform() * (dom.ymax() - dom.ymin());
+                for k in 0..(burn_sub + run_sub) {
+                    let acc = k >= burn_sub;
+                    let Scratch { sx, sy, .. } = sc;
+                    let mut on_seg = |s: Segment| {
+                        if acc {
+                            deposit_crossings(&g, &s, sx, sy, dom.periodic_x);
+                        }
+                    };
+                    let mut occ = None;
+                    let mv = stepper.step(&mut rng, x, y, &mut on_seg, &mut occ);
+                    subs += 1;
+                    if acc {
+                        if let Some((ox, oy, w)) = occ {
+                            sc.visits[dom.cell_of(ox, oy)] += w;
+                        }
+                    }
+                    match mv {
+                        Move::Alive(ex, ey) => {
+                            x = ex;
+                            y = ey;
+                        }
+                        Move::Absorbed => {
+                            absd += 1;
+                            break;
+                        }
+                    }
+                }
+            }
+            tok.progress_add((hi - lo) as u64);
+            let mut t = totals.lock().unwrap_or_else(|p| p.into_inner());
+            t.add(sc);
+            t.substeps += subs;
+            t.absorbed += absd;
+        },
+    );
+    crate::cancel::check()?;
+    let t = totals.into_inner().unwrap_or_else(|p| p.into_inner());
+    let per = 1.0 / (n_walkers as f64 * steps as f64);
+    let dt_sub = 1.0 / wp.substeps as f64;
+    let rho: Vec<f64> = t.visits.iter().map(|&c| per * (c as f64 / FIXED) * dt_sub / (g.h * g.h)).collect();
+    let fc = |v: &[i128]| -> Vec<f64> { v.iter().map(|&s| -per * (s as f64 / FIXED) / g.h).collect() };
+    let faces = FaceVelocity { ux: fc(&t.sx), uy: fc(&t.sy) };
+    let u_star = faces.cell_centred(&g);
+    Ok(EnsembleResult {
+        grid: g,
+        n_spots: n_walkers,
+        rho,
+        faces,
+        u_star,
+        u: (Vec::new(), Vec::new()),
+        substeps: t.substeps,
+        absorbed: t.absorbed,
+        truncated: 0,
+    })
+}
+
+/// Relative L2 difference `||a - b|| / ||b||` over the cells where `mask` is true
+/// (all cells if `mask` is empty).
+pub fn relative_l2(a: &[f64], b: &[f64], mask: &[bool]) -> Result<f64> {
+    if a.len() != b.len() || (!mask.is_empty() && mask.len() != a.len()) {
+        return Err(SfrError::Shape(format!("fields of {} and {} values (mask {})", a.len(), b.len(), mask.len())));
+    }
+    let (mut num, mut den) = (0.0, 0.0);
+    for k in 0..a.len() {
+        if mask.is_empty() || mask[k] {
+            num += (a[k] - b[k]).powi(2);
+            den += b[k] * b[k];
+        }
+    }
+    if den.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+        return Err(SfrError::invalid("reference", "0", "a non-zero reference field"));
+    }
+    Ok((num / den).sqrt())
+}

@@ -1,0 +1,246 @@
+use super::walker::{Move, Stepper};
+use super::*;
+use crate::boundary::BoundaryKind;
+use crate::error::SfrError;
+use crate::grid::Grid;
+use crate::presets::solve_silo;
+use crate::presets::SiloParams;
+use crate::spot::{Boundaries, FaceBc};
+use crate::velocity::Kernel;
+
+fn small() -> SiloParams {
+    SiloParams { width: 16.0, height: 16.0, orifice: 4.0, cell: 0.5, ..Default::default() }
+}
+
+#[test]
+fn rng_streams_are_uniform_and_normal() {
+    let mut r = Rng::stream(7, 3);
+    let n = 200_000;
+    let (mut m, mut v, mut m4) = (0.0, 0.0, 0.0);
+    for _ in 0..n {
+        let z = r.normal();
+        m += z;
+        v += z * z;
+        m4 += z * z * z * z;
+    }
+    let (m, v, m4) = (m / n as f64, v / n as f64, m4 / n as f64);
+    assert!(m.abs() < 5.0 / (n as f64).sqrt(), "{m}");
+    assert!((v - 1.0).abs() < 5.0 * (2.0 / n as f64).sqrt(), "{v}");
+    assert!((m4 - 3.0).abs() < 5.0 * (96.0 / n as f64).sqrt(), "{m4}");
+    let a: Vec<u64> = (0..4).map(|_| Rng::stream(7, 3).next_u64()).collect();
+    assert!(a.iter().all(|&x| x == a[0]));
+    assert_ne!(Rng::stream(7, 3).next_u64(), Rng::stream(7, 4).next_u64());
+    assert_ne!(Rng::stream(7, 3).next_u64(), Rng::stream(8, 3).next_u64());
+}
+
+/// Free walk (no boundary reached) has mean L_s d and variance L_s² per axis per step.
+#[test]
+fn step_moments_match_the_spot_equation() {
+    let g = Grid::new(400, 400, 1.0, -200.0, -200.0).unwrap();
+    let mut bcs = Boundaries::uniform(&g, FaceBc::Dirichlet(0.0));
+    bcs.bottom[0] = FaceBc::Flux(1.0);
+    let dx = vec![0.6; g.len()];
+    let dy = vec![0.8; g.len()];
+    let dom = SpotDomain::new(g, dx, dy, bcs, 3.0, Kernel::Disk).unwrap();
+    let st = Stepper::new(&dom, 4);
+    let mut rng = Rng::stream(1, 1);
+    let n = 100_000;
+    let (mut sx, mut sy, mut sxx, mut syy, mut sxy) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for _ in 0..n {
+        let (mut x, mut y) = (0.0, 0.0);
+        for _ in 0..4 {
+            match st.step(&mut rng, x, y, &mut |_s| {}, &mut None) {
+                Move::Alive(a, b) => {
+                    x = a;
+                    y = b;
+                }
+                Move::Absorbed => panic!("absorbed far from the faces"),
+            }
+        }
+        sx += x;
+        sy += y;
+        sxx += x * x;
+        syy += y * y;
+        sxy += x * y;
+    }
+    let nf = n as f64;
+    let (mx, my) = (sx / nf, sy / nf);
+    let (vx, vy, cxy) = (sxx / nf - mx * mx, syy / nf - my * my, sxy / nf - mx * my);
+    let se = 3.0 / nf.sqrt();
+    assert!((mx - 1.8).abs() < 5.0 * se && (my - 2.4).abs() < 5.0 * se, "{mx} {my}");
+    let sev = 9.0 * (2.0 / nf).sqrt();
+    assert!((vx - 9.0).abs() < 5.0 * sev && (vy - 9.0).abs() < 5.0 * sev && cxy.abs() < 5.0 * sev, "{vx} {vy} {cxy}");
+}
+
+/// Wall rule: reflection keeps walkers inside; source rule: the walk starts on the
+/// source face; with walls all round except an absorbing top every walk is absorbed
+/// through the top.
+#[test]
+fn wall_and_source_rules() {
+    let p = small();
+    let dom = SpotDomain::silo(&p).unwrap();
+    let st = Stepper::new(&dom, 2);
+    for id in 0..2000u64 {
+        let mut rng = Rng::stream(5, id);
+        let (mut x, mut y) = dom.sample_source(&mut rng);
+        assert!(y == 0.0 && x.abs() <= 0.5 * p.orifice, "source point ({x}, {y})");
+        let mut left_top = false;
+        for _ in 0..100_000 {
+            let mut segs = Vec::new();
+            match st.step(&mut rng, x, y, &mut |s| segs.push(s), &mut None) {
+                Move::Alive(a, b) => {
+                    assert!(dom.contains(a, b), "escaped to ({a}, {b})");
+                    x = a;
+                    y = b;
+                }
+                Move::Absorbed => {
+                    // the last segment ends on the top face (or the bridge fired near it)
+                    let e = segs.last().map(|s| s.b).unwrap_or((x, y));
+                    assert!(e.1 > p.height - 6.0 * 3.0 / 2f64.sqrt(), "absorbed at y = {}", e.1);
+                    left_top = true;
+                    break;
+                }
+            }
+            for s in &segs {
+                assert!(dom.contains(s.a.0, s.a.1) && dom.contains(s.b.0, s.b.1));
+            }
+        }
+        assert!(left_top);
+    }
+}
+
+/// Bit-identical results at 1 and 2 threads.
+#[test]
+fn deterministic_across_thread_counts() {
+    let dom = SpotDomain::silo(&small()).unwrap();
+    let wp = WalkParams { seed: 11, ..Default::default() };
+    let run = |t: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build()
+            .unwrap()
+            .install(|| run_ensemble(&dom, 3 * BATCH + 17, &wp, true).unwrap())
+    };
+    let (a, b) = (run(1), run(2));
+    assert_eq!(a.rho, b.rho);
+    assert_eq!(a.u_star, b.u_star);
+    assert_eq!(a.u, b.u);
+    assert_eq!(a.substeps, b.substeps);
+    let c = run_ensemble(&dom, 3 * BATCH + 17, &WalkParams { seed: 12, ..wp }, false).unwrap();
+    assert_ne!(a.rho, c.rho);
+}
+
+/// Mass balance of the walks: the binned mean displacement through every horizontal
+/// section is the orifice outflow w_o (up to the statistical error), and the spot
+/// density converges to the continuum's.
+#[test]
+fn silo_matches_continuum() {
+    let p = small();
+    let dom = SpotDomain::silo(&p).unwrap();
+    let cont = solve_silo(&p).unwrap();
+    let r = run_ensemble(&dom, 20_000, &WalkParams { seed: 3, substeps: 8, ..Default::default() }, true).unwrap();
+    assert_eq!(r.truncated, 0);
+    // measured: rho 0.036, u_y 0.016 (noise ~ N^-1/2 plus an O(1/substeps) bias in u)
+    let e_rho = relative_l2(&r.rho, &cont.rho, &[]).unwrap();
+    let e_u = relative_l2(&r.u.1, &cont.u.1, &[]).unwrap();
+    assert!(e_rho < 0.06, "rho error {e_rho}");
+    assert!(e_u < 0.04, "u error {e_u}");
+    let g = r.grid;
+    // every walk enters through the orifice and leaves through the top: the net
+    // face crossings telescope, so u* is divergence-free in every cell to round-off
+    let umax = r.faces.uy.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    assert!(r.faces.divergence(&g).iter().all(|d| d.abs() < 1e-9 * umax));
+    // and carries the outflow w_o through every section (up to the statistics)
+    for f in r.faces.section_fluxes(&g) {
+        assert!((f + p.orifice).abs() < 0.02 * p.orifice, "section flux {f}");
+    }
+}
+
+/// Shear geometry: the heap as a periodic layer. The stationary spot density decays
+/// into the depth with the paper's length `lambda` (4.58 d at L_s = 3 d, phi = 30°),
+/// matches the 1D continuum profile, and the tangential flux obeys
+/// `u*_t = -L_s d_t rho` row by row; the normal flux vanishes (zero-flux ends).
+#[test]
+fn heap_layer_matches_continuum() {
+    let (depth, width, cell) = (12.0, 6.0, 0.5);
+    let dom = SpotDomain::heap(30.0, 3.0, depth, width, cell).unwrap();
+    let r = run_stationary(&dom, 4000, 60, 200, &WalkParams { substeps: 2, seed: 1, ..Default::default() }).unwrap();
+    assert_eq!(r.absorbed, 0);
+    let g = r.grid;
+    let rows: Vec<f64> = (0..g.ny).map(|j| (0..g.nx).map(|i| r.rho[g.idx(i, j)]).sum::<f64>() / g.nx as f64).collect();
+    let ux: Vec<f64> =
+        (0..g.ny).map(|j| (0..g.nx).map(|i| r.u_star.0[g.idx(i, j)]).sum::<f64>() / g.nx as f64).collect();
+    // depth of row j (from the surface): depth - (j + 1/2) h
+    let (prof, lam_c) = crate::oned::heap(30.0, 3.0, depth, cell, crate::spot::FluxScheme::ScharfetterGummel).unwrap();
+    let mc: Vec<f64> = (0..g.ny).rev().map(|j| rows[j]).collect();
+    let s_mc: Vec<f64> = (0..g.ny).rev().map(|j| -g.yc(j)).collect();
+    let lam = crate::oned::fit_decay(&s_mc, &mc).unwrap();
+    let lam_exact = crate::oned::heap_decay_length(30.0, 3.0).unwrap();
+    assert!((lam - lam_exact).abs() < 0.05 * lam_exact, "lambda MC {lam} exact {lam_exact} 1D {lam_c}");
+    let cont = &prof.rho[1..=g.ny];
+    let (a, b): (f64, f64) = (mc.iter().sum(), cont.iter().sum());
+    let shape_mc: Vec<f64> = mc.iter().map(|v| v / a).collect();
+    let shape_c: Vec<f64> = cont.iter().map(|v| v / b).collect();
+    let e = relative_l2(&shape_mc, &shape_c, &[]).unwrap();
+    assert!(e < 0.03, "heap rho shape error {e}");
+    // tangential flux: the depth integral is exact in expectation (the x motion is
+    // free); row by row, crossings are binned by the straight chord of the substep,
+    // which shifts them away from the reflecting faces within ~sigma = L_s/sqrt(n)
+    // (measured: rows 1 h from a face 0.5-0.6, bulk 0.97-1.07 at n = 2)
+    let dxh = dom.dx[0];
+    let total: f64 = ux.iter().sum::<f64>() / (-3.0 * dxh * rows.iter().sum::<f64>());
+    assert!((total - 1.0).abs() < 0.03, "integrated u*_x / (-L_s d_x rho) = {total}");
+    let sigma = 3.0 / 2f64.sqrt();
+    for j in 0..g.ny {
+        let dist = (g.yc(j) + depth).min(-g.yc(j));
+        if dist > 1.5 * sigma && rows[j] > 0.1 * rows[g.ny - 1] {
+            let ratio = ux[j] / (-3.0 * dxh * rows[j]);
+            assert!((ratio - 1.0).abs() < 0.12, "row {j}: u*_x / (-L_s d_x rho) = {ratio}");
+        }
+    }
+    let jy_max = r.faces.uy.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let jx_max = r.faces.ux.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(jy_max < 0.1 * jx_max, "normal flux {jy_max} vs tangential {jx_max}");
+    println!("heap: lambda MC {lam:.3} exact {lam_exact:.3} 1D fit {lam_c:.3}; rho shape L2 {e:.4}; integrated flux ratio {total:.4}");
+}
+
+#[test]
+fn bad_parameters() {
+    let dom = SpotDomain::silo(&small()).unwrap();
+    assert!(matches!(
+        run_ensemble(&dom, 0, &WalkParams::default(), false),
+        Err(SfrError::InvalidParameter { name: "n_spots", .. })
+    ));
+    assert!(matches!(
+        run_ensemble(&dom, 10, &WalkParams { substeps: 0, ..Default::default() }, false),
+        Err(SfrError::InvalidParameter { name: "substeps", .. })
+    ));
+    let dp = DrainParams { steps: 1, substeps: 1, spot_volume: -1.0, tracers: vec![], record_every: 1, seed: 0 };
+    assert!(matches!(run_drain(&dom, &dp), Err(SfrError::InvalidParameter { name: "spot_volume", .. })));
+    let dp = DrainParams { spot_volume: 0.2, tracers: vec![(0.0, -1.0)], ..dp };
+    assert!(matches!(run_drain(&dom, &dp), Err(SfrError::InvalidParameter { name: "tracer", .. })));
+    let sp = SiloParams { source: BoundaryKind::SourceDensity(1.0), ..small() };
+    assert!(matches!(SpotDomain::silo(&sp), Err(SfrError::InvalidParameter { name: "source", .. })));
+    let g = Grid::new(4, 4, 1.0, 0.0, 0.0).unwrap();
+    let z = vec![0.0; 16];
+    let walls = Boundaries::uniform(&g, FaceBc::Wall);
+    assert!(matches!(SpotDomain::new(g, z.clone(), z.clone(), walls, 3.0, Kernel::Disk), Err(SfrError::Singular(_))));
+}
+
+#[test]
+fn drain_is_deterministic_and_tracers_fall() {
+    let p = small();
+    let dom = SpotDomain::silo(&p).unwrap();
+    let tracers: Vec<(f64, f64)> = (0..40).map(|k| (-4.0 + 0.2 * k as f64, 6.0)).collect();
+    let dp = DrainParams { steps: 30, substeps: 2, spot_volume: 0.3, tracers, record_every: 10, seed: 9 };
+    let run = |t: usize| {
+        rayon::ThreadPoolBuilder::new().num_threads(t).build().unwrap().install(|| run_drain(&dom, &dp).unwrap())
+    };
+    let (a, b) = (run(1), run(2));
+    assert_eq!(a.positions, b.positions);
+    assert_eq!(a.times, vec![0.0, 10.0, 20.0, 30.0]);
+    let nt = dp.tracers.len();
+    let last = &a.positions[3 * 2 * nt..];
+    let mean_dy: f64 = (0..nt).map(|k| last[2 * k + 1] - 6.0).sum::<f64>() / nt as f64;
+    assert!(mean_dy < -0.5, "tracers above the orifice must fall: {mean_dy}");
+}
