@@ -1,0 +1,331 @@
+//! The labelled domain: material mask, named boundaries on the grid-edge faces, their
+//! validation, spot conditions, convolution baths and outflows.
+
+use crate::boundary::BoundaryKind;
+use crate::error::{Result, SfrError};
+use crate::grid::Grid;
+use crate::spot::Boundaries;
+use crate::velocity::FaceVelocity;
+use crate::velocity::{convolve_masked_window, DiscreteKernel, Kernel, Window};
+use rayon::prelude::*;
+
+/// A named boundary.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Boundary {
+    /// Name (unique within the domain), used in messages and results.
+    pub name: String,
+    /// Kind.
+    pub kind: BoundaryKind,
+}
+
+/// A labelled Cartesian domain (see the module docs for the label convention).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Domain {
+    /// The grid (cell size `h` in d).
+    pub grid: Grid,
+    /// Per cell: 0 = material, `b + 1` = outside the material beyond boundary `b`.
+    pub region: Vec<u32>,
+    /// Boundary index of each face at `x = x0`, bottom to top (`ny`).
+    pub left: Vec<u32>,
+    /// Boundary index of each face at the right edge (`ny`).
+    pub right: Vec<u32>,
+    /// Boundary index of each face at `y = y0`, left to right (`nx`).
+    pub bottom: Vec<u32>,
+    /// Boundary index of each face at the top edge (`nx`).
+    pub top: Vec<u32>,
+    /// The boundaries.
+    pub boundaries: Vec<Boundary>,
+}
+
+impl Domain {
+    /// A rectangle of material with one boundary per side (in the order left, right,
+    /// bottom, top) and no mask.
+    pub fn rectangle(grid: Grid, left: Boundary, right: Boundary, bottom: Boundary, top: Boundary) -> Self {
+        Domain {
+            region: vec![0; grid.len()],
+            left: vec![0; grid.ny],
+            right: vec![1; grid.ny],
+            bottom: vec![2; grid.nx],
+            top: vec![3; grid.nx],
+            grid,
+            boundaries: vec![left, right, bottom, top],
+        }
+    }
+
+    /// Material mask (`true` = material).
+    pub fn mask(&self) -> Vec<bool> {
+        self.region.iter().map(|r| *r == 0).collect()
+    }
+
+    fn sides(&self) -> [(&'static str, &Vec<u32>, usize); 4] {
+        let g = &self.grid;
+        [
+            ("left", &self.left, g.ny),
+            ("right", &self.right, g.ny),
+            ("bottom", &self.bottom, g.nx),
+            ("top", &self.top, g.nx),
+        ]
+    }
+
+    /// Cell next to face `f` of a side.
+    fn side_cell(&self, side: usize, f: usize) -> usize {
+        let g = &self.grid;
+        match side {
+            0 => g.idx(0, f),
+            1 => g.idx(g.nx - 1, f),
+            2 => g.idx(f, 0),
+            _ => g.idx(f, g.ny - 1),
+        }
+    }
+
+    /// Checks shapes, labels and the consistency of the boundaries with the mask.
+    pub fn validate(&self) -> Result<()> {
+        let g = &self.grid;
+        let nb = self.boundaries.len();
+        if nb == 0 {
+            return Err(SfrError::invalid("boundaries", "none", "at least one named boundary"));
+        }
+        for (a, b) in self.boundaries.iter().enumerate() {
+            if b.name.is_empty() {
+                return Err(SfrError::invalid("boundary name", "''", "a non-empty name"));
+            }
+            if self.boundaries[..a].iter().any(|c| c.name == b.name) {
+                return Err(SfrError::invalid("boundary name", format!("'{}'", b.name), "unique names"));
+            }
+            b.kind.validate()?;
+        }
+        if self.region.len() != g.len() {
+            return Err(SfrError::Shape(format!(
+                "region has {} labels, the grid has {} cells",
+                self.region.len(),
+                g.len()
+            )));
+        }
+        if let Some(r) = self.region.iter().find(|r| **r as usize > nb) {
+            return Err(SfrError::invalid(
+                "region",
+                r,
+                format!("labels in [0, {nb}] (0 = material, b + 1 = beyond boundary b)"),
+            ));
+        }
+        for (name, v, n) in self.sides() {
+            if v.len() != n {
+                return Err(SfrError::Shape(format!("{name} edge has {} labels, expected {n}", v.len())));
+            }
+            if let Some(b) = v.iter().find(|b| **b as usize >= nb) {
+                return Err(SfrError::invalid("edge label", b, format!("boundary indices in [0, {nb})")));
+            }
+        }
+        if !self.region.contains(&0) {
+            return Err(SfrError::invalid("region", "no material cell", "at least one material cell (label 0)"));
+        }
+        // non-wall regions must not border the material inside the grid
+        let mut touching = vec![0usize; nb];
+        for j in 0..g.ny {
+            for i in 0..g.nx {
+                let k = g.idx(i, j);
+                if self.region[k] != 0 {
+                    continue;
+                }
+                let mut see = |q: usize| {
+                    let r = self.region[q];
+                    if r != 0 {
+                        touching[(r - 1) as usize] += 1;
+                    }
+                };
+                if i > 0 {
+                    see(k - 1);
+                }
+                if i + 1 < g.nx {
+                    see(k + 1);
+                }
+                if j > 0 {
+                    see(k - g.nx);
+                }
+                if j + 1 < g.ny {
+                    see(k + g.nx);
+                }
+            }
+        }
+        for (b, n) in touching.iter().enumerate() {
+            let bd = &self.boundaries[b];
+            if *n > 0 && !bd.kind.is_wall() {
+                return Err(SfrError::invalid(
+                    "region",
+                    format!("'{}' ({}) borders the material at {n} faces inside the grid", bd.name, bd.kind.describe()),
+                    "only walls inside the grid: sources, free surfaces and outflows on the grid's edge faces",
+                ));
+            }
+        }
+        // sources: on material faces only (a source painted over a wall's solid is a
+        // conflict), and each declared source must reach the material
+        let mut on_material = vec![0usize; nb];
+        let mut on_solid = vec![0usize; nb];
+        for (s, (_, v, _)) in self.sides().iter().enumerate() {
+            for (f, b) in v.iter().enumerate() {
+                let k = self.side_cell(s, f);
+                let r = self.region[k];
+                if r == 0 {
+                    on_material[*b as usize] += 1;
+                } else if self.boundaries[(r - 1) as usize].kind.is_wall() {
+                    on_solid[*b as usize] += 1;
+                }
+            }
+        }
+        for (b, bd) in self.boundaries.iter().enumerate() {
+            if bd.kind.is_source() && on_solid[b] > 0 {
+                return Err(SfrError::invalid(
+                    "source",
+                    format!(
+                        "'{}' lies on {} edge faces of a wall's solid (cells outside the material)",
+                        bd.name, on_solid[b]
+                    ),
+                    "a source on faces of material cells only, not touching a wall's solid",
+                ));
+            }
+            if bd.kind.is_source() && on_material[b] == 0 {
+                return Err(SfrError::invalid(
+                    "source",
+                    format!("'{}' has no face on the material", bd.name),
+                    "a source with at least one face on a material cell",
+                ));
+            }
+        }
+        if !self.boundaries.iter().enumerate().any(|(b, bd)| bd.kind.is_source() && on_material[b] > 0) {
+            return Err(SfrError::Singular("no spot source on the material's boundary (declare a source boundary on the grid edge): the only steady solution is rho = 0".into()));
+        }
+        Ok(())
+    }
+
+    /// The spot equation's boundary conditions (per grid-edge face) and mask.
+    pub fn spot_conditions(&self) -> (Boundaries, Vec<bool>) {
+        let conv = |v: &Vec<u32>| v.iter().map(|b| self.boundaries[*b as usize].kind.face_bc()).collect::<Vec<_>>();
+        (
+            Boundaries {
+                left: conv(&self.left),
+                right: conv(&self.right),
+                bottom: conv(&self.bottom),
+                top: conv(&self.top),
+            },
+            self.mask(),
+        )
+    }
+
+    /// Label of a cell of the grid extended by `m` cells on every side (see the module
+    /// docs): `0` material, `b + 1` beyond boundary `b`.
+    fn extended_label(&self, ie: isize, je: isize) -> u32 {
+        let g = &self.grid;
+        let (nx, ny) = (g.nx as isize, g.ny as isize);
+        let ic = ie.clamp(0, nx - 1) as usize;
+        let jc = je.clamp(0, ny - 1) as usize;
+        let k = g.idx(ic, jc);
+        let (ox, oy) = (if ie < 0 { -ie } else { ie - (nx - 1) }, if je < 0 { -je } else { je - (ny - 1) });
+        let (out_x, out_y) = (ox > 0, oy > 0);
+        if !out_x && !out_y {
+            return self.region[k];
+        }
+        if self.region[k] != 0 {
+            return self.region[k];
+        }
+        let lx = if ie < 0 { self.left[jc] } else { self.right[jc] } + 1;
+        let ly = if je < 0 { self.bottom[ic] } else { self.top[ic] } + 1;
+        match (out_x, out_y) {
+            (true, false) => lx,
+            (false, true) => ly,
+            _ => {
+                let void = |l: u32| !self.boundaries[(l - 1) as usize].kind.is_wall();
+                // void wins over a wall; between two walls, the side overshot more
+                if void(lx) || (!void(ly) && ox >= oy) {
+                    lx
+                } else {
+                    ly
+                }
+            }
+        }
+    }
+
+    /// Convolves the cell-centred `u*` (material cells) with the wall/void rule of the
+    /// module docs; returns the convolved components per cell (0 outside the material).
+    pub fn convolve(&self, u_star: (&[f64], &[f64]), kernel: Kernel, spot_size: f64) -> Result<(Vec<f64>, Vec<f64>)> {
+        let g = &self.grid;
+        g.check_field("u* x", u_star.0)?;
+        g.check_field("u* y", u_star.1)?;
+        let k = DiscreteKernel::new(kernel, spot_size, g.h)?;
+        let m = k.m;
+        let (nxe, nye) = (g.nx + 2 * m, g.ny + 2 * m);
+        let mut chi = vec![0.0; nxe * nye];
+        let mut ex = vec![0.0; nxe * nye];
+        let mut ey = vec![0.0; nxe * nye];
+        chi.par_chunks_mut(nxe).zip(ex.par_chunks_mut(nxe)).zip(ey.par_chunks_mut(nxe)).enumerate().for_each(
+            |(je, ((crow, xrow), yrow))| {
+                for ie in 0..nxe {
+                    let (i, j) = (ie as isize - m as isize, je as isize - m as isize);
+                    let label = self.extended_label(i, j);
+                    if label == 0 {
+                        let q = g.idx(i as usize, j as usize);
+                        crow[ie] = 1.0;
+                        xrow[ie] = u_star.0[q];
+                        yrow[ie] = u_star.1[q];
+                    } else if let Some((vx, vy)) = self.boundaries[(label - 1) as usize]
+                        .kind
+                        .bath_velocity(g.x0 + (i as f64 + 0.5) * g.h, g.y0 + (j as f64 + 0.5) * g.h)
+                    {
+                        crow[ie] = 1.0;
+                        xrow[ie] = vx;
+                        yrow[ie] = vy;
+                    }
+                }
+            },
+        );
+        let mut r =
+            convolve_masked_window(nxe, nye, &[&ex, &ey], &chi, &k, Window { i0: m, j0: m, nx: g.nx, ny: g.ny })?;
+        let (mut uy, mut ux) = (r.pop().unwrap_or_default(), r.pop().unwrap_or_default());
+        // 0 outside the material
+        ux.par_iter_mut().zip(uy.par_iter_mut()).zip(self.region.par_iter()).for_each(|((x, y), reg)| {
+            if *reg != 0 {
+                (*x, *y) = (0.0, 0.0);
+            }
+        });
+        Ok((ux, uy))
+    }
+
+    /// Volume flux of `u*` out of the material through each boundary (edge faces and
+    /// mask faces), in the units of `faces`.
+    pub fn boundary_outflow(&self, faces: &FaceVelocity) -> Vec<f64> {
+        let g = &self.grid;
+        let (nx, ny, h) = (g.nx, g.ny, g.h);
+        let mut out = vec![0.0; self.boundaries.len()];
+        for j in 0..ny {
+            for i in 0..nx {
+                let k = g.idx(i, j);
+                if self.region[k] != 0 {
+                    continue;
+                }
+                // (outward face velocity, label beyond)
+                let w = (-faces.ux[j * (nx + 1) + i], if i == 0 { self.left[j] + 1 } else { self.region[k - 1] });
+                let e =
+                    (faces.ux[j * (nx + 1) + i + 1], if i + 1 == nx { self.right[j] + 1 } else { self.region[k + 1] });
+                let s = (-faces.uy[j * nx + i], if j == 0 { self.bottom[i] + 1 } else { self.region[k - nx] });
+                let n = (faces.uy[(j + 1) * nx + i], if j + 1 == ny { self.top[i] + 1 } else { self.region[k + nx] });
+                for (v, l) in [w, e, s, n] {
+                    if l != 0 {
+                        out[(l - 1) as usize] += v * h;
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    pub(super) fn source_length(&self) -> f64 {
+        let mut len = 0.0;
+        for (s, (_, v, _)) in self.sides().iter().enumerate() {
+            for (f, b) in v.iter().enumerate() {
+                if self.boundaries[*b as usize].kind.is_source() && self.region[self.side_cell(s, f)] == 0 {
+                    len += self.grid.h;
+                }
+            }
+        }
+        len
+    }
+}
