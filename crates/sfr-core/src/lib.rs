@@ -1,40 +1,58 @@
 //! # sfr-core
 //!
 //! The Stochastic Flow Rule of Kamrin & Bazant (Phys. Rev. E 75, 041301, 2007) for
-//! slow, dense granular flows, one module per stage of the pipeline:
+//! slow, dense granular flows. The modules follow the pipeline, one directory or file per
+//! stage:
 //!
-//! 1. [`stress`] — Mohr–Coulomb limit-state stresses `(p, psi)`;
+//! 1. [`stress`] — Mohr–Coulomb limit-state stresses `(p, psi)`: the limit state and the
+//!    named 2×2 tensor algebra ([`stress::tensor`]), exact states ([`stress::exact`]), the
+//!    method of characteristics ([`stress::characteristics`]) and the shock-capturing march
+//!    ([`stress::marching`]);
 //! 2. [`drift`] — spot drift from the fluidisation force projected on the slip lines;
-//! 3. [`spot`] — the spot drift-diffusion equation, conservative finite volumes, sparse LU;
-//! 4. [`velocity`] — the unconvolved velocity `u* = -L_s J` on the faces;
-//! 5. [`convolution`] — the spot influence function, FFT convolution with wall baths;
+//! 3. [`spot`] — the spot drift-diffusion equation, conservative finite volumes, sparse LU,
+//!    with [`multigrid`] and time stepping in [`transient`];
+//! 4. and 5. [`velocity`] — the unconvolved velocity `u* = -L_s J` on the faces and its
+//!    convolution with the spot influence function (FFT, wall baths).
 //!
-//! and the presets that chain them ([`silo`]). Conventions are those of the project's
-//! theory page (`docs/theory.md`, cited as "theory §N"): lengths in grain diameters, `y` up, gravity `(0, -1)` in units of
-//! the weight density, compression positive. No function panics on bad input: every
-//! fallible call returns [`error::Result`].
+//! Around them: [`domain`] (labelled 2D geometries and the general pipeline over them),
+//! [`presets`] (the silo flow and the slip-line stress fields), [`polar`] (polar and
+//! periodic tensor grids), [`oned`] (the 1D reductions of the shear flows and Bagnold),
+//! [`montecarlo`] (the discrete Spot Model), and the shared pieces [`grid`], [`flux`] (the
+//! Scharfetter–Gummel face flux), [`boundary`] (the boundary vocabulary), [`cancel`],
+//! [`memory`] and [`error`]. Conventions are those of the project's theory page
+//! (`docs/theory.md`, cited as "theory §N"): lengths in grain diameters, `y` up, gravity
+//! `(0, -1)` in units of the weight density, compression positive. No function panics on
+//! bad input: every fallible call returns [`error::Result`].
 
 // `!(x > 0.0)` is how this crate rejects NaN together with the out-of-range values: the
 // negated comparisons are deliberate.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+// The pipeline, stage by stage.
+pub mod stress;
+
+pub mod drift;
+
+pub mod multigrid;
+pub mod spot;
+pub mod transient;
+
+pub mod velocity;
+
+// Geometries and presets that chain the stages.
+pub mod domain;
+pub mod montecarlo;
+pub mod oned;
+pub mod polar;
+pub mod presets;
+
+// Shared pieces.
 pub mod boundary;
 pub mod cancel;
-pub mod domain;
-pub mod drift;
 pub mod error;
 pub mod flux;
 pub mod grid;
 pub mod memory;
-pub mod montecarlo;
-pub mod multigrid;
-pub mod oned;
 mod par;
-pub mod polar;
-pub mod presets;
-pub mod spot;
-pub mod stress;
-pub mod transient;
-pub mod velocity;
 
 pub use error::{Result, SfrError};
