@@ -4,7 +4,7 @@ finite volumes in depth) and the radial (Jenike) hopper field.
 Units: lengths in grain diameters ``d``, angles in degrees (``psi`` arrays in radians
 from ``+x``), stresses in ``f_g d``; ``y`` up, gravity ``(0, -1)``, compression positive.
 
-Method (``sfr_core::marching``): with depth ``zeta`` below the free surface as the
+Method (``sfr_core::stress::marching``): with depth ``zeta`` below the free surface as the
 marching direction, equilibrium is the conservation law
 ``d/dzeta (sigma_xy, sigma_yy) + d/dx (-sigma_xx, -sigma_xy) = (0, 1)``, whose jump conditions
 are traction continuity (the paper's stress-discontinuity relations). Finite volumes:
