@@ -59,9 +59,10 @@ mod tests;
 
 pub use radial::{radial_hopper_field, RadialField};
 
-use crate::characteristics::{boundary_psi, Branch};
 use crate::error::{finite, friction_angle, positive, Result, SfrError};
 use crate::grid::Grid;
+use crate::stress::characteristics::{boundary_psi, Branch};
+use crate::stress::tensor::{perp, plane_tractions, unit};
 use crate::stress::{MohrCoulomb, StressField};
 use scheme::{Ends, Problem, Rows, WallBc};
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -517,7 +518,7 @@ fn hopper_problem(prm: &HopperParams) -> Result<(Problem, Vec<[f64; 2]>, f64, bo
 
 /// Marches an inclined layer (see [`LayerParams`]), periodic along the surface. With
 /// `beta > 0` (surcharge 0) the exact state is the infinite slope
-/// ([`crate::characteristics::presets::infinite_slope_at`]); the march starts from its
+/// ([`crate::presets::stress_fields::infinite_slope_at`]); the march starts from its
 /// `psi` on the first row.
 pub fn march_layer(prm: &LayerParams) -> Result<MarchSolution> {
     let mat = MohrCoulomb::from_degrees(prm.phi_deg)?;
@@ -542,9 +543,10 @@ pub fn march_layer(prm: &LayerParams) -> Result<MarchSolution> {
         return Err(SfrError::invalid("surcharge", "nonzero", "0 on an inclined layer (beta > 0)"));
     }
     // Frame psi of the infinite-slope state: lab psi + beta (lab = frame turned by -beta).
-    let (_, psi_lab) = crate::characteristics::presets::infinite_slope_at(&mat, beta, 0.0, Branch::Active, 0.0, -1.0)?;
-    let psi0 = crate::characteristics::unwrap_pi(psi_lab + beta, FRAC_PI_2);
-    let (sb, cb) = beta.sin_cos();
+    let (_, psi_lab) = crate::presets::stress_fields::infinite_slope_at(&mat, beta, 0.0, Branch::Active, 0.0, -1.0)?;
+    let psi0 = crate::stress::characteristics::unwrap_pi(psi_lab + beta, FRAC_PI_2);
+    // the frame's depth direction: the downslope unit vector turned by +90°
+    let src = perp(&unit(beta));
     let pb = Problem {
         mat,
         branch: Branch::Active,
@@ -552,7 +554,7 @@ pub fn march_layer(prm: &LayerParams) -> Result<MarchSolution> {
         b0: 0.5 * len,
         db: 0.0,
         ends: Ends::Periodic,
-        src: (-sb, cb),
+        src: (src.x, src.y),
         psi0,
         cfl: prm.opts.cfl,
         limiter: prm.opts.limiter,
@@ -691,14 +693,13 @@ pub fn jump_partner(mat: &MohrCoulomb, pa: f64, psia: f64, c: f64) -> (f64, f64)
     let two_b = if wrap(cands[0]).abs() > wrap(cands[1]).abs() { cands[0] } else { cands[1] };
     let pb = pa * (2.0 * xa).sin() / two_b.sin();
     let mut psib = an + 0.5 * two_b;
-    psib = crate::characteristics::unwrap_pi(psib, FRAC_PI_2);
+    psib = crate::stress::characteristics::unwrap_pi(psib, FRAC_PI_2);
     (pb, psib)
 }
 
 /// `(sigma_n, tau)` (units of `p`) on a line whose normal is at angle `an` (rad from `+x`).
 pub fn traction(mat: &MohrCoulomb, p: f64, psi: f64, an: f64) -> (f64, f64) {
-    let s = mat.s();
-    (p * (1.0 + s * (2.0 * (psi - an)).cos()), p * s * (2.0 * (psi - an)).sin())
+    plane_tractions(p, mat.s(), psi, an)
 }
 
 /// The two states of a straight stress shock `x = x0 + c zeta` through `(pa, psia)`:
