@@ -36,7 +36,7 @@ from numpy.typing import NDArray
 
 from . import _core, _memory
 from ._result import Result, no_options, coord, dataset, grid_coords, var
-from .silo import Silo, SiloResult, _real, flow_variables
+from .silo import Silo, SiloResult, flow_variables
 
 
 from ._progress import _close, _progress_callback
@@ -65,16 +65,6 @@ def convergence_exponent(ns: Any, errors: Any) -> float:
     x = np.log(np.asarray(ns, dtype=float))
     y = np.log(np.asarray(errors, dtype=float))
     return float(np.polyfit(x, y, 1)[0])
-
-
-def _int(name: str, value: Any, lo: int, hi: int | None = None) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-        raise TypeError(f"{name} must be an integer, got {type(value).__name__}")
-    v = int(value)
-    if v < lo or (hi is not None and v > hi):
-        rng = f"[{lo}, {hi}]" if hi is not None else f">= {lo}"
-        raise ValueError(f"invalid {name} = {v}: allowed an integer {rng}")
-    return v
 
 
 # spots alive in a filled drain, per (orifice x height / spot_volume): calibrated on
@@ -107,12 +97,16 @@ class SpotSimulation:
             raise TypeError(f"silo must be an sfr.Silo, got {type(self.silo).__name__}")
         if self.silo.source != "flux":
             raise ValueError("invalid silo.source = 'density': allowed 'flux' in the Monte Carlo (spots are injected)")
-        _int("substeps", self.substeps, 1, 1024)
-        _int("max_steps", self.max_steps, 1)
+        w = self._walk()
+        object.__setattr__(self, "substeps", w.substeps)
+        object.__setattr__(self, "max_steps", w.max_steps)
 
-    def _geom(self) -> tuple[float, float, float, float, float, float]:
+    def _walk(self) -> "_core.SiloWalk":
+        """The core's walk of this silo (validates ``substeps`` and ``max_steps``)."""
         s = self.silo
-        return (s.phi, s.spot_size, s.width, s.height, s.orifice, s.cell)
+        return _core.SiloWalk(phi=s.phi, spot_size=s.spot_size, width=s.width, height=s.height, orifice=s.orifice,
+                              cell=s.cell, kernel=s.kernel, top=s.top, substeps=self.substeps,
+                              max_steps=self.max_steps)
 
     def run(
         self,
@@ -127,22 +121,16 @@ class SpotSimulation:
         ``seed`` at any ``threads``. ``kernel_velocity=False`` skips the influence-function
         estimator of ``u`` (faster). ``progress``: a tqdm bar of finished walks on stderr
         (``None``: only on a terminal outside CI), or a callable ``f(done, total)``."""
-        n = _int("n_spots", n_spots, 1)
-        sd = _int("seed", seed, 0, 2**64 - 1)
-        th = None if threads is None else _int("threads", threads, 1, 1024)
+        run = _core.EnsembleRun(n_spots=n_spots, seed=seed, kernel_velocity=bool(kernel_velocity), threads=threads)
         ny, nx = self.silo.cells
-        _memory.check(_core.memory_ensemble(nx, ny, th or _core.num_threads()),
+        _memory.check(_core.memory_ensemble(nx, ny, run.threads or _core.num_threads()),
                       f"the spot ensemble on {nx} x {ny} cells", "use a coarser cell or a smaller silo")
         cb = _progress_callback(progress, "spot walks", "walk")
         try:
-            raw = _core.mc_silo_ensemble(
-                *self._geom(), n, kernel=self.silo.kernel, top=self.silo.top, substeps=self.substeps,
-                max_steps=self.max_steps, seed=sd, kernel_velocity=bool(kernel_velocity), threads=th,
-                progress=cb,
-            )
+            fields = self._walk().ensemble(run, progress=cb)
         finally:
             _close(cb)
-        return SpotEnsemble._from_raw(self, raw)
+        return SpotEnsemble._from_core(self, fields)
 
     def drain_memory(self, steps: int, tracers: int, spot_volume: float = 0.25, record_every: int = 1) -> float:
         """Estimated peak memory (bytes) of :meth:`drain`: the recorded frames of tracer
@@ -169,37 +157,30 @@ class SpotSimulation:
         orifice region. Positions are recorded every ``record_every`` steps.
         ``progress`` as in :meth:`run`, counting time steps. The recorded frames' memory
         (:meth:`drain_memory`) is checked first (:class:`sfr.MemoryLimitError`)."""
-        n = _int("steps", steps, 0, 10_000_000)
-        v = _real("spot_volume", spot_volume)
-        if not (math.isfinite(v) and v > 0):
-            raise ValueError(f"invalid spot_volume = {v}: allowed a finite number > 0 (d²)")
+        run = _core.DrainRun(steps=steps, spot_volume=spot_volume, record_every=record_every, seed=seed,
+                             threads=threads)
+        n, v, every = run.steps, run.spot_volume, run.record_every
         if tracers is None:
             s = self.silo
             xs = np.arange(-0.5 * s.width + 1.0, 0.5 * s.width, 2.0)
             ys = np.arange(1.0, 0.5 * s.height, 2.0)
             tracers = np.array([(x, y) for y in ys for x in xs], dtype=float).reshape(-1, 2)
         t = np.ascontiguousarray(tracers, dtype=np.float64)
-        if t.ndim != 2 or t.shape[1] != 2:
+        if t.ndim != 2 or t.shape[1] != 2:  # the core takes (n, 2) arrays only; the shape is needed for the estimate
             raise ValueError(f"tracers must have shape (n, 2), got {t.shape}")
-        every = _int("record_every", record_every, 1)
         _memory.check(self.drain_memory(n, len(t), v, every),
                       f"the drain of {n} steps recording {n // every + 1} frames of {len(t)} tracers and the spots alive",
                       "record fewer frames (a larger record_every), take fewer steps, use fewer tracers or a larger "
                       "spot_volume")
         cb = _progress_callback(progress, "spot drain", "step")
         try:
-            raw = _core.mc_silo_drain(
-                *self._geom(), n, t, kernel=self.silo.kernel, top=self.silo.top, substeps=self.substeps,
-                spot_volume=v, record_every=every, seed=_int("seed", seed, 0, 2**64 - 1),
-                threads=None if threads is None else _int("threads", threads, 1, 1024),
-                progress=cb,
-            )
+            fields = self._walk().drain(run, t, progress=cb)
         finally:
             _close(cb)
         return SpotDrain(
-            simulation=self, spot_volume=v, times=raw["times"], positions=raw["positions"],
-            exit_step=raw["exit_step"], spots=[np.asarray(a).reshape(-1, 2) for a in raw["spots"]],
-            creation_rate=float(raw["creation_rate"]), created=int(raw["created"]),
+            simulation=self, spot_volume=v, times=fields.times, positions=fields.positions,
+            exit_step=fields.exit_step, spots=fields.spots, creation_rate=fields.creation_rate,
+            created=fields.created,
         )
 
 
@@ -244,14 +225,11 @@ class SpotEnsemble(Result):
     truncated: int
 
     @classmethod
-    def _from_raw(cls, sim: SpotSimulation, raw: dict[str, Any]) -> "SpotEnsemble":
-        nx, ny, h, x0, y0 = raw["nx"], raw["ny"], raw["h"], raw["x0"], raw["y0"]
-        u = np.stack([raw["u_x"], raw["u_y"]]) if "u_x" in raw else None
+    def _from_core(cls, sim: SpotSimulation, f: "_core.SpotEnsembleFields") -> "SpotEnsemble":
         return cls(
-            simulation=sim, x=x0 + (np.arange(nx) + 0.5) * h, y=y0 + (np.arange(ny) + 0.5) * h,
-            rho=raw["rho"], u_star=np.stack([raw["u_star_x"], raw["u_star_y"]]), face_ux=raw["face_ux"],
-            face_uy=raw["face_uy"], u=u, norm=raw["norm"], n_spots=int(raw["n_spots"]),
-            substeps_total=int(raw["substeps_total"]), absorbed=int(raw["absorbed"]), truncated=int(raw["truncated"]),
+            simulation=sim, x=f.x, y=f.y, rho=f.rho, u_star=f.u_star, face_ux=f.face_ux, face_uy=f.face_uy, u=f.u,
+            norm=f.norm, n_spots=f.n_spots, substeps_total=f.substeps_total, absorbed=f.absorbed,
+            truncated=f.truncated,
         )
 
     def to_dataset(self) -> Any:
@@ -416,21 +394,18 @@ def heap_stationary(
     Returns ``depth`` (cell-centre depths, d), row-averaged ``rho`` (number density per
     walker), ``u_star_x`` (tangential spot-flux velocity, ``V_s = 1``), the fitted decay
     length ``lambda_mc`` of ``rho`` (d) and the exact ``lambda`` (theory §8: 4.58 d at
-    ``L_s = 3 d``, ``phi = 30°``), the drift, and the raw 2-D fields."""
-    raw = _core.mc_heap_stationary(
-        _real("phi", phi), _real("spot_size", spot_size), _real("depth", depth), _real("width", width),
-        _real("cell", cell), _int("n_walkers", n_walkers, 1), burn_in=_int("burn_in", burn_in, 0),
-        steps=_int("steps", steps, 1), substeps=_int("substeps", substeps, 1, 1024),
-        seed=_int("seed", seed, 0, 2**64 - 1), threads=None if threads is None else _int("threads", threads, 1, 1024),
-    )
-    ny, h, y0 = raw["ny"], raw["h"], raw["y0"]
-    y = y0 + (np.arange(ny) + 0.5) * h
-    rho = raw["rho"].mean(axis=1)
-    ux = raw["u_star_x"].mean(axis=1)
+    ``L_s = 3 d``, ``phi = 30°``), the drift, and (``"raw"``) the core's 2-D fields
+    (``_core.HeapWalkFields``: ``y``, ``rho``, ``u_star_x``, ``u_star_y``, ``drift``,
+    ``substeps_total``)."""
+    walk = _core.HeapWalk(phi=phi, spot_size=spot_size, depth=depth, width=width, cell=cell, n_walkers=n_walkers,
+                          burn_in=burn_in, steps=steps, substeps=substeps, seed=seed)
+    fields = walk.run(threads=threads)
+    y = fields.y
+    rho = fields.rho.mean(axis=1)
+    ux = fields.u_star_x.mean(axis=1)
     dep = -y
     good = rho > 0
     lam_mc = -1.0 / float(np.polyfit(dep[good], np.log(rho[good]), 1)[0])
-    p = math.radians(float(phi))
-    lam = float(spot_size) / (math.sin(2 * p) * math.sqrt(2 / (5 - 3 * math.cos(2 * p))))
+    lam = _core.heap_decay_length(phi, spot_size)
     return {"depth": dep[::-1].copy(), "rho": rho[::-1].copy(), "u_star_x": ux[::-1].copy(), "lambda_mc": lam_mc,
-            "lambda": lam, "drift": (float(raw["drift_x"]), float(raw["drift_y"])), "raw": raw}
+            "lambda": lam, "drift": fields.drift, "raw": fields}

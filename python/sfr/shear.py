@@ -41,10 +41,6 @@ from numpy.typing import NDArray
 
 from . import _core
 from ._result import Result, no_options, coord, dataset, var
-from ._validate import choice as _choice
-from ._validate import finite as _real
-from ._validate import friction as _phi
-from ._validate import positive as _pos
 
 __all__ = [
     "Couette",
@@ -69,20 +65,17 @@ Norm = Literal["ustar", "convolved"]
 Scheme = Literal["sg", "central"]
 
 
-def _beta(value: Any) -> float:
-    v = _real("beta", value)
-    if v < 0:
-        raise ValueError(f"invalid beta = {v}: allowed a finite number >= 0 (Bagnold constant)")
-    return v
+def _adopt(preset: Any, params: Any, names: tuple[str, ...]) -> None:
+    """Sets the fields ``names`` of the frozen dataclass ``preset`` to the values its core
+    parameter object ``params`` holds (validated, as ``float``, defaults resolved)."""
+    for n in names:
+        object.__setattr__(preset, n, getattr(params, n))
 
 
 def heap_decay_length(phi: float = 30.0, spot_size: float = 3.0) -> float:
-    """Spec §8: ``lambda = L_s / (sin 2phi sqrt(2/(5 - 3 cos 2phi)))`` (d); 4.58 d at
+    """Theory §8: ``lambda = L_s / (sin 2phi sqrt(2/(5 - 3 cos 2phi)))`` (d); 4.58 d at
     ``L_s = 3``, ``phi = 30°``."""
-    lam = float(_core.heap_decay_length(_phi(phi), _pos("spot_size", spot_size)))
-    if not math.isfinite(lam):
-        raise ValueError(f"invalid phi = {phi}, spot_size = {spot_size}: the decay length overflows")
-    return lam
+    return float(_core.heap_decay_length(phi, spot_size))
 
 
 def curvature(s: Array, u: Array) -> float:
@@ -228,39 +221,28 @@ class Couette:
     scheme: Scheme = "sg"
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "phi", _phi(self.phi))
-        for n in ("spot_size", "r_w", "cell"):
-            object.__setattr__(self, n, _pos(n, getattr(self, n)))
-        if self.r_outer is None:
-            object.__setattr__(self, "r_outer", self.r_w + 30.0)
-        object.__setattr__(self, "r_outer", _pos("r_outer", self.r_outer))
-        _choice("kernel", self.kernel, ("disk", "gaussian", "none"))
-        _choice("normalisation", self.normalisation, ("ustar", "convolved"))
-        _choice("scheme", self.scheme, ("sg", "central"))
+        _adopt(self, self._params(), ("phi", "spot_size", "r_w", "r_outer", "cell", "kernel", "normalisation", "scheme"))
+
+    def _params(self) -> "_core.CouetteParams":
+        """The core's parameter object (validates every field)."""
+        return _core.CouetteParams(phi=self.phi, spot_size=self.spot_size, r_w=self.r_w, r_outer=self.r_outer,
+                                   cell=self.cell, kernel=self.kernel, normalisation=self.normalisation,
+                                   scheme=self.scheme)
 
     def solve(self) -> "CouetteResult":
         """Stress → drift → 1D spot equation → frame → convolution."""
-        assert self.r_outer is not None
-        raw = _core.couette_solve(
-            self.phi, self.spot_size, self.r_w, self.r_outer, self.cell,
-            kernel=self.kernel, normalisation=self.normalisation, scheme=self.scheme,
-        )
-        if raw["zero_drift"] or raw["u"][0] == 0:  # phi so small that F_net vanishes to round-off
-            raise ValueError(f"invalid phi = {self.phi}: the drift vanishes (no SFR flow); allowed a larger angle")
-        return CouetteResult._from_raw(self, raw)
+        return CouetteResult._from_core(self, _core.solve_1d(self._params()))
 
     def excess(self, fraction: float = 0.1, law: Literal["torque", "linear"] = "torque",
                s: Array | None = None) -> ExcessResult:
         """Excess ``sigma_rt + Delta tau (r_w/r)^k - mu sigma_rr`` on the circles with a
         wall boost ``Delta tau = fraction * tau_w``: ``law="torque"`` (``k = 2``, torque
         balance, default, theory §7) or ``"linear"`` (``k = 1``, as the paper writes)."""
-        _choice("law", law, ("torque", "linear"))
         assert self.r_outer is not None
         if s is None:
             s = np.linspace(0.0, self.r_outer - self.r_w, 601)
-        e, w = _core.couette_excess(self.phi, self.r_w, _real("fraction", fraction),
-                                    np.ascontiguousarray(s, dtype=float), law=law)
-        return ExcessResult(s=np.asarray(s, dtype=float), excess=e, width=float(w), law=law)
+        e, w = _core.couette_excess(self.phi, self.r_w, fraction, np.ascontiguousarray(s, dtype=float), law=law)
+        return ExcessResult(s=np.asarray(s, dtype=float), excess=e, width=float(w), law=str(getattr(law, "value", law)))
 
     def composite(self, fraction: float = 0.1, beta: float = 1.0,
                   law: Literal["torque", "linear"] = "torque") -> CompositeResult:
@@ -270,7 +252,7 @@ class Couette:
         normalised SFR profile, ``alpha`` from ``u(r_w) = 1``."""
         res = self.solve()
         ex = self.excess(fraction, law, s=res.s)
-        ub = _core.bagnold_profile(res.s, ex.excess, beta=_beta(beta), r_w=self.r_w)
+        ub = _core.bagnold_profile(res.s, ex.excess, beta=beta, r_w=self.r_w)
         a, u = _core.composite(res.u_norm, ub, 1.0)
         return CompositeResult(s=res.s, u_sfr=res.u_norm, u_bag=ub, u=u, alpha=float(a), beta=float(beta), excess=ex)
 
@@ -311,15 +293,15 @@ class CouetteResult(_Profile):
     flux_residual: float
 
     @classmethod
-    def _from_raw(cls, c: Couette, raw: dict[str, Any]) -> "CouetteResult":
-        s = raw["s"]
-        u = raw["u"]
+    def _from_core(cls, c: Couette, sol: "_core.CouetteSolution") -> "CouetteResult":
+        pr = sol.profile
+        s, u, u_star = pr.s, pr.u, pr.u_star
         return cls(
-            params=c, r=c.r_w + s, s=s, p=raw["p"], psi_star=raw["psi_star"], rho=raw["rho"],
-            drift_r=raw["drift_s"], drift_theta=raw["drift_t"], u_star=raw["u_star"], u=u,
-            u_norm=u / u[0], slip_ratio=float(raw["slip_ratio"]), rigid_rotation=float(raw["rigid"]),
-            amplitude=float(raw["amplitude"]), half_width=_half(s, u), half_width_star=_half(s, raw["u_star"]),
-            flux_residual=float(raw["flux_residual"]),
+            params=c, r=c.r_w + s, s=s, p=sol.p, psi_star=sol.psi_star, rho=pr.rho,
+            drift_r=pr.drift_s, drift_theta=pr.drift_t, u_star=u_star, u=u,
+            u_norm=u / u[0], slip_ratio=pr.slip_ratio, rigid_rotation=pr.rigid,
+            amplitude=pr.amplitude, half_width=_half(s, u), half_width_star=_half(s, u_star),
+            flux_residual=pr.flux_residual,
         )
 
     def decay_length(self, upto: float = 8.0) -> float:
@@ -388,22 +370,18 @@ class PlateDrag:
     bottom: Literal["semi-infinite", "rest"] = "semi-infinite"
 
     def __post_init__(self) -> None:
-        _choice("bottom", self.bottom, ("semi-infinite", "rest"))
-        object.__setattr__(self, "phi", _phi(self.phi))
-        for n in ("spot_size", "q0", "depth", "cell"):
-            object.__setattr__(self, n, _pos(n, getattr(self, n)))
-        _choice("kernel", self.kernel, ("disk", "gaussian", "none"))
-        _choice("normalisation", self.normalisation, ("ustar", "convolved"))
-        _choice("scheme", self.scheme, ("sg", "central"))
+        _adopt(self, self._params(),
+               ("phi", "spot_size", "q0", "depth", "cell", "kernel", "normalisation", "scheme", "bottom"))
+
+    def _params(self) -> "_core.PlateDragParams":
+        """The core's parameter object (validates every field)."""
+        return _core.PlateDragParams(phi=self.phi, spot_size=self.spot_size, q0=self.q0, depth=self.depth,
+                                     cell=self.cell, kernel=self.kernel, normalisation=self.normalisation,
+                                     scheme=self.scheme, bottom=self.bottom)
 
     def solve(self) -> "PlateDragResult":
         """Stress → drift → 1D spot equation → frame → convolution."""
-        raw = _core.plate_drag_solve(self.phi, self.spot_size, self.q0, self.depth, self.cell,
-                                     kernel=self.kernel, normalisation=self.normalisation, scheme=self.scheme,
-                                     semi_infinite=self.bottom == "semi-infinite")
-        if raw["zero_drift"] or raw["u"][0] == 0:  # phi so small that F_net vanishes to round-off
-            raise ValueError(f"invalid phi = {self.phi}: the drift vanishes (no SFR flow); allowed a larger angle")
-        return PlateDragResult._from_raw(self, raw)
+        return PlateDragResult._from_core(self, _core.solve_1d(self._params()))
 
     def excess(self, delta_tau: float, s: Array | None = None) -> ExcessResult:
         """Excess ``tau + Delta tau - mu sigma_yy`` on the horizontal planes from the exact
@@ -411,8 +389,8 @@ class PlateDrag:
         ``y' < Delta tau/mu``."""
         if s is None:
             s = np.linspace(0.0, self.depth, 1201)
-        dt = _pos("delta_tau", delta_tau)
-        e = _core.plate_excess(self.phi, self.q0, dt, np.ascontiguousarray(s, dtype=float))
+        e = _core.plate_excess(self.phi, self.q0, delta_tau, np.ascontiguousarray(s, dtype=float))
+        dt = float(delta_tau)
         return ExcessResult(s=np.asarray(s, dtype=float), excess=e,
                             width=dt / math.tan(math.radians(self.phi)), law="uniform")
 
@@ -421,7 +399,7 @@ class PlateDrag:
         floor (exact for the linear excess), ``alpha`` from ``u(plate) = 1``."""
         res = self.solve()
         ex = self.excess(delta_tau, s=res.depth)
-        ub = _core.bagnold_profile(res.depth, ex.excess, beta=_beta(beta))
+        ub = _core.bagnold_profile(res.depth, ex.excess, beta=beta)
         a, u = _core.composite(res.u_norm, ub, 1.0)
         return CompositeResult(s=res.depth, u_sfr=res.u_norm, u_bag=ub, u=u, alpha=float(a), beta=float(beta), excess=ex)
 
@@ -456,14 +434,15 @@ class PlateDragResult(_Profile):
     tail: float
 
     @classmethod
-    def _from_raw(cls, c: PlateDrag, raw: dict[str, Any]) -> "PlateDragResult":
-        s, u = raw["s"], raw["u"]
+    def _from_core(cls, c: PlateDrag, sol: "_core.PlateDragSolution") -> "PlateDragResult":
+        pr = sol.profile
+        s, u, u_star = pr.s, pr.u, pr.u_star
         return cls(
-            params=c, depth=s, q=raw["q"], psi=raw["psi"], rho=raw["rho"], drift_depth=raw["drift_s"],
-            drift_x=raw["drift_t"], u_star=raw["u_star"], u=u, u_norm=u / u[0],
-            slip_ratio=float(raw["slip_ratio"]), translation=float(raw["rigid"]),
-            amplitude=float(raw["amplitude"]), half_width=_half(s, u), half_width_star=_half(s, raw["u_star"]),
-            flux_residual=float(raw["flux_residual"]), tail=float(raw["u_star"][-1]),
+            params=c, depth=s, q=sol.q, psi=sol.psi, rho=pr.rho, drift_depth=pr.drift_s,
+            drift_x=pr.drift_t, u_star=u_star, u=u, u_norm=u / u[0],
+            slip_ratio=pr.slip_ratio, translation=pr.rigid,
+            amplitude=pr.amplitude, half_width=_half(s, u), half_width_star=_half(s, u_star),
+            flux_residual=pr.flux_residual, tail=float(u_star[-1]),
         )
 
     _FIELDS: ClassVar[Table] = {
@@ -517,17 +496,19 @@ class Heap:
     scheme: Scheme = "sg"
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "phi", _phi(self.phi))
-        for n in ("spot_size", "depth", "cell"):
-            object.__setattr__(self, n, _pos(n, getattr(self, n)))
-        _choice("scheme", self.scheme, ("sg", "central"))
+        _adopt(self, self._params(), ("phi", "spot_size", "depth", "cell", "scheme"))
+
+    def _params(self) -> "_core.HeapParams":
+        """The core's parameter object (validates every field)."""
+        return _core.HeapParams(phi=self.phi, spot_size=self.spot_size, depth=self.depth, cell=self.cell,
+                                scheme=self.scheme)
 
     def solve(self) -> "HeapResult":
-        raw = _core.heap_solve(self.phi, self.spot_size, self.depth, self.cell, scheme=self.scheme)
-        return HeapResult(params=self, depth=raw["s"], u=raw["u"], rho=raw["rho"],
-                          drift=(float(raw["drift_s"][0]), float(raw["drift_t"][0])),
-                          decay_length_fit=float(raw["decay_length_fit"]),
-                          decay_length=float(raw["decay_length"]))
+        sol = _core.solve_1d(self._params())
+        pr = sol.profile
+        return HeapResult(params=self, depth=pr.s, u=pr.u, rho=pr.rho,
+                          drift=(float(pr.drift_s[0]), float(pr.drift_t[0])),
+                          decay_length_fit=sol.decay_length_fit, decay_length=sol.decay_length)
 
 
 @dataclass(frozen=True, repr=False)
@@ -602,23 +583,18 @@ class InclinedPlane:
     surface_speed: float | None = None
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "phi", _phi(self.phi))
-        for n in ("spot_size", "height", "tilt", "cell"):
-            object.__setattr__(self, n, _pos(n, getattr(self, n)))
-        if not self.tilt < 90.0 - self.phi:
-            raise ValueError(f"invalid tilt = {self.tilt}: allowed degrees in (0, 90 - phi) = (0, {90.0 - self.phi})")
-        f = _real("bagnold_fraction", self.bagnold_fraction)
-        if not 0 <= f <= 1:
-            raise ValueError(f"invalid bagnold_fraction = {f}: allowed [0, 1]")
-        object.__setattr__(self, "bagnold_fraction", f)
-        object.__setattr__(self, "beta", _pos("beta", self.beta))
-        if self.surface_speed is not None:
-            object.__setattr__(self, "surface_speed", _pos("surface_speed", self.surface_speed))
-        _choice("scheme", self.scheme, ("sg", "central"))
+        _adopt(self, self._params(), ("phi", "spot_size", "height", "tilt", "bagnold_fraction", "cell", "scheme",
+                                      "beta", "surface_speed"))
+
+    def _params(self) -> "_core.InclinedParams":
+        """The core's parameter object (validates every field)."""
+        return _core.InclinedParams(phi=self.phi, spot_size=self.spot_size, height=self.height, tilt=self.tilt,
+                                    bagnold_fraction=self.bagnold_fraction, cell=self.cell, scheme=self.scheme,
+                                    beta=self.beta, surface_speed=self.surface_speed)
 
     def solve(self) -> "InclinedPlaneResult":
-        raw = _core.inclined_sfr(self.phi, self.spot_size, self.height, self.cell, scheme=self.scheme)
-        s = raw["s"]
+        pr = _core.solve_1d(self._params())
+        s, u_sfr = pr.s, pr.u
         k = math.sin(math.radians(self.tilt)) / math.cos(math.radians(self.phi))
         if self.surface_speed is None:
             ub = _core.bagnold_profile(s, k * s, beta=1.0)
@@ -626,15 +602,15 @@ class InclinedPlane:
                 raise ValueError(f"invalid tilt = {self.tilt}: the Bagnold part vanishes; allowed a larger tilt")
             ub_n = ub / ub[0]
             f = self.bagnold_fraction
-            u = (1 - f) * raw["u"] + f * ub_n
+            u = (1 - f) * u_sfr + f * ub_n
             alpha = 1 - f
         else:
             ub = _core.bagnold_profile(s, k * s, beta=self.beta)
             ub_n = ub
-            alpha, u = _core.composite(raw["u"], ub, self.surface_speed)
-        return InclinedPlaneResult(params=self, depth=s, u_sfr=raw["u"], u_bag=ub_n, u=u,
+            alpha, u = _core.composite(u_sfr, ub, self.surface_speed)
+        return InclinedPlaneResult(params=self, depth=s, u_sfr=u_sfr, u_bag=ub_n, u=u,
                                    bagnold_surface_speed=float(ub[0]), curvature=curvature(s, u),
-                                   translation=float(raw["rigid"]), alpha=float(alpha))
+                                   translation=pr.rigid, alpha=float(alpha))
 
 
 @dataclass(frozen=True, repr=False)
@@ -694,16 +670,19 @@ class PlanarShear:
     cell: float = 0.05
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "phi", _phi(self.phi))
-        for n in ("spot_size", "gap", "delta_tau", "cell"):
-            object.__setattr__(self, n, _pos(n, getattr(self, n)))
+        _adopt(self, self._params(), ("phi", "spot_size", "gap", "delta_tau", "cell"))
+
+    def _params(self) -> "_core.PlanarShearParams":
+        """The core's parameter object (validates every field)."""
+        return _core.PlanarShearParams(phi=self.phi, spot_size=self.spot_size, gap=self.gap,
+                                       delta_tau=self.delta_tau, cell=self.cell)
 
     def solve(self) -> "PlanarShearResult":
-        raw = _core.planar_shear_sfr(self.phi, self.spot_size, self.gap, self.cell)
-        s = raw["s"]
+        pr = _core.solve_1d(self._params())
+        s = pr.s
         ub = _core.bagnold_profile(s, np.full_like(s, self.delta_tau), beta=1.0)
-        return PlanarShearResult(params=self, s=s, u_sfr=raw["u"], u_bag=ub, u=ub / ub[0],
-                                 sfr_zero=bool(raw["zero_drift"]),
+        return PlanarShearResult(params=self, s=s, u_sfr=pr.u, u_bag=ub, u=ub / ub[0],
+                                 sfr_zero=pr.zero_drift,
                                  beta_required=1.0 / (self.gap * math.sqrt(self.delta_tau)), alpha=0.0)
 
 

@@ -16,16 +16,14 @@ beyond it. These grids are solved with the sparse LU (no multigrid on them).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
 from . import _core, _memory
-from ._raw import RawFields
 from ._result import Result, coord, dataset, grid_coords, var
-from ._validate import choice, finite, friction, positive
 
 __all__ = ["Couette2D", "PlateDrag2D", "Shear2DResult"]
 
@@ -36,32 +34,66 @@ Faces = Literal["exact", "cell_mean"]
 
 
 @dataclass(frozen=True, repr=False)
-class Shear2DResult(RawFields, Result):
+class Shear2DResult(Result):
     """A 2D shear solution. ``s``: distance of the profile nodes (the first wall, the
     cell centres, the second wall) from the moving wall (d; the inner cylinder, the
     plate), in the order of the profiles; ``r`` (Couette) / ``y`` (plate) the same nodes'
-    radius / height. ``profile_u``/``profile_u_star``/``profile_rho``: ``t``-averaged
-    tangential velocity and density on them; ``u_norm``: ``profile_u`` over its value at the
-    moving wall (both include the rigid motion of the frame found, so they depend on the
-    frame the walls are given in; ``u - rigid`` does not). Fields ``(ns, nt)``: ``rho``, ``u_x``, ``u_y`` (Cartesian), ``u_s``,
-    ``u_t`` (normal/tangential), and the same for ``u_star``; the grid spans ``s_lo..s_hi``
-    (radius or height) by ``t_lo..t_hi`` (angle or ``x``). Scalars: ``amplitude``,
-    ``rigid`` (``Omega`` or ``U``), ``slip_ratio``, ``divergence`` (max ``|div u*|`` times the
-    cell over ``max|u*|``: round-off), ``t_variation`` (0 to round-off when the problem is
-    axisymmetric / ``x``-invariant), ``residual``."""
+    radius / height (``None`` for the other geometry). ``profile_u``/``profile_u_star``/
+    ``profile_rho``: ``t``-averaged tangential velocity and density on them; ``u_norm``:
+    ``profile_u`` over its value at the moving wall (both include the rigid motion of the
+    frame found, so they depend on the frame the walls are given in; ``u - rigid`` does
+    not). Fields ``(ns, nt)``: ``rho``, ``u_x``, ``u_y`` (Cartesian), ``u_s``, ``u_t``
+    (normal/tangential), and the same for ``u_star`` and ``u_star_raw``; the grid spans
+    ``s_lo..s_hi`` (radius or height) by ``t_lo..t_hi`` (angle or ``x``). Scalars:
+    ``amplitude``, ``rigid`` (``Omega`` or ``U``), ``slip_ratio``, ``divergence`` (max
+    ``|div u*|`` times the cell over ``max|u*|``: round-off), ``t_variation`` (0 to
+    round-off when the problem is axisymmetric / ``x``-invariant), ``residual``,
+    ``dropped_row_residual``; ``method``: the linear solver used."""
 
     params: Any
-    raw: dict[str, Any]
+    ns: int
+    nt: int
+    s_lo: float
+    s_hi: float
+    t_lo: float
+    t_hi: float
+    s: Array
+    r: Array | None
+    y: Array | None
+    rho: Array
+    u_s: Array
+    u_t: Array
+    u_x: Array
+    u_y: Array
+    u_star_s: Array
+    u_star_t: Array
+    u_star_x: Array
+    u_star_y: Array
+    u_star_raw_s: Array
+    u_star_raw_t: Array
+    u_star_raw_x: Array
+    u_star_raw_y: Array
+    profile_rho: Array
+    profile_u_star: Array
+    profile_u: Array
+    amplitude: float
+    rigid: float
+    slip_ratio: float
+    divergence: float
+    t_variation: float
+    residual: float
+    dropped_row_residual: float
+    method: str
 
-    def __post_init__(self) -> None:
-        # the core's "s" is the grid's normal coordinate (radius / height): keep it under
-        # its own name and make "s" the distance from the moving wall, as everywhere
-        raw = self.raw
-        key = "r" if self._polar else "y"
-        if key not in raw and "s" in raw:
-            nodes = np.asarray(raw["s"], dtype=np.float64)
-            raw[key] = nodes
-            raw["s"] = nodes - raw["s_lo"] if self._polar else raw["s_hi"] - nodes
+    @classmethod
+    def _from_core(cls, params: Any, sol: "_core.Shear2dSolution") -> "Shear2DResult":
+        # the core's nodes are the grid's normal coordinate (radius / height): keep them
+        # under their own name and make "s" the distance from the moving wall, as everywhere
+        polar = isinstance(params, Couette2D)
+        nodes = sol.nodes
+        direct = {f.name: getattr(sol, f.name) for f in fields(cls) if f.name not in ("params", "s", "r", "y")}
+        return cls(params=params, s=nodes - sol.s_lo if polar else sol.s_hi - nodes,
+                   r=nodes if polar else None, y=None if polar else nodes, **direct)
 
     @property
     def _polar(self) -> bool:
@@ -74,19 +106,18 @@ class Shear2DResult(RawFields, Result):
         ``x_face``, ``y_face``. Vectors ``u``, ``u_star`` in Cartesian components on
         ``component``; ``u_s``, ``u_t`` the normal and tangential ones. Profiles on ``s``,
         the distance from the moving wall (ascending). Scalars as 0-d variables."""
-        r = self.raw
-        ns, nt = int(r["ns"]), int(r["nt"])
-        ds_, dt_ = (r["s_hi"] - r["s_lo"]) / ns, (r["t_hi"] - r["t_lo"]) / nt
-        sc = r["s_lo"] + (np.arange(ns) + 0.5) * ds_
-        tc = r["t_lo"] + (np.arange(nt) + 0.5) * dt_
+        ns, nt = self.ns, self.nt
+        ds_, dt_ = (self.s_hi - self.s_lo) / ns, (self.t_hi - self.t_lo) / nt
+        sc = self.s_lo + (np.arange(ns) + 0.5) * ds_
+        tc = self.t_lo + (np.arange(nt) + 0.5) * dt_
         speed = "in units of the moving wall's speed"
         if self._polar:
             grid = ("r", "theta")
             R, T = np.meshgrid(sc, tc, indexing="ij")
             coords = {"r": coord("r", sc, description="radius of the cell centres"),
                       "theta": coord("theta", tc),
-                      "r_face": coord("r_face", r["s_lo"] + np.arange(ns + 1) * ds_),
-                      "theta_face": coord("theta_face", r["t_lo"] + np.arange(nt + 1) * dt_),
+                      "r_face": coord("r_face", self.s_lo + np.arange(ns + 1) * ds_),
+                      "theta_face": coord("theta_face", self.t_lo + np.arange(nt + 1) * dt_),
                       "x": coord("x", R * np.cos(T), grid), "y": coord("y", R * np.sin(T), grid),
                       "component": coord("component", np.array(["x", "y"]))}
             names = {"s": "radial", "t": "azimuthal"}
@@ -96,31 +127,33 @@ class Shear2DResult(RawFields, Result):
             coords = grid_coords(tc, sc, dt_, ds_)
             names = {"s": "vertical", "t": "horizontal (along the plate)"}
             preset, rigid = "plate-drag-2d", ("1", f"U of the rigid translation of the frame found, {speed}")
-        data: dict[str, Any] = {"rho": var(grid, r["rho"], "1", "spot density")}
+        data: dict[str, Any] = {"rho": var(grid, self.rho, "1", "spot density")}
         for f, what in (("u", "convolved velocity"), ("u_star", "unconvolved velocity u*")):
-            data[f] = var(("component", *grid), np.stack([r[f"{f}_x"], r[f"{f}_y"]]), "1", f"{what}, {speed}")
+            data[f] = var(("component", *grid), np.stack([getattr(self, f"{f}_x"), getattr(self, f"{f}_y")]), "1",
+                          f"{what}, {speed}")
             for c in ("s", "t"):
-                data[f"{f}_{c}"] = var(grid, r[f"{f}_{c}"], "1", f"{names[c]} component of the {what}, {speed}")
+                data[f"{f}_{c}"] = var(grid, getattr(self, f"{f}_{c}"), "1",
+                                       f"{names[c]} component of the {what}, {speed}")
         order = slice(None) if self._polar else slice(None, None, -1)  # ascending distance from the moving wall
-        coords["s"] = coord("s", np.asarray(r["s"])[order], description="distance of the profile nodes from the moving wall")
+        coords["s"] = coord("s", self.s[order], description="distance of the profile nodes from the moving wall")
         for f, what in (("profile_u", f"tangential velocity averaged along t, {speed}"),
                         ("profile_u_star", f"tangential u* averaged along t, {speed}"),
                         ("profile_rho", "spot density averaged along t")):
-            data[f] = var(("s",), np.asarray(r[f])[order], "1", what)
+            data[f] = var(("s",), getattr(self, f)[order], "1", what)
         data["u_norm"] = var(("s",), self.u_norm[order], "1", "profile_u over its value at the moving wall")
-        data["rigid"] = var((), r["rigid"], *rigid)
+        data["rigid"] = var((), self.rigid, *rigid)
         for k, t in (("amplitude", "factor on the raw u*"), ("slip_ratio", "convolved speed at the moving wall over its speed"),
                      ("divergence", "max |div u*| times the cell over max |u*|"),
                      ("t_variation", "largest variation of the fields along t (0: axisymmetric / x-invariant)"),
                      ("residual", "relative residual of the linear solve"),
                      ("dropped_row_residual", "residual of the row dropped from the singular system")):
-            data[k] = var((), np.float64(r[k]), "1", t)
-        return dataset(data, coords, preset, self.params, {"solver_method": str(r["method"])})
+            data[k] = var((), np.float64(getattr(self, k)), "1", t)
+        return dataset(data, coords, preset, self.params, {"solver_method": self.method})
 
     @property
     def u_norm(self) -> Array:
         """Convolved tangential profile over its value at the moving wall."""
-        p = np.asarray(self.raw["profile_u"], dtype=np.float64)
+        p = self.profile_u
         return p / (p[0] if isinstance(self.params, Couette2D) else p[-1])
 
     def compare_1d(self) -> float:
@@ -130,10 +163,6 @@ class Shear2DResult(RawFields, Result):
         one = self.params.one_d().solve()
         mine = self.u_norm if isinstance(self.params, Couette2D) else self.u_norm[::-1]
         return float(np.max(np.abs(mine - np.asarray(one.u_norm))))
-
-
-def _kernel(k: str) -> str:
-    return choice("kernel", k, ("disk", "gaussian", "none"))
 
 
 def _tensor_guard(estimate: Any, args: tuple[float, ...], what: str) -> None:
@@ -169,17 +198,18 @@ class Couette2D:
     faces: Faces = "exact"
 
     def __post_init__(self) -> None:
-        friction(self.phi)
-        for n in ("spot_size", "r_w", "cell", "cell_t"):
-            positive(n, getattr(self, n))
+        p = self._params()
+        for n in ("phi", "spot_size", "r_w", "cell", "cell_t", "v_inner", "v_outer", "kernel", "normalisation",
+                  "faces"):
+            object.__setattr__(self, n, getattr(p, n))
         if self.r_outer is not None:
-            positive("r_outer", self.r_outer)
-        finite("v_inner", self.v_inner)
-        if self.v_outer is not None:
-            finite("v_outer", self.v_outer)
-        _kernel(self.kernel)
-        choice("normalisation", self.normalisation, ("ustar", "convolved"))
-        choice("faces", self.faces, ("exact", "cell_mean"))
+            object.__setattr__(self, "r_outer", p.r_outer)
+
+    def _params(self) -> "_core.Couette2dParams":
+        """The core's parameter object (validates every field)."""
+        return _core.Couette2dParams(phi=self.phi, spot_size=self.spot_size, r_w=self.r_w, r_outer=self.r_outer,
+                                     cell=self.cell, cell_t=self.cell_t, v_inner=self.v_inner, v_outer=self.v_outer,
+                                     kernel=self.kernel, normalisation=self.normalisation, faces=self.faces)
 
     @property
     def outer(self) -> float:
@@ -189,12 +219,7 @@ class Couette2D:
         """Solves on the polar grid (direct LU); a grid whose memory estimate exceeds the
         memory available is refused first (:class:`sfr.MemoryLimitError`)."""
         _tensor_guard(_core.memory_couette2d, (self.r_w, self.outer, self.cell, self.cell_t), "Couette2D")
-        raw = _core.couette2d_solve(
-            self.phi, self.spot_size, self.r_w, self.outer, self.cell, self.cell_t,
-            v_inner=self.v_inner, v_outer=self.v_outer, kernel=self.kernel,
-            normalisation=self.normalisation, faces=self.faces,
-        )
-        return Shear2DResult(params=self, raw=raw)
+        return Shear2DResult._from_core(self, _core.couette2d_solve(self._params()))
 
     def one_d(self) -> Any:
         """The 1D radial problem with the same parameters (``sfr.Couette``: inner wall
@@ -229,26 +254,23 @@ class PlateDrag2D:
     faces: Faces = "exact"
 
     def __post_init__(self) -> None:
-        friction(self.phi)
-        for n in ("spot_size", "q0", "depth", "width", "cell", "cell_t"):
-            positive(n, getattr(self, n))
-        finite("v_plate", self.v_plate)
-        if self.v_base is not None:
-            finite("v_base", self.v_base)
-        _kernel(self.kernel)
-        choice("normalisation", self.normalisation, ("ustar", "convolved"))
-        choice("faces", self.faces, ("exact", "cell_mean"))
+        p = self._params()
+        for n in ("phi", "spot_size", "q0", "depth", "width", "cell", "cell_t", "v_plate", "v_base", "kernel",
+                  "normalisation", "faces"):
+            object.__setattr__(self, n, getattr(p, n))
+
+    def _params(self) -> "_core.PlateDrag2dParams":
+        """The core's parameter object (validates every field)."""
+        return _core.PlateDrag2dParams(phi=self.phi, spot_size=self.spot_size, q0=self.q0, depth=self.depth,
+                                       width=self.width, cell=self.cell, cell_t=self.cell_t, v_plate=self.v_plate,
+                                       v_base=self.v_base, kernel=self.kernel, normalisation=self.normalisation,
+                                       faces=self.faces)
 
     def solve(self) -> Shear2DResult:
         """Solves on the periodic grid (direct LU); a grid whose memory estimate exceeds
         the memory available is refused first (:class:`sfr.MemoryLimitError`)."""
         _tensor_guard(_core.memory_plate_drag2d, (self.depth, self.width, self.cell, self.cell_t), "PlateDrag2D")
-        raw = _core.plate_drag2d_solve(
-            self.phi, self.spot_size, self.q0, self.depth, self.width, self.cell, self.cell_t,
-            v_plate=self.v_plate, v_base=self.v_base, kernel=self.kernel,
-            normalisation=self.normalisation, faces=self.faces,
-        )
-        return Shear2DResult(params=self, raw=raw)
+        return Shear2DResult._from_core(self, _core.plate_drag2d_solve(self._params()))
 
     def one_d(self) -> Any:
         """The 1D problem with the same parameters (``sfr.PlateDrag``: semi-infinite bed,

@@ -1,14 +1,22 @@
 //! Bindings of the exact stress states and the 1D shear presets (`sfr-core` modules
-//! `exact` and `oned`).
+//! `exact` and `oned`): each preset's parameters are a pyclass validated once by its
+//! keyword constructor, one function ([`solve_1d`]) solves any of them, and the results
+//! are pyclasses with typed getters.
+
+pub(crate) mod args;
+pub(crate) mod choices;
 
 use crate::{kernel, to_py};
+use args::{core, finite, friction, positive, Real};
+use choices::{BoostLaw, Bottom, HeapFrame, Normalisation};
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
 use sfr_core::convolution::Kernel;
+use sfr_core::error::fmt_f64;
 use sfr_core::exact::{CouetteState, HeapState, PlateDragState};
-use sfr_core::oned::{self, BoostLaw, CouetteParams, Normalisation, PlateParams, Profile1d};
+use sfr_core::oned::{self, CouetteParams, PlateParams, Profile1d};
+use sfr_core::spot::FluxScheme;
 use sfr_core::stress::MohrCoulomb;
 use sfr_core::SfrError;
 
@@ -25,14 +33,6 @@ pub(crate) fn opt_kernel(name: &str) -> PyResult<Option<Kernel>> {
         kernel(name).map(Some).map_err(|_| {
             PyValueError::new_err(format!("invalid kernel = {name:?}: allowed 'disk', 'gaussian' or 'none'"))
         })
-    }
-}
-
-pub(crate) fn normalisation(name: &str) -> PyResult<Normalisation> {
-    match name {
-        "ustar" => Ok(Normalisation::UStar),
-        "convolved" => Ok(Normalisation::Convolved),
-        _ => Err(PyValueError::new_err(format!("invalid normalisation = {name:?}: allowed 'ustar' or 'convolved'"))),
     }
 }
 
@@ -85,19 +85,18 @@ fn exact_plate_drag<'py>(
 
 /// Exact heap state `(p, psi)`; `frame` is `"heap"` (surface along `+x`) or `"lab"`.
 #[pyfunction]
-#[pyo3(signature = (phi, x, y, frame="heap"))]
+#[pyo3(signature = (phi, x, y, frame=HeapFrame::Heap))]
 fn exact_heap<'py>(
     py: Python<'py>,
     phi: f64,
     x: PyReadonlyArray1<'py, f64>,
     y: PyReadonlyArray1<'py, f64>,
-    frame: &str,
+    frame: HeapFrame,
 ) -> PyResult<Pair<'py>> {
     let st = HeapState::new(phi).map_err(to_py)?;
     match frame {
-        "heap" => points(py, &x, &y, &|a, b| st.at(a, b)),
-        "lab" => points(py, &x, &y, &|a, b| st.at_lab(a, b)),
-        _ => Err(PyValueError::new_err(format!("invalid frame = {frame:?}: allowed 'heap' or 'lab'"))),
+        HeapFrame::Heap => points(py, &x, &y, &|a, b| st.at(a, b)),
+        HeapFrame::Lab => points(py, &x, &y, &|a, b| st.at_lab(a, b)),
     }
 }
 
@@ -114,158 +113,537 @@ fn exact_silo<'py>(
     points(py, &x, &y, &|_a, b| sfr_core::exact::silo_at(&mat, top, b))
 }
 
-fn profile_dict<'py>(py: Python<'py>, p: Profile1d) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    let hw = oned::half_width(&p.s, &p.u);
-    let hws = oned::half_width(&p.s, &p.u_star);
-    d.set_item("s", PyArray1::from_vec(py, p.s))?;
-    d.set_item("rho", PyArray1::from_vec(py, p.rho))?;
-    d.set_item("drift_s", PyArray1::from_vec(py, p.drift_s))?;
-    d.set_item("drift_t", PyArray1::from_vec(py, p.drift_t))?;
-    d.set_item("u_star_raw", PyArray1::from_vec(py, p.u_star_raw))?;
-    d.set_item("u_star", PyArray1::from_vec(py, p.u_star))?;
-    d.set_item("u", PyArray1::from_vec(py, p.u))?;
-    d.set_item("amplitude", p.amplitude)?;
-    d.set_item("rigid", p.rigid)?;
-    d.set_item("slip_ratio", p.slip_ratio)?;
-    d.set_item("flux_residual", p.flux_residual)?;
-    d.set_item("zero_drift", p.zero_drift)?;
-    d.set_item("half_width", hw)?;
-    d.set_item("half_width_star", hws)?;
-    Ok(d)
+/// A solved 1D profile (nodes: the moving boundary, the cell centres, the far end).
+#[pyclass(frozen, module = "sfr._core", name = "Profile1d")]
+pub struct PyProfile1d {
+    p: Profile1d,
 }
 
-/// Annular Couette preset; returns a dict of arrays (nodes `s = r - r_w`) and scalars.
-#[pyfunction]
-#[pyo3(signature = (phi, spot_size, r_w, r_outer, cell, kernel="disk", normalisation="ustar", scheme="sg"))]
-#[allow(clippy::too_many_arguments)]
-fn couette_solve<'py>(
-    py: Python<'py>,
-    phi: f64,
-    spot_size: f64,
-    r_w: f64,
-    r_outer: f64,
-    cell: f64,
-    kernel: &str,
-    normalisation: &str,
-    scheme: &str,
-) -> PyResult<Bound<'py, PyDict>> {
-    let c = CouetteParams {
-        phi_deg: phi,
-        spot_size,
-        r_w,
-        r_outer,
-        cell,
-        kernel: opt_kernel(kernel)?,
-        normalisation: self::normalisation(normalisation)?,
-        scheme: crate::scheme(scheme)?,
-    };
-    let sol = py.detach(|| oned::couette(&c)).map_err(to_py)?;
-    let d = profile_dict(py, sol.profile)?;
-    d.set_item("p", PyArray1::from_vec(py, sol.p))?;
-    d.set_item("psi_star", PyArray1::from_vec(py, sol.psi_star))?;
-    Ok(d)
+#[pymethods]
+impl PyProfile1d {
+    /// Node positions: distance from the moving boundary (d).
+    #[getter]
+    fn s<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.p.s)
+    }
+    /// Spot density (1 in the first cell).
+    #[getter]
+    fn rho<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.p.rho)
+    }
+    /// Drift component along `s`.
+    #[getter]
+    fn drift_s<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.p.drift_s)
+    }
+    /// Tangential drift component.
+    #[getter]
+    fn drift_t<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.p.drift_t)
+    }
+    /// Raw unconvolved velocity `-L_s d_t rho`.
+    #[getter]
+    fn u_star_raw<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.p.u_star_raw)
+    }
+    /// Unconvolved velocity in the frame found.
+    #[getter]
+    fn u_star<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.p.u_star)
+    }
+    /// Convolved velocity (`u_star` without convolution).
+    #[getter]
+    fn u<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.p.u)
+    }
+    /// Amplitude on the raw `u*`.
+    #[getter]
+    fn amplitude(&self) -> f64 {
+        self.p.amplitude
+    }
+    /// Rigid motion added: `Omega` (polar) or `U` (planar).
+    #[getter]
+    fn rigid(&self) -> f64 {
+        self.p.rigid
+    }
+    /// `u(0)` over the moving boundary's speed.
+    #[getter]
+    fn slip_ratio(&self) -> f64 {
+        self.p.slip_ratio
+    }
+    /// Largest spot flux left (relative; round-off).
+    #[getter]
+    fn flux_residual(&self) -> f64 {
+        self.p.flux_residual
+    }
+    /// Whether the drift vanishes everywhere (then `u = 0`).
+    #[getter]
+    fn zero_drift(&self) -> bool {
+        self.p.zero_drift
+    }
+    /// Distance where `u/u[0]` falls to 1/2 (d), `None` if it never does.
+    #[getter]
+    fn half_width(&self) -> Option<f64> {
+        oned::half_width(&self.p.s, &self.p.u)
+    }
+    /// Distance where `u_star/u_star[0]` falls to 1/2 (d), `None` if it never does.
+    #[getter]
+    fn half_width_star(&self) -> Option<f64> {
+        oned::half_width(&self.p.s, &self.p.u_star)
+    }
 }
 
-/// Plate-drag preset; nodes `s` = depth below the plate.
-#[pyfunction]
-#[pyo3(signature = (phi, spot_size, q0, depth, cell, kernel="disk", normalisation="ustar", scheme="sg", semi_infinite=true))]
-#[allow(clippy::too_many_arguments)]
-fn plate_drag_solve<'py>(
-    py: Python<'py>,
+/// The Couette preset's solution: the profile (`s = r - r_w`) and the stress on its nodes.
+#[pyclass(frozen, module = "sfr._core")]
+pub struct CouetteSolution {
+    #[pyo3(get)]
+    profile: Py<PyProfile1d>,
+    p: Vec<f64>,
+    psi_star: Vec<f64>,
+}
+
+#[pymethods]
+impl CouetteSolution {
+    /// Mean stress on the nodes (units of `p_w`).
+    #[getter]
+    fn p<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.p)
+    }
+    /// Angle of the major stress from `r^` on the nodes (rad).
+    #[getter]
+    fn psi_star<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.psi_star)
+    }
+}
+
+/// The plate-drag preset's solution: the profile (`s` = depth below the plate) and the
+/// stress on its nodes.
+#[pyclass(frozen, module = "sfr._core")]
+pub struct PlateDragSolution {
+    #[pyo3(get)]
+    profile: Py<PyProfile1d>,
+    q: Vec<f64>,
+    psi: Vec<f64>,
+}
+
+#[pymethods]
+impl PlateDragSolution {
+    /// `p/f_g` on the nodes (d).
+    #[getter]
+    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.q)
+    }
+    /// Major stress angle on the nodes (rad, lab frame, y up).
+    #[getter]
+    fn psi<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.psi)
+    }
+}
+
+/// The heap preset's solution: the profile (`s` = depth) and its decay lengths (d).
+#[pyclass(frozen, module = "sfr._core")]
+pub struct HeapSolution {
+    #[pyo3(get)]
+    profile: Py<PyProfile1d>,
+    /// Least-squares decay length of `u` (d).
+    #[pyo3(get)]
+    decay_length_fit: f64,
+    /// Decay length of theory §8 (d).
+    #[pyo3(get)]
+    decay_length: f64,
+}
+
+/// `opt_kernel`'s name back (`"none"` for no convolution).
+fn kernel_text(k: Option<Kernel>) -> &'static str {
+    match k {
+        None => "none",
+        Some(Kernel::Disk) => "disk",
+        Some(Kernel::Gaussian) => "gaussian",
+    }
+}
+
+fn scheme_text(s: FluxScheme) -> &'static str {
+    match s {
+        FluxScheme::ScharfetterGummel => "sg",
+        FluxScheme::Central => "central",
+    }
+}
+
+/// Parameters of the annular Couette preset (paper §IV.B), validated once.
+#[pyclass(frozen, module = "sfr._core", name = "CouetteParams")]
+pub struct PyCouetteParams {
+    c: CouetteParams,
+}
+
+#[pymethods]
+impl PyCouetteParams {
+    /// `r_outer=None`: `r_w + 30`.
+    #[new]
+    #[pyo3(signature = (*, phi, spot_size, r_w, r_outer, cell, kernel, normalisation, scheme))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        phi: Real,
+        spot_size: Real,
+        r_w: Real,
+        r_outer: Option<Real>,
+        cell: Real,
+        kernel: &str,
+        normalisation: Normalisation,
+        scheme: &str,
+    ) -> PyResult<Self> {
+        let phi = friction("phi", phi)?;
+        let spot_size = positive("spot_size", spot_size)?;
+        let r_w = positive("r_w", r_w)?;
+        let cell = positive("cell", cell)?;
+        let r_outer = positive("r_outer", r_outer.unwrap_or(Real(Ok(r_w + 30.0))))?;
+        let (kernel, scheme) = (opt_kernel(kernel)?, crate::scheme(scheme)?);
+        let c = CouetteParams {
+            phi_deg: phi,
+            spot_size,
+            r_w,
+            r_outer,
+            cell,
+            kernel,
+            normalisation: normalisation.core(),
+            scheme,
+        };
+        Ok(PyCouetteParams { c })
+    }
+    #[getter]
+    fn phi(&self) -> f64 {
+        self.c.phi_deg
+    }
+    #[getter]
+    fn spot_size(&self) -> f64 {
+        self.c.spot_size
+    }
+    #[getter]
+    fn r_w(&self) -> f64 {
+        self.c.r_w
+    }
+    #[getter]
+    fn r_outer(&self) -> f64 {
+        self.c.r_outer
+    }
+    #[getter]
+    fn cell(&self) -> f64 {
+        self.c.cell
+    }
+    #[getter]
+    fn kernel(&self) -> &'static str {
+        kernel_text(self.c.kernel)
+    }
+    #[getter]
+    fn normalisation(&self) -> &'static str {
+        match self.c.normalisation {
+            oned::Normalisation::UStar => Normalisation::UStar.text(),
+            oned::Normalisation::Convolved => Normalisation::Convolved.text(),
+        }
+    }
+    #[getter]
+    fn scheme(&self) -> &'static str {
+        scheme_text(self.c.scheme)
+    }
+}
+
+/// Parameters of the plate-drag preset (paper §IV.C), validated once.
+#[pyclass(frozen, module = "sfr._core", name = "PlateDragParams")]
+pub struct PyPlateDragParams {
+    c: PlateParams,
+}
+
+#[pymethods]
+impl PyPlateDragParams {
+    #[new]
+    #[pyo3(signature = (*, phi, spot_size, q0, depth, cell, kernel, normalisation, scheme, bottom))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        phi: Real,
+        spot_size: Real,
+        q0: Real,
+        depth: Real,
+        cell: Real,
+        kernel: &str,
+        normalisation: Normalisation,
+        scheme: &str,
+        bottom: Bottom,
+    ) -> PyResult<Self> {
+        let c = PlateParams {
+            phi_deg: friction("phi", phi)?,
+            spot_size: positive("spot_size", spot_size)?,
+            q0: positive("q0", q0)?,
+            depth: positive("depth", depth)?,
+            cell: positive("cell", cell)?,
+            kernel: opt_kernel(kernel)?,
+            normalisation: normalisation.core(),
+            scheme: crate::scheme(scheme)?,
+            semi_infinite: bottom.core(),
+        };
+        Ok(PyPlateDragParams { c })
+    }
+    #[getter]
+    fn phi(&self) -> f64 {
+        self.c.phi_deg
+    }
+    #[getter]
+    fn spot_size(&self) -> f64 {
+        self.c.spot_size
+    }
+    #[getter]
+    fn q0(&self) -> f64 {
+        self.c.q0
+    }
+    #[getter]
+    fn depth(&self) -> f64 {
+        self.c.depth
+    }
+    #[getter]
+    fn cell(&self) -> f64 {
+        self.c.cell
+    }
+    #[getter]
+    fn kernel(&self) -> &'static str {
+        kernel_text(self.c.kernel)
+    }
+    #[getter]
+    fn normalisation(&self) -> &'static str {
+        match self.c.normalisation {
+            oned::Normalisation::UStar => Normalisation::UStar.text(),
+            oned::Normalisation::Convolved => Normalisation::Convolved.text(),
+        }
+    }
+    #[getter]
+    fn scheme(&self) -> &'static str {
+        scheme_text(self.c.scheme)
+    }
+    #[getter]
+    fn bottom(&self) -> &'static str {
+        if self.c.semi_infinite { Bottom::SemiInfinite } else { Bottom::Rest }.text()
+    }
+}
+
+/// Parameters of the heap preset (paper §IV.D), validated once.
+#[pyclass(frozen, module = "sfr._core")]
+pub struct HeapParams {
+    #[pyo3(get)]
     phi: f64,
+    #[pyo3(get)]
     spot_size: f64,
-    q0: f64,
+    #[pyo3(get)]
     depth: f64,
+    #[pyo3(get)]
     cell: f64,
-    kernel: &str,
-    normalisation: &str,
-    scheme: &str,
-    semi_infinite: bool,
-) -> PyResult<Bound<'py, PyDict>> {
-    let c = PlateParams {
-        semi_infinite,
-        phi_deg: phi,
-        spot_size,
-        q0,
-        depth,
-        cell,
-        kernel: opt_kernel(kernel)?,
-        normalisation: self::normalisation(normalisation)?,
-        scheme: crate::scheme(scheme)?,
-    };
-    let sol = py.detach(|| oned::plate_drag(&c)).map_err(to_py)?;
-    let d = profile_dict(py, sol.profile)?;
-    d.set_item("q", PyArray1::from_vec(py, sol.q))?;
-    d.set_item("psi", PyArray1::from_vec(py, sol.psi))?;
-    Ok(d)
+    sc: FluxScheme,
 }
 
-/// Heap preset (`u = u*`, `u(0) = 1`); adds the fitted and formula decay lengths.
-#[pyfunction]
-#[pyo3(signature = (phi, spot_size, depth, cell, scheme="sg"))]
-fn heap_solve<'py>(
-    py: Python<'py>,
+#[pymethods]
+impl HeapParams {
+    #[new]
+    #[pyo3(signature = (*, phi, spot_size, depth, cell, scheme))]
+    fn new(phi: Real, spot_size: Real, depth: Real, cell: Real, scheme: &str) -> PyResult<Self> {
+        Ok(HeapParams {
+            phi: friction("phi", phi)?,
+            spot_size: positive("spot_size", spot_size)?,
+            depth: positive("depth", depth)?,
+            cell: positive("cell", cell)?,
+            sc: crate::scheme(scheme)?,
+        })
+    }
+    #[getter]
+    fn scheme(&self) -> &'static str {
+        scheme_text(self.sc)
+    }
+}
+
+/// Parameters of the inclined plane (paper §V), validated once: the SFR part's and the
+/// composite's (`tilt`, `bagnold_fraction`, `beta`, `surface_speed`).
+#[pyclass(frozen, module = "sfr._core")]
+pub struct InclinedParams {
+    #[pyo3(get)]
     phi: f64,
+    #[pyo3(get)]
     spot_size: f64,
-    depth: f64,
+    #[pyo3(get)]
+    height: f64,
+    #[pyo3(get)]
+    tilt: f64,
+    #[pyo3(get)]
+    bagnold_fraction: f64,
+    #[pyo3(get)]
     cell: f64,
-    scheme: &str,
-) -> PyResult<Bound<'py, PyDict>> {
-    let sc = crate::scheme(scheme)?;
-    let (p, lam) = py.detach(|| oned::heap(phi, spot_size, depth, cell, sc)).map_err(to_py)?;
-    let d = profile_dict(py, p)?;
-    d.set_item("decay_length_fit", lam)?;
-    d.set_item("decay_length", oned::heap_decay_length(phi, spot_size).map_err(to_py)?)?;
-    Ok(d)
+    #[pyo3(get)]
+    beta: f64,
+    #[pyo3(get)]
+    surface_speed: Option<f64>,
+    sc: FluxScheme,
+}
+
+#[pymethods]
+impl InclinedParams {
+    #[new]
+    #[pyo3(signature = (*, phi, spot_size, height, tilt, bagnold_fraction, cell, scheme, beta, surface_speed))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        phi: Real,
+        spot_size: Real,
+        height: Real,
+        tilt: Real,
+        bagnold_fraction: Real,
+        cell: Real,
+        scheme: &str,
+        beta: Real,
+        surface_speed: Option<Real>,
+    ) -> PyResult<Self> {
+        let phi = friction("phi", phi)?;
+        let spot_size = positive("spot_size", spot_size)?;
+        let height = positive("height", height)?;
+        let tilt = positive("tilt", tilt)?;
+        let cell = positive("cell", cell)?;
+        if !(tilt < 90.0 - phi) {
+            return Err(PyValueError::new_err(format!(
+                "invalid tilt = {}: allowed degrees in (0, 90 - phi) = (0, {})",
+                fmt_f64(tilt),
+                fmt_f64(90.0 - phi)
+            )));
+        }
+        let f = finite("bagnold_fraction", bagnold_fraction)?;
+        if !(0.0..=1.0).contains(&f) {
+            return Err(PyValueError::new_err(format!("invalid bagnold_fraction = {}: allowed [0, 1]", fmt_f64(f))));
+        }
+        let beta = positive("beta", beta)?;
+        let surface_speed = surface_speed.map(|v| positive("surface_speed", v)).transpose()?;
+        let sc = crate::scheme(scheme)?;
+        Ok(InclinedParams { phi, spot_size, height, tilt, bagnold_fraction: f, cell, beta, surface_speed, sc })
+    }
+    #[getter]
+    fn scheme(&self) -> &'static str {
+        scheme_text(self.sc)
+    }
+}
+
+/// Parameters of planar shear without gravity (paper §V.F.1), validated once.
+#[pyclass(frozen, module = "sfr._core")]
+pub struct PlanarShearParams {
+    #[pyo3(get)]
+    phi: f64,
+    #[pyo3(get)]
+    spot_size: f64,
+    #[pyo3(get)]
+    gap: f64,
+    #[pyo3(get)]
+    delta_tau: f64,
+    #[pyo3(get)]
+    cell: f64,
+}
+
+#[pymethods]
+impl PlanarShearParams {
+    #[new]
+    #[pyo3(signature = (*, phi, spot_size, gap, delta_tau, cell))]
+    fn new(phi: Real, spot_size: Real, gap: Real, delta_tau: Real, cell: Real) -> PyResult<Self> {
+        Ok(PlanarShearParams {
+            phi: friction("phi", phi)?,
+            spot_size: positive("spot_size", spot_size)?,
+            gap: positive("gap", gap)?,
+            delta_tau: positive("delta_tau", delta_tau)?,
+            cell: positive("cell", cell)?,
+        })
+    }
+}
+
+/// A 1D preset's parameters: which solve [`solve_1d`] runs.
+#[derive(FromPyObject)]
+enum Preset1d<'py> {
+    Couette(Bound<'py, PyCouetteParams>),
+    PlateDrag(Bound<'py, PyPlateDragParams>),
+    Heap(Bound<'py, HeapParams>),
+    Inclined(Bound<'py, InclinedParams>),
+    PlanarShear(Bound<'py, PlanarShearParams>),
+}
+
+/// "the drift vanishes" when `phi` is so small that `F_net` vanishes to round-off.
+fn flowing(phi: f64, p: &Profile1d) -> PyResult<()> {
+    if p.zero_drift || p.u.first().is_none_or(|&u| u == 0.0) {
+        return Err(PyValueError::new_err(format!(
+            "invalid phi = {}: the drift vanishes (no SFR flow); allowed a larger angle",
+            fmt_f64(phi)
+        )));
+    }
+    Ok(())
+}
+
+fn profile(py: Python<'_>, p: Profile1d) -> PyResult<Py<PyProfile1d>> {
+    Py::new(py, PyProfile1d { p })
+}
+
+/// Solves a 1D preset: `CouetteParams` → `CouetteSolution`, `PlateDragParams` →
+/// `PlateDragSolution`, `HeapParams` → `HeapSolution`, `InclinedParams` (its SFR part,
+/// base at rest, `u(0) = 1`) and `PlanarShearParams` (zero, `zero_drift = True`) →
+/// `Profile1d`. The GIL is released during the solve.
+#[pyfunction]
+fn solve_1d(py: Python<'_>, params: Preset1d<'_>) -> PyResult<Py<PyAny>> {
+    Ok(match params {
+        Preset1d::Couette(c) => {
+            let c = c.get().c;
+            let sol = core(py.detach(|| oned::couette(&c)))?;
+            flowing(c.phi_deg, &sol.profile)?;
+            let profile = profile(py, sol.profile)?;
+            Py::new(py, CouetteSolution { profile, p: sol.p, psi_star: sol.psi_star })?.into_any()
+        }
+        Preset1d::PlateDrag(c) => {
+            let c = c.get().c;
+            let sol = core(py.detach(|| oned::plate_drag(&c)))?;
+            flowing(c.phi_deg, &sol.profile)?;
+            let profile = profile(py, sol.profile)?;
+            Py::new(py, PlateDragSolution { profile, q: sol.q, psi: sol.psi })?.into_any()
+        }
+        Preset1d::Heap(h) => {
+            let h = h.get();
+            let (phi, ls, depth, cell, sc) = (h.phi, h.spot_size, h.depth, h.cell, h.sc);
+            let (p, lam) = core(py.detach(|| oned::heap(phi, ls, depth, cell, sc)))?;
+            let decay_length = core(oned::heap_decay_length(phi, ls))?;
+            let profile = profile(py, p)?;
+            Py::new(py, HeapSolution { profile, decay_length_fit: lam, decay_length })?.into_any()
+        }
+        Preset1d::Inclined(c) => {
+            let c = c.get();
+            let (phi, ls, h, cell, sc) = (c.phi, c.spot_size, c.height, c.cell, c.sc);
+            profile(py, core(py.detach(|| oned::inclined_sfr(phi, ls, h, cell, sc)))?)?.into_any()
+        }
+        Preset1d::PlanarShear(c) => {
+            let c = c.get();
+            profile(py, core(oned::planar_shear_sfr(c.phi, c.spot_size, c.gap, c.cell))?)?.into_any()
+        }
+    })
 }
 
 /// The heap decay length of theory §8 (d).
 #[pyfunction]
-fn heap_decay_length(phi: f64, spot_size: f64) -> PyResult<f64> {
-    oned::heap_decay_length(phi, spot_size).map_err(to_py)
-}
-
-/// SFR part of the inclined plane (base at rest, `u(0) = 1`).
-#[pyfunction]
-#[pyo3(signature = (phi, spot_size, height, cell, scheme="sg"))]
-fn inclined_sfr<'py>(
-    py: Python<'py>,
-    phi: f64,
-    spot_size: f64,
-    height: f64,
-    cell: f64,
-    scheme: &str,
-) -> PyResult<Bound<'py, PyDict>> {
-    let sc = crate::scheme(scheme)?;
-    let p = py.detach(|| oned::inclined_sfr(phi, spot_size, height, cell, sc)).map_err(to_py)?;
-    profile_dict(py, p)
-}
-
-/// SFR part of planar shear without gravity (zero, `zero_drift = True`).
-#[pyfunction]
-fn planar_shear_sfr<'py>(
-    py: Python<'py>,
-    phi: f64,
-    spot_size: f64,
-    gap: f64,
-    cell: f64,
-) -> PyResult<Bound<'py, PyDict>> {
-    let p = oned::planar_shear_sfr(phi, spot_size, gap, cell).map_err(to_py)?;
-    profile_dict(py, p)
+fn heap_decay_length(phi: Real, spot_size: Real) -> PyResult<f64> {
+    let (phi, spot_size) = (phi.get("phi")?, spot_size.get("spot_size")?);
+    let lam = core(oned::heap_decay_length(phi, spot_size))?;
+    if !lam.is_finite() {
+        return Err(PyValueError::new_err(format!(
+            "invalid phi = {}, spot_size = {}: the decay length overflows",
+            fmt_f64(phi),
+            fmt_f64(spot_size)
+        )));
+    }
+    Ok(lam)
 }
 
 /// Bagnold velocity from the excess on the nodes `s` (zero at the last node);
 /// `r_w` given: polar shear planes.
 #[pyfunction]
-#[pyo3(signature = (s, excess, beta=1.0, r_w=None))]
+#[pyo3(signature = (s, excess, beta=Real(Ok(1.0)), r_w=None))]
 fn bagnold_profile<'py>(
     py: Python<'py>,
     s: PyReadonlyArray1<'py, f64>,
     excess: PyReadonlyArray1<'py, f64>,
-    beta: f64,
+    beta: Real,
     r_w: Option<f64>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let beta = beta.get("beta")?;
     let g = match r_w {
         None => oned::Geometry::Planar,
         Some(r) => oned::Geometry::Polar { r_w: sfr_core::error::positive("r_w", r).map_err(to_py)? },
@@ -276,21 +654,16 @@ fn bagnold_profile<'py>(
 
 /// Couette excess on circles `r_w + s` (units of `p_w`) and the width where positive.
 #[pyfunction]
-#[pyo3(signature = (phi, r_w, fraction, s, law="torque"))]
+#[pyo3(signature = (phi, r_w, fraction, s, law=BoostLaw::Torque))]
 fn couette_excess<'py>(
     py: Python<'py>,
     phi: f64,
     r_w: f64,
-    fraction: f64,
+    fraction: Real,
     s: PyReadonlyArray1<'py, f64>,
-    law: &str,
+    law: BoostLaw,
 ) -> PyResult<(Bound<'py, PyArray1<f64>>, f64)> {
-    let law = match law {
-        "torque" => BoostLaw::TorqueBalance,
-        "linear" => BoostLaw::Linear,
-        _ => return Err(PyValueError::new_err(format!("invalid law = {law:?}: allowed 'torque' or 'linear'"))),
-    };
-    let (e, w) = oned::couette_excess(phi, r_w, fraction, law, &v1(&s)).map_err(to_py)?;
+    let (e, w) = oned::couette_excess(phi, r_w, fraction.get("fraction")?, law.core(), &v1(&s)).map_err(to_py)?;
     Ok((PyArray1::from_vec(py, e), w))
 }
 
@@ -300,9 +673,10 @@ fn plate_excess<'py>(
     py: Python<'py>,
     phi: f64,
     q0: f64,
-    delta_tau: f64,
+    delta_tau: Real,
     s: PyReadonlyArray1<'py, f64>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let delta_tau = positive("delta_tau", delta_tau)?;
     let e = oned::plate_excess(phi, q0, delta_tau, &v1(&s)).map_err(to_py)?;
     Ok(PyArray1::from_vec(py, e))
 }
@@ -321,19 +695,25 @@ fn composite<'py>(
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    choices::register(m)?;
     m.add_function(wrap_pyfunction!(exact_couette, m)?)?;
     m.add_function(wrap_pyfunction!(exact_plate_drag, m)?)?;
     m.add_function(wrap_pyfunction!(exact_heap, m)?)?;
     m.add_function(wrap_pyfunction!(exact_silo, m)?)?;
-    m.add_function(wrap_pyfunction!(couette_solve, m)?)?;
-    m.add_function(wrap_pyfunction!(plate_drag_solve, m)?)?;
-    m.add_function(wrap_pyfunction!(heap_solve, m)?)?;
+    m.add_function(wrap_pyfunction!(solve_1d, m)?)?;
     m.add_function(wrap_pyfunction!(heap_decay_length, m)?)?;
-    m.add_function(wrap_pyfunction!(inclined_sfr, m)?)?;
-    m.add_function(wrap_pyfunction!(planar_shear_sfr, m)?)?;
     m.add_function(wrap_pyfunction!(bagnold_profile, m)?)?;
     m.add_function(wrap_pyfunction!(couette_excess, m)?)?;
     m.add_function(wrap_pyfunction!(plate_excess, m)?)?;
     m.add_function(wrap_pyfunction!(composite, m)?)?;
+    m.add_class::<PyProfile1d>()?;
+    m.add_class::<CouetteSolution>()?;
+    m.add_class::<PlateDragSolution>()?;
+    m.add_class::<HeapSolution>()?;
+    m.add_class::<PyCouetteParams>()?;
+    m.add_class::<PyPlateDragParams>()?;
+    m.add_class::<HeapParams>()?;
+    m.add_class::<InclinedParams>()?;
+    m.add_class::<PlanarShearParams>()?;
     Ok(())
 }
