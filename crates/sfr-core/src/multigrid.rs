@@ -70,11 +70,12 @@ impl Coef for f32 {
     }
 }
 
-/// A borrowed five-point operator (row form, see [`Stencil5`]).
+/// A borrowed five-point operator (row form, see [`Stencil5`]; `periodic`: `x` wraps).
 #[derive(Clone, Copy)]
 pub struct Op<'a, T: Coef> {
     nx: usize,
     ny: usize,
+    periodic: bool,
     diag: &'a [T],
     w: &'a [T],
     e: &'a [T],
@@ -91,9 +92,13 @@ impl<'a, T: Coef> Op<'a, T> {
         let mut v = self.diag[k].into() * x[k];
         if i > 0 {
             v += self.w[k].into() * x[k - 1];
+        } else if self.periodic {
+            v += self.w[k].into() * x[k + nx - 1];
         }
         if i + 1 < nx {
             v += self.e[k].into() * x[k + 1];
+        } else if self.periodic {
+            v += self.e[k].into() * x[k + 1 - nx];
         }
         if j > 0 {
             v += self.s[k].into() * x[k - nx];
@@ -141,7 +146,9 @@ impl<'a, T: Coef> Op<'a, T> {
         });
     }
 
-    /// Gauss–Seidel update of the cells of one colour (`(i + j) % 2 == color`) in row `j`.
+    /// Gauss–Seidel update of the cells of one colour (`(i + j) % 2 == color`) in row `j`
+    /// (periodic rows of even length keep the colouring across the seam; an odd one only
+    /// reads a cell of its own row updated in the same call, on the same thread).
     ///
     /// # Safety
     /// `x` must point to `nx * ny` values, and no other thread may write row `j` or
@@ -156,9 +163,13 @@ impl<'a, T: Coef> Op<'a, T> {
             let mut v = b[k];
             if i > 0 {
                 v -= self.w[k].into() * *x.add(k - 1);
+            } else if self.periodic {
+                v -= self.w[k].into() * *x.add(k + nx - 1);
             }
             if i + 1 < nx {
                 v -= self.e[k].into() * *x.add(k + 1);
+            } else if self.periodic {
+                v -= self.e[k].into() * *x.add(k + 1 - nx);
             }
             if j > 0 {
                 v -= self.s[k].into() * *x.add(k - nx);
@@ -233,7 +244,16 @@ impl Stencil5 {
 
     /// The operator as a borrowed [`Op`].
     pub fn op(&self) -> Op<'_, f64> {
-        Op { nx: self.nx, ny: self.ny, diag: &self.diag, w: &self.w, e: &self.e, s: &self.s, n: &self.n }
+        Op {
+            nx: self.nx,
+            ny: self.ny,
+            periodic: self.periodic_x,
+            diag: &self.diag,
+            w: &self.w,
+            e: &self.e,
+            s: &self.s,
+            n: &self.n,
+        }
     }
 
     /// `y = A x`.
@@ -251,16 +271,31 @@ impl Stencil5 {
 struct Stencil32 {
     nx: usize,
     ny: usize,
+    periodic: bool,
     c: [Vec<f32>; 5],
 }
 
 impl Stencil32 {
     fn new(a: &Stencil5) -> Self {
         let conv = |v: &Vec<f64>| v.par_iter().map(|&x| f32::from_f64(x)).collect::<Vec<f32>>();
-        Stencil32 { nx: a.nx, ny: a.ny, c: [conv(&a.diag), conv(&a.w), conv(&a.e), conv(&a.s), conv(&a.n)] }
+        Stencil32 {
+            nx: a.nx,
+            ny: a.ny,
+            periodic: a.periodic_x,
+            c: [conv(&a.diag), conv(&a.w), conv(&a.e), conv(&a.s), conv(&a.n)],
+        }
     }
     fn op(&self) -> Op<'_, f32> {
-        Op { nx: self.nx, ny: self.ny, diag: &self.c[0], w: &self.c[1], e: &self.c[2], s: &self.c[3], n: &self.c[4] }
+        Op {
+            nx: self.nx,
+            ny: self.ny,
+            periodic: self.periodic,
+            diag: &self.c[0],
+            w: &self.c[1],
+            e: &self.c[2],
+            s: &self.c[3],
+            n: &self.c[4],
+        }
     }
     fn len(&self) -> usize {
         self.nx * self.ny
@@ -294,6 +329,10 @@ pub struct Hierarchy {
     fine: Stencil5,
     /// Preconditioner levels, fine first.
     levels: Vec<Stencil32>,
+    /// Per level: the pinned (fine) or zero-correction (coarse) cell, if any.
+    pins: Vec<Option<usize>>,
+    /// The pinned cell and its row before pinning (`diag, w, e, s, n, rhs`).
+    pinned_row: Option<(usize, [f64; 6])>,
     coarse_lu: faer::sparse::linalg::solvers::Lu<usize, f64>,
     /// Pre- and post-smoothing sweeps.
     pub sweeps: usize,
@@ -307,17 +346,21 @@ pub struct Hierarchy {
 }
 
 fn coarse_bcs(fine: &Boundaries, cnx: usize, cny: usize) -> Boundaries {
-    let merge = |v: &[FaceBc], n: usize| -> Vec<FaceBc> {
-        (0..n)
-            .map(|c| crate::boundary::BoundaryKind::coarse_merge(v[2 * c].kind(), v[2 * c + 1].kind()).face_bc())
-            .collect()
-    };
     Boundaries {
-        left: merge(&fine.left, cny),
-        right: merge(&fine.right, cny),
-        bottom: merge(&fine.bottom, cnx),
-        top: merge(&fine.top, cnx),
+        left: coarse_faces(&fine.left, cny),
+        right: coarse_faces(&fine.right, cny),
+        bottom: coarse_faces(&fine.bottom, cnx),
+        top: coarse_faces(&fine.top, cnx),
     }
+}
+
+/// The `n` coarse boundary faces over pairs of fine ones
+/// ([`crate::boundary::BoundaryKind::coarse_merge`]: the conditions of a homogeneous
+/// correction, whatever the fine values).
+pub fn coarse_faces(v: &[FaceBc], n: usize) -> Vec<FaceBc> {
+    (0..n)
+        .map(|c| crate::boundary::BoundaryKind::coarse_merge(v[2 * c].kind(), v[2 * c + 1].kind()).face_bc())
+        .collect()
 }
 
 /// Mean of the drift over the material children of each coarse cell.
@@ -354,7 +397,9 @@ fn coarse_mask(g: &Grid, m: &[bool], cnx: usize, cny: usize) -> Vec<bool> {
 
 /// Whether multigrid applies to a grid (it can be halved down to at most
 /// `coarsest_max` cells, and that coarsest grid has at most [`COARSEST_LIMIT`]),
-/// and the number of levels it would use.
+/// and the number of levels it would use. The same rule for every mesh of
+/// [`MgLevel`] (`nx`, `ny`: the fast and slow cell counts; a periodic `x` halves like
+/// a closed one).
 pub fn plan_levels(nx: usize, ny: usize, coarsest_max: usize) -> Option<usize> {
     let (mut a, mut b, mut levels) = (nx, ny, 1);
     while a * b > coarsest_max && a % 2 == 0 && b % 2 == 0 && a >= 4 && b >= 4 {
@@ -369,6 +414,99 @@ pub fn plan_levels(nx: usize, ny: usize, coarsest_max: usize) -> Option<usize> {
     }
 }
 
+/// A mesh level the multigrid hierarchy is built from: a structured mesh of `nx x ny`
+/// cells (row form, `x` fast) that supplies its five-point operator and its 2×2
+/// coarsening (same extents, half the cells each way, rediscretised with the same
+/// fluxes). Implemented by the Cartesian [`SpotProblem`] and the tensor-grid
+/// [`crate::polar::Spot2d`] (polar, sector, periodic planar).
+pub trait MgLevel {
+    /// The owned coarse level.
+    type Coarse: MgLevel<Coarse = Self::Coarse>;
+    /// `(nx, ny)`: cells along the fast and the slow index.
+    fn mg_shape(&self) -> (usize, usize);
+    /// The level's operator with its right-hand side, plus `shift` times each cell's
+    /// volume on the diagonal (the matrix of an implicit time step; 0 for steady).
+    fn mg_stencil(&self, shift: f64) -> Result<Stencil5>;
+    /// The 2×2-merged level (both sizes are even).
+    fn mg_coarsen(&self) -> Result<Self::Coarse>;
+}
+
+/// An owned coarse level of a Cartesian [`SpotProblem`].
+pub struct CartesianLevel {
+    grid: Grid,
+    dx: Vec<f64>,
+    dy: Vec<f64>,
+    bcs: Boundaries,
+    mask: Option<Vec<bool>>,
+    spot_size: f64,
+    scheme: crate::flux::FluxScheme,
+}
+
+impl CartesianLevel {
+    fn problem(&self) -> SpotProblem<'_> {
+        SpotProblem {
+            grid: &self.grid,
+            dx: &self.dx,
+            dy: &self.dy,
+            spot_size: self.spot_size,
+            bcs: &self.bcs,
+            scheme: self.scheme,
+            mask: self.mask.as_deref(),
+        }
+    }
+}
+
+impl MgLevel for SpotProblem<'_> {
+    type Coarse = CartesianLevel;
+    fn mg_shape(&self) -> (usize, usize) {
+        (self.grid.nx, self.grid.ny)
+    }
+    fn mg_stencil(&self, shift: f64) -> Result<Stencil5> {
+        let mut a = self.stencil()?;
+        a.add_to_diagonal(shift * self.grid.h * self.grid.h);
+        Ok(a)
+    }
+    /// The Cartesian way: drift = mean of the material children, a coarse cell is
+    /// material if any child is, boundary faces merged pairwise, cell `2h`.
+    fn mg_coarsen(&self) -> Result<CartesianLevel> {
+        let g = self.grid;
+        let (cnx, cny) = (g.nx / 2, g.ny / 2);
+        Ok(CartesianLevel {
+            grid: Grid::new(cnx, cny, 2.0 * g.h, g.x0, g.y0)?,
+            dx: coarse_drift(g, self.dx, self.mask, cnx, cny),
+            dy: coarse_drift(g, self.dy, self.mask, cnx, cny),
+            bcs: coarse_bcs(self.bcs, cnx, cny),
+            mask: self.mask.map(|m| coarse_mask(g, m, cnx, cny)),
+            spot_size: self.spot_size,
+            scheme: self.scheme,
+        })
+    }
+}
+
+impl MgLevel for CartesianLevel {
+    type Coarse = CartesianLevel;
+    fn mg_shape(&self) -> (usize, usize) {
+        (self.grid.nx, self.grid.ny)
+    }
+    fn mg_stencil(&self, shift: f64) -> Result<Stencil5> {
+        self.problem().mg_stencil(shift)
+    }
+    fn mg_coarsen(&self) -> Result<CartesianLevel> {
+        self.problem().mg_coarsen()
+    }
+}
+
+/// Makes row `k` the identity (`x_k = rhs_k`): the pinned cell of a singular problem
+/// on the fine level, a zero-correction cell on the coarse ones.
+fn pin_stencil_row(a: &mut Stencil5, k: usize, rhs: f64) {
+    a.diag[k] = 1.0;
+    a.w[k] = 0.0;
+    a.e[k] = 0.0;
+    a.s[k] = 0.0;
+    a.n[k] = 0.0;
+    a.rhs[k] = rhs;
+}
+
 impl Hierarchy {
     /// Builds the hierarchy (errors if the grid cannot be coarsened, see [`plan_levels`]).
     pub fn new(problem: &SpotProblem<'_>) -> Result<Self> {
@@ -378,7 +516,7 @@ impl Hierarchy {
     /// As [`Hierarchy::new`], halving until the coarsest level has at most
     /// `coarsest_max` cells.
     pub fn with_coarsest(problem: &SpotProblem<'_>, coarsest_max: usize) -> Result<Self> {
-        Self::build(problem, coarsest_max, 0.0)
+        Self::build(problem, coarsest_max, 0.0, None)
     }
 
     /// A hierarchy for the shifted operator `A + c |cell| I` (`|cell|` = cell area on each
@@ -387,55 +525,62 @@ impl Hierarchy {
         if !(shift_per_area.is_finite() && shift_per_area >= 0.0) {
             return Err(SfrError::invalid("shift", shift_per_area, "finite and >= 0"));
         }
-        Self::build(problem, COARSEST_MAX, shift_per_area)
+        Self::build(problem, COARSEST_MAX, shift_per_area, None)
     }
 
-    fn build(problem: &SpotProblem<'_>, coarsest_max: usize, shift: f64) -> Result<Self> {
+    /// The hierarchy of any mesh level ([`MgLevel`]), coarsest level at most
+    /// `coarsest_max` cells. `pin`: the flat index of a cell whose row is replaced by
+    /// `rho_pin = 1` (the pinned cell of a singular walls-only problem); on every coarse
+    /// level the cell containing it is a zero-correction (Dirichlet) cell, so that no
+    /// level keeps the null space of the unpinned operator.
+    pub fn for_mesh<L: MgLevel>(fine: &L, coarsest_max: usize, pin: Option<usize>) -> Result<Self> {
+        Self::build(fine, coarsest_max, 0.0, pin)
+    }
+
+    fn build<L: MgLevel>(problem: &L, coarsest_max: usize, shift: f64, pin: Option<usize>) -> Result<Self> {
         let t0 = std::time::Instant::now();
-        let g0 = *problem.grid;
-        let nlev = plan_levels(g0.nx, g0.ny, coarsest_max.max(4)).ok_or_else(|| {
+        let (nx0, ny0) = problem.mg_shape();
+        let nlev = plan_levels(nx0, ny0, coarsest_max.max(4)).ok_or_else(|| {
             SfrError::Solver(format!(
-                "multigrid needs a grid that halves (both sizes even) down to at most {COARSEST_LIMIT} cells; {} x {} does not",
-                g0.nx, g0.ny
+                "multigrid needs a grid that halves (both sizes even) down to at most {COARSEST_LIMIT} cells; {nx0} x {ny0} does not"
             ))
         })?;
-        let mut fine = problem.stencil()?;
-        fine.add_to_diagonal(shift * g0.h * g0.h);
+        if let Some(k) = pin {
+            if k >= nx0 * ny0 {
+                return Err(SfrError::invalid("pin", k, format!("a cell index < {}", nx0 * ny0)));
+            }
+        }
+        let mut fine = problem.mg_stencil(shift)?;
+        // the pinned cell (i, j) of each level, fast index i
+        let mut pin_ij = pin.map(|k| (k % nx0, k / nx0));
+        let pinned_row = pin.map(|k| {
+            let row = [fine.diag[k], fine.w[k], fine.e[k], fine.s[k], fine.n[k], fine.rhs[k]];
+            pin_stencil_row(&mut fine, k, 1.0);
+            (k, row)
+        });
+        let mut pins = vec![pin];
         let mut levels = vec![Stencil32::new(&fine)];
-        // the fine level's fields are borrowed, the coarse levels' owned
-        use std::borrow::Cow;
-        let (mut g, mut dx, mut dy, mut bcs) =
-            (g0, Cow::Borrowed(problem.dx), Cow::Borrowed(problem.dy), problem.bcs.clone());
-        let mut mask: Option<Cow<[bool]>> = problem.mask.map(Cow::Borrowed);
         let mut coarse = None;
+        let mut level: Option<L::Coarse> = None;
         for l in 1..nlev {
             crate::cancel::check()?;
-            let (cnx, cny) = (g.nx / 2, g.ny / 2);
-            let cg = Grid::new(cnx, cny, 2.0 * g.h, g.x0, g.y0)?;
-            let cdx = coarse_drift(&g, &dx, mask.as_deref(), cnx, cny);
-            let cdy = coarse_drift(&g, &dy, mask.as_deref(), cnx, cny);
-            let cmask = mask.as_deref().map(|m| coarse_mask(&g, m, cnx, cny));
-            let cb = coarse_bcs(&bcs, cnx, cny);
-            let cp = SpotProblem {
-                grid: &cg,
-                dx: &cdx,
-                dy: &cdy,
-                spot_size: problem.spot_size,
-                bcs: &cb,
-                scheme: problem.scheme,
-                mask: cmask.as_deref(),
+            let next = match &level {
+                None => problem.mg_coarsen()?,
+                Some(c) => c.mg_coarsen()?,
             };
-            let mut a = cp.stencil()?;
-            a.add_to_diagonal(shift * cg.h * cg.h);
+            let mut a = next.mg_stencil(shift)?;
+            let (cnx, _) = next.mg_shape();
+            pin_ij = pin_ij.map(|(i, j)| (i / 2, j / 2));
+            let cpin = pin_ij.map(|(i, j)| j * cnx + i);
+            if let Some(k) = cpin {
+                pin_stencil_row(&mut a, k, 0.0);
+            }
+            pins.push(cpin);
             if l + 1 == nlev {
                 coarse = Some(a.to_csc());
             }
             levels.push(Stencil32::new(&a));
-            g = cg;
-            dx = Cow::Owned(cdx);
-            dy = Cow::Owned(cdy);
-            bcs = cb;
-            mask = cmask.map(Cow::Owned);
+            level = Some(next);
         }
         let coarse = coarse.ok_or_else(|| SfrError::Solver("multigrid with a single level".into()))?;
         let coarse_lu = crate::spot::factor_lu(&coarse)?;
@@ -443,6 +588,8 @@ impl Hierarchy {
         Ok(Hierarchy {
             fine,
             levels,
+            pins,
+            pinned_row,
             coarse_lu,
             sweeps: 2,
             stall_factor: STALL_FACTOR,
@@ -457,9 +604,42 @@ impl Hierarchy {
         self.levels.len()
     }
 
-    /// The fine-level operator (`f64`, with its right-hand side).
+    /// The fine-level operator (`f64`, with its right-hand side; the pinned row, if
+    /// any, is the identity).
     pub fn operator(&self) -> &Stencil5 {
         &self.fine
+    }
+
+    /// Residual of the row dropped by the pin (the pinned cell's own balance) for `x`,
+    /// relative to the sum of the magnitudes of its terms: `|(A x - b)_k| / (sum_j
+    /// |a_kj x_j| + |b_k|)`; 0 without a pin.
+    pub fn dropped_row_residual(&self, x: &[f64]) -> f64 {
+        let Some((k, [d, w, e, s, n, b])) = self.pinned_row else { return 0.0 };
+        let (nx, ny, per) = (self.fine.nx, self.fine.ny, self.fine.periodic_x);
+        let (i, j) = (k % nx, k / nx);
+        let mut terms = vec![d * x[k]];
+        if i > 0 {
+            terms.push(w * x[k - 1]);
+        } else if per {
+            terms.push(w * x[k + nx - 1]);
+        }
+        if i + 1 < nx {
+            terms.push(e * x[k + 1]);
+        } else if per {
+            terms.push(e * x[k + 1 - nx]);
+        }
+        if j > 0 {
+            terms.push(s * x[k - nx]);
+        }
+        if j + 1 < ny {
+            terms.push(n * x[k + nx]);
+        }
+        let (r, m) = terms.iter().fold((-b, b.abs()), |(r, m), t| (r + t, m + t.abs()));
+        if m > 0.0 {
+            r.abs() / m
+        } else {
+            r.abs()
+        }
     }
 
     /// One V-cycle for `A z = b` from `z = 0`, at level `l`; `work[0]` holds the
@@ -480,16 +660,25 @@ impl Hierarchy {
         let (cnx, cny) = (nx / 2, ny / 2);
         let Some(((rc, zc), rest)) = work.split_first_mut() else { return };
         a.restrict_residual(b, z, rc);
+        if let Some(k) = self.pins[l + 1] {
+            rc[k] = 0.0; // the coarse cell of the pin carries no correction
+        }
         self.vcycle(l + 1, rc, zc, rest);
-        // bilinear prolongation, replicated at the boundary
+        // bilinear prolongation, replicated at the boundary (wrapping along a periodic x)
         {
             let zc = &*zc;
+            let periodic = self.levels[l].periodic;
             z.par_chunks_mut(nx).enumerate().for_each(|(j, row)| {
                 let jc = j / 2;
                 let jn = if j % 2 == 0 { jc.saturating_sub(1) } else { (jc + 1).min(cny - 1) };
                 for (i, v) in row.iter_mut().enumerate() {
                     let ic = i / 2;
-                    let inb = if i % 2 == 0 { ic.saturating_sub(1) } else { (ic + 1).min(cnx - 1) };
+                    let inb = match (i % 2 == 0, periodic) {
+                        (true, false) => ic.saturating_sub(1),
+                        (false, false) => (ic + 1).min(cnx - 1),
+                        (true, true) => (ic + cnx - 1) % cnx,
+                        (false, true) => (ic + 1) % cnx,
+                    };
                     let c = zc[jc * cnx + ic];
                     let cx = zc[jc * cnx + inb];
                     let cy = zc[jn * cnx + ic];

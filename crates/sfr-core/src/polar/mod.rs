@@ -20,10 +20,12 @@
 //! Scharfetter–Gummel face fluxes ([`crate::flux::face_coefficients`]); the drift on a face is the
 //! mean of the two cells' normal components (or, on `s`-faces, an exact face value given
 //! by the caller, see [`Drift2d`]). Boundary faces take a [`FaceBc`] each. The operator is
-//! assembled into a [`SparseSystem`] and solved by the direct sparse LU
-//! ([`crate::spot::solve_lu`]); these grids have **no multigrid** (the Cartesian
-//! multigrid of [`crate::multigrid`] does not apply), so their size is bounded by
-//! [`crate::spot::DIRECT_MAX_CELLS`]. With no face letting spots leave (walls and
+//! one five-point [`Stencil5`] in row form (`t` fast, periodic in `t` on a periodic
+//! grid, [`Spot2d::stencil`]), solved by the direct sparse LU of its CSC form
+//! ([`crate::spot::solve_lu`], at most [`crate::spot::DIRECT_MAX_CELLS`] cells) or by
+//! the geometric multigrid of [`crate::multigrid`] (levels of `ns/2 x nt/2` cells over
+//! the same extents, [`mg`]), chosen as on Cartesian grids ([`Spot2d::solve_with`]).
+//! With no face letting spots leave (walls and
 //! prescribed fluxes only: Couette, plate drag) the matrix is singular with a
 //! one-dimensional null space (the rows sum to zero, the free amplitude of the
 //! homogeneous equation); if the injected fluxes sum to zero the system is consistent,
@@ -37,13 +39,14 @@
 //! rotational / translational invariance), [`sfr`] (frames, presets).
 
 pub mod conv;
+pub mod mg;
 pub mod sfr;
 #[cfg(test)]
 mod tests;
 
 use crate::error::{all_finite, positive, Result, SfrError};
 use crate::flux::{face_coefficients, FluxScheme};
-use crate::spot::{solve_lu, FaceBc, SparseSystem, DIRECT_MAX_CELLS};
+use crate::spot::{solve_lu, FaceBc, SolverChoice, SparseSystem, Stencil5};
 use std::f64::consts::TAU;
 
 /// Metric of a tensor grid.
@@ -94,11 +97,11 @@ impl TensorGrid {
         if nt < nt_min {
             return Err(SfrError::invalid("nt", nt, format!("at least {nt_min} cells")));
         }
-        if ns.saturating_mul(nt) > DIRECT_MAX_CELLS {
+        if ns.saturating_mul(nt) > crate::grid::MAX_CELLS {
             return Err(SfrError::invalid(
                 "cells",
                 ns.saturating_mul(nt),
-                format!("at most {DIRECT_MAX_CELLS} (direct solver only on tensor grids)"),
+                format!("at most {} cells", crate::grid::MAX_CELLS),
             ));
         }
         Ok(TensorGrid { metric, ns, nt, s_lo: s.0, s_hi: s.1, t_lo: t.0, t_hi: t.1, periodic })
@@ -382,13 +385,17 @@ pub struct Spot2dSolution {
     pub rho: Vec<f64>,
     /// Face fluxes of `rho`.
     pub fluxes: Fluxes2d,
-    /// Relative residual of the LU solve.
+    /// Relative residual `||b - A rho|| / ||b||` of the (pinned) system solved.
     pub residual: f64,
     /// The pinned cell (homogeneous problem without a sink), if any.
     pub pinned: Option<usize>,
     /// Residual of the dropped row (the pinned cell's conservation equation) relative to
     /// the sum of the magnitudes of its terms (0 when nothing was pinned).
     pub dropped_row_residual: f64,
+    /// `"direct"` or `"multigrid"`.
+    pub method: &'static str,
+    /// Multigrid iterations (0 for the direct solver).
+    pub iterations: usize,
 }
 
 impl<'a> Spot2d<'a> {
@@ -427,29 +434,6 @@ impl<'a> Spot2d<'a> {
         Ok(())
     }
 
-    /// Interior faces as `(minus cell, plus cell, length, distance, drift along +)`.
-    fn interior_faces(&self) -> Vec<(usize, usize, f64, f64, f64)> {
-        let g = self.grid;
-        let (hs, ht) = (g.hs(), g.ht());
-        let mut v = Vec::with_capacity(2 * g.len());
-        for i in 1..g.ns {
-            let len = g.g(g.sf(i)) * ht;
-            for j in 0..g.nt {
-                v.push((g.idx(i - 1, j), g.idx(i, j), len, hs, self.drift.on_s_face(g, i, j)));
-            }
-        }
-        for i in 0..g.ns {
-            let dist = g.g(g.sc(i)) * ht;
-            let j0 = if g.periodic { 0 } else { 1 };
-            for j in j0..g.nt {
-                let jm = if j == 0 { g.nt - 1 } else { j - 1 };
-                let (m, p) = (g.idx(i, jm), g.idx(i, j));
-                v.push((m, p, hs, dist, 0.5 * (self.drift.dt[m] + self.drift.dt[p])));
-            }
-        }
-        v
-    }
-
     /// Boundary faces with their conditions.
     fn edge_faces(&self) -> Vec<EdgeFace> {
         let g = self.grid;
@@ -483,39 +467,88 @@ impl<'a> Spot2d<'a> {
         v
     }
 
-    /// Assembles `A rho = b` (row `k`: net outward spot flux of cell `k` times the face
-    /// lengths = injected flux). Returns the system, unpinned, as triplets-summed CSC.
-    pub fn assemble(&self) -> Result<SparseSystem> {
+    /// The operator as a five-point stencil in row form ([`Stencil5`] with `nx = nt`,
+    /// `ny = ns`: cells `i * nt + j`, `t` fast; periodic in `x` when `t` is): row `k` is
+    /// the net outward spot flux of cell `k` times the face lengths, the right-hand side
+    /// the injected flux and the Dirichlet data. The metric enters through the face
+    /// lengths (`g(s_face) h_t`, `h_s`) and the centre distances (`h_s`, `g(s_i) h_t`);
+    /// the fluxes are Scharfetter–Gummel ([`crate::flux::face_coefficients`]). This is
+    /// the one operator of these grids: the LU takes its [`Stencil5::to_csc`], the
+    /// multigrid ([`crate::multigrid`]) its rows. Unpinned.
+    pub fn stencil(&self) -> Result<Stencil5> {
         self.validate()?;
+        self.build_stencil()
+    }
+
+    /// [`Self::stencil`] without the resolution rule (coarse multigrid levels have cells
+    /// larger than `L_s/2`; their shapes were checked on the fine level).
+    pub(crate) fn build_stencil(&self) -> Result<Stencil5> {
         let g = self.grid;
-        let n = g.len();
-        let mut trip: Vec<(usize, usize, f64)> = Vec::with_capacity(5 * n);
-        let mut rhs = vec![0.0; n];
-        for (m, p, len, dist, d) in self.interior_faces() {
-            let (a, b) = self.coeffs(d, dist);
-            trip.push((m, m, a * len));
-            trip.push((m, p, -b * len));
-            trip.push((p, p, b * len));
-            trip.push((p, m, -a * len));
+        let (ns, nt) = (g.ns, g.nt);
+        let mut st = if g.periodic { Stencil5::zeros_periodic(nt, ns) } else { Stencil5::zeros(nt, ns) };
+        let (hs, ht) = (g.hs(), g.ht());
+        let tok = crate::cancel::current();
+        for i in 0..ns {
+            if tok.is_cancelled() {
+                break; // reported after the loop
+            }
+            let (len_lo, len_hi) = (g.g(g.sf(i)) * ht, g.g(g.sf(i + 1)) * ht);
+            let dist_t = g.g(g.sc(i)) * ht;
+            for j in 0..nt {
+                let k = g.idx(i, j);
+                let mut dg = 0.0;
+                if i > 0 {
+                    // face i: minus cell (i - 1, j), plus cell k
+                    let (a, b) = self.coeffs(self.drift.on_s_face(g, i, j), hs);
+                    dg += b * len_lo;
+                    st.s[k] = -a * len_lo;
+                }
+                if i + 1 < ns {
+                    let (a, b) = self.coeffs(self.drift.on_s_face(g, i + 1, j), hs);
+                    dg += a * len_hi;
+                    st.n[k] = -b * len_hi;
+                }
+                if j > 0 || g.periodic {
+                    let m = g.idx(i, if j == 0 { nt - 1 } else { j - 1 });
+                    let (a, b) = self.coeffs(0.5 * (self.drift.dt[m] + self.drift.dt[k]), dist_t);
+                    dg += b * hs;
+                    st.w[k] = -a * hs;
+                }
+                if j + 1 < nt || g.periodic {
+                    let p = g.idx(i, (j + 1) % nt);
+                    let (a, b) = self.coeffs(0.5 * (self.drift.dt[k] + self.drift.dt[p]), dist_t);
+                    dg += a * hs;
+                    st.e[k] = -b * hs;
+                }
+                st.diag[k] = dg;
+            }
         }
+        tok.check()?;
         for e in self.edge_faces() {
             match e.bc {
                 FaceBc::Wall => {}
-                FaceBc::Flux(q) => rhs[e.cell] += q * e.len,
+                FaceBc::Flux(q) => st.rhs[e.cell] += q * e.len,
                 FaceBc::Dirichlet(rb) => {
                     let (own, other) = self.coeffs(e.dn_out, e.half);
-                    trip.push((e.cell, e.cell, own * e.len));
-                    rhs[e.cell] += other * e.len * rb;
+                    st.diag[e.cell] += own * e.len;
+                    st.rhs[e.cell] += other * e.len * rb;
                 }
-                FaceBc::Outflow => trip.push((e.cell, e.cell, e.dn_out.max(0.0) * e.len)),
+                FaceBc::Outflow => st.diag[e.cell] += e.dn_out.max(0.0) * e.len,
             }
         }
-        Ok(csc_from_triplets(n, trip, rhs))
+        Ok(st)
     }
 
-    /// Solves the spot equation (direct LU). Without any Dirichlet or outflow face the
-    /// problem is homogeneous-singular: it is accepted when the injected fluxes sum to
-    /// zero (relative 1e-12), cell 0 is pinned to `rho = 1` (see [`Self::solve_pinned`]).
+    /// Assembles `A rho = b` in compressed-column form: [`Self::stencil`] through
+    /// [`Stencil5::to_csc`]. Unpinned.
+    pub fn assemble(&self) -> Result<SparseSystem> {
+        Ok(self.stencil()?.to_csc())
+    }
+
+    /// Solves the spot equation (solver [`SolverChoice::Auto`]). Without any Dirichlet
+    /// or outflow face the problem is homogeneous-singular: it is accepted when the
+    /// injected fluxes sum to zero (relative 1e-12), cell 0 is pinned to `rho = 1` (see
+    /// [`Self::solve_pinned`]).
     pub fn solve(&self) -> Result<Spot2dSolution> {
         self.solve_pinned(0)
     }
@@ -523,22 +556,27 @@ impl<'a> Spot2d<'a> {
     /// As [`Self::solve`], pinning cell `pin` (flat index) if the problem is singular.
     /// Pin a cell where `rho` is large (e.g. at the moving wall): `rho` may fall by many
     /// orders of magnitude away from it, and pinning a cell where it is tiny makes the
-    /// solution overflow the LU's accuracy.
+    /// solution overflow the solver's accuracy.
     pub fn solve_pinned(&self, pin: usize) -> Result<Spot2dSolution> {
-        if pin >= self.grid.len() {
-            return Err(SfrError::invalid("pin", pin, format!("a cell index < {}", self.grid.len())));
+        self.solve_with(pin, SolverChoice::Auto)
+    }
+
+    /// As [`Self::solve_pinned`] with the linear solver `choice`: the direct LU, the
+    /// multigrid of [`crate::multigrid`] (errors naming `solver` where the grid does not
+    /// halve, see [`crate::multigrid::plan_levels`]), or `Auto`: multigrid where it
+    /// applies and the grid has more than [`crate::spot::AUTO_MULTIGRID_CELLS`] cells (the rule of
+    /// the Cartesian grids). A pinned problem's multigrid keeps the pinned row as the
+    /// identity and the coarse cell containing it as a zero-correction cell.
+    pub fn solve_with(&self, pin: usize, choice: SolverChoice) -> Result<Spot2dSolution> {
+        let g = self.grid;
+        if pin >= g.len() {
+            return Err(SfrError::invalid("pin", pin, format!("a cell index < {}", g.len())));
         }
-        // the assembly (a serial sort of ~5 triplets per cell) cannot check for
-        // cancellation: on its own copy of the inputs it runs where abandoning it is safe
-        let sys = {
-            let (g, d, b, ls) = (*self.grid, self.drift.clone(), self.bcs.clone(), self.spot_size);
-            crate::cancel::abandonable(move || Spot2d { grid: &g, drift: &d, spot_size: ls, bcs: &b }.assemble())?
-        };
-        crate::cancel::check()?;
+        self.validate()?;
+        let use_mg = mg::use_multigrid(g, choice)?;
         let edges = self.edge_faces();
         let sink = edges.iter().any(|e| matches!(e.bc, FaceBc::Dirichlet(_) | FaceBc::Outflow));
         let mut pinned = None;
-        let mut solve_sys = sys.clone();
         if sink {
             let source = edges.iter().any(|e| matches!(e.bc, FaceBc::Flux(q) | FaceBc::Dirichlet(q) if q != 0.0));
             if !source {
@@ -554,17 +592,32 @@ impl<'a> Spot2d<'a> {
                     "no face lets spots leave and the injected spot fluxes sum to {net:e}, not 0: no steady solution"
                 )));
             }
-            pin_row(&mut solve_sys, pin);
             pinned = Some(pin);
         }
-        let solved = solve_lu(&solve_sys)?;
-        let rho = solved.x;
-        let dropped = match pinned {
-            None => 0.0,
-            Some(k) => row_residual(&sys, &rho, k),
+        let (rho, residual, method, iterations, dropped) = if use_mg {
+            let (rho, st, dropped) = mg::solve(self, pinned)?;
+            (rho, st.residual, "multigrid", st.iterations, dropped)
+        } else {
+            let st = self.stencil()?;
+            // the conversion to CSC is serial: on its own copy it runs where abandoning
+            // it is safe (the LU itself is abandonable, see crate::spot::solve_lu)
+            let sys = if g.len() > crate::spot::ABANDONABLE_LU_CELLS {
+                let st2 = st.clone();
+                crate::cancel::abandonable(move || Ok(st2.to_csc()))?
+            } else {
+                st.to_csc()
+            };
+            crate::cancel::check()?;
+            let mut solve_sys = sys.clone();
+            if let Some(k) = pinned {
+                pin_row(&mut solve_sys, k);
+            }
+            let solved = solve_lu(&solve_sys)?;
+            let dropped = pinned.map_or(0.0, |k| row_residual(&sys, &solved.x, k));
+            (solved.x, solved.residual, "direct", 0, dropped)
         };
         let fluxes = self.fluxes(&rho)?;
-        Ok(Spot2dSolution { rho, fluxes, residual: solved.residual, pinned, dropped_row_residual: dropped })
+        Ok(Spot2dSolution { rho, fluxes, residual, pinned, dropped_row_residual: dropped, method, iterations })
     }
 
     /// Spot flux per unit length on every face for a density `rho`.
@@ -624,31 +677,6 @@ impl<'a> Spot2d<'a> {
         }
         Ok(Fluxes2d { js, jt })
     }
-}
-
-/// Sums duplicate triplets into a CSC system (rows ascending per column).
-fn csc_from_triplets(n: usize, mut trip: Vec<(usize, usize, f64)>, rhs: Vec<f64>) -> SparseSystem {
-    trip.sort_unstable_by_key(|t| (t.1, t.0));
-    let mut col_ptr = vec![0usize; n + 1];
-    let mut row_idx = Vec::with_capacity(trip.len());
-    let mut values: Vec<f64> = Vec::with_capacity(trip.len());
-    let mut last: Option<(usize, usize)> = None;
-    for (r, c, v) in trip {
-        if last == Some((r, c)) {
-            if let Some(x) = values.last_mut() {
-                *x += v;
-            }
-            continue;
-        }
-        last = Some((r, c));
-        row_idx.push(r);
-        values.push(v);
-        col_ptr[c + 1] += 1;
-    }
-    for c in 0..n {
-        col_ptr[c + 1] += col_ptr[c];
-    }
-    SparseSystem { n, col_ptr, row_idx, values, rhs }
 }
 
 /// Replaces row `k` by `x_k = 1`.

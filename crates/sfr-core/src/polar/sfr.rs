@@ -27,6 +27,7 @@ use crate::convolution::Kernel;
 use crate::error::{finite, positive, Result, SfrError};
 use crate::exact::{CouetteState, PlateDragState};
 use crate::oned::{couette_drift, plate_drift, solve2, Normalisation};
+pub use crate::spot::SolverChoice;
 
 /// One of the two `s`-walls.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -79,6 +80,8 @@ pub struct Sfr2dProblem<'a> {
     pub reference: Wall,
     /// Convolution (`None`: `u = u*`).
     pub convolution: Option<(Kernel, Normalisation)>,
+    /// Linear solver of the spot equation ([`super::Spot2d::solve_with`]).
+    pub solver: SolverChoice,
 }
 
 /// Solution of an SFR problem on a tensor grid. Velocities in wall-speed units.
@@ -114,10 +117,14 @@ pub struct Sfr2dSolution {
     /// tangential `u*` and `u` on any row, over `max |u|` (round-off for axisymmetric /
     /// `x`-invariant problems).
     pub t_variation: f64,
-    /// Relative residual of the LU solve.
+    /// Relative residual of the spot solve.
     pub residual: f64,
     /// Residual of the row dropped when pinning (see [`super::Spot2dSolution`]).
     pub dropped_row_residual: f64,
+    /// Linear solver used: `"direct"` or `"multigrid"`.
+    pub method: &'static str,
+    /// Multigrid iterations (0 for the direct solver).
+    pub iterations: usize,
 }
 
 impl Sfr2dSolution {
@@ -190,7 +197,7 @@ impl<'a> Sfr2dProblem<'a> {
             Wall::Lo => 0,
             Wall::Hi => g.idx(ns - 1, 0),
         };
-        let sol = self.spot.solve_pinned(pin)?;
+        let sol = self.spot.solve_with(pin, self.solver)?;
         crate::cancel::check()?;
         let fv = FaceVelocity2d::from_fluxes(&sol.fluxes, self.spot.spot_size);
         let raw = fv.cell_centred(&g);
@@ -343,6 +350,8 @@ impl<'a> Sfr2dProblem<'a> {
             t_variation,
             residual: sol.residual,
             dropped_row_residual: sol.dropped_row_residual,
+            method: sol.method,
+            iterations: sol.iterations,
         })
     }
 }
@@ -387,11 +396,11 @@ fn drift_1d(g: &TensorGrid, faces: FaceDrift, f: &dyn Fn(f64) -> Result<(f64, f6
 fn cells(name: &'static str, len: f64, cell: f64) -> Result<usize> {
     positive(name, cell)?;
     let n = (len / cell).round();
-    if !(n >= 4.0 && n <= crate::spot::DIRECT_MAX_CELLS as f64) {
+    if !(n >= 4.0 && n <= crate::grid::MAX_CELLS as f64) {
         return Err(SfrError::invalid(
             name,
             cell,
-            format!("a cell giving between 4 and {} cells over {len}", crate::spot::DIRECT_MAX_CELLS),
+            format!("a cell giving between 4 and {} cells over {len}", crate::grid::MAX_CELLS),
         ));
     }
     Ok(n as usize)
@@ -421,6 +430,8 @@ pub struct Couette2dParams {
     pub convolution: Option<(Kernel, Normalisation)>,
     /// Face drift rule.
     pub faces: FaceDrift,
+    /// Linear solver of the spot equation (`Auto`: as on Cartesian grids).
+    pub solver: SolverChoice,
 }
 
 /// `(radial, azimuthal)` cells of the annular Couette grid (the plan of [`couette_2d`],
@@ -452,7 +463,7 @@ pub fn couette_2d(c: &Couette2dParams) -> Result<Sfr2dSolution> {
     let drift = drift_1d(&g, c.faces, &f)?;
     let bcs = Bcs2d::walls(&g);
     let spot = Spot2d { grid: &g, drift: &drift, spot_size: c.spot_size, bcs: &bcs };
-    Sfr2dProblem { spot, frame: c.frame, reference: Wall::Lo, convolution: c.convolution }.solve()
+    Sfr2dProblem { spot, frame: c.frame, reference: Wall::Lo, convolution: c.convolution, solver: c.solver }.solve()
 }
 
 /// Plate dragging (paper §IV.C, theory §2) on a planar grid periodic in `x`: rough plate at
@@ -481,6 +492,8 @@ pub struct Plate2dParams {
     pub convolution: Option<(Kernel, Normalisation)>,
     /// Face drift rule.
     pub faces: FaceDrift,
+    /// Linear solver of the spot equation (`Auto`: as on Cartesian grids).
+    pub solver: SolverChoice,
 }
 
 /// Solves [`Plate2dParams`]; the reference wall is the plate (upper). Nodes run from the
@@ -500,5 +513,5 @@ pub fn plate_drag_2d(c: &Plate2dParams) -> Result<Sfr2dSolution> {
     let bcs = Bcs2d::walls(&g);
     let spot = Spot2d { grid: &g, drift: &drift, spot_size: c.spot_size, bcs: &bcs };
     debug_assert_eq!(g.metric, Metric::Planar);
-    Sfr2dProblem { spot, frame: c.frame, reference: Wall::Hi, convolution: c.convolution }.solve()
+    Sfr2dProblem { spot, frame: c.frame, reference: Wall::Hi, convolution: c.convolution, solver: c.solver }.solve()
 }

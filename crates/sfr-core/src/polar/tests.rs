@@ -22,6 +22,7 @@ fn couette_params(kernel: Option<Kernel>, faces: FaceDrift) -> Couette2dParams {
         frame: Frame2d::TwoWalls { v_lo: 1.0, v_hi: 0.0 },
         convolution: kernel.map(|k| (k, Normalisation::UStar)),
         faces,
+        solver: SolverChoice::Auto,
     }
 }
 
@@ -85,6 +86,7 @@ fn plate_params(kernel: Option<Kernel>, frame: Frame2d) -> Plate2dParams {
         frame,
         convolution: kernel.map(|k| (k, Normalisation::UStar)),
         faces: FaceDrift::Exact,
+        solver: SolverChoice::Auto,
     }
 }
 
@@ -364,6 +366,7 @@ fn invalid_inputs_are_errors() {
         frame: Frame2d::TwoWalls { v_lo: 1.0, v_hi: 0.0 },
         reference: Wall::Lo,
         convolution: None,
+        solver: SolverChoice::Auto,
     };
     assert!(pr.solve().is_err());
     assert!(couette_2d(&Couette2dParams { r_outer: 10.0, ..couette_params(None, FaceDrift::Exact) }).is_err());
@@ -397,6 +400,7 @@ fn sector_couette_non_axisymmetric() {
         frame: Frame2d::OneWall { wall: Wall::Lo, v: 1.0 },
         reference: Wall::Lo,
         convolution: Some((Kernel::Disk, Normalisation::UStar)),
+        solver: SolverChoice::Auto,
     };
     let sol = pr.solve().unwrap();
     let raw = spot.solve().unwrap();
