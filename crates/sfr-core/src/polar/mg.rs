@@ -19,8 +19,9 @@ use crate::spot::{SolverChoice, Stencil5, AUTO_MULTIGRID_CELLS};
 /// Relative residual the multigrid is run to on tensor grids. Tighter than the
 /// Cartesian [`crate::spot::ITERATIVE_TOL`]: a pinned walls-only problem has the single
 /// right-hand side `rho_pin = 1` while `rho` falls by orders of magnitude away from the
-/// pin, and the result must equal the LU's to 1e-9 relative.
-pub const TENSOR_ITERATIVE_TOL: f64 = 1e-13;
+/// pin (pin a cell where it is large: the attainable residual is round-off times
+/// `|A| |rho|`), and the result must equal the LU's to 1e-9 relative.
+pub const TENSOR_ITERATIVE_TOL: f64 = 1e-12;
 
 /// Outer iterations allowed to the multigrid.
 const MAX_ITER: usize = 500;

@@ -40,6 +40,8 @@
 
 pub mod conv;
 pub mod mg;
+#[cfg(test)]
+mod mg_tests;
 pub mod sfr;
 #[cfg(test)]
 mod tests;
