@@ -5,7 +5,9 @@
 //! Run: `cargo bench -p sfr-core --bench solver [-- 256 512 1024 2048 4096] [--lu]`;
 //! `-- --transient [sizes] [--adi-only]` times transient steps (Peaceman–Rachford ADI and implicit
 //! Euler by multigrid and LU) against one residual evaluation of the same operator, in a
-//! 1-thread and a 2-thread pool.
+//! 1-thread and a 2-thread pool; `-- --polar [ns ...]` times the multigrid on annuli of
+//! `ns x 4 ns` cells (Couette drift, walls only: pinned) against the LU (up to 2^18 cells,
+//! all with `--lu`).
 
 use sfr_core::multigrid::Hierarchy;
 use sfr_core::silo::{silo_problem, SiloParams};
@@ -36,6 +38,13 @@ fn main() {
     }
     let bw = copy_bandwidth();
     println!("threads {}, memory copy {bw:.1} GB/s (read + write)", rayon::current_num_threads());
+    if args.iter().any(|a| a == "--polar") {
+        if args.iter().all(|a| a.parse::<usize>().is_err()) {
+            sizes = vec![256, 512];
+        }
+        polar_table(&sizes, with_lu);
+        return;
+    }
     if args.iter().any(|a| a == "--transient") {
         // the transient table only (sizes as given, default 1024 and 2048)
         if args.iter().all(|a| a.parse::<usize>().is_err()) {
@@ -114,6 +123,63 @@ fn main() {
         let num: f64 = pts.iter().map(|p| (p.0.ln() - mx) * (p.1.ln() - my)).sum();
         let den: f64 = pts.iter().map(|p| (p.0.ln() - mx).powi(2)).sum();
         println!("fitted exponent of total time vs cells: {:.3}", num / den);
+    }
+}
+
+/// The multigrid on a full annulus `10 <= r <= 60` of `ns x 4 ns` cells (cell aspect
+/// ratio 0.3-1.9), Couette drift, walls only (singular: pinned at the inner wall), against
+/// the direct LU of the same operator.
+fn polar_table(sizes: &[usize], with_lu: bool) {
+    use sfr_core::polar::{mg, Bcs2d, Drift2d, Spot2d, TensorGrid};
+    println!(
+        "{:>5} {:>6} {:>9} {:>7} {:>5} {:>6} {:>7} {:>8} {:>8} {:>8} {:>8} {:>9}",
+        "ns", "nt", "cells", "levels", "iter", "cycles", "factor", "setup s", "solve s", "MG s", "LU s", "MG vs LU"
+    );
+    for &ns in sizes {
+        let nt = 4 * ns;
+        let g = TensorGrid::annulus(10.0, 60.0, ns, nt).expect("valid annulus");
+        let st = sfr_core::exact::CouetteState::new(30.0, g.s_lo, 1.0).expect("Couette state");
+        let mut ds = vec![0.0; g.len()];
+        let mut dt = vec![0.0; g.len()];
+        for i in 0..ns {
+            let (a, b) =
+                sfr_core::oned::couette_drift(&st.mat, st.at_radius(g.sc(i)).expect("radius").1).expect("drift");
+            ds[i * nt..(i + 1) * nt].fill(a);
+            dt[i * nt..(i + 1) * nt].fill(b);
+        }
+        let drift = Drift2d::cells(ds, dt);
+        let bcs = Bcs2d::walls(&g);
+        let spot = Spot2d { grid: &g, drift: &drift, spot_size: 3.0, bcs: &bcs };
+        let t0 = Instant::now();
+        let (rho, s, _) = mg::solve(&spot, Some(0)).expect("multigrid converges");
+        let total = t0.elapsed().as_secs_f64();
+        let factor = s.residual.powf(1.0 / s.iterations.max(1) as f64);
+        let (lu_s, diff) = if with_lu || g.len() <= 1 << 18 {
+            let t1 = Instant::now();
+            let lu = spot.solve_with(0, SolverChoice::Direct).expect("direct solve");
+            let secs = t1.elapsed().as_secs_f64();
+            let m = lu.rho.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            let d = rho.iter().zip(&lu.rho).fold(0.0f64, |a, (x, y)| a.max((x - y).abs())) / m;
+            (format!("{secs:.3}"), format!("{d:.1e}"))
+        } else {
+            ("-".into(), "-".into())
+        };
+        println!(
+            "{:>5} {:>6} {:>9} {:>7} {:>5} {:>6} {:>7.3} {:>8.3} {:>8.3} {:>8.3} {:>8} {:>9}{}",
+            ns,
+            nt,
+            g.len(),
+            s.levels,
+            s.iterations,
+            s.vcycles,
+            factor,
+            s.setup_seconds,
+            s.solve_seconds,
+            total,
+            lu_s,
+            diff,
+            if s.krylov { " (BiCGStab)" } else { "" }
+        );
     }
 }
 

@@ -69,3 +69,39 @@ def test_compare_1d_refuses_frames_the_1d_reference_does_not_have():
         Couette2D(v_outer=0.5).solve().compare_1d()
     with pytest.raises(ValueError, match="v_base"):
         PlateDrag2D(v_base=0.3).solve().compare_1d()
+
+
+def _rel(a: np.ndarray, b: np.ndarray) -> float:
+    return float(np.abs(np.asarray(a) - np.asarray(b)).max() / np.abs(np.asarray(b)).max())
+
+
+def test_couette_2d_multigrid_equals_direct():
+    # 100 x 128 cells: halves to 50 x 64 (the preset's cell_t = 1.5 gives 126 columns)
+    kw = dict(r_w=20, r_outer=30, cell=0.1, cell_t=1.473)
+    a = Couette2D(**kw, solver="direct").solve()
+    b = Couette2D(**kw, solver="multigrid").solve()
+    assert (a.method, b.method, b.nt) == ("direct", "multigrid", 128)
+    for name in ("rho", "u_star_t", "u_t", "profile_u"):
+        d = _rel(getattr(b, name), getattr(a, name))
+        print(f"Couette2D multigrid vs direct, {name}: {d:.1e}")
+        assert d <= 1e-9, name
+    assert b.dropped_row_residual < 1e-9
+    assert abs(b.compare_1d() - a.compare_1d()) < 1e-9
+
+
+def test_plate_drag_2d_multigrid_equals_direct():
+    kw = dict(q0=10, depth=40, width=40, cell=0.1, cell_t=2.5)
+    a = PlateDrag2D(**kw, solver="direct").solve()
+    b = PlateDrag2D(**kw, solver="multigrid").solve()
+    assert (a.method, b.method) == ("direct", "multigrid")
+    for name in ("rho", "u_t", "profile_u"):
+        assert _rel(getattr(b, name), getattr(a, name)) <= 1e-9, name
+
+
+def test_shear2d_solver_choice_is_checked():
+    # 127 columns do not halve: multigrid is refused naming the solver, auto falls back to LU
+    with pytest.raises(ValueError, match="solver"):
+        Couette2D(cell_t=1.49, solver="multigrid").solve()
+    assert Couette2D(cell_t=1.49, solver="auto").solve().method == "direct"
+    with pytest.raises(ValueError, match="solver"):
+        PlateDrag2D(solver="amg")  # type: ignore[arg-type]

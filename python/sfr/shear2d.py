@@ -11,7 +11,8 @@ so that ``u*`` matches both walls; with one (``None``) there is no rigid motion 
 medium beyond the far wall is at rest. The answer does not depend on the frame the
 problem is posed in: adding the same rigid motion to both walls adds it to ``u`` exactly
 (tested to 1e-14). Convolution (theory §5): Cartesian components, each wall's rigid velocity
-beyond it. These grids are solved with the sparse LU (no multigrid on them).
+beyond it. The spot equation is solved by the sparse LU or the geometric multigrid
+(``solver``, as ``sfr.Silo``'s).
 """
 
 from __future__ import annotations
@@ -33,6 +34,7 @@ Array = NDArray[np.float64]
 Kernel = Literal["disk", "gaussian", "none"]
 Norm = Literal["ustar", "convolved"]
 Faces = Literal["exact", "cell_mean"]
+Solver = Literal["auto", "direct", "multigrid"]
 
 
 @dataclass(frozen=True, repr=False)
@@ -136,15 +138,15 @@ def _kernel(k: str) -> str:
     return choice("kernel", k, ("disk", "gaussian", "none"))
 
 
-def _tensor_guard(estimate: Any, args: tuple[float, ...], what: str) -> None:
-    """The memory guard of a tensor-grid preset (invalid sizes and grids beyond the core's
-    cell limit are left to the core's own messages)."""
+def _tensor_guard(estimate: Any, args: tuple[float, ...], solver: str, what: str) -> None:
+    """The memory guard of a tensor-grid preset under ``solver`` (invalid sizes and grids
+    beyond the direct solver's cell limit are left to the core's own messages)."""
     try:
-        est, ns, nt = estimate(*(float(a) for a in args))
+        est, ns, nt, method = estimate(*(float(a) for a in args), solver=solver)
     except (ValueError, OverflowError, TypeError):
         return
-    if ns * nt <= _memory.limits()[1]:
-        _memory.check(est, f"{what} on {ns} x {nt} = {ns * nt} cells (direct solver)", "use a coarser cell or cell_t")
+    if method == "multigrid" or ns * nt <= _memory.limits()[1]:
+        _memory.check(est, f"{what} on {ns} x {nt} = {ns * nt} cells ({method} solver)", "use a coarser cell or cell_t")
 
 
 @dataclass(frozen=True)
@@ -154,7 +156,11 @@ class Couette2D:
     ``v_outer`` (``None``: one wall, no rigid rotation); radial cell ``cell`` (d) and
     azimuthal cell ``cell_t`` (d, at the outer radius; both at most ``spot_size/2``).
     Stress and drift: the exact Couette state (theory §2) on the faces (``faces="exact"``) or
-    averaged from the cells (``"cell_mean"``)."""
+    averaged from the cells (``"cell_mean"``).
+    Linear solver of the spot equation ``solver``: ``"direct"`` (faer sparse LU),
+    ``"multigrid"`` (geometric multigrid-preconditioned BiCGStab to a relative residual of
+    1e-12; needs grid sizes that halve down to at most 131072 cells) or ``"auto"``
+    (multigrid where it applies and the grid has more than 16384 cells)."""
 
     phi: float = 30.0
     spot_size: float = 3.0
@@ -167,6 +173,7 @@ class Couette2D:
     kernel: Kernel = "disk"
     normalisation: Norm = "ustar"
     faces: Faces = "exact"
+    solver: Solver = "auto"
 
     def __post_init__(self) -> None:
         friction(self.phi)
@@ -180,19 +187,20 @@ class Couette2D:
         _kernel(self.kernel)
         choice("normalisation", self.normalisation, ("ustar", "convolved"))
         choice("faces", self.faces, ("exact", "cell_mean"))
+        choice("solver", self.solver, ("auto", "direct", "multigrid"))
 
     @property
     def outer(self) -> float:
         return float(self.r_outer) if self.r_outer is not None else self.r_w + 10.0
 
     def solve(self) -> Shear2DResult:
-        """Solves on the polar grid (direct LU); a grid whose memory estimate exceeds the
+        """Solves on the polar grid (``solver``); a grid whose memory estimate exceeds the
         memory available is refused first (:class:`sfr.MemoryLimitError`)."""
-        _tensor_guard(_core.memory_couette2d, (self.r_w, self.outer, self.cell, self.cell_t), "Couette2D")
+        _tensor_guard(_core.memory_couette2d, (self.r_w, self.outer, self.cell, self.cell_t), self.solver, "Couette2D")
         raw = _core.couette2d_solve(
             self.phi, self.spot_size, self.r_w, self.outer, self.cell, self.cell_t,
             v_inner=self.v_inner, v_outer=self.v_outer, kernel=self.kernel,
-            normalisation=self.normalisation, faces=self.faces,
+            normalisation=self.normalisation, faces=self.faces, solver=self.solver,
         )
         return Shear2DResult(params=self, raw=raw)
 
@@ -213,7 +221,11 @@ class PlateDrag2D:
     """Plate dragging on a planar grid periodic in ``x`` (period ``width``, d): rough
     plate at ``y = 0`` moving at ``v_plate`` along ``+x`` with ``q0 = p0/f_g`` (d), bed down to
     ``y = -depth``; ``v_base=None``: semi-infinite bed (no rigid translation), else a rough
-    floor moving at ``v_base``. Cells ``cell`` (along ``y``) and ``cell_t`` (along ``x``)."""
+    floor moving at ``v_base``. Cells ``cell`` (along ``y``) and ``cell_t`` (along ``x``).
+    Linear solver of the spot equation ``solver``: ``"direct"`` (faer sparse LU),
+    ``"multigrid"`` (geometric multigrid-preconditioned BiCGStab to a relative residual of
+    1e-12; needs grid sizes that halve down to at most 131072 cells) or ``"auto"``
+    (multigrid where it applies and the grid has more than 16384 cells)."""
 
     phi: float = 30.0
     spot_size: float = 5.0
@@ -227,6 +239,7 @@ class PlateDrag2D:
     kernel: Kernel = "disk"
     normalisation: Norm = "ustar"
     faces: Faces = "exact"
+    solver: Solver = "auto"
 
     def __post_init__(self) -> None:
         friction(self.phi)
@@ -238,15 +251,18 @@ class PlateDrag2D:
         _kernel(self.kernel)
         choice("normalisation", self.normalisation, ("ustar", "convolved"))
         choice("faces", self.faces, ("exact", "cell_mean"))
+        choice("solver", self.solver, ("auto", "direct", "multigrid"))
 
     def solve(self) -> Shear2DResult:
-        """Solves on the periodic grid (direct LU); a grid whose memory estimate exceeds
+        """Solves on the periodic grid (``solver``); a grid whose memory estimate exceeds
         the memory available is refused first (:class:`sfr.MemoryLimitError`)."""
-        _tensor_guard(_core.memory_plate_drag2d, (self.depth, self.width, self.cell, self.cell_t), "PlateDrag2D")
+        _tensor_guard(
+            _core.memory_plate_drag2d, (self.depth, self.width, self.cell, self.cell_t), self.solver, "PlateDrag2D"
+        )
         raw = _core.plate_drag2d_solve(
             self.phi, self.spot_size, self.q0, self.depth, self.width, self.cell, self.cell_t,
             v_plate=self.v_plate, v_base=self.v_base, kernel=self.kernel,
-            normalisation=self.normalisation, faces=self.faces,
+            normalisation=self.normalisation, faces=self.faces, solver=self.solver,
         )
         return Shear2DResult(params=self, raw=raw)
 

@@ -129,12 +129,14 @@ pub fn transient_bytes(
     (bytes, if time_scheme == "adi" { "adi" } else { method })
 }
 
-/// Bytes of a flow on a tensor (polar or x-periodic) grid of `ns` x `nt` cells: direct
-/// LU (these grids have no multigrid) and the fields (three velocities in four
+/// `(bytes, method)` of a flow on a tensor (polar or x-periodic) grid of `ns` x `nt`
+/// cells under `choice`: the spot solve the tensor grid would use (the rule of
+/// [`spot_method`] on the row form `nt` fast, [`crate::polar::Spot2d::solve_with`]: the
+/// multigrid hierarchy or the direct LU) and the fields (three velocities in four
 /// components each, density, drift, convolution).
-pub fn tensor_flow_bytes(ns: usize, nt: usize) -> f64 {
-    let n = ns.saturating_mul(nt);
-    n as f64 * (FLOW_BYTES_PER_CELL + 12.0 * F64) + direct_bytes(n)
+pub fn tensor_flow_bytes(ns: usize, nt: usize, choice: SolverChoice) -> (f64, &'static str) {
+    let (solve, method) = spot_bytes(nt, ns, choice);
+    (ns.saturating_mul(nt) as f64 * (FLOW_BYTES_PER_CELL + 12.0 * F64) + solve, method)
 }
 
 /// Bytes of a characteristic mesh of at most `nodes` nodes (each node's position,
@@ -191,5 +193,18 @@ mod tests {
         let (t1, _) = transient_bytes(100, 100, 100, 1, SolverChoice::Auto, "adi");
         let (t2, _) = transient_bytes(100, 100, 100, 10, SolverChoice::Auto, "adi");
         assert!(t1 > t2);
+    }
+
+    #[test]
+    fn tensor_grids_follow_their_solver() {
+        // an annulus of 512 x 2048 cells: multigrid under auto, far below the LU's fill
+        let (mg, m) = tensor_flow_bytes(512, 2048, SolverChoice::Auto);
+        let (d, dm) = tensor_flow_bytes(512, 2048, SolverChoice::Direct);
+        assert_eq!((m, dm), ("multigrid", "direct"));
+        assert!(d > 2.0 * mg, "{d} vs {mg}");
+        // the preset's odd azimuthal count does not halve: direct
+        assert_eq!(tensor_flow_bytes(100, 127, SolverChoice::Auto).1, "direct");
+        assert_eq!(tensor_flow_bytes(100, 126, SolverChoice::Auto).1, "direct");
+        // small: LU
     }
 }

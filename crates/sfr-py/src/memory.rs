@@ -34,18 +34,34 @@ fn memory_transient(
     Ok(memory::transient_bytes(nx, ny, steps, every, solver_choice(solver)?, time_scheme))
 }
 
-/// `(bytes, ns, nt)` of the 2D annular Couette preset.
+/// `(bytes, ns, nt, method)` of the 2D annular Couette preset under `solver`.
 #[pyfunction]
-fn memory_couette2d(r_w: f64, r_outer: f64, cell: f64, cell_t: f64) -> PyResult<(f64, usize, usize)> {
+#[pyo3(signature = (r_w, r_outer, cell, cell_t, solver="auto"))]
+fn memory_couette2d(
+    r_w: f64,
+    r_outer: f64,
+    cell: f64,
+    cell_t: f64,
+    solver: &str,
+) -> PyResult<(f64, usize, usize, &'static str)> {
     let (ns, nt) = sfr_core::polar::sfr::couette_2d_shape(r_w, r_outer, cell, cell_t).map_err(crate::to_py)?;
-    Ok((memory::tensor_flow_bytes(ns, nt), ns, nt))
+    let (bytes, method) = memory::tensor_flow_bytes(ns, nt, solver_choice(solver)?);
+    Ok((bytes, ns, nt, method))
 }
 
-/// `(bytes, ns, nt)` of the 2D plate-drag preset.
+/// `(bytes, ns, nt, method)` of the 2D plate-drag preset under `solver`.
 #[pyfunction]
-fn memory_plate_drag2d(depth: f64, width: f64, cell: f64, cell_t: f64) -> PyResult<(f64, usize, usize)> {
+#[pyo3(signature = (depth, width, cell, cell_t, solver="auto"))]
+fn memory_plate_drag2d(
+    depth: f64,
+    width: f64,
+    cell: f64,
+    cell_t: f64,
+    solver: &str,
+) -> PyResult<(f64, usize, usize, &'static str)> {
     let (ns, nt) = sfr_core::polar::sfr::plate_drag_2d_shape(depth, width, cell, cell_t).map_err(crate::to_py)?;
-    Ok((memory::tensor_flow_bytes(ns, nt), ns, nt))
+    let (bytes, method) = memory::tensor_flow_bytes(ns, nt, solver_choice(solver)?);
+    Ok((bytes, ns, nt, method))
 }
 
 /// Bytes of a characteristic mesh of about `nodes` nodes.

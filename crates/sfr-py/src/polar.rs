@@ -50,7 +50,7 @@ fn result<'py>(py: Python<'py>, s: Sfr2dSolution) -> PyResult<Bound<'py, PyDict>
     ] {
         d.set_item(k, v)?;
     }
-    d.set_item("method", "direct")?;
+    d.set_item("method", s.method)?;
     Ok(d)
 }
 
@@ -65,7 +65,7 @@ fn frame(v_moving: f64, v_far: Option<f64>, moving: Wall) -> Frame2d {
 /// Annular Couette on a polar grid (inner wall moving at `v_inner`, outer at `v_outer`;
 /// `v_outer=None`: one wall, the medium beyond the outer wall at rest, no rigid motion).
 #[pyfunction]
-#[pyo3(signature = (phi, spot_size, r_w, r_outer, cell, cell_t, v_inner=1.0, v_outer=Some(0.0), kernel="disk", normalisation="ustar", faces="exact"))]
+#[pyo3(signature = (phi, spot_size, r_w, r_outer, cell, cell_t, v_inner=1.0, v_outer=Some(0.0), kernel="disk", normalisation="ustar", faces="exact", solver="auto"))]
 #[allow(clippy::too_many_arguments)]
 pub fn couette2d_solve<'py>(
     py: Python<'py>,
@@ -80,6 +80,7 @@ pub fn couette2d_solve<'py>(
     kernel: &str,
     normalisation: &str,
     faces: &str,
+    solver: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let conv = opt_kernel(kernel)?.map(|k| normalisation_pair(k, normalisation)).transpose()?;
     let p = Couette2dParams {
@@ -92,6 +93,7 @@ pub fn couette2d_solve<'py>(
         frame: frame(v_inner, v_outer, Wall::Lo),
         convolution: conv,
         faces: self::faces(faces)?,
+        solver: crate::solver_choice(solver)?,
     };
     let s = crate::run_interruptible(py, || couette_2d(&p))?;
     result(py, s)
@@ -108,7 +110,7 @@ fn normalisation_pair(
 /// along `+x`, bed down to `y = -depth`; `v_base=None`: semi-infinite bed (no rigid
 /// translation), else a rough floor moving at `v_base`.
 #[pyfunction]
-#[pyo3(signature = (phi, spot_size, q0, depth, width, cell, cell_t, v_plate=1.0, v_base=None, kernel="disk", normalisation="ustar", faces="exact"))]
+#[pyo3(signature = (phi, spot_size, q0, depth, width, cell, cell_t, v_plate=1.0, v_base=None, kernel="disk", normalisation="ustar", faces="exact", solver="auto"))]
 #[allow(clippy::too_many_arguments)]
 pub fn plate_drag2d_solve<'py>(
     py: Python<'py>,
@@ -124,6 +126,7 @@ pub fn plate_drag2d_solve<'py>(
     kernel: &str,
     normalisation: &str,
     faces: &str,
+    solver: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let conv = opt_kernel(kernel)?.map(|k| normalisation_pair(k, normalisation)).transpose()?;
     let p = Plate2dParams {
@@ -137,6 +140,7 @@ pub fn plate_drag2d_solve<'py>(
         frame: frame(v_plate, v_base, Wall::Hi),
         convolution: conv,
         faces: self::faces(faces)?,
+        solver: crate::solver_choice(solver)?,
     };
     let s = crate::run_interruptible(py, || plate_drag_2d(&p))?;
     result(py, s)
