@@ -1,10 +1,16 @@
-//! Geometric multigrid for the spot equation on uniform Cartesian grids.
+//! Geometric multigrid for the spot equation on every structured mesh: uniform
+//! Cartesian grids ([`SpotProblem`]) and the tensor grids of [`crate::polar`] (annulus,
+//! sector, planar periodic or with side walls), through [`MgLevel`].
 //!
-//! The fine operator is the five-point finite-volume stencil of [`crate::spot`]. Coarse
-//! levels are *rediscretised*: 2×2 cells are merged, the drift is the mean of the four
-//! fine drifts, boundary faces are Dirichlet (homogeneous) where any fine face below
-//! them is, outflow where any is, else walls, and the same Scharfetter–Gummel fluxes
-//! are used with `2h` — so every level is an M-matrix whatever its cell Péclet number.
+//! The fine operator is the five-point finite-volume stencil [`Stencil5`] (row form, `x`
+//! fast, optionally periodic in `x`: the seam is coupled in every sweep, residual and
+//! prolongation). Coarse levels are *rediscretised* by the mesh ([`MgLevel::mg_coarsen`]):
+//! 2×2 cells are merged, the drift is the mean of the fine drifts, boundary faces are
+//! Dirichlet (homogeneous) where any fine face below them is, outflow where any is, else
+//! walls, and the same Scharfetter–Gummel fluxes are used on the coarse cells — so every
+//! level is an M-matrix whatever its cell Péclet number. A pinned cell (singular
+//! walls-only problem, [`Hierarchy::for_mesh`]) is an identity row on the fine level and a
+//! zero-correction cell on the coarse ones.
 //! Restriction sums the four fine residuals (the coarse finite-volume balance; it is
 //! fused with the residual computation); prolongation is bilinear. Smoothing is
 //! red–black Gauss–Seidel in one pass over memory, parallel over blocks of rows and
