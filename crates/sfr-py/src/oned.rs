@@ -12,12 +12,12 @@ use choices::{BoostLaw, Bottom, HeapFrame, Normalisation};
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use sfr_core::velocity::Kernel;
 use sfr_core::error::fmt_f64;
-use sfr_core::stress::exact::{CouetteState, HeapState, PlateDragState};
 use sfr_core::oned::{self, CouetteParams, PlateParams, Profile1d};
 use sfr_core::spot::FluxScheme;
+use sfr_core::stress::exact::{CouetteState, HeapState, PlateDragState};
 use sfr_core::stress::MohrCoulomb;
+use sfr_core::velocity::Kernel;
 use sfr_core::SfrError;
 
 type Pair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);

@@ -8,8 +8,8 @@ use crate::oned::choices::{Faces, Normalisation};
 use crate::oned::opt_kernel;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
-use sfr_core::velocity::Kernel;
 use sfr_core::polar::sfr::{couette_2d, plate_drag_2d, Couette2dParams, Frame2d, Plate2dParams, Sfr2dSolution, Wall};
+use sfr_core::velocity::Kernel;
 
 /// A 2D shear solution on a tensor grid: fields `(ns, nt)` (rows along the normal
 /// coordinate `s`, radius or height; columns along `t`, angle or `x`), profiles on the
@@ -175,7 +175,7 @@ impl Shear2dSolution {
     /// The linear solver used.
     #[getter]
     fn method(&self) -> &'static str {
-        "direct"
+        self.s.method
     }
 }
 
@@ -207,12 +207,14 @@ pub struct PyCouette2dParams {
     normalisation: &'static str,
     #[pyo3(get)]
     faces: &'static str,
+    #[pyo3(get)]
+    solver: String,
 }
 
 #[pymethods]
 impl PyCouette2dParams {
     #[new]
-    #[pyo3(signature = (*, phi, spot_size, r_w, r_outer, cell, cell_t, v_inner, v_outer, kernel, normalisation, faces))]
+    #[pyo3(signature = (*, phi, spot_size, r_w, r_outer, cell, cell_t, v_inner, v_outer, kernel, normalisation, faces, solver="auto"))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         phi: Real,
@@ -226,6 +228,7 @@ impl PyCouette2dParams {
         kernel: &str,
         normalisation: Normalisation,
         faces: Faces,
+        solver: &str,
     ) -> PyResult<Self> {
         let phi = friction("phi", phi)?;
         let (spot_size, r_w) = (positive("spot_size", spot_size)?, positive("r_w", r_w)?);
@@ -243,6 +246,7 @@ impl PyCouette2dParams {
             frame: frame(v_inner, v_outer, Wall::Lo),
             convolution: convolution(kernel, normalisation)?,
             faces: faces.core(),
+            solver: crate::solver_choice(solver)?,
         };
         Ok(PyCouette2dParams {
             c,
@@ -251,6 +255,7 @@ impl PyCouette2dParams {
             kernel: kernel.to_owned(),
             normalisation: normalisation.text(),
             faces: faces.text(),
+            solver: solver.to_owned(),
         })
     }
     #[getter]
@@ -295,12 +300,14 @@ pub struct PyPlateDrag2dParams {
     normalisation: &'static str,
     #[pyo3(get)]
     faces: &'static str,
+    #[pyo3(get)]
+    solver: String,
 }
 
 #[pymethods]
 impl PyPlateDrag2dParams {
     #[new]
-    #[pyo3(signature = (*, phi, spot_size, q0, depth, width, cell, cell_t, v_plate, v_base, kernel, normalisation, faces))]
+    #[pyo3(signature = (*, phi, spot_size, q0, depth, width, cell, cell_t, v_plate, v_base, kernel, normalisation, faces, solver="auto"))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         phi: Real,
@@ -315,6 +322,7 @@ impl PyPlateDrag2dParams {
         kernel: &str,
         normalisation: Normalisation,
         faces: Faces,
+        solver: &str,
     ) -> PyResult<Self> {
         let phi = friction("phi", phi)?;
         let (spot_size, q0) = (positive("spot_size", spot_size)?, positive("q0", q0)?);
@@ -333,6 +341,7 @@ impl PyPlateDrag2dParams {
             frame: frame(v_plate, v_base, Wall::Hi),
             convolution: convolution(kernel, normalisation)?,
             faces: faces.core(),
+            solver: crate::solver_choice(solver)?,
         };
         Ok(PyPlateDrag2dParams {
             c,
@@ -341,6 +350,7 @@ impl PyPlateDrag2dParams {
             kernel: kernel.to_owned(),
             normalisation: normalisation.text(),
             faces: faces.text(),
+            solver: solver.to_owned(),
         })
     }
     #[getter]
