@@ -9,10 +9,10 @@
 //! `ns x 4 ns` cells (Couette drift, walls only: pinned) against the LU (up to 2^18 cells,
 //! all with `--lu`).
 
-use sfr_core::multigrid::Hierarchy;
 use sfr_core::presets::{silo_problem, SiloParams};
+use sfr_core::spot::multigrid::Hierarchy;
+use sfr_core::spot::transient::{TimeScheme, Transient};
 use sfr_core::spot::{solve_lu, SolverChoice, SpotProblem};
-use sfr_core::transient::{TimeScheme, Transient};
 use std::time::Instant;
 
 fn copy_bandwidth() -> f64 {

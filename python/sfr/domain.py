@@ -85,7 +85,7 @@ class Outflow:
 
 BoundaryKind = Union[Wall, Source, FreeSurface, Outflow]
 """The boundary kinds. The core reads them by their attributes and validates them
-(``sfr_core::boundary::BoundaryKind``; a rotating wall needs ``centre``, a wall does not
+(``sfr_core::mesh::BoundaryKind``; a rotating wall needs ``centre``, a wall does not
 both translate and rotate, values finite, source strengths > 0)."""
 
 

@@ -7,7 +7,7 @@
 //! form used here: it does not divide by `p`, so it stays defined where `p = 0`.
 
 use crate::error::{all_finite, Result};
-use crate::grid::Grid;
+use crate::mesh::Grid;
 use crate::stress::tensor::{limit_stress, Vec2};
 use crate::stress::{MohrCoulomb, StressField};
 use rayon::prelude::*;

@@ -10,16 +10,16 @@
 //!    ([`stress::marching`]);
 //! 2. [`drift`] — spot drift from the fluidisation force projected on the slip lines;
 //! 3. [`spot`] — the spot drift-diffusion equation, conservative finite volumes, sparse LU,
-//!    with [`multigrid`] and time stepping in [`transient`];
+//!    with [`spot::multigrid`] and time stepping in [`spot::transient`];
 //! 4. and 5. [`velocity`] — the unconvolved velocity `u* = -L_s J` on the faces and its
 //!    convolution with the spot influence function (FFT, wall baths).
 //!
 //! Around them: [`domain`] (labelled 2D geometries and the general pipeline over them),
 //! [`presets`] (the silo flow and the slip-line stress fields), [`polar`] (polar and
 //! periodic tensor grids), [`oned`] (the 1D reductions of the shear flows and Bagnold),
-//! [`montecarlo`] (the discrete Spot Model), and the shared pieces [`grid`], [`flux`] (the
-//! Scharfetter–Gummel face flux), [`boundary`] (the boundary vocabulary), [`cancel`],
-//! [`memory`] and [`error`]. Conventions are those of the project's theory page
+//! [`montecarlo`] (the discrete Spot Model), [`mesh`] (the Cartesian and tensor
+//! meshes and the one boundary vocabulary), and the shared pieces [`cancel`], [`memory`] and
+//! [`error`]. Conventions are those of the project's theory page
 //! (`docs/theory.md`, cited as "theory §N"): lengths in grain diameters, `y` up, gravity
 //! `(0, -1)` in units of the weight density, compression positive. No function panics on
 //! bad input: every fallible call returns [`error::Result`].
@@ -33,9 +33,7 @@ pub mod stress;
 
 pub mod drift;
 
-pub mod multigrid;
 pub mod spot;
-pub mod transient;
 
 pub mod velocity;
 
@@ -47,12 +45,10 @@ pub mod polar;
 pub mod presets;
 
 // Shared pieces.
-pub mod boundary;
 pub mod cancel;
 pub mod error;
-pub mod flux;
-pub mod grid;
 pub mod memory;
+pub mod mesh;
 mod par;
 
 pub use error::{Result, SfrError};

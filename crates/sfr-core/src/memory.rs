@@ -1,17 +1,17 @@
 //! Peak-memory estimates (bytes) of the entry points whose memory grows with their
 //! inputs, from the core's own plan of the work: the solver [`crate::spot::solve_spot`]
-//! would pick (multigrid levels from [`crate::multigrid::plan_levels`], the direct LU
+//! would pick (multigrid levels from [`crate::spot::multigrid::plan_levels`], the direct LU
 //! fill [`crate::spot::direct_memory_estimate`]), the arrays each stage allocates, the
 //! rows the marching solver keeps, the snapshots and frames a run records.
 //!
 //! The bindings' callers compare these with the memory available and refuse a request
 //! up front (the guard is in Python, `sfr._memory`); the core itself only enforces its
-//! hard limits ([`crate::grid::MAX_CELLS`], [`crate::spot::DIRECT_MAX_CELLS`], ...).
+//! hard limits ([`crate::mesh::MAX_CELLS`], [`crate::spot::DIRECT_MAX_CELLS`], ...).
 //! The per-cell constants are calibrated against the peak resident set size of the
 //! bindings (measured in `tests/test_memory.py`, which checks every estimate listed
 //! there is within a factor 2 of the measured peak).
 
-use crate::multigrid::{plan_levels, COARSEST_MAX};
+use crate::spot::multigrid::{plan_levels, COARSEST_MAX};
 use crate::spot::{direct_memory_estimate, SolverChoice, AUTO_MULTIGRID_CELLS};
 
 /// Bytes of one `f64`.

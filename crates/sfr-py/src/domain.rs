@@ -10,9 +10,9 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt};
 use sfr_core::domain::{run_transient, solve_flow, Boundary, BoundaryKind, Domain, FlowParams, WallMotion};
 use sfr_core::drift::GradientRule;
-use sfr_core::grid::Grid;
+use sfr_core::mesh::Grid;
+use sfr_core::spot::transient::TimeScheme;
 use sfr_core::stress::StressField;
-use sfr_core::transient::TimeScheme;
 
 /// A boundary kind read from its Python dataclass (`sfr.Wall`, `sfr.Source`,
 /// `sfr.FreeSurface`, `sfr.Outflow` of `python/sfr/domain.py`) by its attributes, and

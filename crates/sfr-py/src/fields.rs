@@ -5,7 +5,7 @@ use numpy::{PyArray2, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use sfr_core::drift::drift_field;
-use sfr_core::grid::Grid;
+use sfr_core::mesh::Grid;
 use sfr_core::stress::{MohrCoulomb, StressField};
 use sfr_core::velocity::{convolve_masked, DiscreteKernel};
 

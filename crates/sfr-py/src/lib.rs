@@ -167,7 +167,7 @@ where
 }
 
 /// A result dict opened with the grid: `nx`, `ny`, `h` (d), `x0`, `y0` (d).
-pub(crate) fn grid_dict<'py>(py: Python<'py>, g: &sfr_core::grid::Grid) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+pub(crate) fn grid_dict<'py>(py: Python<'py>, g: &sfr_core::mesh::Grid) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
     let d = pyo3::types::PyDict::new(py);
     d.set_item("nx", g.nx)?;
     d.set_item("ny", g.ny)?;
@@ -183,7 +183,7 @@ pub(crate) fn grid_dict<'py>(py: Python<'py>, g: &sfr_core::grid::Grid) -> PyRes
 pub(crate) fn set_flow_fields(
     py: Python<'_>,
     d: &Bound<'_, pyo3::types::PyDict>,
-    g: &sfr_core::grid::Grid,
+    g: &sfr_core::mesh::Grid,
     drift: sfr_core::drift::DriftField,
     rho: Vec<f64>,
     faces: sfr_core::velocity::FaceVelocity,

@@ -7,7 +7,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use pyo3::IntoPyObjectExt;
-use sfr_core::grid::Grid;
+use sfr_core::mesh::Grid;
 use sfr_core::stress::marching::{
     jump_partner, march_bin_keeping, march_bin_plan, march_cauchy_keeping, march_cauchy_plan, march_hopper_keeping,
     march_hopper_plan, radial_hopper_field, shock_states, BinParams, CauchyParams, HopperParams, Keep, Limiter,

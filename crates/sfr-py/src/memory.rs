@@ -94,10 +94,10 @@ fn memory_drain(nx: usize, ny: usize, frames: usize, tracers: usize, alive: f64)
 }
 
 /// Levels of the multigrid hierarchy of an `nx` x `ny` grid
-/// (`sfr_core::multigrid::plan_levels`), `None` where multigrid does not apply.
+/// (`sfr_core::spot::multigrid::plan_levels`), `None` where multigrid does not apply.
 #[pyfunction]
 fn multigrid_levels(nx: usize, ny: usize) -> Option<usize> {
-    sfr_core::multigrid::plan_levels(nx, ny, sfr_core::multigrid::COARSEST_MAX)
+    sfr_core::spot::multigrid::plan_levels(nx, ny, sfr_core::spot::multigrid::COARSEST_MAX)
 }
 
 /// The core's hard limits: `max_cells` (any grid), `direct_max_cells` (the direct
@@ -106,7 +106,7 @@ fn multigrid_levels(nx: usize, ny: usize) -> Option<usize> {
 #[pyfunction]
 fn memory_limits() -> (usize, usize, usize, usize) {
     (
-        sfr_core::grid::MAX_CELLS,
+        sfr_core::mesh::MAX_CELLS,
         sfr_core::spot::DIRECT_MAX_CELLS,
         sfr_core::stress::marching::MAX_CELLS,
         sfr_core::stress::characteristics::MAX_NODES,

@@ -10,7 +10,7 @@ use numpy::IntoPyArray;
 use numpy::{PyArray1, PyArray2, PyArray3, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use sfr_core::grid::Grid;
+use sfr_core::mesh::Grid;
 use sfr_core::montecarlo::{
     run_drain, run_ensemble, run_stationary, DrainParams, EnsembleResult, SpotDomain, WalkParams, MAX_SUBSTEPS,
 };

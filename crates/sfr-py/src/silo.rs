@@ -5,7 +5,7 @@ use numpy::PyArray1;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sfr_core::boundary::BoundaryKind;
+use sfr_core::mesh::BoundaryKind;
 use sfr_core::presets::{silo_system, solve_silo, SiloParams};
 
 #[allow(clippy::too_many_arguments)]

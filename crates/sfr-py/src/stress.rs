@@ -7,7 +7,7 @@ use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sfr_core::grid::Grid;
+use sfr_core::mesh::Grid;
 use sfr_core::presets::stress_fields::{self as presets, Base};
 use sfr_core::stress::characteristics::goursat::goursat;
 use sfr_core::stress::characteristics::lattice::{End, March};

@@ -4,7 +4,7 @@ use super::labels::Domain;
 use crate::cancel;
 use crate::drift::{drift_field_masked, DriftField, GradientRule};
 use crate::error::{finite, positive, Result, SfrError};
-use crate::grid::Grid;
+use crate::mesh::Grid;
 use crate::spot::{solve_spot_normalised, FluxScheme, SolverChoice, SpotProblem};
 use crate::stress::{MohrCoulomb, StressField};
 use crate::velocity::FaceVelocity;

@@ -1,9 +1,9 @@
 //! The labelled domain: material mask, named boundaries on the grid-edge faces, their
 //! validation, spot conditions, convolution baths and outflows.
 
-use crate::boundary::BoundaryKind;
 use crate::error::{Result, SfrError};
-use crate::grid::Grid;
+use crate::mesh::BoundaryKind;
+use crate::mesh::Grid;
 use crate::spot::Boundaries;
 use crate::velocity::FaceVelocity;
 use crate::velocity::{convolve_masked_window, DiscreteKernel, Kernel, Window};

@@ -1,7 +1,7 @@
 //! General 2D Cartesian geometries: a material mask with named boundaries, and the
 //! SFR pipeline (drift → spot equation → `u*` → convolution) on any stress field.
 //!
-//! A [`Domain`] is a [`Grid`](crate::grid::Grid) whose cells are labelled: `region[k] = 0` is material,
+//! A [`Domain`] is a [`Grid`](crate::mesh::Grid) whose cells are labelled: `region[k] = 0` is material,
 //! `region[k] = b + 1` is outside the material, beyond boundary `b` (a wall's solid, or
 //! the void beyond a free surface). Every grid-edge face carries the index of the
 //! boundary it belongs to (`left`, `right`, `bottom`, `top`). Each [`Boundary`] has a
@@ -31,7 +31,7 @@
 //! its spot balance is checked after the solve ([`crate::spot`]'s rules: otherwise
 //! [`SfrError::Singular`](crate::error::SfrError::Singular)). Transients ([`run_transient`]) are solved normalised too and
 //! reported raw; a raw value beyond the float range is refused naming the step. Wall-driven
-//! flows without sources (Couette, plate dragging) use [`crate::annular`]-type grids
+//! flows without sources (Couette, plate dragging) use the tensor grids of [`crate::polar`]
 //! where the frame rule of theory §4 applies.
 //!
 //! Where `sigma F_net` vanishes the drift is undefined: `d = 0` there and the spot
@@ -44,7 +44,7 @@ mod labels;
 mod tests;
 mod transient_run;
 
-pub use crate::boundary::{BoundaryKind, WallMotion};
+pub use crate::mesh::{BoundaryKind, WallMotion};
 pub use flow::{domain_drift, solve_flow, FlowParams, FlowSolution, FlowTimings};
 pub use labels::{Boundary, Domain};
 pub use transient_run::{run_transient, TransientRun};

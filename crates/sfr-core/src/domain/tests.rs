@@ -1,13 +1,13 @@
 use super::*;
 use crate::drift::GradientRule;
 use crate::error::SfrError;
-use crate::grid::Grid;
+use crate::mesh::Grid;
 use crate::presets::{solve_silo, SiloParams};
 use crate::spot::solve_spot;
+use crate::spot::transient::TimeScheme;
 use crate::spot::{SolverChoice, SpotProblem};
 use crate::stress::active_silo;
 use crate::stress::{MohrCoulomb, StressField};
-use crate::transient::TimeScheme;
 use crate::velocity::Kernel;
 
 fn b(name: &str, kind: BoundaryKind) -> Boundary {

@@ -4,9 +4,9 @@ use super::flow::{domain_drift, FlowParams};
 use super::labels::Domain;
 use crate::cancel;
 use crate::error::{positive, Result, SfrError};
+use crate::spot::transient::{TimeScheme, Transient};
 use crate::spot::SpotProblem;
 use crate::stress::StressField;
-use crate::transient::{TimeScheme, Transient};
 use rayon::prelude::*;
 
 /// A transient run from an empty domain.
@@ -38,7 +38,7 @@ pub struct TransientRun {
 /// `t = 0`): `steps` steps of `dt` (units of the spot step time) of `time_scheme`, with a
 /// snapshot of `rho` every `every` steps (and after the last). Spot densities are raw
 /// (the source strengths of the boundaries, no normalisation). `shocks` as in
-/// [`solve_flow`].
+/// [`super::solve_flow`].
 #[allow(clippy::too_many_arguments)]
 pub fn run_transient(
     domain: &Domain,

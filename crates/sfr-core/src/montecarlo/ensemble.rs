@@ -7,7 +7,7 @@ use super::spot_domain::SpotDomain;
 use super::walker::{Move, Segment, Stepper, WalkParams};
 use super::{BATCH, FIXED};
 use crate::error::{Result, SfrError};
-use crate::grid::Grid;
+use crate::mesh::Grid;
 use crate::velocity::FaceVelocity;
 use crate::velocity::{Kernel, GAUSSIAN_CUTOFF};
 use rayon::prelude::*;

@@ -3,9 +3,9 @@
 
 use super::rng::Rng;
 use super::walker::inside;
-use crate::boundary::{BoundaryKind, WalkerRule};
 use crate::error::{all_finite, positive, Result, SfrError};
-use crate::grid::Grid;
+use crate::mesh::Grid;
+use crate::mesh::{BoundaryKind, WalkerRule};
 use crate::presets::SiloParams;
 use crate::spot::{Boundaries, FaceBc};
 use crate::velocity::{Convolver, DiscreteKernel, Kernel};
@@ -110,7 +110,7 @@ impl SpotDomain {
         Self::build(grid, dx, dy, bcs, spot_size, kernel, chi, false)
     }
 
-    /// A closed layer for the stationary mode ([`run_stationary`]), periodic in `x`
+    /// A closed layer for the stationary mode ([`super::run_stationary`]), periodic in `x`
     /// (the shear direction), with the given rules on the bottom and top faces
     /// (`Wall` = zero spot flux, as the 1D shear presets of [`crate::oned`]). `dx, dy`
     /// per cell. The kernel normalisation is not used in this mode.

@@ -1,8 +1,8 @@
 use super::walker::{Move, Stepper};
 use super::*;
-use crate::boundary::BoundaryKind;
 use crate::error::SfrError;
-use crate::grid::Grid;
+use crate::mesh::BoundaryKind;
+use crate::mesh::Grid;
 use crate::presets::solve_silo;
 use crate::presets::SiloParams;
 use crate::spot::{Boundaries, FaceBc};

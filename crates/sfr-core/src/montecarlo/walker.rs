@@ -4,8 +4,8 @@
 use super::rng::Rng;
 use super::spot_domain::{Side, SpotDomain};
 use super::MAX_SUBSTEPS;
-use crate::boundary::WalkerRule;
 use crate::error::{Result, SfrError};
+use crate::mesh::WalkerRule;
 
 /// Parameters of the walk.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -5,7 +5,7 @@ use super::problem::{Frame, Geometry, Normalisation, Problem1d, Profile1d};
 use super::MAX_CELLS_1D;
 use crate::drift::drift_at;
 use crate::error::{friction_angle, positive, Result, SfrError};
-use crate::flux::FluxScheme;
+use crate::spot::flux::FluxScheme;
 use crate::stress::exact::{CouetteState, HeapState, PlateDragState};
 use crate::stress::MohrCoulomb;
 use crate::velocity::Kernel;

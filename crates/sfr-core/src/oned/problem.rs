@@ -2,7 +2,7 @@
 //! the solved profile, and the half-width measure.
 
 use crate::error::Result;
-use crate::flux::FluxScheme;
+use crate::spot::flux::FluxScheme;
 use crate::velocity::Kernel;
 
 /// Geometry of the shear planes.

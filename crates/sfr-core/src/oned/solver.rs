@@ -5,7 +5,7 @@ use super::convolution::{kernel_reach, GL_ANGLE, GL_POINTS};
 use super::problem::{DriftFn, Frame, Geometry, Normalisation, Problem1d, Profile1d};
 use super::{MAX_CELLS_1D, MAX_CONVOLUTION_WORK};
 use crate::error::{positive, Result, SfrError};
-use crate::flux::{face_coefficients, FluxScheme};
+use crate::spot::flux::{face_coefficients, FluxScheme};
 use crate::stress::tensor::{Tensor2, Vec2};
 use crate::velocity::Kernel;
 

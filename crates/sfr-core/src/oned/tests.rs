@@ -1,6 +1,6 @@
 use super::*;
 use crate::error::SfrError;
-use crate::flux::FluxScheme;
+use crate::spot::flux::FluxScheme;
 use crate::stress::exact::CouetteState;
 use crate::velocity::Kernel;
 

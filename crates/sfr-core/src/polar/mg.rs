@@ -5,7 +5,7 @@
 //! the mean of the four children (all cells of a tensor grid are material), its exact
 //! `s`-face drift (if the fine level carries one, [`Drift2d::face_ds`]) the mean of the two
 //! fine faces below it, and its boundary faces the pairwise
-//! [`crate::boundary::BoundaryKind::coarse_merge`] of the fine ones. The operator is
+//! [`crate::mesh::BoundaryKind::coarse_merge`] of the fine ones. The operator is
 //! rediscretised with the same Scharfetter–Gummel fluxes, so every level is an M-matrix.
 //! A walls-only (singular) problem is solved with its pinned row the identity on the fine
 //! level and the coarse cell containing the pin a zero-correction cell on every coarse
@@ -13,7 +13,7 @@
 
 use super::{Bcs2d, Drift2d, Spot2d, TensorGrid};
 use crate::error::{Result, SfrError};
-use crate::multigrid::{coarse_faces, plan_levels, Hierarchy, MgLevel, MgStats, COARSEST_LIMIT, COARSEST_MAX};
+use crate::spot::multigrid::{coarse_faces, plan_levels, Hierarchy, MgLevel, MgStats, COARSEST_LIMIT, COARSEST_MAX};
 use crate::spot::{SolverChoice, Stencil5, AUTO_MULTIGRID_CELLS};
 
 /// Relative residual the multigrid is run to on tensor grids. Tighter than the

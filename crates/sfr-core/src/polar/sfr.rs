@@ -396,11 +396,11 @@ fn drift_1d(g: &TensorGrid, faces: FaceDrift, f: &dyn Fn(f64) -> Result<(f64, f6
 fn cells(name: &'static str, len: f64, cell: f64) -> Result<usize> {
     positive(name, cell)?;
     let n = (len / cell).round();
-    if !(n >= 4.0 && n <= crate::grid::MAX_CELLS as f64) {
+    if !(n >= 4.0 && n <= crate::mesh::MAX_CELLS as f64) {
         return Err(SfrError::invalid(
             name,
             cell,
-            format!("a cell giving between 4 and {} cells over {len}", crate::grid::MAX_CELLS),
+            format!("a cell giving between 4 and {} cells over {len}", crate::mesh::MAX_CELLS),
         ));
     }
     Ok(n as usize)

@@ -28,7 +28,7 @@
 use crate::domain::{Boundary, BoundaryKind, Domain, WallMotion};
 use crate::drift::{drift_field, DriftField};
 use crate::error::{finite, positive, Result, SfrError};
-use crate::grid::Grid;
+use crate::mesh::Grid;
 use crate::spot::{solve_spot_normalised, Boundaries, FaceBc, FluxScheme, SolverChoice, SparseSystem, SpotProblem};
 use crate::stress::{active_silo, MohrCoulomb, StressField};
 use crate::velocity::FaceVelocity;
@@ -92,7 +92,7 @@ fn cells_along(name: &'static str, length: f64, h: f64) -> Result<usize> {
     if (n - r).abs() > 1e-6 * n.max(1.0) || r < 2.0 {
         return Err(SfrError::invalid(name, length, format!("a multiple of cell = {h} of at least 2 cells")));
     }
-    if r > crate::grid::MAX_CELLS as f64 {
+    if r > crate::mesh::MAX_CELLS as f64 {
         return Err(SfrError::invalid(name, length, "fewer cells than the grid limit"));
     }
     Ok(r as usize)
@@ -131,7 +131,9 @@ impl SiloParams {
         let direct = match self.solver {
             SolverChoice::Direct => true,
             SolverChoice::Multigrid => false,
-            SolverChoice::Auto => crate::multigrid::plan_levels(nx, ny, crate::multigrid::COARSEST_MAX).is_none(),
+            SolverChoice::Auto => {
+                crate::spot::multigrid::plan_levels(nx, ny, crate::spot::multigrid::COARSEST_MAX).is_none()
+            }
         };
         if direct && nx.saturating_mul(ny) > crate::spot::DIRECT_MAX_CELLS {
             let n = nx.saturating_mul(ny);

@@ -6,7 +6,7 @@
 //! `R(a) = [[cos a, sin a], [sin a, -cos a]]`.
 
 use crate::error::{finite, friction_angle, positive, Result};
-use crate::grid::Grid;
+use crate::mesh::Grid;
 use crate::stress::tensor::{self, Tensor2};
 
 /// Material at incipient yield: internal friction angle `phi` (radians).

@@ -3,7 +3,7 @@
 //! `u*` lives on the faces (a staggered, MAC layout), where it is exactly
 //! divergence-free; cell-centred values are the mean of the two opposite faces.
 
-use crate::grid::Grid;
+use crate::mesh::Grid;
 use crate::spot::FaceFluxes;
 
 /// `u*` on the faces: `ux` on vertical faces (`ny * (nx + 1)`), `uy` on horizontal

@@ -45,7 +45,7 @@ mod rough_tests;
 mod tests;
 
 use crate::error::{finite, positive, Result, SfrError};
-use crate::grid::Grid;
+use crate::mesh::Grid;
 use crate::stress::tensor::{det, normal_ratio, perp, ray_intersection, solve2, unit, Tensor2, Vec2};
 use crate::stress::{MohrCoulomb, StressField};
 use std::f64::consts::PI;

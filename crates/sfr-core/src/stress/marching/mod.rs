@@ -60,7 +60,7 @@ mod tests;
 pub use radial::{radial_hopper_field, RadialField};
 
 use crate::error::{finite, friction_angle, positive, Result, SfrError};
-use crate::grid::Grid;
+use crate::mesh::Grid;
 use crate::stress::characteristics::{boundary_psi, Branch};
 use crate::stress::tensor::{perp, plane_tractions, unit};
 use crate::stress::{MohrCoulomb, StressField};

@@ -686,7 +686,7 @@ impl Adi {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::grid::Grid;
+    use crate::mesh::Grid;
     use crate::presets::{silo_problem, SiloParams};
     use crate::spot::{solve_spot, Boundaries, FaceBc, FluxScheme, SolverChoice};
 
@@ -847,7 +847,7 @@ mod tests {
             let err = rho.iter().zip(&steady).fold(0.0f64, |a, (x, y)| a.max((x - y).abs())) / max_abs(&steady);
             let mut r = vec![0.0; g.len()];
             a.residual(&a.rhs, &rho, &mut r);
-            let res = crate::multigrid::norm(&r) / crate::multigrid::norm(&a.rhs);
+            let res = crate::spot::multigrid::norm(&r) / crate::spot::multigrid::norm(&a.rhs);
             eprintln!(
                 "ADI after {} steps: distance to the LU steady solution {err:e}, residual {res:e}",
                 400 * (round + 1)

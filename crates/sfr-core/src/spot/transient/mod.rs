@@ -25,7 +25,7 @@
 //! returns both terms so callers can check it to round-off.
 
 use crate::error::{positive, Result, SfrError};
-use crate::multigrid::{norm, Hierarchy};
+use crate::spot::multigrid::{norm, Hierarchy};
 use crate::spot::{factor_lu, lu_solve_in_place, SolverChoice, SpotProblem, Stencil5, ITERATIVE_TOL};
 
 pub mod adi;
@@ -141,7 +141,8 @@ impl<'a> Transient<'a> {
                     Some(a) => a,
                     None => problem.stencil()?,
                 };
-                let mg_ok = crate::multigrid::plan_levels(g.nx, g.ny, crate::multigrid::COARSEST_MAX).is_some();
+                let mg_ok =
+                    crate::spot::multigrid::plan_levels(g.nx, g.ny, crate::spot::multigrid::COARSEST_MAX).is_some();
                 let use_mg = match solver {
                     SolverChoice::Direct => false,
                     SolverChoice::Multigrid if !mg_ok => {

@@ -27,7 +27,7 @@
 //! fixed order, so the result does not depend on the number of threads.
 
 use crate::error::{Result, SfrError};
-use crate::grid::Grid;
+use crate::mesh::Grid;
 use crate::par::SyncPtr;
 use crate::spot::{Boundaries, FaceBc, SpotProblem, Stencil5};
 use rayon::prelude::*;
@@ -361,12 +361,10 @@ fn coarse_bcs(fine: &Boundaries, cnx: usize, cny: usize) -> Boundaries {
 }
 
 /// The `n` coarse boundary faces over pairs of fine ones
-/// ([`crate::boundary::BoundaryKind::coarse_merge`]: the conditions of a homogeneous
+/// ([`crate::mesh::BoundaryKind::coarse_merge`]: the conditions of a homogeneous
 /// correction, whatever the fine values).
 pub fn coarse_faces(v: &[FaceBc], n: usize) -> Vec<FaceBc> {
-    (0..n)
-        .map(|c| crate::boundary::BoundaryKind::coarse_merge(v[2 * c].kind(), v[2 * c + 1].kind()).face_bc())
-        .collect()
+    (0..n).map(|c| crate::mesh::BoundaryKind::coarse_merge(v[2 * c].kind(), v[2 * c + 1].kind()).face_bc()).collect()
 }
 
 /// Mean of the drift over the material children of each coarse cell.
@@ -445,7 +443,7 @@ pub struct CartesianLevel {
     bcs: Boundaries,
     mask: Option<Vec<bool>>,
     spot_size: f64,
-    scheme: crate::flux::FluxScheme,
+    scheme: crate::spot::flux::FluxScheme,
 }
 
 impl CartesianLevel {

@@ -1,0 +1,458 @@
+//! The spot equation on a Cartesian grid ([`SpotProblem`]): validation, the boundary
+//! faces, the assembly of the five-point operator and the face fluxes of a solution.
+
+use super::*;
+
+pub use crate::mesh::FaceBc;
+
+/// Conditions on the four sides of a rectangular grid: `left`/`right` have one entry
+/// per row (`ny`), `bottom`/`top` one per column (`nx`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Boundaries {
+    /// Faces at `x = x0`, bottom to top.
+    pub left: Vec<FaceBc>,
+    /// Faces at `x = x0 + nx h`.
+    pub right: Vec<FaceBc>,
+    /// Faces at `y = y0`, left to right.
+    pub bottom: Vec<FaceBc>,
+    /// Faces at `y = y0 + ny h`.
+    pub top: Vec<FaceBc>,
+}
+
+impl Boundaries {
+    /// The same condition on every face of every side.
+    pub fn uniform(grid: &Grid, bc: FaceBc) -> Self {
+        Boundaries {
+            left: vec![bc; grid.ny],
+            right: vec![bc; grid.ny],
+            bottom: vec![bc; grid.nx],
+            top: vec![bc; grid.nx],
+        }
+    }
+
+    pub(crate) fn check(&self, grid: &Grid) -> Result<()> {
+        for (name, v, n) in [
+            ("left", &self.left, grid.ny),
+            ("right", &self.right, grid.ny),
+            ("bottom", &self.bottom, grid.nx),
+            ("top", &self.top, grid.nx),
+        ] {
+            if v.len() != n {
+                return Err(SfrError::Shape(format!("{name} boundary has {} faces, expected {n}", v.len())));
+            }
+            for bc in v.iter() {
+                match *bc {
+                    FaceBc::Flux(q) | FaceBc::Dirichlet(q) if !q.is_finite() => {
+                        return Err(SfrError::invalid("boundary value", q, "finite"))
+                    }
+                    FaceBc::Dirichlet(q) if q < 0.0 => {
+                        return Err(SfrError::invalid("boundary spot density", q, ">= 0"))
+                    }
+                    _ => {}
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn all(&self) -> impl Iterator<Item = &FaceBc> {
+        self.left.iter().chain(&self.right).chain(&self.bottom).chain(&self.top)
+    }
+}
+
+pub use crate::spot::flux::{bernoulli, FluxScheme};
+
+/// The spot equation on a grid, ready to assemble.
+#[derive(Debug, Clone)]
+pub struct SpotProblem<'a> {
+    /// Grid (cell size `h`, in d).
+    pub grid: &'a Grid,
+    /// Drift `x` component per cell.
+    pub dx: &'a [f64],
+    /// Drift `y` component per cell.
+    pub dy: &'a [f64],
+    /// Spot size `L_s` (d); the diffusivity is `L_s/2`.
+    pub spot_size: f64,
+    /// Boundary conditions.
+    pub bcs: &'a Boundaries,
+    /// Face-flux scheme.
+    pub scheme: FluxScheme,
+    /// Material mask (`true` = material), one entry per cell; `None` = all material.
+    /// Faces between material and non-material cells are walls (zero spot flux);
+    /// non-material cells carry `rho = 0` (identity rows). The conditions of
+    /// [`Boundaries`] apply to the grid-edge faces of material cells only.
+    pub mask: Option<&'a [bool]>,
+}
+
+/// Face fluxes of a solution: spot flux per unit length through every face.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FaceFluxes {
+    /// `J_x` on vertical faces, `ny * (nx + 1)`, flat `j * (nx + 1) + i` (face left of cell `i`).
+    pub jx: Vec<f64>,
+    /// `J_y` on horizontal faces, `(ny + 1) * nx`, flat `j * nx + i` (face below cell row `j`).
+    pub jy: Vec<f64>,
+}
+
+impl<'a> SpotProblem<'a> {
+    /// Validates the problem (shapes, finiteness, `L_s > 0`, solvability).
+    pub fn validate(&self) -> Result<()> {
+        positive("spot_size", self.spot_size)?;
+        self.grid.check_field("drift x", self.dx)?;
+        self.grid.check_field("drift y", self.dy)?;
+        crate::error::all_finite("drift", self.dx)?;
+        crate::error::all_finite("drift", self.dy)?;
+        self.bcs.check(self.grid)?;
+        if let Some(m) = self.mask {
+            if m.len() != self.grid.len() {
+                return Err(SfrError::Shape(format!(
+                    "mask has {} values, the grid has {} cells",
+                    m.len(),
+                    self.grid.len()
+                )));
+            }
+            return self.validate_masked(m);
+        }
+        let sink = self.bcs.all().any(|b| matches!(b, FaceBc::Dirichlet(_) | FaceBc::Outflow));
+        if !sink {
+            return Err(SfrError::Singular(
+                "no boundary lets spots leave (no Dirichlet/absorbing or outflow face): the steady spot density is undetermined".into(),
+            ));
+        }
+        let source = self.bcs.all().any(|b| matches!(*b, FaceBc::Flux(q) | FaceBc::Dirichlet(q) if q != 0.0));
+        if !source {
+            return Err(SfrError::Singular("no spot source: the only steady solution is rho = 0".into()));
+        }
+        Ok(())
+    }
+
+    /// Whether cell `k` is material.
+    #[inline]
+    pub fn active(&self, k: usize) -> bool {
+        self.mask.is_none_or(|m| m[k])
+    }
+
+    /// Grid-edge faces of material cells: `(cell, condition)`.
+    pub fn edge_faces(&self) -> Vec<(usize, FaceBc)> {
+        let g = self.grid;
+        let mut v = Vec::with_capacity(2 * (g.nx + g.ny));
+        for i in 0..g.nx {
+            v.push((g.idx(i, 0), self.bcs.bottom[i]));
+            v.push((g.idx(i, g.ny - 1), self.bcs.top[i]));
+        }
+        for j in 0..g.ny {
+            v.push((g.idx(0, j), self.bcs.left[j]));
+            v.push((g.idx(g.nx - 1, j), self.bcs.right[j]));
+        }
+        v.retain(|(k, _)| self.active(*k));
+        v
+    }
+
+    /// Masked domains: every connected material region needs a sink, and there must be
+    /// exactly one region, holding a source.
+    fn validate_masked(&self, m: &[bool]) -> Result<()> {
+        let g = self.grid;
+        let n_active = m.iter().filter(|a| **a).count();
+        if n_active == 0 {
+            return Err(SfrError::invalid("mask", "no material cell", "at least one material cell"));
+        }
+        let faces = self.edge_faces();
+        if !faces.iter().any(|(_, b)| matches!(*b, FaceBc::Flux(q) | FaceBc::Dirichlet(q) if q != 0.0)) {
+            return Err(SfrError::Singular(
+                "no spot source on the material's boundary: the only steady solution is rho = 0".into(),
+            ));
+        }
+        if !faces.iter().any(|(_, b)| matches!(b, FaceBc::Dirichlet(_) | FaceBc::Outflow)) {
+            return Err(SfrError::Singular(
+                "no face of the material lets spots leave (no Dirichlet/absorbing or outflow face): the steady spot density is undetermined".into(),
+            ));
+        }
+        // connected components of the material (4-neighbour)
+        let mut label = vec![usize::MAX; g.len()];
+        let mut sizes = Vec::new();
+        let mut stack = Vec::new();
+        for start in 0..g.len() {
+            if !m[start] || label[start] != usize::MAX {
+                continue;
+            }
+            let c = sizes.len();
+            let mut size = 0usize;
+            label[start] = c;
+            stack.push(start);
+            while let Some(k) = stack.pop() {
+                size += 1;
+                let (i, j) = (k % g.nx, k / g.nx);
+                let mut visit = |q: usize| {
+                    if m[q] && label[q] == usize::MAX {
+                        label[q] = c;
+                        stack.push(q);
+                    }
+                };
+                if i > 0 {
+                    visit(k - 1);
+                }
+                if i + 1 < g.nx {
+                    visit(k + 1);
+                }
+                if j > 0 {
+                    visit(k - g.nx);
+                }
+                if j + 1 < g.ny {
+                    visit(k + g.nx);
+                }
+            }
+            sizes.push(size);
+        }
+        if sizes.len() > 1 {
+            return Err(SfrError::invalid(
+                "mask",
+                format!("{} disconnected material regions of {:?} cells", sizes.len(), sizes),
+                "one connected region (4-neighbour)",
+            ));
+        }
+        Ok(())
+    }
+
+    /// Total injected spot flux (per unit time, times the face length) of the `Flux`
+    /// faces of material cells.
+    pub fn injected_rate(&self) -> f64 {
+        let h = self.grid.h;
+        if self.mask.is_some() {
+            return self.edge_faces().iter().map(|(_, b)| if let FaceBc::Flux(q) = b { q * h } else { 0.0 }).sum();
+        }
+        self.bcs.all().map(|b| if let FaceBc::Flux(q) = b { q * h } else { 0.0 }).sum()
+    }
+
+    fn diffusivity(&self) -> f64 {
+        0.5 * self.spot_size
+    }
+
+    /// `(coefficient of rho_own, coefficient of rho_other)` in the flux from `own`
+    /// to `other` across a face at distance `delta`, drift component `dn` along the
+    /// direction own -> other ([`crate::spot::flux::face_coefficients`]).
+    #[inline]
+    fn face_coeffs(&self, dn: f64, delta: f64) -> (f64, f64) {
+        crate::spot::flux::face_coefficients(dn, self.diffusivity(), delta, self.scheme)
+    }
+
+    /// `(diagonal, right-hand side)` contributions of one grid-edge face of a material
+    /// cell with condition `bc`, outward drift component `dn` (times the face length).
+    #[inline]
+    pub(crate) fn boundary_coeffs(&self, bc: FaceBc, dn: f64) -> (f64, f64) {
+        let h = self.grid.h;
+        match bc {
+            FaceBc::Wall => (0.0, 0.0),
+            FaceBc::Flux(q) => (0.0, q * h),
+            FaceBc::Dirichlet(rb) => {
+                let (own, other) = self.face_coeffs(dn, 0.5 * h);
+                (own * h, other * h * rb)
+            }
+            FaceBc::Outflow => (dn.max(0.0) * h, 0.0),
+        }
+    }
+
+    /// Drift at the face between cells `k` and `m` (component `comp` 0 = x, 1 = y).
+    #[inline]
+    fn face_drift(&self, k: usize, m: usize, comp: usize) -> f64 {
+        let d = if comp == 0 { self.dx } else { self.dy };
+        0.5 * (d[k] + d[m])
+    }
+
+    /// Assembles the operator row by row as a five-point stencil (no source check:
+    /// coarse multigrid levels use it for homogeneous corrections). Row `k` is the net
+    /// outward spot flux of cell `k` (times the face length `h`); the right-hand side
+    /// holds the injected fluxes and the Dirichlet data.
+    pub fn stencil(&self) -> Result<Stencil5> {
+        positive("spot_size", self.spot_size)?;
+        self.grid.check_field("drift x", self.dx)?;
+        self.grid.check_field("drift y", self.dy)?;
+        self.bcs.check(self.grid)?;
+        if let Some(m) = self.mask {
+            if m.len() != self.grid.len() {
+                return Err(SfrError::Shape(format!(
+                    "mask has {} values, the grid has {} cells",
+                    m.len(),
+                    self.grid.len()
+                )));
+            }
+        }
+        let g = self.grid;
+        let (nx, ny, h) = (g.nx, g.ny, g.h);
+        let n = g.len();
+        let mut st = Stencil5::zeros(nx, ny);
+        let tok = crate::cancel::current(); // checked per block, on rayon's threads
+        {
+            // blocks of rows: inside a block, a row's north faces are the next row's south
+            // faces (roles swapped), so every face but one row per block is evaluated once
+            const ROWS: usize = 16;
+            let c = ROWS * nx;
+            let blocks = st
+                .diag
+                .par_chunks_mut(c)
+                .zip(st.w.par_chunks_mut(c))
+                .zip(st.e.par_chunks_mut(c))
+                .zip(st.s.par_chunks_mut(c))
+                .zip(st.n.par_chunks_mut(c))
+                .zip(st.rhs.par_chunks_mut(c))
+                .enumerate();
+            blocks.for_each(|(blk, (((((diag, w), e), so), no), rhs))| {
+                if tok.is_cancelled() {
+                    return; // reported after the loop
+                }
+                // north faces of the row below, (own, other) for the direction up
+                let mut below: Vec<Option<(f64, f64)>> = vec![None; nx];
+                for r in 0..diag.len() / nx {
+                    let j = blk * ROWS + r;
+                    let o = r * nx;
+                    // the east face of cell i - 1, (own, other) for the direction i - 1 -> i:
+                    // the west face of cell i with the roles swapped (the two cells see
+                    // exactly opposite fluxes)
+                    let mut east: Option<(f64, f64)> = None;
+                    for i in 0..nx {
+                        let k = g.idx(i, j);
+                        let west = east.take();
+                        let south = if r > 0 { below[i].take() } else { None };
+                        if !self.active(k) {
+                            diag[o + i] = 1.0; // rho = 0 outside the material
+                            continue;
+                        }
+                        let mut dg = 0.0;
+                        // interior faces: (own, other) for the direction k -> neighbour;
+                        // a face to a non-material cell is a wall
+                        if let Some((other, own)) = south {
+                            dg += own * h;
+                            so[o + i] = -other * h;
+                        } else if r == 0 && j > 0 && self.active(k - nx) {
+                            let (own, other) = self.face_coeffs(-self.face_drift(k, k - nx, 1), h);
+                            dg += own * h;
+                            so[o + i] = -other * h;
+                        }
+                        if let Some((other, own)) = west {
+                            dg += own * h;
+                            w[o + i] = -other * h;
+                        }
+                        if i + 1 < nx && self.active(k + 1) {
+                            let (own, other) = self.face_coeffs(self.face_drift(k, k + 1, 0), h);
+                            dg += own * h;
+                            e[o + i] = -other * h;
+                            east = Some((own, other));
+                        }
+                        if j + 1 < ny && self.active(k + nx) {
+                            let (own, other) = self.face_coeffs(self.face_drift(k, k + nx, 1), h);
+                            dg += own * h;
+                            no[o + i] = -other * h;
+                            below[i] = Some((own, other));
+                        }
+                        let mut b = 0.0;
+                        let mut boundary = |bc: FaceBc, dn: f64| {
+                            let (d, r) = self.boundary_coeffs(bc, dn);
+                            dg += d;
+                            b += r;
+                        };
+                        if j == 0 {
+                            boundary(self.bcs.bottom[i], -self.dy[k]);
+                        }
+                        if i == 0 {
+                            boundary(self.bcs.left[j], -self.dx[k]);
+                        }
+                        if i + 1 == nx {
+                            boundary(self.bcs.right[j], self.dx[k]);
+                        }
+                        if j + 1 == ny {
+                            boundary(self.bcs.top[i], self.dy[k]);
+                        }
+                        diag[o + i] = dg;
+                        rhs[o + i] = b;
+                    }
+                }
+            });
+        }
+        tok.check()?;
+        debug_assert_eq!(st.diag.len(), n);
+        Ok(st)
+    }
+
+    /// Assembles `A rho = b` in compressed-column form (validated: the problem must
+    /// have a sink and a source), from the row stencil.
+    pub fn assemble(&self) -> Result<SparseSystem> {
+        self.validate()?;
+        Ok(self.stencil()?.to_csc())
+    }
+
+    /// Spot flux per unit length through every face for a density `rho`.
+    pub fn fluxes(&self, rho: &[f64]) -> Result<FaceFluxes> {
+        let g = self.grid;
+        g.check_field("rho", rho)?;
+        let (nx, ny, h) = (g.nx, g.ny, g.h);
+        let mut jx = vec![0.0; ny * (nx + 1)];
+        let mut jy = vec![0.0; (ny + 1) * nx];
+        let boundary = |bc: FaceBc, dn_out: f64, r: f64| -> f64 {
+            // outward flux per unit length
+            match bc {
+                FaceBc::Wall => 0.0,
+                FaceBc::Flux(q) => -q,
+                FaceBc::Dirichlet(rb) => {
+                    let (own, other) = self.face_coeffs(dn_out, 0.5 * h);
+                    own * r - other * rb
+                }
+                FaceBc::Outflow => dn_out.max(0.0) * r,
+            }
+        };
+        for j in 0..ny {
+            for i in 0..=nx {
+                let f = j * (nx + 1) + i;
+                jx[f] = if i == 0 {
+                    let k = g.idx(0, j);
+                    if !self.active(k) {
+                        0.0
+                    } else {
+                        -boundary(self.bcs.left[j], -self.dx[k], rho[k])
+                    }
+                } else if i == nx {
+                    let k = g.idx(nx - 1, j);
+                    if !self.active(k) {
+                        0.0
+                    } else {
+                        boundary(self.bcs.right[j], self.dx[k], rho[k])
+                    }
+                } else {
+                    let (l, r) = (g.idx(i - 1, j), g.idx(i, j));
+                    if !(self.active(l) && self.active(r)) {
+                        0.0
+                    } else {
+                        let (a, b) = self.face_coeffs(self.face_drift(l, r, 0), h);
+                        a * rho[l] - b * rho[r]
+                    }
+                };
+            }
+        }
+        for j in 0..=ny {
+            for i in 0..nx {
+                let f = j * nx + i;
+                jy[f] = if j == 0 {
+                    let k = g.idx(i, 0);
+                    if !self.active(k) {
+                        0.0
+                    } else {
+                        -boundary(self.bcs.bottom[i], -self.dy[k], rho[k])
+                    }
+                } else if j == ny {
+                    let k = g.idx(i, ny - 1);
+                    if !self.active(k) {
+                        0.0
+                    } else {
+                        boundary(self.bcs.top[i], self.dy[k], rho[k])
+                    }
+                } else {
+                    let (l, r) = (g.idx(i, j - 1), g.idx(i, j));
+                    if !(self.active(l) && self.active(r)) {
+                        0.0
+                    } else {
+                        let (a, b) = self.face_coeffs(self.face_drift(l, r, 1), h);
+                        a * rho[l] - b * rho[r]
+                    }
+                };
+            }
+        }
+        Ok(FaceFluxes { jx, jy })
+    }
+}
