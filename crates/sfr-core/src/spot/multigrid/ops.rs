@@ -1,0 +1,270 @@
+//! The five-point operator kernels: deterministic reductions, apply and residual (with the
+//! optional periodic fast direction), the fused red–black sweep, restriction and
+//! prolongation, and the `f32` copy of a level.
+
+use super::*;
+
+/// Deterministic parallel dot product.
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let partial: Vec<f64> = a
+        .par_chunks(CHUNK)
+        .zip(b.par_chunks(CHUNK))
+        .map(|(x, y)| x.iter().zip(y).map(|(p, q)| p * q).sum::<f64>())
+        .collect();
+    partial.iter().sum()
+}
+
+/// Deterministic parallel 2-norm.
+pub fn norm(a: &[f64]) -> f64 {
+    dot(a, a).sqrt()
+}
+
+/// Coefficient storage of a five-point operator (`f64`, or `f32` in the preconditioner).
+pub trait Coef: Copy + Send + Sync + Into<f64> + 'static {
+    /// Rounds an `f64` coefficient to the storage type.
+    fn from_f64(v: f64) -> Self;
+}
+impl Coef for f64 {
+    #[inline]
+    fn from_f64(v: f64) -> Self {
+        v
+    }
+}
+impl Coef for f32 {
+    #[inline]
+    fn from_f64(v: f64) -> Self {
+        v as f32
+    }
+}
+
+/// A borrowed five-point operator (row form, see [`Stencil5`]; `periodic`: `x` wraps).
+#[derive(Clone, Copy)]
+pub struct Op<'a, T: Coef> {
+    nx: usize,
+    ny: usize,
+    periodic: bool,
+    diag: &'a [T],
+    w: &'a [T],
+    e: &'a [T],
+    s: &'a [T],
+    n: &'a [T],
+}
+
+impl<'a, T: Coef> Op<'a, T> {
+    /// `A x` at cell `(i, j)`.
+    #[inline(always)]
+    pub(super) fn row_dot(&self, x: &[f64], i: usize, j: usize) -> f64 {
+        let (nx, ny) = (self.nx, self.ny);
+        let k = j * nx + i;
+        let mut v = self.diag[k].into() * x[k];
+        if i > 0 {
+            v += self.w[k].into() * x[k - 1];
+        } else if self.periodic {
+            v += self.w[k].into() * x[k + nx - 1];
+        }
+        if i + 1 < nx {
+            v += self.e[k].into() * x[k + 1];
+        } else if self.periodic {
+            v += self.e[k].into() * x[k + 1 - nx];
+        }
+        if j > 0 {
+            v += self.s[k].into() * x[k - nx];
+        }
+        if j + 1 < ny {
+            v += self.n[k].into() * x[k + nx];
+        }
+        v
+    }
+
+    /// `y = A x`.
+    pub fn apply(&self, x: &[f64], y: &mut [f64]) {
+        let nx = self.nx;
+        y.par_chunks_mut(nx).enumerate().for_each(|(j, yr)| {
+            for (i, v) in yr.iter_mut().enumerate() {
+                *v = self.row_dot(x, i, j);
+            }
+        });
+    }
+
+    /// `r = b - A x`.
+    pub fn residual(&self, b: &[f64], x: &[f64], r: &mut [f64]) {
+        let nx = self.nx;
+        r.par_chunks_mut(nx).enumerate().for_each(|(j, rr)| {
+            for (i, v) in rr.iter_mut().enumerate() {
+                *v = b[j * nx + i] - self.row_dot(x, i, j);
+            }
+        });
+    }
+
+    /// Sum of the residual `b - A x` over each 2×2 block: the coarse right-hand side.
+    pub(super) fn restrict_residual(&self, b: &[f64], x: &[f64], rc: &mut [f64]) {
+        let nx = self.nx;
+        let cnx = nx / 2;
+        rc.par_chunks_mut(cnx).enumerate().for_each(|(jc, row)| {
+            for (ic, v) in row.iter_mut().enumerate() {
+                let (i, j) = (2 * ic, 2 * jc);
+                let k = j * nx + i;
+                *v = b[k] + b[k + 1] + b[k + nx] + b[k + nx + 1]
+                    - self.row_dot(x, i, j)
+                    - self.row_dot(x, i + 1, j)
+                    - self.row_dot(x, i, j + 1)
+                    - self.row_dot(x, i + 1, j + 1);
+            }
+        });
+    }
+
+    /// Gauss–Seidel update of the cells of one colour (`(i + j) % 2 == color`) in row `j`
+    /// (periodic rows of even length keep the colouring across the seam; an odd one only
+    /// reads a cell of its own row updated in the same call, on the same thread).
+    ///
+    /// # Safety
+    /// `x` must point to `nx * ny` values, and no other thread may write row `j` or
+    /// the other-colour cells of rows `j - 1 ..= j + 1` meanwhile.
+    #[inline]
+    unsafe fn gs_row(&self, b: &[f64], x: *mut f64, j: usize, color: usize) {
+        let (nx, ny) = (self.nx, self.ny);
+        let o = j * nx;
+        let mut i = (j + color) % 2;
+        while i < nx {
+            let k = o + i;
+            let mut v = b[k];
+            if i > 0 {
+                v -= self.w[k].into() * *x.add(k - 1);
+            } else if self.periodic {
+                v -= self.w[k].into() * *x.add(k + nx - 1);
+            }
+            if i + 1 < nx {
+                v -= self.e[k].into() * *x.add(k + 1);
+            } else if self.periodic {
+                v -= self.e[k].into() * *x.add(k + 1 - nx);
+            }
+            if j > 0 {
+                v -= self.s[k].into() * *x.add(k - nx);
+            }
+            if j + 1 < ny {
+                v -= self.n[k].into() * *x.add(k + nx);
+            }
+            *x.add(k) = v / self.diag[k].into();
+            i += 2;
+        }
+    }
+
+    /// One red–black Gauss–Seidel sweep (first colour 0 then 1; `reverse` swaps them),
+    /// fused into a single pass over memory: inside each block of rows, the second
+    /// colour of row `j - 1` is updated right after the first colour of row `j`, and the
+    /// two block-edge rows of the second colour are finished after all blocks. The
+    /// result is exactly that of the two-pass sweep (each colour only reads the other),
+    /// whatever the blocking or the number of threads.
+    pub(super) fn rbgs(&self, b: &[f64], x: &mut [f64], reverse: bool) {
+        let ny = self.ny;
+        let (c0, c1) = if reverse { (1, 0) } else { (0, 1) };
+        let nblocks = ny.div_ceil(BLOCK);
+        let ptr = SyncPtr(x.as_mut_ptr());
+        (0..nblocks).into_par_iter().for_each(|blk| {
+            let p = ptr;
+            let (j0, j1) = (blk * BLOCK, ((blk + 1) * BLOCK).min(ny));
+            for j in j0..j1 {
+                // SAFETY: this task owns rows j0..j1 for colour c0 and rows j0+1..j1-1
+                // for colour c1; the c1 cells of its edge rows (read by neighbours' c0
+                // updates) are written only in the second phase below.
+                unsafe {
+                    self.gs_row(b, p.0, j, c0);
+                    if j >= j0 + 2 {
+                        self.gs_row(b, p.0, j - 1, c1);
+                    }
+                }
+            }
+        });
+        (0..nblocks).into_par_iter().for_each(|blk| {
+            let p = ptr;
+            let (j0, j1) = (blk * BLOCK, ((blk + 1) * BLOCK).min(ny));
+            // SAFETY: every c0 cell is final; the rows written here are distinct.
+            unsafe {
+                self.gs_row(b, p.0, j0, c1);
+                if j1 - 1 > j0 {
+                    self.gs_row(b, p.0, j1 - 1, c1);
+                }
+            }
+        });
+    }
+
+    /// Reference two-pass red–black sweep (tests only).
+    #[cfg(test)]
+    pub(super) fn rbgs_two_pass(&self, b: &[f64], x: &mut [f64], reverse: bool) {
+        let (c0, c1) = if reverse { (1, 0) } else { (0, 1) };
+        for c in [c0, c1] {
+            for j in 0..self.ny {
+                // SAFETY: single-threaded.
+                unsafe { self.gs_row(b, x.as_mut_ptr(), j, c) };
+            }
+        }
+    }
+}
+
+impl Stencil5 {
+    /// Adds `c` to every diagonal entry.
+    pub fn add_to_diagonal(&mut self, c: f64) {
+        if c != 0.0 {
+            self.diag.par_iter_mut().for_each(|d| *d += c);
+        }
+    }
+
+    /// The operator as a borrowed [`Op`].
+    pub fn op(&self) -> Op<'_, f64> {
+        Op {
+            nx: self.nx,
+            ny: self.ny,
+            periodic: self.periodic_x,
+            diag: &self.diag,
+            w: &self.w,
+            e: &self.e,
+            s: &self.s,
+            n: &self.n,
+        }
+    }
+
+    /// `y = A x`.
+    pub fn apply(&self, x: &[f64], y: &mut [f64]) {
+        self.op().apply(x, y)
+    }
+
+    /// `r = b - A x`.
+    pub fn residual(&self, b: &[f64], x: &[f64], r: &mut [f64]) {
+        self.op().residual(b, x, r)
+    }
+}
+
+/// A five-point operator with coefficients rounded to `f32` (the preconditioner's).
+pub(super) struct Stencil32 {
+    pub(super) nx: usize,
+    pub(super) ny: usize,
+    pub(super) periodic: bool,
+    pub(super) c: [Vec<f32>; 5],
+}
+
+impl Stencil32 {
+    pub(super) fn new(a: &Stencil5) -> Self {
+        let conv = |v: &Vec<f64>| v.par_iter().map(|&x| f32::from_f64(x)).collect::<Vec<f32>>();
+        Stencil32 {
+            nx: a.nx,
+            ny: a.ny,
+            periodic: a.periodic_x,
+            c: [conv(&a.diag), conv(&a.w), conv(&a.e), conv(&a.s), conv(&a.n)],
+        }
+    }
+    pub(super) fn op(&self) -> Op<'_, f32> {
+        Op {
+            nx: self.nx,
+            ny: self.ny,
+            periodic: self.periodic,
+            diag: &self.c[0],
+            w: &self.c[1],
+            e: &self.c[2],
+            s: &self.c[3],
+            n: &self.c[4],
+        }
+    }
+    pub(super) fn len(&self) -> usize {
+        self.nx * self.ny
+    }
+}
