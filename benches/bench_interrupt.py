@@ -88,13 +88,13 @@ def cases() -> dict[str, tuple[str, Callable[[], Any], float]]:
 def overhead(n: int = 200) -> tuple[float, float, float]:
     from sfr import _core
 
-    args = dict(phi=30.0, spot_size=3.0, width=10.0, height=10.0, orifice=4.0, cell=0.5)
+    params = _core.SiloParams(phi=30.0, spot_size=3.0, width=10.0, height=10.0, orifice=4.0, cell=0.5)
     walls, cores = [], []
     for _ in range(n):
         t0 = time.perf_counter()
-        r = _core.silo_solve(**args)  # type: ignore[arg-type]
+        r = _core.silo_solve(params)
         walls.append(time.perf_counter() - t0)
-        cores.append(sum(float(v) for v in r["timings"].values()))
+        cores.append(sum(v for _, v in r.timings.items()))
     w, c = statistics.median(walls), statistics.median(cores)
     return w, c, w - c
 

@@ -84,6 +84,12 @@ def _finite(obj: Any, path: str = "result", seen: set[int] | None = None) -> Non
         for f in dataclasses.fields(obj):
             _finite(getattr(obj, f.name), f"{path}.{f.name}", seen)
         return
+    if type(obj).__module__ == "sfr._core":  # a core result object: its typed attributes
+        for name in dir(obj):
+            v = getattr(obj, name) if not name.startswith("_") else None
+            if v is not None and not callable(v) and not isinstance(v, type(obj)):  # not an enum's variants
+                _finite(v, f"{path}.{name}", seen)
+        return
     if hasattr(obj, "data_vars"):  # xarray Dataset
         for k, v in obj.variables.items():
             _finite(np.asarray(v.values), f"{path}[{k}]", seen)

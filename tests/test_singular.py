@@ -102,7 +102,7 @@ def random_flows(draw: st.DrawFn) -> tuple[sfr.Domain, tuple[np.ndarray, np.ndar
 def _check_valid(f: sfr.Flow) -> None:
     out = np.array(list(f.boundary_outflow.values()))
     assert abs(out.sum()) <= 1e-8 * np.abs(out).sum(), f.boundary_outflow
-    umax = np.abs(f.raw["face_ux"]).max() + np.abs(f.raw["face_uy"]).max()
+    umax = np.abs(f.face_ux).max() + np.abs(f.face_uy).max()
     assert np.abs(f.divergence()[f.material]).max() <= 1e-8 * umax / f.cell
     assert np.all(np.isfinite(f.u)) and np.all(np.isfinite(f.rho))
 
@@ -126,8 +126,8 @@ def test_random_domains_are_valid_and_mirror_equivariant_or_refused(case: tuple)
     if not isinstance(outcome[0], type):
         fa, fb = outcome
         scale = np.abs(fa.u).max()
-        assert np.abs(fa.raw["u_y"] - fb.raw["u_y"][:, ::-1]).max() <= 1e-8 * scale
-        assert np.abs(fa.raw["u_x"] + fb.raw["u_x"][:, ::-1]).max() <= 1e-8 * scale
+        assert np.abs(fa.u_y - fb.u_y[:, ::-1]).max() <= 1e-8 * scale
+        assert np.abs(fa.u_x + fb.u_x[:, ::-1]).max() <= 1e-8 * scale
 
 
 def _silo_stress(d: sfr.Domain) -> tuple[np.ndarray, np.ndarray]:
@@ -144,12 +144,12 @@ def test_domain_flow_is_independent_of_the_source_strength(kind: str) -> None:
     for q in STRENGTHS:
         d = silo_domain(16, 16, 4, 0.5, sfr.Source(flux=q) if kind == "flux" else sfr.Source(density=q))
         f = d.flow(_silo_stress(d), phi=30, spot_size=3)
-        assert np.all(np.isfinite(f.u)) and math.isfinite(f.raw["scale"])
+        assert np.all(np.isfinite(f.u)) and math.isfinite(f.scale)
         if ref is None:
             ref = f
             continue
         assert np.abs(f.u - ref.u).max() <= 1e-12 * np.abs(ref.u).max(), q
-        assert f.raw["scale"] * q == pytest.approx(ref.raw["scale"] * STRENGTHS[0], rel=1e-12)
+        assert f.scale * q == pytest.approx(ref.scale * STRENGTHS[0], rel=1e-12)
     # subnormal: the normalised fields would be the same, but the raw scale 1/strength
     # is beyond the float range: refused with the allowed range
     d = silo_domain(16, 16, 4, 0.5, sfr.Source(flux=1e-310) if kind == "flux" else sfr.Source(density=1e-310))
@@ -189,14 +189,14 @@ def test_transient_density_source_balance_and_extreme_strengths(time_scheme: str
         tr = d.transient(_silo_stress(d), phi=30, spot_size=3, dt=0.5, steps=12, every=12, time_scheme=time_scheme)
         assert tr.balance_error() < 1e-11, (q, tr.balance_error())
         # (ADI's stages may give a step a small net outflow through the density source)
-        assert np.all(np.isfinite(tr.raw["residuals"])) and tr.raw["injected"].sum() > 0
+        assert np.all(np.isfinite(tr.residuals)) and tr.injected.sum() > 0
         snap = tr.snapshots[-1] / q
         if ref is None:
             ref = snap
         assert np.abs(snap - ref).max() <= 1e-12 * ref.max(), q
     d = silo_domain(16, 16, 4, 0.5, sfr.Source(flux=1e300))
     tr = d.transient(_silo_stress(d), phi=30, spot_size=3, dt=0.5, steps=4, time_scheme=time_scheme)
-    assert np.all(np.isfinite(tr.raw["totals"])) and tr.balance_error() < 1e-11
+    assert np.all(np.isfinite(tr.totals)) and tr.balance_error() < 1e-11
     d = silo_domain(16, 16, 4, 0.5, sfr.Source(flux=1.7e308))
     with pytest.raises(ValueError, match="time step 1"):
         d.transient(_silo_stress(d), phi=30, spot_size=3, dt=0.5, steps=4, time_scheme=time_scheme)

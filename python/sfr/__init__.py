@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from . import _core
 from ._core import SingularSystemError, SolverError
+from ._core import Base, Branch, Gradient, Kernel, Limiter, Scheme, Solver, SourceRule, TimeScheme, Top
 from ._result import Result
 from ._memory import MemoryLimitError
 from .fields import convolve, drift
@@ -34,6 +35,16 @@ __version__: str = _core.__version__
 
 __all__ = [
     "Result",
+    "Kernel",
+    "Scheme",
+    "Solver",
+    "Top",
+    "SourceRule",
+    "Gradient",
+    "TimeScheme",
+    "Limiter",
+    "Branch",
+    "Base",
     "stress",
     "marching",
     "SpotSimulation",

@@ -41,10 +41,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _core, _memory
-from ._raw import RawFields
 from ._result import Result, no_options, coord, dataset, grid_coords, var
 from ._progress import _close, _progress_callback
-from ._validate import choice, finite, friction, positive, real_array
+from ._validate import choice, finite, positive, real_array
 
 __all__ = ["Wall", "Source", "FreeSurface", "Outflow", "Domain", "Flow", "TransientFlow"]
 
@@ -240,11 +239,12 @@ class Domain:
             raise ValueError(f"where has shape {w.shape}, the domain has {(self.ny, self.nx)}")
         return w
 
-    def _args(self) -> dict[str, Any]:
-        a: dict[str, Any] = {s: np.ascontiguousarray(self.edges[s]) for s in SIDES}
-        a.update(region=np.ascontiguousarray(self.region), boundaries=list(zip(self._names, self._kinds)),
-                 cell=self.cell, origin=self.origin)
-        return a
+    def _labels(self) -> "_core.DomainLabels":
+        """The labels and boundaries as the core's object (checked there)."""
+        return _core.DomainLabels(
+            region=np.ascontiguousarray(self.region), **{s: np.ascontiguousarray(self.edges[s]) for s in SIDES},
+            boundaries=list(zip(self._names, self._kinds)), cell=self.cell, origin=self.origin,
+        )
 
     def flow(
         self,
@@ -277,19 +277,14 @@ class Domain:
         residual, and the outflow that normalises the fields must be resolved to 1e-6
         (see docs/usage.md, "Limits and errors"). Source strengths are divided out
         before the solve: any finite strength gives the same normalised fields."""
-        phi = friction(phi)
-        spot_size = positive("spot_size", spot_size)
+        params = _core.FlowParams(phi=phi, spot_size=spot_size, body=body, kernel=kernel, scheme=scheme, solver=solver,
+                                  gradient=gradient)  # checked once, in the core
         p, psi = _stress_arrays(stress, (self.ny, self.nx), self.material)
-        if kernel is not None:
-            choice("kernel", kernel, ("disk", "gaussian"))
         shocks = self._shocks(shocks, stress)
-        _memory.flow_check(self.nx, self.ny, solver, f"the flow on the domain (cell = {self.cell})")
-        raw = _core.flow_solve(
-            **self._args(), p=p, psi=psi, phi=phi, spot_size=spot_size,
-            body=_pair("body", body, "a force (fx, fy) of finite numbers"),
-            kernel=kernel, scheme=scheme, solver=solver, gradient=gradient, shocks=shocks,
-        )
-        return Flow(domain=self, p=p, psi=psi, phi=phi, spot_size=spot_size, kernel=kernel, raw=raw)
+        _memory.flow_check(self.nx, self.ny, params.solver, f"the flow on the domain (cell = {self.cell})")
+        sol = _core.flow_solve(self._labels(), p, psi, params, shocks=shocks)
+        kname = None if params.kernel is None else params.kernel.value
+        return Flow(domain=self, p=p, psi=psi, phi=params.phi, spot_size=params.spot_size, kernel=kname, core=sol)
 
     def _shocks(self, shocks: Any, stress: Any) -> NDArray[np.bool_] | None:
         """The shock flags: ``"auto"`` (the stress's own, if any), ``None``, or a bool
@@ -339,41 +334,45 @@ class Domain:
         strengths divided out and reported raw (times the strength): a raw value beyond the
         float range raises ``ValueError`` naming the step, a non-finite step ``SolverError``
         naming it."""
-        choice("time_scheme", time_scheme, ("auto", "adi", "euler"))
-        phi = friction(phi)
-        spot_size = positive("spot_size", spot_size)
-        dt = positive("dt", dt, "spot step times")
-        for name, v in (("steps", steps), ("every", every)):
-            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or not 1 <= v <= 1_000_000:
-                raise ValueError(f"invalid {name} = {v!r}: allowed an integer in [1, 1000000]")
+        params = _core.TransientParams(phi=phi, spot_size=spot_size, dt=dt, steps=steps, every=every, body=body,
+                                       scheme=scheme, solver=solver, gradient=gradient,
+                                       time_scheme=time_scheme)  # checked once, in the core
         p, psi = _stress_arrays(stress, (self.ny, self.nx), self.material)
         shocks = self._shocks(shocks, stress)
-        try:
-            est, method = _core.memory_transient(self.nx, self.ny, int(steps), int(every), solver, time_scheme)
-        except ValueError:
-            est, method = 0.0, solver  # an invalid solver name: the core rejects it with its own message
-        _memory.check(est, f"the transient of {int(steps)} steps keeping {int(steps) // int(every) + 1} snapshots of "
+        steps, every = params.steps, params.every
+        est, method = _core.memory_transient(self.nx, self.ny, steps, every, params.solver, params.time_scheme)
+        _memory.check(est, f"the transient of {steps} steps keeping {steps // every + 1} snapshots of "
                       f"{self.nx} x {self.ny} cells ({method})",
                       "keep fewer snapshots (a larger every), take fewer steps, or use a coarser cell")
         cb = _progress_callback(progress, "transient", "step")
         try:
-            raw = _core.flow_transient(
-                **self._args(), p=p, psi=psi, phi=phi, spot_size=spot_size, dt=dt, steps=int(steps), every=int(every),
-                body=_pair("body", body, "a force (fx, fy) of finite numbers"),
-                scheme=scheme, solver=solver, gradient=gradient, progress=cb, shocks=shocks,
-                time_scheme=time_scheme,
-            )
+            sol = _core.flow_transient(self._labels(), p, psi, params, progress=cb, shocks=shocks)
         finally:
             _close(cb)
-        return TransientFlow(domain=self, dt=dt, raw=raw, phi=phi, spot_size=spot_size)
+        return TransientFlow(domain=self, dt=params.dt, core=sol, phi=params.phi, spot_size=params.spot_size)
+
+
+def _from_core(path: str, doc: str) -> Any:
+    """A read-only attribute of a result read from its core object ``self.core`` along
+    ``path`` (e.g. ``"fields.rho"``)."""
+    parts = path.split(".")
+
+    def get(self: Any) -> Any:
+        v = self.core
+        for name in parts:
+            v = getattr(v, name)
+        return v
+
+    return property(get, doc=doc)
 
 
 @dataclass(repr=False)
-class Flow(RawFields, Result):
+class Flow(Result):
     """A flow prediction on a :class:`Domain`. Fields are ``(ny, nx)`` arrays (0 outside
     the material): ``drift_x``, ``drift_y``, ``rho``, ``u_star_x``, ``u_star_y`` (the
     unconvolved velocity), ``u_x``, ``u_y`` (convolved); ``face_ux`` ``(ny, nx + 1)`` and
-    ``face_uy`` ``(ny + 1, nx)`` are ``u*`` on the faces, exactly divergence-free."""
+    ``face_uy`` ``(ny + 1, nx)`` are ``u*`` on the faces, exactly divergence-free.
+    ``core`` is the core's result (``sfr._core.FlowSolution``) they are read from."""
 
     domain: Domain
     p: FArray
@@ -381,9 +380,30 @@ class Flow(RawFields, Result):
     phi: float
     spot_size: float
     kernel: str | None
-    raw: dict[str, Any] = field(repr=False)
+    core: "_core.FlowSolution" = field(repr=False)
     params: Any = None  # the preset that made it (RoughSilo, Hopper), if any
     options: dict[str, Any] = field(default_factory=dict)  # the preset's solve() options
+
+    drift_x = _from_core("fields.drift_x", "Drift ``x`` component ``(ny, nx)``.")
+    drift_y = _from_core("fields.drift_y", "Drift ``y`` component ``(ny, nx)``.")
+    drift_undefined = _from_core("fields.drift_undefined", "Cells where the fluidisation force vanished (drift 0).")
+    rho = _from_core("fields.rho", "Spot density ``(ny, nx)`` (normalised with the velocity).")
+    u_star_x = _from_core("fields.u_star_x", "Cell-centred ``u*`` ``x`` component.")
+    u_star_y = _from_core("fields.u_star_y", "Cell-centred ``u*`` ``y`` component.")
+    face_ux = _from_core("fields.face_ux", "``u*_x`` on the vertical faces ``(ny, nx + 1)``.")
+    face_uy = _from_core("fields.face_uy", "``u*_y`` on the horizontal faces ``(ny + 1, nx)``.")
+    u_x = _from_core("fields.u_x", "Convolved velocity ``x`` component.")
+    u_y = _from_core("fields.u_y", "Convolved velocity ``y`` component.")
+    residual = _from_core("residual", "Relative residual of the linear solve.")
+    method = _from_core("method", "The solver used (``\"direct\"`` or ``\"multigrid\"``).")
+    iterations = _from_core("iterations", "Iterations of the linear solver (0 for the direct solver).")
+    scale = _from_core("scale", "Factor applied to the raw solution to normalise it.")
+    zero_drift = _from_core("zero_drift", "No fluidisation force on any material cell: the SFR velocity is zero.")
+
+    @property
+    def timings(self) -> dict[str, float]:
+        """Seconds per stage (core): ``drift``, ``spot``, ``velocity``, ``convolution``."""
+        return dict(self.core.timings.items())
 
     @property
     def x(self) -> FArray:
@@ -408,17 +428,17 @@ class Flow(RawFields, Result):
     @property
     def drift(self) -> FArray:
         """Drift ``(2, ny, nx)``."""
-        return np.stack([self.raw["drift_x"], self.raw["drift_y"]])
+        return np.stack([self.drift_x, self.drift_y])
 
     @property
     def u_star(self) -> FArray:
         """Cell-centred ``u*`` ``(2, ny, nx)``."""
-        return np.stack([self.raw["u_star_x"], self.raw["u_star_y"]])
+        return np.stack([self.u_star_x, self.u_star_y])
 
     @property
     def u(self) -> FArray:
         """Convolved velocity ``(2, ny, nx)``."""
-        return np.stack([self.raw["u_x"], self.raw["u_y"]])
+        return np.stack([self.u_x, self.u_y])
 
     @property
     def boundary_outflow(self) -> dict[str, float]:
@@ -426,28 +446,28 @@ class Flow(RawFields, Result):
         (normalised: the sources' total equals their discretised length, the faces they
         hold times the cell). All zero when ``zero_drift`` (no fluidisation force
         anywhere: the SFR velocity is zero, theory §3)."""
-        return dict(self.raw["boundary_outflow"])
+        return dict(self.core.boundary_outflow)
 
     def divergence(self) -> FArray:
         """Discrete divergence of ``u*`` per cell (round-off in the material)."""
-        fx, fy = self.raw["face_ux"], self.raw["face_uy"]
+        fx, fy = self.face_ux, self.face_uy
         return np.asarray((fx[:, 1:] - fx[:, :-1] + fy[1:, :] - fy[:-1, :]) / self.domain.cell, dtype=np.float64)
 
     def section_flux(self, field: str = "u_star") -> FArray:
         """``∫ u_y dx`` over each cell row (material only), per row ``j``; ``field`` is
         ``"u_star"`` (cell-centred) or ``"u"``. For ``u*`` on faces use
         :meth:`face_section_flux`."""
-        uy = self.raw[{"u_star": "u_star_y", "u": "u_y"}[choice("field", field, ("u_star", "u"))]]
+        uy = {"u_star": self.u_star_y, "u": self.u_y}[choice("field", field, ("u_star", "u"))]
         return np.asarray((uy * self.domain.material).sum(axis=1) * self.domain.cell, dtype=np.float64)
 
     def face_section_flux(self) -> FArray:
         """``∫ u*_y dx`` through each horizontal face line ``j = 0..ny`` (exact
         conservation: equal on every line between the sources and the sinks)."""
-        return np.asarray(self.raw["face_uy"].sum(axis=1) * self.domain.cell, dtype=np.float64)
+        return np.asarray(self.face_uy.sum(axis=1) * self.domain.cell, dtype=np.float64)
 
     def speed(self) -> FArray:
         """``|u|`` per cell."""
-        return np.asarray(np.hypot(self.raw["u_x"], self.raw["u_y"]), dtype=np.float64)
+        return np.asarray(np.hypot(self.u_x, self.u_y), dtype=np.float64)
 
     def _parameters(self) -> tuple[str, Any]:
         """``(preset, parameters)``: the preset that made it, or ``"flow"`` and the
@@ -493,27 +513,40 @@ class Flow(RawFields, Result):
 
 
 @dataclass(repr=False)
-class TransientFlow(RawFields, Result):
+class TransientFlow(Result):
     """A transient run: ``times``, ``totals`` (spot number ``sum rho h²``), ``injected``
     (through the sources, the net inflow of density sources included) and ``exited``
     (through the sinks) per step, ``residuals`` and ``iterations`` (of implicit-Euler
     solves; 0 for ADI's direct tridiagonal solves), ``snapshots`` ``(k, ny, nx)`` at
     ``snapshot_steps``, ``method`` (``"adi"``, ``"direct"`` or ``"multigrid"``),
     ``setup_seconds`` and ``step_seconds`` (wall time of the preparation and of each
-    step)."""
+    step). ``core`` is the core's result (``sfr._core.TransientSolution``) they are read
+    from."""
 
     domain: Domain
     dt: float
-    raw: dict[str, Any] = field(repr=False)
+    core: "_core.TransientSolution" = field(repr=False)
     phi: float | None = None  # the arguments of Domain.transient, for the Dataset
     spot_size: float | None = None
+
+    times = _from_core("times", "Time at the end of each step (spot step times).")
+    totals = _from_core("totals", "Spot number ``sum rho h²`` after each step.")
+    injected = _from_core("injected", "Spots injected during each step.")
+    exited = _from_core("exited", "Spots that left during each step.")
+    residuals = _from_core("residuals", "Relative residual of each step's solve (0 for ADI).")
+    iterations = _from_core("iterations", "Iterations of each step's solve (0 for ADI).")
+    snapshot_steps = _from_core("snapshot_steps", "Step number of each snapshot.")
+    snapshots = _from_core("snapshots", "Density snapshots ``(k, ny, nx)``.")
+    method = _from_core("method", "``\"adi\"``, ``\"direct\"`` or ``\"multigrid\"``.")
+    setup_seconds = _from_core("setup_seconds", "Wall time of the preparation (s).")
+    step_seconds = _from_core("step_seconds", "Wall time of each step (s).")
 
     def balance_error(self) -> float:
         """Largest ``|ΔN - (injected - exited)| / max(|injected|, |exited|)`` over the
         steps (round-off). ``injected`` counts the density sources' net inflow (it used to
         appear as negative ``exited``, and the ratio as 1e286)."""
-        tot = np.concatenate([[0.0], self.raw["totals"]])
-        inj, ext = self.raw["injected"], self.raw["exited"]
+        tot = np.concatenate([[0.0], self.totals])
+        inj, ext = self.injected, self.exited
         d = np.diff(tot) - (inj - ext)
         return float(np.max(np.abs(d) / np.maximum(np.maximum(np.abs(inj), np.abs(ext)), 1e-300)))
 
@@ -523,11 +556,10 @@ class TransientFlow(RawFields, Result):
         density snapshots ``rho`` on ``(time_snapshot, y, x)`` (``step`` their step
         numbers), ``material``; attributes ``dt``, ``phi``, ``spot_size``, the grid, the
         method."""
-        r = self.raw
         d = self.domain
-        steps = np.asarray(r["snapshot_steps"], dtype=np.int64)
+        steps = np.asarray(self.snapshot_steps, dtype=np.int64)
         coords = grid_coords(d.x, d.y, d.cell)
-        coords["time"] = coord("time", r["times"], description="time at the end of each step (spot step times)")
+        coords["time"] = coord("time", self.times, description="time at the end of each step (spot step times)")
         coords["time_snapshot"] = coord("time_snapshot", steps * self.dt)
         per_step = {
             "totals": "spot number sum rho h^2 after the step",
@@ -537,15 +569,15 @@ class TransientFlow(RawFields, Result):
             "iterations": "iterations of the step's solve (0 for ADI)",
             "step_seconds": "wall time of the step (s)",
         }
-        data = {k: var(("time",), r[k], "1", t) for k, t in per_step.items()}
-        data["rho"] = var(("time_snapshot", "y", "x"), r["snapshots"], "1", "spot density snapshots")
+        data = {k: var(("time",), getattr(self, k), "1", t) for k, t in per_step.items()}
+        data["rho"] = var(("time_snapshot", "y", "x"), self.snapshots, "1", "spot density snapshots")
         data["step"] = var(("time_snapshot",), steps, "1", "step number of each snapshot")
         data["material"] = var(("y", "x"), d.material, "1", "1 on material cells, 0 beyond a boundary")
         data["balance_error"] = var((), self.balance_error(), "1", "largest relative spot-balance error of a step")
         params = {"dt": self.dt, "phi": self.phi, "spot_size": self.spot_size, "nx": d.nx, "ny": d.ny, "cell": d.cell,
                   "origin": d.origin}
-        extra = {"solver_method": str(r["method"]), "boundaries": " | ".join(d.boundaries),
-                 "timing_setup_s": float(r["setup_seconds"])}
+        extra = {"solver_method": str(self.method), "boundaries": " | ".join(d.boundaries),
+                 "timing_setup_s": float(self.setup_seconds)}
         return dataset(data, coords, "transient", params, extra)
 
 

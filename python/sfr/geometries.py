@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any, Literal, Union
 
 import numpy as np
 
@@ -32,7 +32,7 @@ from .domain import Domain, Flow, silo_domain, wedge_domain
 __all__ = ["RoughSilo", "Hopper"]
 
 StressSource = Literal["moc", "march"]
-Kernel = Literal["disk", "gaussian"]
+Kernel = Union[Literal["disk", "gaussian"], _core.Kernel]  # sfr.Kernel or its lowercase name
 
 
 def _wall_angle(phi_w: float, phi: float) -> float:
@@ -69,7 +69,7 @@ def _check_common(obj: Any, lengths: tuple[str, ...]) -> None:
     _wall_angle(obj.phi_w, obj.phi)
     for n in lengths:
         positive(n, getattr(obj, n))
-    choice("kernel", obj.kernel, ("disk", "gaussian"))
+    object.__setattr__(obj, "kernel", _core.Kernel(obj.kernel).value)  # converted (and checked) by the core
     choice("stress", obj.stress, ("moc", "march"))
     object.__setattr__(obj, "nodes", _nodes(obj.nodes))
 

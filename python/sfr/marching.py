@@ -20,42 +20,81 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, ClassVar, Literal
+from typing import Any, Literal, Union
 
 import numpy as np
 from numpy.typing import NDArray
 
 from . import _core, _memory
-from ._raw import RawFields
-from ._validate import choice, finite, friction, positive, real_array
+from ._validate import finite, friction, positive, real_array
 
 __all__ = ["MarchedStress", "march_bin", "march_hopper", "march_strip", "jump_partner", "shock_states", "radial_hopper",
            "janssen_saturation", "SHOCK_THRESHOLD"]
 
 FArray = NDArray[np.float64]
-Limiter = Literal["minmod", "mc"]
+Limiter = Union[Literal["minmod", "mc"], _core.Limiter]  # sfr.Limiter or its lowercase name
 SHOCK_THRESHOLD = 0.05
 
 
+def _from_core(name: str, doc: str) -> Any:
+    """A read-only attribute read from the core's result ``self.core``."""
+    return property(lambda self: getattr(self.core, name), doc=doc)
+
+
+def _on_grid(name: str, doc: str) -> Any:
+    """A grid field of the core's result (``AttributeError`` when built without a grid)."""
+
+    def get(self: "MarchedStress") -> Any:
+        v = getattr(self.core, name)
+        if v is None:
+            raise AttributeError(f"{name.removeprefix('grid_')}: built without a grid")
+        return v
+
+    return property(get, doc=doc)
+
+
 @dataclass(frozen=True)
-class MarchedStress(RawFields):
+class MarchedStress:
     """A marched stress field. Rows (march frame): ``zeta`` (depths), ``xi`` (mapped cell
     centres in (-1, 1)), ``rows_p``, ``rows_psi``, ``rows_jump`` ``(rows, nx)``; wall
     stresses per row ``sigma_n_left``, ``tau_left``, ``sigma_n_right``, ``tau_right``;
     ``forces`` (top, body, walls, bottom, residual: weight = wall forces + bottom force).
     When built with a grid: ``p``, ``psi``, ``mask``, ``jump`` on it (``(ny, nx)``, usable
-    as the stress of :meth:`sfr.Domain.flow`)."""
+    as the stress of :meth:`sfr.Domain.flow`). ``core`` is the core's result
+    (``sfr._core.MarchResult``)."""
 
-    raw: dict[str, Any] = field(repr=False)
-    _aliases: ClassVar[dict[str, str]] = {"p": "grid_p", "psi": "grid_psi", "jump": "grid_jump", "rows_p": "p",
-                                          "rows_psi": "psi", "rows_jump": "jump"}
+    core: "_core.MarchResult" = field(repr=False)
+
+    zeta = _from_core("zeta", "Depth of each kept row below the free surface (d).")
+    xi = _from_core("xi", "Mapped cell centres in (-1, 1).")
+    rows_p = _from_core("rows_p", "Mean stress per kept row ``(rows, nx)`` (f_g d).")
+    rows_psi = _from_core("rows_psi", "Major principal stress angle per kept row (rad).")
+    rows_jump = _from_core("rows_jump", "Jump indicator per kept row.")
+    top = _from_core("top", "Height of the free surface (d).")
+    b0 = _from_core("b0", "Half-width at the top (d).")
+    db = _from_core("db", "Growth of the half-width per unit depth.")
+    xc = _from_core("xc", "Centre of the strip (d).")
+    sigma_n_left = _from_core("sigma_n_left", "Normal stress on the left wall per row.")
+    tau_left = _from_core("tau_left", "Shear stress on the left wall per row.")
+    sigma_n_right = _from_core("sigma_n_right", "Normal stress on the right wall per row.")
+    tau_right = _from_core("tau_right", "Shear stress on the right wall per row.")
+    p = _on_grid("grid_p", "Mean stress on the grid ``(ny, nx)``.")
+    psi = _on_grid("grid_psi", "Major principal stress angle on the grid ``(ny, nx)`` (rad).")
+    jump = _on_grid("grid_jump", "Jump indicator on the grid ``(ny, nx)``.")
+
+    @property
+    def forces(self) -> dict[str, tuple[float, float]]:
+        """The force balance ``(fx, fy)`` per term: ``top``, ``body``, ``wall_left``,
+        ``wall_right``, ``bottom``, ``residual``."""
+        f = self.core.forces
+        return {k: getattr(f, k) for k in ("top", "body", "wall_left", "wall_right", "bottom", "residual")}
 
     @property
     def mask(self) -> NDArray[np.bool_]:
         """Cells the marched field covers (requires a grid)."""
-        if "grid_mask" not in self.raw:
+        if self.core.grid_mask is None:
             raise AttributeError("mask: built without a grid")
-        return np.asarray(self.raw["grid_mask"] > 0.5)
+        return np.asarray(self.core.grid_mask > 0.5)
 
     def shock_cells(self, threshold: float = SHOCK_THRESHOLD) -> NDArray[np.bool_]:
         """Grid cells whose jump indicator exceeds ``threshold``."""
@@ -63,8 +102,8 @@ class MarchedStress(RawFields):
 
     def force_residual(self) -> float:
         """``|weight - wall forces - bottom force + top force|`` over the weight."""
-        f = self.raw["forces"]
-        return float(np.hypot(*f["residual"]) / max(abs(f["body"][1]), 1e-300))
+        f = self.core.forces
+        return float(np.hypot(*f.residual) / max(abs(f.body[1]), 1e-300))
 
 
 def _grid(grid: Any, shift: tuple[float, float]) -> tuple[int, int, float, float, float] | None:
@@ -92,7 +131,6 @@ def march_bin(
     ``grid`` only those its interpolation needs, with ``depths`` those bracketing them,
     else (or with ``all_rows``) every marched row; the estimated memory is checked first."""
     friction(phi)
-    choice("limiter", limiter, ("minmod", "mc"))
     args = (float(phi), finite("phi_w", phi_w), positive("width", width), positive("height", height))
     kw = dict(surcharge=finite("surcharge", surcharge), nx=_cells(nx), limiter=limiter, grid=_grid(grid, (0.0, 0.0)),
               **_keep(depths, all_rows))
@@ -120,7 +158,6 @@ def march_hopper(
     the apex frame (``Hopper`` passes the apex height). Rows kept and memory guard as in
     :func:`march_bin`."""
     friction(phi)
-    choice("limiter", limiter, ("minmod", "mc"))
     args = (float(phi), finite("phi_w", phi_w), finite("theta_w", theta_w), positive("height", height),
             finite("bottom", bottom))
     kw = dict(surcharge=finite("surcharge", surcharge), nx=_cells(nx), limiter=limiter,
@@ -148,7 +185,6 @@ def march_strip(
     for stress discontinuities (piecewise-constant data from :func:`jump_partner`). Rows
     kept and memory guard as in :func:`march_bin`."""
     friction(phi)
-    choice("limiter", limiter, ("minmod", "mc"))
     pt = real_array("p_top", p_top).ravel()
     st = real_array("psi_top", psi_top).ravel()
     args = (float(phi), positive("width", width), positive("depth", depth), pt, st)
@@ -207,7 +243,7 @@ def _cells(n: Any) -> int:
 
 
 def radial_hopper(
-    phi: float, phi_w: float, theta_w: float, x: Any, y: Any, branch: Literal["passive", "active"] = "passive"
+    phi: float, phi_w: float, theta_w: float, x: Any, y: Any, branch: Union[Literal["passive", "active"], _core.Branch] = "passive"
 ) -> tuple[FArray, FArray, dict[str, Any]]:
     """The radial stress field of a wedge hopper (Jenike): ``p = f_g r q(theta)``,
     ``psi(theta)``, from the similarity ODE in the polar angle (RK4, shooting on the
@@ -217,15 +253,14 @@ def radial_hopper(
     info)`` at the points ``(x, y)`` (d, apex at the origin, inside the wedge) with
     ``info`` = ``theta``, ``q``, ``psi_theta`` (the ODE solution) and ``q0``."""
     friction(phi)
-    choice("branch", branch, ("passive", "active"))
     xa = real_array("x", x)
     ya = real_array("y", y)
     if xa.shape != ya.shape:
         raise ValueError(f"x has shape {xa.shape} but y has {ya.shape}")
     d = _core.radial_hopper(float(phi), finite("phi_w", phi_w), finite("theta_w", theta_w), xa.ravel(), ya.ravel(),
                             branch=branch)
-    info = {k: d[k] for k in ("theta", "q", "psi_theta", "q0")}
-    return d["p"].reshape(xa.shape), d["psi"].reshape(xa.shape), info
+    info = {k: getattr(d, k) for k in ("theta", "q", "psi_theta", "q0")}
+    return d.p.reshape(xa.shape), d.psi.reshape(xa.shape), info
 
 
 def janssen_saturation(phi_w: float, width: float) -> float:

@@ -9,17 +9,15 @@ equals the orifice width ``w_o``).
 
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import asdict, dataclass, field
-from typing import Any, Literal, Sequence
+from typing import Any, Literal, Sequence, Union
 
 import numpy as np
 from numpy.typing import NDArray
 
 from . import _core
 from ._result import Result, no_options, dataset, grid_coords, var
-from ._validate import choice as _choice
 from ._validate import number as _real
 from .kinematic import fit_kinematic_b, profile_variance
 
@@ -54,11 +52,13 @@ def flow_variables(obj: Any, table: dict[str, tuple[tuple[str, ...], str, str]])
             out[k] = var(d, v, u, t)
     return out
 
-Kernel = Literal["disk", "gaussian"]
-Scheme = Literal["sg", "central"]
-Top = Literal["absorbing", "outflow"]
-Source = Literal["flux", "density"]
-Solver = Literal["auto", "direct", "multigrid"]
+# each choice is an enum of the core (sfr.Kernel, sfr.Scheme, sfr.Top, sfr.SourceRule,
+# sfr.Solver) or the lowercase name of one of its variants
+Kernel = Union[Literal["disk", "gaussian"], _core.Kernel]
+Scheme = Union[Literal["sg", "central"], _core.Scheme]
+Top = Union[Literal["absorbing", "outflow"], _core.Top]
+Source = Union[Literal["flux", "density"], _core.SourceRule]
+Solver = Union[Literal["auto", "direct", "multigrid"], _core.Solver]
 
 Array = NDArray[np.float64]
 
@@ -116,27 +116,22 @@ class Silo:
     solver: Solver = "auto"
 
     def __post_init__(self) -> None:
+        # checked once, in the core (sfr._core.SiloParams: types, finiteness, phi,
+        # spot_size, cell; the grid rules when the grid is built); the fields are kept
+        # as the core read them (floats, lowercase choice names)
+        p = self._params()
         for name in ("phi", "spot_size", "width", "height", "orifice", "cell", "source_strength"):
-            object.__setattr__(self, name, _real(name, getattr(self, name)))
-        for name in ("width", "height", "orifice", "source_strength"):
-            if not math.isfinite(getattr(self, name)):
-                raise ValueError(f"invalid {name} = {getattr(self, name)}: allowed a finite number")
-        _choice("kernel", self.kernel, ("disk", "gaussian"))
-        _choice("scheme", self.scheme, ("sg", "central"))
-        _choice("top", self.top, ("absorbing", "outflow"))
-        _choice("source", self.source, ("flux", "density"))
-        _choice("solver", self.solver, ("auto", "direct", "multigrid"))
-        if not (math.isfinite(self.phi) and 0.0 < self.phi < 90.0):
-            raise ValueError(f"invalid phi = {self.phi}: allowed degrees in the open interval (0, 90)")
-        if not (math.isfinite(self.spot_size) and self.spot_size > 0):
-            raise ValueError(f"invalid spot_size = {self.spot_size}: allowed a finite number > 0 (d)")
-        if not (math.isfinite(self.cell) and 0 < self.cell <= 0.5 * self.spot_size):
-            raise ValueError(
-                f"invalid cell = {self.cell}: allowed (0, spot_size/2] = (0, {0.5 * self.spot_size}] (d), "
-                "so that the grid resolves the spot size"
-            )
-        # the remaining checks (multiples of cell, orifice range, grid limits) are made
-        # once, in the core, with the same wording
+            object.__setattr__(self, name, getattr(p, name))
+        for name in ("kernel", "scheme", "top", "source", "solver"):
+            object.__setattr__(self, name, getattr(p, name).value)
+
+    def _params(self) -> "_core.SiloParams":
+        """The parameters as the core's checked object."""
+        return _core.SiloParams(
+            phi=self.phi, spot_size=self.spot_size, width=self.width, height=self.height, orifice=self.orifice,
+            cell=self.cell, kernel=self.kernel, scheme=self.scheme, top=self.top, source=self.source,
+            source_strength=self.source_strength, solver=self.solver,
+        )
 
     @property
     def cells(self) -> tuple[int, int]:
@@ -151,31 +146,14 @@ class Silo:
 
         check_silo(self)
         t0 = time.perf_counter()
-        raw = _core.silo_solve(
-            self.phi,
-            self.spot_size,
-            self.width,
-            self.height,
-            self.orifice,
-            self.cell,
-            kernel=self.kernel,
-            scheme=self.scheme,
-            top=self.top,
-            source=self.source,
-            source_strength=self.source_strength,
-            solver=self.solver,
-        )
+        sol = _core.silo_solve(self._params())
         wall = time.perf_counter() - t0
-        return SiloResult._from_raw(self, raw, wall)
+        return SiloResult._from_core(self, sol, wall)
 
     def matrix(self) -> tuple[NDArray[np.int64], NDArray[np.int64], Array, Array]:
         """The spot-equation system in CSC form ``(indptr, indices, data, rhs)``
         (unnormalised), e.g. to solve it with SciPy for comparison."""
-        return _core.silo_matrix(
-            self.phi, self.spot_size, self.width, self.height, self.orifice, self.cell,
-            scheme=self.scheme, top=self.top, source=self.source, source_strength=self.source_strength,
-            solver=self.solver,
-        )
+        return _core.silo_matrix(self._params())
 
 
 @dataclass(repr=False)
@@ -221,27 +199,27 @@ class SiloResult(Result):
     timings: dict[str, float] = field(default_factory=dict)
 
     @classmethod
-    def _from_raw(cls, silo: Silo, raw: dict[str, Any], wall: float) -> "SiloResult":
-        nx, ny, h, x0, y0 = raw["nx"], raw["ny"], raw["h"], raw["x0"], raw["y0"]
-        timings = dict(raw["timings"])
+    def _from_core(cls, silo: Silo, sol: "_core.SiloSolution", wall: float) -> "SiloResult":
+        g, f = sol.grid, sol.fields
+        timings = dict(sol.timings.items())
         timings["total"] = wall
         return cls(
             silo=silo,
-            x=x0 + (np.arange(nx) + 0.5) * h,
-            y=y0 + (np.arange(ny) + 0.5) * h,
-            p=raw["p"],
-            psi=raw["psi"],
-            drift=np.stack([raw["drift_x"], raw["drift_y"]]),
-            rho=raw["rho"],
-            u_star=np.stack([raw["u_star_x"], raw["u_star_y"]]),
-            face_ux=raw["face_ux"],
-            face_uy=raw["face_uy"],
-            u=np.stack([raw["u_x"], raw["u_y"]]),
-            residual=float(raw["residual"]),
-            method=str(raw["method"]),
-            iterations=int(raw["iterations"]),
-            scale=float(raw["scale"]),
-            drift_undefined=int(raw["drift_undefined"]),
+            x=g.x0 + (np.arange(g.nx) + 0.5) * g.h,
+            y=g.y0 + (np.arange(g.ny) + 0.5) * g.h,
+            p=sol.p,
+            psi=sol.psi,
+            drift=np.stack([f.drift_x, f.drift_y]),
+            rho=f.rho,
+            u_star=np.stack([f.u_star_x, f.u_star_y]),
+            face_ux=f.face_ux,
+            face_uy=f.face_uy,
+            u=np.stack([f.u_x, f.u_y]),
+            residual=sol.residual,
+            method=sol.method,
+            iterations=sol.iterations,
+            scale=sol.scale,
+            drift_undefined=f.drift_undefined,
             timings=timings,
         )
 

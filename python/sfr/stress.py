@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any, Literal, Union
 
 import numpy as np
 from numpy.typing import NDArray
@@ -51,7 +51,7 @@ __all__ = [
     "plot_slip_lines",
 ]
 
-Branch = Literal["active", "passive"]
+Branch = Union[Literal["active", "passive"], _core.Branch]  # sfr.Branch or its lowercase name
 FArray = NDArray[np.float64]
 IArray = NDArray[np.int64]
 
@@ -111,18 +111,18 @@ class CharacteristicMesh(Result):
     phi: float
 
     @staticmethod
-    def _from(d: dict[str, Any], phi: float) -> "CharacteristicMesh":
+    def _from(d: "_core.MeshNodes", phi: float) -> "CharacteristicMesh":
         return CharacteristicMesh(
-            x=d["x"],
-            y=d["y"],
-            p=d["p"],
-            psi=d["psi"],
-            ia=d["ia"],
-            ib=d["ib"],
-            prev_alpha=d["prev_alpha"],
-            prev_beta=d["prev_beta"],
-            kind=d["kind"],
-            triangles=np.asarray(d["triangles"], dtype=np.int64).reshape(-1, 3),
+            x=d.x,
+            y=d.y,
+            p=d.p,
+            psi=d.psi,
+            ia=d.ia,
+            ib=d.ib,
+            prev_alpha=d.prev_alpha,
+            prev_beta=d.prev_beta,
+            kind=d.kind,
+            triangles=np.asarray(d.triangles, dtype=np.int64).reshape(-1, 3),
             phi=float(phi),
         )
 
@@ -194,12 +194,6 @@ def _n(n: Any) -> int:
     return int(n)
 
 
-def _branch(b: str) -> str:
-    if b not in ("active", "passive"):
-        raise ValueError(f"invalid branch = {b!r}: allowed 'active' or 'passive'")
-    return b
-
-
 def half_space(
     phi: float,
     slope: float = 0.0,
@@ -214,7 +208,7 @@ def half_space(
     ``q_s``), ``n + 1`` surface nodes. Solves the triangle of dependence below the
     surface. Exact answer: the Rankine / infinite-slope state."""
     return CharacteristicMesh._from(
-        _core.moc_half_space(float(phi), float(slope), float(surcharge), _branch(branch), float(length), _n(n)), phi
+        _core.moc_half_space(float(phi), float(slope), float(surcharge), branch, float(length), _n(n)), phi
     )
 
 
@@ -231,7 +225,7 @@ def retaining_wall(
     material up; passive: the wall pushes it (it rises along the wall). Smooth wall:
     ``sigma_xx / sigma_yy = K_a = (1 - sin phi)/(1 + sin phi)`` or ``K_p = 1/K_a``."""
     return CharacteristicMesh._from(
-        _core.moc_retaining_wall(float(phi), float(phi_w), float(surcharge), _branch(branch), float(length), _n(n)),
+        _core.moc_retaining_wall(float(phi), float(phi_w), float(surcharge), branch, float(length), _n(n)),
         phi,
     )
 
@@ -252,7 +246,7 @@ def silo_stress(
     varying ``psi`` is used instead). Smooth walls give the active state
     ``psi = 90°``, ``p = (height + surcharge - y)/(1 + sin phi)``."""
     return CharacteristicMesh._from(
-        _core.moc_silo(float(phi), float(phi_w), float(width), float(height), float(surcharge), _n(n), _branch(branch)),
+        _core.moc_silo(float(phi), float(phi_w), float(width), float(height), float(surcharge), _n(n), branch),
         phi,
     )
 
@@ -274,7 +268,7 @@ def hopper_stress(
     return CharacteristicMesh._from(
         _core.moc_hopper(
             float(phi), float(phi_w), float(theta_w), float(height), float(bottom), float(surcharge), _n(n),
-            _branch(branch),
+            branch,
         ),
         phi,
     )
@@ -299,7 +293,7 @@ def footing(
     surcharge: float = 0.0,
     cohesion: float = 0.0,
     gamma: float = 1.0,
-    base: Literal["smooth", "rough"] = "smooth",
+    base: Union[Literal["smooth", "rough"], _core.Base] = "smooth",
     n: int = 80,
     fan_density: float = 20.0,
 ) -> FootingResult:
@@ -310,20 +304,18 @@ def footing(
     rough base with weight has a rigid wedge over the part of the base that does not
     slip, 14.76 at 30° against Martin's 14.75). ``n + 1`` surface nodes (graded toward the
     edge when ``gamma > 0``), ``fan_density`` fan steps per radian."""
-    if base not in ("smooth", "rough"):
-        raise ValueError(f"invalid base = {base!r}: allowed 'smooth' or 'rough'")
     d = _core.moc_footing(
         float(phi), float(half_width), float(surcharge), float(cohesion), float(gamma), base, _n(n), float(fan_density)
     )
-    if not (math.isfinite(float(d["qu"])) and np.all(np.isfinite(d["base_sigma"]))):
+    if not (math.isfinite(d.qu) and np.all(np.isfinite(d.base_sigma))):
         raise ValueError(f"invalid half_width = {half_width}, gamma = {gamma}, surcharge = {surcharge}, "
                          f"cohesion = {cohesion}: the bearing pressure overflows")
     return FootingResult(
-        qu=float(d["qu"]),
-        fan_angle=float(d["fan_angle"]),
-        mesh=CharacteristicMesh._from(d["mesh"], phi),
-        base_x=d["base_x"],
-        base_sigma=d["base_sigma"],
+        qu=d.qu,
+        fan_angle=d.fan_angle,
+        mesh=CharacteristicMesh._from(d.mesh, phi),
+        base_x=d.base_x,
+        base_sigma=d.base_sigma,
     )
 
 

@@ -1,37 +1,26 @@
-//! Bindings of the general labelled domains (`sfr_core::domain`): converts the label
-//! arrays and the boundary list (typed kinds, [`Kind`]), dispatches, returns dicts of
-//! numpy arrays.
+//! Bindings of the general labelled domains (`sfr_core::domain`): the labels and their
+//! boundaries (typed kinds, [`Kind`]) as one object ([`DomainLabels`]), the parameters as
+//! one checked object ([`PyFlowParams`], [`TransientParams`]), the results as
+//! [`FlowSolution`] and [`TransientSolution`].
 
-use crate::{kernel, scheme, solver_choice, to_py, vec2};
+use crate::enums::{Gradient, Kernel, Scheme, Solver, TimeScheme};
+use crate::results::{FlowFields, GridInfo};
+use crate::{positive, to_py, vec2};
 use numpy::ndarray::Array3;
-use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1, PyReadonlyArray2};
+use numpy::{IntoPyArray, PyArray1, PyArray3, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict, PyFloat, PyInt};
+use pyo3::types::{PyBool, PyInt};
 use sfr_core::domain::{run_transient, solve_flow, Boundary, BoundaryKind, Domain, FlowParams, WallMotion};
-use sfr_core::drift::GradientRule;
 use sfr_core::grid::Grid;
 use sfr_core::stress::StressField;
-use sfr_core::transient::TimeScheme;
 
 /// A boundary kind read from its Python dataclass (`sfr.Wall`, `sfr.Source`,
 /// `sfr.FreeSurface`, `sfr.Outflow` of `python/sfr/domain.py`) by its attributes, and
 /// validated ([`BoundaryKind::validate`]): the one place a kind crosses into Rust.
 pub(crate) struct Kind(pub BoundaryKind);
 
-/// A real number (`bool` and non-numbers refused with a `TypeError`, as `sfr._validate`).
-fn real(v: &Bound<'_, PyAny>, name: &str) -> PyResult<f64> {
-    let np = v.py().import("numpy")?;
-    let numeric = !v.is_instance_of::<PyBool>()
-        && (v.is_instance_of::<PyFloat>()
-            || v.is_instance_of::<PyInt>()
-            || v.is_instance(&np.getattr("integer")?)?
-            || v.is_instance(&np.getattr("floating")?)?);
-    if !numeric {
-        return Err(PyTypeError::new_err(format!("{name} must be a real number, got {}", v.get_type().name()?)));
-    }
-    v.extract::<f64>()
-}
+use crate::real;
 
 /// A pair of real numbers.
 fn pair(v: &Bound<'_, PyAny>, name: &str) -> PyResult<(f64, f64)> {
@@ -122,19 +111,67 @@ fn labels(name: &str, v: impl Iterator<Item = i64>) -> PyResult<Vec<u32>> {
     .collect()
 }
 
-#[allow(clippy::too_many_arguments)]
-fn build(
-    region: &PyReadonlyArray2<'_, i64>,
-    edges: [&PyReadonlyArray1<'_, i64>; 4],
-    boundaries: Vec<(String, Kind)>,
-    cell: f64,
-    origin: (f64, f64),
-    p: &PyReadonlyArray2<'_, f64>,
-    psi: &PyReadonlyArray2<'_, f64>,
-) -> PyResult<(Domain, StressField)> {
-    let r = region.as_array();
-    let (ny, nx) = r.dim();
-    let grid = Grid::new(nx, ny, cell, origin.0, origin.1).map_err(to_py)?;
+/// A labelled domain (`sfr_core::domain::Domain`): the region labels `(ny, nx)` (0
+/// material, `b + 1` beyond boundary `b`), the boundary of each edge face (`left`,
+/// `right`: `ny` faces bottom to top; `bottom`, `top`: `nx`, left to right), the named
+/// boundaries with their kinds, the cell size and the lower-left corner (d).
+#[pyclass(frozen, module = "sfr._core")]
+pub struct DomainLabels {
+    dom: Domain,
+}
+
+#[pymethods]
+impl DomainLabels {
+    #[new]
+    #[pyo3(signature = (*, region, left, right, bottom, top, boundaries, cell, origin))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        region: PyReadonlyArray2<'_, i64>,
+        left: PyReadonlyArray1<'_, i64>,
+        right: PyReadonlyArray1<'_, i64>,
+        bottom: PyReadonlyArray1<'_, i64>,
+        top: PyReadonlyArray1<'_, i64>,
+        boundaries: Vec<(String, Kind)>,
+        cell: f64,
+        origin: (f64, f64),
+    ) -> PyResult<Self> {
+        let r = region.as_array();
+        let (ny, nx) = r.dim();
+        let grid = Grid::new(nx, ny, cell, origin.0, origin.1).map_err(to_py)?;
+        let e: Vec<Vec<u32>> = [&left, &right, &bottom, &top]
+            .iter()
+            .zip(["left", "right", "bottom", "top"])
+            .map(|(a, n)| labels(n, a.as_array().iter().copied()))
+            .collect::<PyResult<_>>()?;
+        let [left, right, bottom, top]: [Vec<u32>; 4] = e.try_into().expect("four sides");
+        let dom = Domain {
+            grid,
+            region: labels("region", r.iter().copied())?,
+            left,
+            right,
+            bottom,
+            top,
+            boundaries: boundaries.into_iter().map(|(name, k)| Boundary { name, kind: k.0 }).collect(),
+        };
+        Ok(DomainLabels { dom })
+    }
+
+    /// Cells along `x`.
+    #[getter]
+    fn nx(&self) -> usize {
+        self.dom.grid.nx
+    }
+
+    /// Cells along `y`.
+    #[getter]
+    fn ny(&self) -> usize {
+        self.dom.grid.ny
+    }
+}
+
+/// `(p, psi)` of shape `(ny, nx)` on the domain's grid.
+fn stress(dom: &Domain, p: &PyReadonlyArray2<'_, f64>, psi: &PyReadonlyArray2<'_, f64>) -> PyResult<StressField> {
+    let (ny, nx) = (dom.grid.ny, dom.grid.nx);
     let (pny, pnx, pv) = vec2(p);
     let (sny, snx, sv) = vec2(psi);
     if (pny, pnx) != (ny, nx) || (sny, snx) != (ny, nx) {
@@ -142,21 +179,7 @@ fn build(
             "p has shape ({pny}, {pnx}) and psi ({sny}, {snx}) but region has ({ny}, {nx})"
         )));
     }
-    let e: Vec<Vec<u32>> = edges
-        .iter()
-        .zip(["left", "right", "bottom", "top"])
-        .map(|(a, n)| labels(n, a.as_array().iter().copied()))
-        .collect::<PyResult<_>>()?;
-    let domain = Domain {
-        grid,
-        region: labels("region", r.iter().copied())?,
-        left: e[0].clone(),
-        right: e[1].clone(),
-        bottom: e[2].clone(),
-        top: e[3].clone(),
-        boundaries: boundaries.into_iter().map(|(name, k)| Boundary { name, kind: k.0 }).collect(),
-    };
-    Ok((domain, StressField { p: pv, psi: sv }))
+    Ok(StressField { p: pv, psi: sv })
 }
 
 fn shock_flags(shocks: Option<PyReadonlyArray2<'_, bool>>, dom: &Domain) -> PyResult<Option<Vec<bool>>> {
@@ -177,154 +200,329 @@ fn shock_flags(shocks: Option<PyReadonlyArray2<'_, bool>>, dom: &Domain) -> PyRe
     }
 }
 
-fn gradient(name: &str) -> PyResult<GradientRule> {
-    match name {
-        "limited" => Ok(GradientRule::Limited),
-        "central" => Ok(GradientRule::Central),
-        _ => Err(PyValueError::new_err(format!("invalid gradient = {name:?}: allowed 'limited' or 'central'"))),
-    }
+const BODY: &str = "a force (fx, fy) of finite numbers";
+
+/// The parameters of a steady flow on a labelled domain, checked once, when made:
+/// `phi` (degrees, in (0, 90)), `spot_size` (d, > 0), `body` (units of `f_g`; gravity
+/// `(0, -1)`), the
+/// kernel (`None`: `u = u*`), scheme, solver and gradient rule.
+#[pyclass(frozen, module = "sfr._core", name = "FlowParams")]
+pub struct PyFlowParams {
+    fp: FlowParams,
+    kernel: Option<Kernel>,
+    scheme: Scheme,
+    solver: Solver,
+    gradient: Gradient,
 }
 
 #[allow(clippy::too_many_arguments)]
-fn params(
-    phi: f64,
-    spot_size: f64,
-    body: (f64, f64),
-    kernel_name: Option<&str>,
-    scheme_name: &str,
-    solver: &str,
-    grad: &str,
+fn flow_params(
+    phi: &Bound<'_, PyAny>,
+    spot_size: &Bound<'_, PyAny>,
+    body: &Bound<'_, PyAny>,
+    kernel: Option<Kernel>,
+    scheme: Scheme,
+    solver: Solver,
+    gradient: Gradient,
 ) -> PyResult<FlowParams> {
+    let phi = crate::friction(phi, "phi")?;
+    let spot_size = positive(spot_size, "spot_size", "d")?;
+    let body = crate::pair(body, "body", BODY)?;
     Ok(FlowParams {
         phi_deg: phi,
         spot_size,
         body,
-        scheme: scheme(scheme_name)?,
-        solver: solver_choice(solver)?,
-        kernel: kernel_name.map(kernel).transpose()?,
-        gradient: gradient(grad)?,
+        scheme: scheme.core(),
+        solver: solver.core(),
+        kernel: kernel.map(Kernel::core),
+        gradient: gradient.core(),
     })
+}
+
+#[pymethods]
+impl PyFlowParams {
+    #[new]
+    #[pyo3(signature = (*, phi, spot_size, body, kernel=Some(Kernel::Disk), scheme=Scheme::Sg, solver=Solver::Auto, gradient=Gradient::Limited))]
+    fn new(
+        phi: &Bound<'_, PyAny>,
+        spot_size: &Bound<'_, PyAny>,
+        body: &Bound<'_, PyAny>,
+        kernel: Option<Kernel>,
+        scheme: Scheme,
+        solver: Solver,
+        gradient: Gradient,
+    ) -> PyResult<Self> {
+        let fp = flow_params(phi, spot_size, body, kernel, scheme, solver, gradient)?;
+        Ok(PyFlowParams { fp, kernel, scheme, solver, gradient })
+    }
+
+    /// Internal friction angle (degrees).
+    #[getter]
+    fn phi(&self) -> f64 {
+        self.fp.phi_deg
+    }
+    /// Spot size `L_s` (d).
+    #[getter]
+    fn spot_size(&self) -> f64 {
+        self.fp.spot_size
+    }
+    /// Body force (units of `f_g`).
+    #[getter]
+    fn body(&self) -> (f64, f64) {
+        self.fp.body
+    }
+    #[getter]
+    fn kernel(&self) -> Option<Kernel> {
+        self.kernel
+    }
+    #[getter]
+    fn scheme(&self) -> Scheme {
+        self.scheme
+    }
+    #[getter]
+    fn solver(&self) -> Solver {
+        self.solver
+    }
+    #[getter]
+    fn gradient(&self) -> Gradient {
+        self.gradient
+    }
+}
+
+/// Seconds per stage of a flow on a domain (core).
+#[pyclass(frozen, module = "sfr._core")]
+pub struct FlowTimings {
+    #[pyo3(get)]
+    drift: f64,
+    #[pyo3(get)]
+    spot: f64,
+    #[pyo3(get)]
+    velocity: f64,
+    #[pyo3(get)]
+    convolution: f64,
+}
+
+#[pymethods]
+impl FlowTimings {
+    /// `(stage, seconds)` in pipeline order.
+    fn items(&self) -> Vec<(&'static str, f64)> {
+        vec![("drift", self.drift), ("spot", self.spot), ("velocity", self.velocity), ("convolution", self.convolution)]
+    }
+}
+
+/// A steady flow on a labelled domain.
+#[pyclass(frozen, module = "sfr._core")]
+pub struct FlowSolution {
+    #[pyo3(get)]
+    grid: Py<GridInfo>,
+    #[pyo3(get)]
+    fields: Py<FlowFields>,
+    #[pyo3(get)]
+    residual: f64,
+    #[pyo3(get)]
+    method: &'static str,
+    #[pyo3(get)]
+    iterations: usize,
+    #[pyo3(get)]
+    scale: f64,
+    /// No fluidisation force on any material cell: every field is zero.
+    #[pyo3(get)]
+    zero_drift: bool,
+    /// `(boundary name, outflow of u*)` in declaration order.
+    #[pyo3(get)]
+    boundary_outflow: Vec<(String, f64)>,
+    #[pyo3(get)]
+    timings: Py<FlowTimings>,
 }
 
 /// The SFR on a labelled domain with a given stress field (see `sfr_core::domain`).
 #[pyfunction]
-#[pyo3(signature = (region, left, right, bottom, top, boundaries, cell, origin, p, psi, phi, spot_size, body=(0.0, -1.0), kernel=Some("disk"), scheme="sg", solver="auto", gradient="limited", shocks=None))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (labels, p, psi, params, shocks=None))]
 pub fn flow_solve<'py>(
     py: Python<'py>,
-    region: PyReadonlyArray2<'py, i64>,
-    left: PyReadonlyArray1<'py, i64>,
-    right: PyReadonlyArray1<'py, i64>,
-    bottom: PyReadonlyArray1<'py, i64>,
-    top: PyReadonlyArray1<'py, i64>,
-    boundaries: Vec<(String, Kind)>,
-    cell: f64,
-    origin: (f64, f64),
+    labels: &Bound<'py, DomainLabels>,
     p: PyReadonlyArray2<'py, f64>,
     psi: PyReadonlyArray2<'py, f64>,
-    phi: f64,
-    spot_size: f64,
-    body: (f64, f64),
-    kernel: Option<&str>,
-    scheme: &str,
-    solver: &str,
-    gradient: &str,
+    params: &Bound<'py, PyFlowParams>,
     shocks: Option<PyReadonlyArray2<'py, bool>>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let (dom, st) = build(&region, [&left, &right, &bottom, &top], boundaries, cell, origin, &p, &psi)?;
-    let fp = params(phi, spot_size, body, kernel, scheme, solver, gradient)?;
-    let flags = shock_flags(shocks, &dom)?;
-    let s = crate::run_interruptible(py, || solve_flow(&dom, &st, &fp, flags.as_deref()))?;
+) -> PyResult<FlowSolution> {
+    let dom = &labels.get().dom;
+    let st = stress(dom, &p, &psi)?;
+    let fp = &params.get().fp;
+    let flags = shock_flags(shocks, dom)?;
+    let s = crate::run_interruptible(py, || solve_flow(dom, &st, fp, flags.as_deref()))?;
     let g = &dom.grid;
-    let d = crate::grid_dict(py, g)?;
-    crate::set_flow_fields(py, &d, g, s.drift, s.rho, s.faces, s.u_star, s.u)?;
-    d.set_item("residual", s.residual)?;
-    d.set_item("method", s.method)?;
-    d.set_item("iterations", s.iterations)?;
-    d.set_item("scale", s.scale)?;
-    d.set_item("zero_drift", s.zero_drift)?;
-    let out = PyDict::new(py);
-    for (b, v) in dom.boundaries.iter().zip(&s.boundary_outflow) {
-        out.set_item(&b.name, *v)?;
-    }
-    d.set_item("boundary_outflow", out)?;
-    let t = PyDict::new(py);
     let tm = s.timings;
-    for (k, v) in [("drift", tm.drift), ("spot", tm.spot), ("velocity", tm.velocity), ("convolution", tm.convolution)] {
-        t.set_item(k, v)?;
+    Ok(FlowSolution {
+        grid: GridInfo::new(py, g)?,
+        fields: FlowFields::new(py, g, s.drift, s.rho, s.faces, s.u_star, s.u)?,
+        residual: s.residual,
+        method: s.method,
+        iterations: s.iterations,
+        scale: s.scale,
+        zero_drift: s.zero_drift,
+        boundary_outflow: dom.boundaries.iter().map(|b| b.name.clone()).zip(s.boundary_outflow).collect(),
+        timings: Py::new(
+            py,
+            FlowTimings { drift: tm.drift, spot: tm.spot, velocity: tm.velocity, convolution: tm.convolution },
+        )?,
+    })
+}
+
+/// A step count: an integer in `[1, 1000000]`.
+fn count(v: &Bound<'_, PyAny>, name: &str) -> PyResult<usize> {
+    let np = v.py().import("numpy")?;
+    let int =
+        !v.is_instance_of::<PyBool>() && (v.is_instance_of::<PyInt>() || v.is_instance(&np.getattr("integer")?)?);
+    match int.then(|| v.extract::<i64>().ok()).flatten() {
+        Some(n) if (1..=1_000_000).contains(&n) => Ok(n as usize),
+        _ => Err(PyValueError::new_err(format!("invalid {name} = {}: allowed an integer in [1, 1000000]", v.repr()?))),
     }
-    d.set_item("timings", t)?;
-    Ok(d)
+}
+
+/// The parameters of a transient run on a labelled domain, checked once, when made: the
+/// flow's (no kernel: the run reports densities), the step `dt` (spot step times, > 0),
+/// `steps` and `every` (integers in [1, 1000000]) and the time scheme.
+#[pyclass(frozen, module = "sfr._core")]
+pub struct TransientParams {
+    fp: FlowParams,
+    #[pyo3(get)]
+    dt: f64,
+    #[pyo3(get)]
+    steps: usize,
+    #[pyo3(get)]
+    every: usize,
+    #[pyo3(get)]
+    time_scheme: TimeScheme,
+    #[pyo3(get)]
+    scheme: Scheme,
+    #[pyo3(get)]
+    solver: Solver,
+    #[pyo3(get)]
+    gradient: Gradient,
+}
+
+#[pymethods]
+impl TransientParams {
+    #[new]
+    #[pyo3(signature = (*, phi, spot_size, dt, steps, body, every=None, scheme=Scheme::Sg, solver=Solver::Auto, gradient=Gradient::Limited, time_scheme=TimeScheme::Auto))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        phi: &Bound<'_, PyAny>,
+        spot_size: &Bound<'_, PyAny>,
+        dt: &Bound<'_, PyAny>,
+        steps: &Bound<'_, PyAny>,
+        body: &Bound<'_, PyAny>,
+        every: Option<&Bound<'_, PyAny>>,
+        scheme: Scheme,
+        solver: Solver,
+        gradient: Gradient,
+        time_scheme: TimeScheme,
+    ) -> PyResult<Self> {
+        let fp = flow_params(phi, spot_size, body, None, scheme, solver, gradient)?;
+        let dt = positive(dt, "dt", "spot step times")?;
+        let steps = count(steps, "steps")?;
+        let every = every.map_or(Ok(1), |v| count(v, "every"))?;
+        Ok(TransientParams { fp, dt, steps, every, time_scheme, scheme, solver, gradient })
+    }
+
+    /// Internal friction angle (degrees).
+    #[getter]
+    fn phi(&self) -> f64 {
+        self.fp.phi_deg
+    }
+    /// Spot size `L_s` (d).
+    #[getter]
+    fn spot_size(&self) -> f64 {
+        self.fp.spot_size
+    }
+    /// Body force (units of `f_g`).
+    #[getter]
+    fn body(&self) -> (f64, f64) {
+        self.fp.body
+    }
+}
+
+/// A transient run: per step `times`, `totals`, `injected`, `exited`, `residuals`,
+/// `iterations`, `step_seconds`; the density `snapshots` `(k, ny, nx)` at `snapshot_steps`.
+#[pyclass(frozen, module = "sfr._core")]
+pub struct TransientSolution {
+    #[pyo3(get)]
+    grid: Py<GridInfo>,
+    #[pyo3(get)]
+    times: Py<PyArray1<f64>>,
+    #[pyo3(get)]
+    totals: Py<PyArray1<f64>>,
+    #[pyo3(get)]
+    injected: Py<PyArray1<f64>>,
+    #[pyo3(get)]
+    exited: Py<PyArray1<f64>>,
+    #[pyo3(get)]
+    residuals: Py<PyArray1<f64>>,
+    #[pyo3(get)]
+    iterations: Py<PyArray1<i64>>,
+    #[pyo3(get)]
+    snapshot_steps: Py<PyArray1<i64>>,
+    #[pyo3(get)]
+    snapshots: Py<PyArray3<f64>>,
+    #[pyo3(get)]
+    method: &'static str,
+    #[pyo3(get)]
+    setup_seconds: f64,
+    #[pyo3(get)]
+    step_seconds: Py<PyArray1<f64>>,
 }
 
 /// The transient spot equation on a labelled domain from `rho = 0`.
 #[pyfunction]
-#[pyo3(signature = (region, left, right, bottom, top, boundaries, cell, origin, p, psi, phi, spot_size, dt, steps, every=1, body=(0.0, -1.0), scheme="sg", solver="auto", gradient="limited", progress=None, shocks=None, time_scheme="auto"))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (labels, p, psi, params, progress=None, shocks=None))]
 pub fn flow_transient<'py>(
     py: Python<'py>,
-    region: PyReadonlyArray2<'py, i64>,
-    left: PyReadonlyArray1<'py, i64>,
-    right: PyReadonlyArray1<'py, i64>,
-    bottom: PyReadonlyArray1<'py, i64>,
-    top: PyReadonlyArray1<'py, i64>,
-    boundaries: Vec<(String, Kind)>,
-    cell: f64,
-    origin: (f64, f64),
+    labels: &Bound<'py, DomainLabels>,
     p: PyReadonlyArray2<'py, f64>,
     psi: PyReadonlyArray2<'py, f64>,
-    phi: f64,
-    spot_size: f64,
-    dt: f64,
-    steps: usize,
-    every: usize,
-    body: (f64, f64),
-    scheme: &str,
-    solver: &str,
-    gradient: &str,
+    params: &Bound<'py, TransientParams>,
     progress: Option<Py<PyAny>>,
     shocks: Option<PyReadonlyArray2<'py, bool>>,
-    time_scheme: &str,
-) -> PyResult<Bound<'py, PyDict>> {
-    let (dom, st) = build(&region, [&left, &right, &bottom, &top], boundaries, cell, origin, &p, &psi)?;
-    let fp = params(phi, spot_size, body, None, scheme, solver, gradient)?;
-    let flags = shock_flags(shocks, &dom)?;
-    let ts = time_scheme_choice(time_scheme)?;
+) -> PyResult<TransientSolution> {
+    let dom = &labels.get().dom;
+    let st = stress(dom, &p, &psi)?;
+    let tp = params.get();
+    let flags = shock_flags(shocks, dom)?;
+    let ts = tp.time_scheme.core();
     let run = crate::run_with_progress(py, progress, || {
-        run_transient(&dom, &st, &fp, dt, steps, every, flags.as_deref(), ts)
+        run_transient(dom, &st, &tp.fp, tp.dt, tp.steps, tp.every, flags.as_deref(), ts)
     })?;
     let g = &dom.grid;
     let (nx, ny) = (g.nx, g.ny);
-    let d = crate::grid_dict(py, g)?;
-    d.set_item("times", PyArray1::from_vec(py, run.times))?;
-    d.set_item("totals", PyArray1::from_vec(py, run.totals))?;
-    d.set_item("injected", PyArray1::from_vec(py, run.injected))?;
-    d.set_item("exited", PyArray1::from_vec(py, run.exited))?;
-    d.set_item("residuals", PyArray1::from_vec(py, run.residuals))?;
-    d.set_item("iterations", PyArray1::from_vec(py, run.iterations.iter().map(|v| *v as i64).collect::<Vec<_>>()))?;
+    let v1 = |v: Vec<f64>| PyArray1::from_vec(py, v).unbind();
     let steps_taken: Vec<i64> = run.snapshots.iter().map(|(s, _)| *s as i64).collect();
     let ns = run.snapshots.len();
     let flat: Vec<f64> = run.snapshots.into_iter().flat_map(|(_, r)| r).collect();
     let snaps = Array3::from_shape_vec((ns, ny, nx), flat).map_err(|e| PyValueError::new_err(format!("shape: {e}")))?;
-    d.set_item("snapshot_steps", PyArray1::from_vec(py, steps_taken))?;
-    d.set_item("snapshots", snaps.into_pyarray(py))?;
-    d.set_item("method", run.method)?;
-    d.set_item("setup_seconds", run.setup_seconds)?;
-    d.set_item("step_seconds", PyArray1::from_vec(py, run.step_seconds))?;
-    Ok(d)
-}
-
-/// `"auto"`, `"adi"` (Peaceman–Rachford) or `"euler"` (implicit Euler).
-fn time_scheme_choice(name: &str) -> PyResult<TimeScheme> {
-    match name {
-        "adi" => Ok(TimeScheme::PeacemanRachford),
-        "auto" => Ok(TimeScheme::Auto),
-        "euler" => Ok(TimeScheme::ImplicitEuler),
-        other => Err(PyValueError::new_err(format!("time_scheme must be 'auto', 'adi' or 'euler', got {other:?}"))),
-    }
+    Ok(TransientSolution {
+        grid: GridInfo::new(py, g)?,
+        times: v1(run.times),
+        totals: v1(run.totals),
+        injected: v1(run.injected),
+        exited: v1(run.exited),
+        residuals: v1(run.residuals),
+        iterations: PyArray1::from_vec(py, run.iterations.iter().map(|v| *v as i64).collect()).unbind(),
+        snapshot_steps: PyArray1::from_vec(py, steps_taken).unbind(),
+        snapshots: snaps.into_pyarray(py).unbind(),
+        method: run.method,
+        setup_seconds: run.setup_seconds,
+        step_seconds: v1(run.step_seconds),
+    })
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<DomainLabels>()?;
+    m.add_class::<PyFlowParams>()?;
+    m.add_class::<FlowTimings>()?;
+    m.add_class::<FlowSolution>()?;
+    m.add_class::<TransientParams>()?;
+    m.add_class::<TransientSolution>()?;
     m.add_function(wrap_pyfunction!(flow_solve, m)?)?;
     m.add_function(wrap_pyfunction!(flow_transient, m)?)?;
     m.add_function(wrap_pyfunction!(check_boundary_kind, m)?)?;

@@ -1,5 +1,6 @@
 //! Stage-level bindings on user-supplied grids (drift, convolution).
 
+use crate::enums::Kernel;
 use crate::{arr2, to_py, vec2};
 use numpy::{PyArray2, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
@@ -37,21 +38,21 @@ pub fn drift<'py>(
 /// Masked convolution `w*(chi f) / w*chi` of a field of shape `(ny, nx)` with the
 /// spot influence function (zero outside the array).
 #[pyfunction]
-#[pyo3(signature = (field, chi, spot_size, cell, kernel="disk"))]
+#[pyo3(signature = (field, chi, spot_size, cell, kernel=Kernel::Disk))]
 pub fn convolve<'py>(
     py: Python<'py>,
     field: PyReadonlyArray2<'py, f64>,
     chi: PyReadonlyArray2<'py, f64>,
     spot_size: f64,
     cell: f64,
-    kernel: &str,
+    kernel: Kernel,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let (ny, nx, f) = vec2(&field);
     let (ny2, nx2, c) = vec2(&chi);
     if (ny, nx) != (ny2, nx2) {
         return Err(PyValueError::new_err(format!("field has shape ({ny}, {nx}) but chi has ({ny2}, {nx2})")));
     }
-    let kind = crate::kernel(kernel)?;
+    let kind = kernel.core();
     let out = py
         .detach(|| -> sfr_core::Result<Vec<f64>> {
             let k = DiscreteKernel::new(kind, spot_size, cell)?;

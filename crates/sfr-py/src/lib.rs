@@ -14,19 +14,21 @@
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray2, PyReadonlyArray2};
 use pyo3::create_exception;
+use pyo3::exceptions::PyTypeError;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
-use sfr_core::convolution::Kernel;
-use sfr_core::spot::FluxScheme;
+use pyo3::types::{PyBool, PyFloat, PyInt, PyList, PyTuple};
 use sfr_core::SfrError;
 
 mod domain;
+pub(crate) mod enums;
 mod fields;
 mod marching;
 mod memory;
 mod montecarlo;
 mod oned;
 mod polar;
+mod results;
 mod silo;
 mod stress;
 
@@ -166,7 +168,7 @@ where
     out?.map_err(to_py)
 }
 
-/// A result dict opened with the grid: `nx`, `ny`, `h` (d), `x0`, `y0` (d).
+/// A result dict opened with the grid (the Monte Carlo bindings' results): `nx`, `ny`, `h` (d), `x0`, `y0` (d).
 pub(crate) fn grid_dict<'py>(py: Python<'py>, g: &sfr_core::grid::Grid) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
     let d = pyo3::types::PyDict::new(py);
     d.set_item("nx", g.nx)?;
@@ -175,33 +177,6 @@ pub(crate) fn grid_dict<'py>(py: Python<'py>, g: &sfr_core::grid::Grid) -> PyRes
     d.set_item("x0", g.x0)?;
     d.set_item("y0", g.y0)?;
     Ok(d)
-}
-
-/// The per-cell fields every 2D flow result shares: drift, density, `u*` (cells and
-/// faces) and the convolved velocity, set on `d`.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn set_flow_fields(
-    py: Python<'_>,
-    d: &Bound<'_, pyo3::types::PyDict>,
-    g: &sfr_core::grid::Grid,
-    drift: sfr_core::drift::DriftField,
-    rho: Vec<f64>,
-    faces: sfr_core::velocity::FaceVelocity,
-    u_star: (Vec<f64>, Vec<f64>),
-    u: (Vec<f64>, Vec<f64>),
-) -> PyResult<()> {
-    let (nx, ny) = (g.nx, g.ny);
-    d.set_item("drift_x", arr2(py, ny, nx, drift.dx)?)?;
-    d.set_item("drift_y", arr2(py, ny, nx, drift.dy)?)?;
-    d.set_item("drift_undefined", drift.undefined)?;
-    d.set_item("rho", arr2(py, ny, nx, rho)?)?;
-    d.set_item("u_star_x", arr2(py, ny, nx, u_star.0)?)?;
-    d.set_item("u_star_y", arr2(py, ny, nx, u_star.1)?)?;
-    d.set_item("face_ux", arr2(py, ny, nx + 1, faces.ux)?)?;
-    d.set_item("face_uy", arr2(py, ny + 1, nx, faces.uy)?)?;
-    d.set_item("u_x", arr2(py, ny, nx, u.0)?)?;
-    d.set_item("u_y", arr2(py, ny, nx, u.1)?)?;
-    Ok(())
 }
 
 pub(crate) fn arr2<'py>(py: Python<'py>, ny: usize, nx: usize, v: Vec<f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
@@ -216,29 +191,112 @@ pub(crate) fn vec2(a: &PyReadonlyArray2<'_, f64>) -> (usize, usize, Vec<f64>) {
     (ny, nx, v.iter().copied().collect())
 }
 
-pub(crate) fn kernel(name: &str) -> PyResult<Kernel> {
-    match name {
-        "disk" => Ok(Kernel::Disk),
-        "gaussian" => Ok(Kernel::Gaussian),
-        _ => Err(PyValueError::new_err(format!("invalid kernel = {name:?}: allowed 'disk' or 'gaussian'"))),
-    }
+/// A kernel named by a str, for the bindings that still take names (`oned`, `polar`,
+/// `montecarlo`); the others take [`enums::Kernel`].
+pub(crate) fn kernel(name: &str) -> PyResult<sfr_core::convolution::Kernel> {
+    enums::Kernel::from_name(name).map(enums::Kernel::core)
 }
 
-pub(crate) fn scheme(name: &str) -> PyResult<FluxScheme> {
-    match name {
-        "sg" => Ok(FluxScheme::ScharfetterGummel),
-        "central" => Ok(FluxScheme::Central),
-        _ => Err(PyValueError::new_err(format!("invalid scheme = {name:?}: allowed 'sg' or 'central'"))),
-    }
+/// A flux scheme named by a str, for the bindings that still take names (`oned`); the
+/// others take [`enums::Scheme`].
+pub(crate) fn scheme(name: &str) -> PyResult<sfr_core::spot::FluxScheme> {
+    enums::Scheme::from_name(name).map(enums::Scheme::core)
 }
 
-pub(crate) fn solver_choice(name: &str) -> PyResult<sfr_core::spot::SolverChoice> {
-    use sfr_core::spot::SolverChoice;
-    match name {
-        "auto" => Ok(SolverChoice::Auto),
-        "direct" => Ok(SolverChoice::Direct),
-        "multigrid" => Ok(SolverChoice::Multigrid),
-        _ => Err(PyValueError::new_err(format!("invalid solver = {name:?}: allowed 'auto', 'direct' or 'multigrid'"))),
+/// Python's `repr` of a float (`nan`, `inf`, `1e+300`), for messages that quote a value
+/// as the Python layer did.
+pub(crate) fn pyf(v: f64) -> String {
+    if v.is_nan() {
+        return "nan".into();
+    }
+    if v.is_infinite() {
+        return if v > 0.0 { "inf".into() } else { "-inf".into() };
+    }
+    let a = v.abs();
+    if a != 0.0 && !(1e-4..1e16).contains(&a) {
+        let s = format!("{v:e}");
+        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+        let (sign, digits) = e.strip_prefix('-').map_or(("+", e), |d| ("-", d));
+        return format!("{m}e{sign}{digits:0>2}");
+    }
+    format!("{v:?}")
+}
+
+/// A real number: `int`, `float` or a numpy number; `bool` and non-numbers refused with
+/// a `TypeError` naming `name`.
+pub(crate) fn real(v: &Bound<'_, PyAny>, name: &str) -> PyResult<f64> {
+    let np = v.py().import("numpy")?;
+    let numeric = !v.is_instance_of::<PyBool>()
+        && !v.is_instance(&np.getattr("bool_")?)?
+        && (v.is_instance_of::<PyFloat>()
+            || v.is_instance_of::<PyInt>()
+            || v.is_instance(&np.getattr("integer")?)?
+            || v.is_instance(&np.getattr("floating")?)?);
+    if !numeric {
+        return Err(PyTypeError::new_err(format!("{name} must be a real number, got {}", v.get_type().name()?)));
+    }
+    v.extract::<f64>()
+}
+
+/// A finite real number.
+pub(crate) fn finite(v: &Bound<'_, PyAny>, name: &str) -> PyResult<f64> {
+    let x = real(v, name)?;
+    if !x.is_finite() {
+        return Err(PyValueError::new_err(format!("invalid {name} = {}: allowed a finite number", pyf(x))));
+    }
+    Ok(x)
+}
+
+/// A finite real number > 0 (`unit` in the message).
+pub(crate) fn positive(v: &Bound<'_, PyAny>, name: &str, unit: &str) -> PyResult<f64> {
+    let x = finite(v, name)?;
+    if x <= 0.0 {
+        return Err(PyValueError::new_err(format!(
+            "invalid {name} = {}: allowed a finite number > 0 ({unit})",
+            pyf(x)
+        )));
+    }
+    Ok(x)
+}
+
+/// A friction angle in degrees, in the open interval (0, 90).
+pub(crate) fn friction(v: &Bound<'_, PyAny>, name: &str) -> PyResult<f64> {
+    let x = real(v, name)?;
+    if !(x.is_finite() && 0.0 < x && x < 90.0) {
+        return Err(PyValueError::new_err(format!(
+            "invalid {name} = {}: allowed degrees in the open interval (0, 90)",
+            pyf(x)
+        )));
+    }
+    Ok(x)
+}
+
+/// Two finite numbers from a tuple, list or 1D array of length 2: `TypeError` for
+/// another type, `ValueError` naming `name` for another length or a non-finite entry;
+/// `what` says what is allowed.
+pub(crate) fn pair(v: &Bound<'_, PyAny>, name: &str, what: &str) -> PyResult<(f64, f64)> {
+    let np = v.py().import("numpy")?;
+    let items: Vec<Bound<'_, PyAny>> = if v.is_instance(&np.getattr("ndarray")?)? {
+        let shape = v.getattr("shape")?;
+        if shape.extract::<(usize,)>().ok() != Some((2,)) {
+            return Err(PyValueError::new_err(format!(
+                "invalid {name}: an array of shape {}: allowed {what}",
+                shape.repr()?
+            )));
+        }
+        v.try_iter()?.collect::<PyResult<_>>()?
+    } else if v.is_instance_of::<PyTuple>() || v.is_instance_of::<PyList>() {
+        v.try_iter()?.collect::<PyResult<_>>()?
+    } else {
+        return Err(PyTypeError::new_err(format!("{name} must be {what}, got {}", v.get_type().name()?)));
+    };
+    match items.as_slice() {
+        [a, b] => Ok((finite(a, name)?, finite(b, name)?)),
+        _ => Err(PyValueError::new_err(format!(
+            "invalid {name}: a {} of length {}: allowed {what}",
+            v.get_type().name()?,
+            items.len()
+        ))),
     }
 }
 
@@ -253,6 +311,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SingularSystemError", m.py().get_type::<SingularSystemError>())?;
     m.add("SolverError", m.py().get_type::<SolverError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    enums::register(m)?;
+    results::register(m)?;
     silo::register(m)?;
     stress::register(m)?;
     fields::register(m)?;

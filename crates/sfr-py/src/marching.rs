@@ -1,68 +1,134 @@
 //! Bindings of the conservative marching stress solver (`sfr_core::marching`) and the
 //! radial (Jenike) hopper field.
 
+use crate::enums::{Branch, Limiter};
 use crate::{arr2, to_py};
-use numpy::{PyArray1, PyReadonlyArray1};
+use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
 use pyo3::IntoPyObjectExt;
 use sfr_core::grid::Grid;
 use sfr_core::marching::{
     jump_partner, march_bin_keeping, march_bin_plan, march_cauchy_keeping, march_cauchy_plan, march_hopper_keeping,
-    march_hopper_plan, radial_hopper_field, shock_states, BinParams, CauchyParams, HopperParams, Keep, Limiter,
-    MarchOptions, MarchSolution,
+    march_hopper_plan, radial_hopper_field, shock_states, BinParams, CauchyParams, HopperParams, Keep, MarchOptions,
+    MarchSolution,
 };
 
 /// `(nx, ny, cell, x0, y0)` of a grid to interpolate onto.
 type GridSpec = (usize, usize, f64, f64, f64);
 
-fn options(nx: usize, cfl: f64, limiter: &str) -> PyResult<MarchOptions> {
-    let limiter = match limiter {
-        "minmod" => Limiter::Minmod,
-        "mc" => Limiter::MonotonizedCentral,
-        _ => return Err(PyValueError::new_err(format!("invalid limiter = {limiter:?}: allowed 'minmod' or 'mc'"))),
-    };
-    Ok(MarchOptions { nx, cfl, limiter })
+fn options(nx: usize, cfl: f64, limiter: Limiter) -> MarchOptions {
+    MarchOptions { nx, cfl, limiter: limiter.core() }
 }
 
-fn result<'py>(py: Python<'py>, mut s: MarchSolution, grid: Option<&Grid>) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
+type Pair = (f64, f64);
+
+/// The force balance of a marched field (each a force `(fx, fy)` per unit thickness,
+/// units of `f_g d`): weight = wall forces + bottom force - top force, to `residual`.
+#[pyclass(frozen, module = "sfr._core")]
+pub struct MarchForces {
+    #[pyo3(get)]
+    top: Pair,
+    #[pyo3(get)]
+    body: Pair,
+    #[pyo3(get)]
+    wall_left: Pair,
+    #[pyo3(get)]
+    wall_right: Pair,
+    #[pyo3(get)]
+    bottom: Pair,
+    #[pyo3(get)]
+    residual: Pair,
+}
+
+/// A marched stress field: the rows in the march frame (`zeta` depths, `xi` mapped cell
+/// centres, `rows_p`, `rows_psi`, `rows_jump` `(rows, nx)`), the frame (`top`, `b0`,
+/// `db`, `xc`), the wall stresses per row, the force balance, and, when marched with a
+/// grid, `grid_p`, `grid_psi`, `grid_mask` (1.0 where covered), `grid_jump` `(ny, nx)`.
+#[pyclass(frozen, module = "sfr._core")]
+pub struct MarchResult {
+    #[pyo3(get)]
+    zeta: Py<PyArray1<f64>>,
+    #[pyo3(get)]
+    xi: Py<PyArray1<f64>>,
+    #[pyo3(get)]
+    rows_p: Py<PyArray2<f64>>,
+    #[pyo3(get)]
+    rows_psi: Py<PyArray2<f64>>,
+    #[pyo3(get)]
+    rows_jump: Py<PyArray2<f64>>,
+    #[pyo3(get)]
+    top: f64,
+    #[pyo3(get)]
+    b0: f64,
+    #[pyo3(get)]
+    db: f64,
+    #[pyo3(get)]
+    xc: f64,
+    #[pyo3(get)]
+    sigma_n_left: Py<PyArray1<f64>>,
+    #[pyo3(get)]
+    tau_left: Py<PyArray1<f64>>,
+    #[pyo3(get)]
+    sigma_n_right: Py<PyArray1<f64>>,
+    #[pyo3(get)]
+    tau_right: Py<PyArray1<f64>>,
+    #[pyo3(get)]
+    forces: Py<MarchForces>,
+    #[pyo3(get)]
+    grid_p: Option<Py<PyArray2<f64>>>,
+    #[pyo3(get)]
+    grid_psi: Option<Py<PyArray2<f64>>>,
+    #[pyo3(get)]
+    grid_mask: Option<Py<PyArray2<f64>>>,
+    #[pyo3(get)]
+    grid_jump: Option<Py<PyArray2<f64>>>,
+}
+
+fn result(py: Python<'_>, mut s: MarchSolution, grid: Option<&Grid>) -> PyResult<MarchResult> {
+    let (mut gp, mut gpsi, mut gmask, mut gjump) = (None, None, None, None);
     if let Some(g) = grid {
         let (st, mask, jump) = s.to_grid(g).map_err(to_py)?;
-        d.set_item("grid_p", arr2(py, g.ny, g.nx, st.p)?)?;
-        d.set_item("grid_psi", arr2(py, g.ny, g.nx, st.psi)?)?;
-        d.set_item("grid_mask", arr2(py, g.ny, g.nx, mask.iter().map(|m| if *m { 1.0 } else { 0.0 }).collect())?)?;
-        d.set_item("grid_jump", arr2(py, g.ny, g.nx, jump)?)?;
+        gp = Some(arr2(py, g.ny, g.nx, st.p)?.unbind());
+        gpsi = Some(arr2(py, g.ny, g.nx, st.psi)?.unbind());
+        gmask = Some(arr2(py, g.ny, g.nx, mask.iter().map(|m| if *m { 1.0 } else { 0.0 }).collect())?.unbind());
+        gjump = Some(arr2(py, g.ny, g.nx, jump)?.unbind());
     }
     let rows = s.zeta.len();
-    d.set_item("zeta", PyArray1::from_vec(py, std::mem::take(&mut s.zeta)))?;
-    d.set_item("xi", PyArray1::from_vec(py, std::mem::take(&mut s.xi)))?;
-    d.set_item("p", arr2(py, rows, s.nx, std::mem::take(&mut s.p))?)?;
-    d.set_item("psi", arr2(py, rows, s.nx, std::mem::take(&mut s.psi))?)?;
-    d.set_item("jump", arr2(py, rows, s.nx, std::mem::take(&mut s.jump))?)?;
-    for (k, v) in [("top", s.top), ("b0", s.b0), ("db", s.db), ("xc", s.xc)] {
-        d.set_item(k, v)?;
-    }
-    let w = |f: fn(&sfr_core::marching::WallStress) -> f64| PyArray1::from_vec(py, s.wall.iter().map(f).collect());
-    d.set_item("sigma_n_left", w(|x| x.sigma_n_left))?;
-    d.set_item("tau_left", w(|x| x.tau_left))?;
-    d.set_item("sigma_n_right", w(|x| x.sigma_n_right))?;
-    d.set_item("tau_right", w(|x| x.tau_right))?;
-    let f = PyDict::new(py);
+    let w =
+        |f: fn(&sfr_core::marching::WallStress) -> f64| PyArray1::from_vec(py, s.wall.iter().map(f).collect()).unbind();
+    let (sigma_n_left, tau_left) = (w(|x| x.sigma_n_left), w(|x| x.tau_left));
+    let (sigma_n_right, tau_right) = (w(|x| x.sigma_n_right), w(|x| x.tau_right));
     let fb = &s.forces;
-    for (k, v) in [
-        ("top", fb.top),
-        ("body", fb.body_s),
-        ("wall_left", fb.wall_left),
-        ("wall_right", fb.wall_right),
-        ("bottom", fb.bottom),
-        ("residual", fb.residual()),
-    ] {
-        f.set_item(k, (v[0], v[1]))?;
-    }
-    d.set_item("forces", f)?;
-    Ok(d)
+    let pr = |v: [f64; 2]| (v[0], v[1]);
+    let forces = MarchForces {
+        top: pr(fb.top),
+        body: pr(fb.body_s),
+        wall_left: pr(fb.wall_left),
+        wall_right: pr(fb.wall_right),
+        bottom: pr(fb.bottom),
+        residual: pr(fb.residual()),
+    };
+    Ok(MarchResult {
+        zeta: PyArray1::from_vec(py, std::mem::take(&mut s.zeta)).unbind(),
+        xi: PyArray1::from_vec(py, std::mem::take(&mut s.xi)).unbind(),
+        rows_p: arr2(py, rows, s.nx, std::mem::take(&mut s.p))?.unbind(),
+        rows_psi: arr2(py, rows, s.nx, std::mem::take(&mut s.psi))?.unbind(),
+        rows_jump: arr2(py, rows, s.nx, std::mem::take(&mut s.jump))?.unbind(),
+        top: s.top,
+        b0: s.b0,
+        db: s.db,
+        xc: s.xc,
+        sigma_n_left,
+        tau_left,
+        sigma_n_right,
+        tau_right,
+        forces: Py::new(py, forces)?,
+        grid_p: gp,
+        grid_psi: gpsi,
+        grid_mask: gmask,
+        grid_jump: gjump,
+    })
 }
 
 fn grid(spec: Option<GridSpec>) -> PyResult<Option<Grid>> {
@@ -89,7 +155,7 @@ fn plan_tuple(p: sfr_core::marching::MarchPlan) -> (usize, usize) {
 /// walls of friction `phi_w` dragging the material up); optionally interpolated onto
 /// `grid = (nx, ny, cell, x0, y0)`.
 #[pyfunction(name = "march_bin")]
-#[pyo3(signature = (phi, phi_w, width, height, surcharge=0.0, nx=80, cfl=0.4, limiter="minmod", grid=None, depths=None, all_rows=false, plan=false))]
+#[pyo3(signature = (phi, phi_w, width, height, surcharge=0.0, nx=80, cfl=0.4, limiter=Limiter::Minmod, grid=None, depths=None, all_rows=false, plan=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn py_march_bin<'py>(
     py: Python<'py>,
@@ -100,26 +166,26 @@ pub fn py_march_bin<'py>(
     surcharge: f64,
     nx: usize,
     cfl: f64,
-    limiter: &str,
+    limiter: Limiter,
     grid: Option<GridSpec>,
     depths: Option<Vec<f64>>,
     all_rows: bool,
     plan: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let p = BinParams { phi_deg: phi, phi_w_deg: phi_w, width, height, surcharge, opts: options(nx, cfl, limiter)? };
+    let p = BinParams { phi_deg: phi, phi_w_deg: phi_w, width, height, surcharge, opts: options(nx, cfl, limiter) };
     let g = self::grid(grid)?;
     let k = keep(g.as_ref(), depths, all_rows);
     if plan {
         return plan_tuple(march_bin_plan(&p, &k).map_err(to_py)?).into_bound_py_any(py);
     }
     let s = crate::run_interruptible(py, || march_bin_keeping(&p, &k))?;
-    Ok(result(py, s, g.as_ref())?.into_any())
+    result(py, s, g.as_ref())?.into_bound_py_any(py)
 }
 
 /// Marches a wedge hopper (apex at the origin, walls at `theta_w` from the vertical)
 /// from the free surface at `y = height` down to `y = bottom`.
 #[pyfunction(name = "march_hopper")]
-#[pyo3(signature = (phi, phi_w, theta_w, height, bottom, surcharge=0.0, nx=80, cfl=0.4, limiter="minmod", grid=None, depths=None, all_rows=false, plan=false))]
+#[pyo3(signature = (phi, phi_w, theta_w, height, bottom, surcharge=0.0, nx=80, cfl=0.4, limiter=Limiter::Minmod, grid=None, depths=None, all_rows=false, plan=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn py_march_hopper<'py>(
     py: Python<'py>,
@@ -131,7 +197,7 @@ pub fn py_march_hopper<'py>(
     surcharge: f64,
     nx: usize,
     cfl: f64,
-    limiter: &str,
+    limiter: Limiter,
     grid: Option<GridSpec>,
     depths: Option<Vec<f64>>,
     all_rows: bool,
@@ -144,7 +210,7 @@ pub fn py_march_hopper<'py>(
         height,
         bottom,
         surcharge,
-        opts: options(nx, cfl, limiter)?,
+        opts: options(nx, cfl, limiter),
     };
     let g = self::grid(grid)?;
     let k = keep(g.as_ref(), depths, all_rows);
@@ -152,7 +218,7 @@ pub fn py_march_hopper<'py>(
         return plan_tuple(march_hopper_plan(&p, &k).map_err(to_py)?).into_bound_py_any(py);
     }
     let s = crate::run_interruptible(py, || march_hopper_keeping(&p, &k))?;
-    Ok(result(py, s, g.as_ref())?.into_any())
+    result(py, s, g.as_ref())?.into_bound_py_any(py)
 }
 
 /// The states `((p, psi) left, (p, psi) right)` of a Lax stress shock along
@@ -172,7 +238,7 @@ pub fn py_shock_states(phi: f64, p_a: f64, psi_a: f64, c: f64) -> PyResult<((f64
 /// `(p, psi)` per cell on the top row (one value per cell: `nx = len(p_top)`), with
 /// open or periodic ends and gravity `gravity` (units of `f_g`, >= 0).
 #[pyfunction(name = "march_strip")]
-#[pyo3(signature = (phi, width, depth, p_top, psi_top, gravity=1.0, periodic=false, branch="active", cfl=0.4, limiter="minmod", grid=None, depths=None, all_rows=false, plan=false))]
+#[pyo3(signature = (phi, width, depth, p_top, psi_top, gravity=1.0, periodic=false, branch=Branch::Active, cfl=0.4, limiter=Limiter::Minmod, grid=None, depths=None, all_rows=false, plan=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn py_march_strip<'py>(
     py: Python<'py>,
@@ -183,15 +249,15 @@ pub fn py_march_strip<'py>(
     psi_top: PyReadonlyArray1<'py, f64>,
     gravity: f64,
     periodic: bool,
-    branch: &str,
+    branch: Branch,
     cfl: f64,
-    limiter: &str,
+    limiter: Limiter,
     grid: Option<GridSpec>,
     depths: Option<Vec<f64>>,
     all_rows: bool,
     plan: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let branch = crate::stress::branch(branch)?;
+    let branch = branch.core();
     let (pt, st): (Vec<f64>, Vec<f64>) =
         (p_top.as_array().iter().copied().collect(), psi_top.as_array().iter().copied().collect());
     if pt.len() != st.len() {
@@ -205,7 +271,7 @@ pub fn py_march_strip<'py>(
         gravity,
         periodic,
         top: pt.iter().copied().zip(st.iter().copied()).collect(),
-        opts: options(pt.len(), cfl, limiter)?,
+        opts: options(pt.len(), cfl, limiter),
     };
     let g = self::grid(grid)?;
     let k = keep(g.as_ref(), depths, all_rows);
@@ -213,7 +279,7 @@ pub fn py_march_strip<'py>(
         return plan_tuple(march_cauchy_plan(&p, &k).map_err(to_py)?).into_bound_py_any(py);
     }
     let s = crate::run_interruptible(py, || march_cauchy_keeping(&p, &k))?;
-    Ok(result(py, s, g.as_ref())?.into_any())
+    result(py, s, g.as_ref())?.into_bound_py_any(py)
 }
 
 /// The state `(p, psi)` across a straight stress discontinuity `x = x0 + c zeta` from
@@ -236,12 +302,28 @@ pub fn py_jump_partner(phi: f64, p_a: f64, psi_a: f64, c: f64) -> PyResult<(f64,
     Ok((p, psi))
 }
 
-/// The radial stress field of a wedge hopper (Jenike; `branch` "passive" = converging
-/// flow, "active"), evaluated at points `(x, y)` (apex at the origin): returns
-/// `(p, psi, theta, q, psi_theta, q0)`.
+/// The radial (Jenike) field of a wedge hopper at the requested points: `p`, `psi` there,
+/// and the similarity solution `theta`, `q`, `psi_theta`, `q0`.
+#[pyclass(frozen, module = "sfr._core")]
+pub struct RadialHopperField {
+    #[pyo3(get)]
+    p: Py<PyArray1<f64>>,
+    #[pyo3(get)]
+    psi: Py<PyArray1<f64>>,
+    #[pyo3(get)]
+    theta: Py<PyArray1<f64>>,
+    #[pyo3(get)]
+    q: Py<PyArray1<f64>>,
+    #[pyo3(get)]
+    psi_theta: Py<PyArray1<f64>>,
+    #[pyo3(get)]
+    q0: f64,
+}
+
+/// The radial stress field of a wedge hopper (Jenike; `branch` passive = converging
+/// flow, or active), evaluated at points `(x, y)` (apex at the origin).
 #[pyfunction(name = "radial_hopper")]
-#[pyo3(signature = (phi, phi_w, theta_w, x, y, branch="passive"))]
-#[allow(clippy::type_complexity)]
+#[pyo3(signature = (phi, phi_w, theta_w, x, y, branch=Branch::Passive))]
 pub fn py_radial_hopper<'py>(
     py: Python<'py>,
     phi: f64,
@@ -249,9 +331,9 @@ pub fn py_radial_hopper<'py>(
     theta_w: f64,
     x: PyReadonlyArray1<'py, f64>,
     y: PyReadonlyArray1<'py, f64>,
-    branch: &str,
-) -> PyResult<Bound<'py, PyDict>> {
-    let b = crate::stress::branch(branch)?;
+    branch: Branch,
+) -> PyResult<RadialHopperField> {
+    let b = branch.core();
     let (xs, ys): (Vec<f64>, Vec<f64>) =
         (x.as_array().iter().copied().collect(), y.as_array().iter().copied().collect());
     if xs.len() != ys.len() {
@@ -264,17 +346,21 @@ pub fn py_radial_hopper<'py>(
             Ok((f, pts))
         })
         .map_err(to_py)?;
-    let d = PyDict::new(py);
-    d.set_item("p", PyArray1::from_vec(py, pts.iter().map(|v| v.0).collect()))?;
-    d.set_item("psi", PyArray1::from_vec(py, pts.iter().map(|v| v.1).collect()))?;
-    d.set_item("theta", PyArray1::from_vec(py, field.theta.clone()))?;
-    d.set_item("q", PyArray1::from_vec(py, field.q.clone()))?;
-    d.set_item("psi_theta", PyArray1::from_vec(py, field.psi.clone()))?;
-    d.set_item("q0", field.q0())?;
-    Ok(d)
+    let v1 = |v: Vec<f64>| PyArray1::from_vec(py, v).unbind();
+    Ok(RadialHopperField {
+        p: v1(pts.iter().map(|v| v.0).collect()),
+        psi: v1(pts.iter().map(|v| v.1).collect()),
+        theta: v1(field.theta.clone()),
+        q: v1(field.q.clone()),
+        psi_theta: v1(field.psi.clone()),
+        q0: field.q0(),
+    })
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<MarchForces>()?;
+    m.add_class::<MarchResult>()?;
+    m.add_class::<RadialHopperField>()?;
     m.add_function(wrap_pyfunction!(py_march_bin, m)?)?;
     m.add_function(wrap_pyfunction!(py_march_hopper, m)?)?;
     m.add_function(wrap_pyfunction!(py_radial_hopper, m)?)?;

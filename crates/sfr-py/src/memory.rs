@@ -2,16 +2,16 @@
 //! the Python layer (`sfr._memory.check`): every estimate is computed by the core from
 //! its own plan of the work; nothing is mirrored in Python.
 
-use crate::solver_choice;
+use crate::enums::{Solver, TimeScheme};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use sfr_core::memory;
 
 /// `(bytes, method)` of a steady flow (silo preset or labelled domain) on `nx` x `ny`.
 #[pyfunction]
-#[pyo3(signature = (nx, ny, solver="auto"))]
-fn memory_flow(nx: usize, ny: usize, solver: &str) -> PyResult<(f64, &'static str)> {
-    Ok(memory::flow_bytes(nx, ny, solver_choice(solver)?))
+#[pyo3(signature = (nx, ny, solver=Solver::Auto))]
+fn memory_flow(nx: usize, ny: usize, solver: Solver) -> (f64, &'static str) {
+    memory::flow_bytes(nx, ny, solver.core())
 }
 
 /// Bytes of the labels of an `nx` x `ny` domain (region, geometry temporaries).
@@ -22,16 +22,16 @@ fn memory_labels(nx: usize, ny: usize) -> f64 {
 
 /// `(bytes, method)` of a transient run.
 #[pyfunction]
-#[pyo3(signature = (nx, ny, steps, every, solver="auto", time_scheme="auto"))]
+#[pyo3(signature = (nx, ny, steps, every, solver=Solver::Auto, time_scheme=TimeScheme::Auto))]
 fn memory_transient(
     nx: usize,
     ny: usize,
     steps: usize,
     every: usize,
-    solver: &str,
-    time_scheme: &str,
-) -> PyResult<(f64, &'static str)> {
-    Ok(memory::transient_bytes(nx, ny, steps, every, solver_choice(solver)?, time_scheme))
+    solver: Solver,
+    time_scheme: TimeScheme,
+) -> (f64, &'static str) {
+    memory::transient_bytes(nx, ny, steps, every, solver.core(), time_scheme.name())
 }
 
 /// `(bytes, ns, nt)` of the 2D annular Couette preset.

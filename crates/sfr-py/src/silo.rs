@@ -1,13 +1,147 @@
-//! Silo preset bindings.
+//! Silo preset bindings: the parameters as one checked object ([`PySiloParams`],
+//! `sfr._core.SiloParams`), the result as [`SiloSolution`].
 
-use crate::{arr2, kernel, scheme, to_py};
-use numpy::PyArray1;
+use crate::enums::{Kernel, Scheme, Solver, SourceRule, Top};
+use crate::results::{FlowFields, GridInfo};
+use crate::{arr2, finite, pyf, real, to_py};
+use numpy::{PyArray1, PyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
-use sfr_core::boundary::BoundaryKind;
 use sfr_core::silo::{silo_system, solve_silo, SiloParams};
 
+/// The silo's parameters, checked once, when made (types, finiteness, `phi`,
+/// `spot_size`, `cell`); the grid-dependent rules (multiples of `cell`, the orifice
+/// range, the grid limits) are checked by the core when it builds the grid.
+#[pyclass(frozen, module = "sfr._core", name = "SiloParams")]
+pub struct PySiloParams {
+    pub(crate) p: SiloParams,
+    kernel: Kernel,
+    scheme: Scheme,
+    top: Top,
+    source: SourceRule,
+    source_strength: f64,
+    solver: Solver,
+}
+
+#[pymethods]
+impl PySiloParams {
+    #[new]
+    #[pyo3(signature = (*, phi, spot_size, width, height, orifice, cell, kernel=Kernel::Disk, scheme=Scheme::Sg, top=Top::Absorbing, source=SourceRule::Flux, source_strength=None, solver=Solver::Auto))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        phi: &Bound<'_, PyAny>,
+        spot_size: &Bound<'_, PyAny>,
+        width: &Bound<'_, PyAny>,
+        height: &Bound<'_, PyAny>,
+        orifice: &Bound<'_, PyAny>,
+        cell: &Bound<'_, PyAny>,
+        kernel: Kernel,
+        scheme: Scheme,
+        top: Top,
+        source: SourceRule,
+        source_strength: Option<&Bound<'_, PyAny>>,
+        solver: Solver,
+    ) -> PyResult<Self> {
+        let phi = real(phi, "phi")?;
+        let spot_size = real(spot_size, "spot_size")?;
+        let width = finite(width, "width")?;
+        let height = finite(height, "height")?;
+        let orifice = finite(orifice, "orifice")?;
+        let cell = real(cell, "cell")?;
+        let source_strength = source_strength.map_or(Ok(1.0), |v| finite(v, "source_strength"))?;
+        if !(phi.is_finite() && 0.0 < phi && phi < 90.0) {
+            return Err(PyValueError::new_err(format!(
+                "invalid phi = {}: allowed degrees in the open interval (0, 90)",
+                pyf(phi)
+            )));
+        }
+        if !(spot_size.is_finite() && spot_size > 0.0) {
+            return Err(PyValueError::new_err(format!(
+                "invalid spot_size = {}: allowed a finite number > 0 (d)",
+                pyf(spot_size)
+            )));
+        }
+        if !(cell.is_finite() && 0.0 < cell && cell <= 0.5 * spot_size) {
+            return Err(PyValueError::new_err(format!(
+                "invalid cell = {}: allowed (0, spot_size/2] = (0, {}] (d), so that the grid resolves the spot size",
+                pyf(cell),
+                pyf(0.5 * spot_size)
+            )));
+        }
+        let p = SiloParams {
+            phi_deg: phi,
+            spot_size,
+            width,
+            height,
+            orifice,
+            cell,
+            kernel: kernel.core(),
+            scheme: scheme.core(),
+            top: top.core(),
+            source: source.core()(source_strength),
+            solver: solver.core(),
+        };
+        Ok(PySiloParams { p, kernel, scheme, top, source, source_strength, solver })
+    }
+
+    /// Internal friction angle (degrees).
+    #[getter]
+    fn phi(&self) -> f64 {
+        self.p.phi_deg
+    }
+    /// Spot size `L_s` (d).
+    #[getter]
+    fn spot_size(&self) -> f64 {
+        self.p.spot_size
+    }
+    /// Width (d).
+    #[getter]
+    fn width(&self) -> f64 {
+        self.p.width
+    }
+    /// Fill height (d).
+    #[getter]
+    fn height(&self) -> f64 {
+        self.p.height
+    }
+    /// Orifice width (d).
+    #[getter]
+    fn orifice(&self) -> f64 {
+        self.p.orifice
+    }
+    /// Cell size (d).
+    #[getter]
+    fn cell(&self) -> f64 {
+        self.p.cell
+    }
+    #[getter]
+    fn kernel(&self) -> Kernel {
+        self.kernel
+    }
+    #[getter]
+    fn scheme(&self) -> Scheme {
+        self.scheme
+    }
+    #[getter]
+    fn top(&self) -> Top {
+        self.top
+    }
+    #[getter]
+    fn source(&self) -> SourceRule {
+        self.source
+    }
+    #[getter]
+    fn source_strength(&self) -> f64 {
+        self.source_strength
+    }
+    #[getter]
+    fn solver(&self) -> Solver {
+        self.solver
+    }
+}
+
+/// Thin constructor from names, for the Monte Carlo bindings (`montecarlo.rs`) until they
+/// take a `SiloParams`.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn silo_params(
     phi: f64,
@@ -23,17 +157,6 @@ pub(crate) fn silo_params(
     source_strength: f64,
     solver: &str,
 ) -> PyResult<SiloParams> {
-    let solver = crate::solver_choice(solver)?;
-    let top = match top {
-        "absorbing" => BoundaryKind::Absorbing,
-        "outflow" => BoundaryKind::Outflow,
-        _ => return Err(PyValueError::new_err(format!("invalid top = {top:?}: allowed 'absorbing' or 'outflow'"))),
-    };
-    let source = match source {
-        "flux" => BoundaryKind::SourceFlux(source_strength),
-        "density" => BoundaryKind::SourceDensity(source_strength),
-        _ => return Err(PyValueError::new_err(format!("invalid source = {source:?}: allowed 'flux' or 'density'"))),
-    };
     Ok(SiloParams {
         phi_deg: phi,
         spot_size,
@@ -41,113 +164,122 @@ pub(crate) fn silo_params(
         height,
         orifice,
         cell,
-        kernel: kernel(kernel_name)?,
-        scheme: scheme(scheme_name)?,
-        top,
-        source,
-        solver,
+        kernel: Kernel::from_name(kernel_name)?.core(),
+        scheme: Scheme::from_name(scheme_name)?.core(),
+        top: Top::from_name(top)?.core(),
+        source: SourceRule::from_name(source)?.core()(source_strength),
+        solver: Solver::from_name(solver)?.core(),
     })
 }
 
-/// Runs the silo prediction; returns a dict of numpy arrays and scalars.
+/// Seconds per stage of a silo solve (core).
+#[pyclass(frozen, module = "sfr._core")]
+pub struct SiloTimings {
+    #[pyo3(get)]
+    stress: f64,
+    #[pyo3(get)]
+    drift: f64,
+    #[pyo3(get)]
+    assembly: f64,
+    #[pyo3(get)]
+    factor: f64,
+    #[pyo3(get)]
+    solve: f64,
+    #[pyo3(get)]
+    velocity: f64,
+    #[pyo3(get)]
+    convolution: f64,
+}
+
+#[pymethods]
+impl SiloTimings {
+    /// `(stage, seconds)` in pipeline order.
+    fn items(&self) -> Vec<(&'static str, f64)> {
+        vec![
+            ("stress", self.stress),
+            ("drift", self.drift),
+            ("assembly", self.assembly),
+            ("factor", self.factor),
+            ("solve", self.solve),
+            ("velocity", self.velocity),
+            ("convolution", self.convolution),
+        ]
+    }
+}
+
+/// A silo prediction: the grid, the stress `p`, `psi` `(ny, nx)`, the flow fields, and
+/// the solver's diagnostics.
+#[pyclass(frozen, module = "sfr._core")]
+pub struct SiloSolution {
+    #[pyo3(get)]
+    grid: Py<GridInfo>,
+    #[pyo3(get)]
+    p: Py<PyArray2<f64>>,
+    #[pyo3(get)]
+    psi: Py<PyArray2<f64>>,
+    #[pyo3(get)]
+    fields: Py<FlowFields>,
+    /// Relative residual of the linear solve.
+    #[pyo3(get)]
+    residual: f64,
+    /// `"direct"` or `"multigrid"`.
+    #[pyo3(get)]
+    method: &'static str,
+    #[pyo3(get)]
+    iterations: usize,
+    /// Factor applied to the raw solution to normalise it.
+    #[pyo3(get)]
+    scale: f64,
+    #[pyo3(get)]
+    timings: Py<SiloTimings>,
+}
+
+/// Runs the silo prediction.
 #[pyfunction]
-#[pyo3(signature = (phi, spot_size, width, height, orifice, cell, kernel="disk", scheme="sg", top="absorbing", source="flux", source_strength=1.0, solver="auto"))]
-#[allow(clippy::too_many_arguments)]
-pub fn silo_solve<'py>(
-    py: Python<'py>,
-    phi: f64,
-    spot_size: f64,
-    width: f64,
-    height: f64,
-    orifice: f64,
-    cell: f64,
-    kernel: &str,
-    scheme: &str,
-    top: &str,
-    source: &str,
-    source_strength: f64,
-    solver: &str,
-) -> PyResult<Bound<'py, PyDict>> {
-    let p = silo_params(
-        phi,
-        spot_size,
-        width,
-        height,
-        orifice,
-        cell,
-        kernel,
-        scheme,
-        top,
-        source,
-        source_strength,
-        solver,
-    )?;
+pub fn silo_solve(py: Python<'_>, params: &Bound<'_, PySiloParams>) -> PyResult<SiloSolution> {
+    let p = params.get().p;
     let s = crate::run_interruptible(py, || solve_silo(&p))?;
     let g = s.grid;
     let (nx, ny) = (g.nx, g.ny);
-    let d = crate::grid_dict(py, &g)?;
-    d.set_item("p", arr2(py, ny, nx, s.stress.p)?)?;
-    d.set_item("psi", arr2(py, ny, nx, s.stress.psi)?)?;
-    crate::set_flow_fields(py, &d, &g, s.drift, s.rho, s.faces, s.u_star, s.u)?;
-    d.set_item("residual", s.residual)?;
-    d.set_item("method", s.method)?;
-    d.set_item("iterations", s.iterations)?;
-    d.set_item("scale", s.scale)?;
-    let t = PyDict::new(py);
     let tm = s.timings;
-    for (k, v) in [
-        ("stress", tm.stress),
-        ("drift", tm.drift),
-        ("assembly", tm.assembly),
-        ("factor", tm.factor),
-        ("solve", tm.solve),
-        ("velocity", tm.velocity),
-        ("convolution", tm.convolution),
-    ] {
-        t.set_item(k, v)?;
-    }
-    d.set_item("timings", t)?;
-    Ok(d)
+    Ok(SiloSolution {
+        grid: GridInfo::new(py, &g)?,
+        p: arr2(py, ny, nx, s.stress.p)?.unbind(),
+        psi: arr2(py, ny, nx, s.stress.psi)?.unbind(),
+        fields: FlowFields::new(py, &g, s.drift, s.rho, s.faces, s.u_star, s.u)?,
+        residual: s.residual,
+        method: s.method,
+        iterations: s.iterations,
+        scale: s.scale,
+        timings: Py::new(
+            py,
+            SiloTimings {
+                stress: tm.stress,
+                drift: tm.drift,
+                assembly: tm.assembly,
+                factor: tm.factor,
+                solve: tm.solve,
+                velocity: tm.velocity,
+                convolution: tm.convolution,
+            },
+        )?,
+    })
 }
 
 /// The silo's spot-equation matrix in CSC form `(col_ptr, row_idx, values, rhs)`,
 /// for solving the identical system with other libraries.
 #[pyfunction]
-#[pyo3(signature = (phi, spot_size, width, height, orifice, cell, scheme="sg", top="absorbing", source="flux", source_strength=1.0, solver="auto"))]
-#[allow(clippy::too_many_arguments, clippy::type_complexity)]
+#[allow(clippy::type_complexity)]
 pub fn silo_matrix<'py>(
     py: Python<'py>,
-    phi: f64,
-    spot_size: f64,
-    width: f64,
-    height: f64,
-    orifice: f64,
-    cell: f64,
-    scheme: &str,
-    top: &str,
-    source: &str,
-    source_strength: f64,
-    solver: &str,
+    params: &Bound<'py, PySiloParams>,
 ) -> PyResult<(
     Bound<'py, PyArray1<i64>>,
     Bound<'py, PyArray1<i64>>,
     Bound<'py, PyArray1<f64>>,
     Bound<'py, PyArray1<f64>>,
 )> {
-    let p = silo_params(
-        phi,
-        spot_size,
-        width,
-        height,
-        orifice,
-        cell,
-        "disk",
-        scheme,
-        top,
-        source,
-        source_strength,
-        solver,
-    )?;
+    let p = params.get().p;
     let (_, _, _, _, sys) = py.detach(|| silo_system(&p)).map_err(to_py)?;
     let cp: Vec<i64> = sys.col_ptr.iter().map(|&v| v as i64).collect();
     let ri: Vec<i64> = sys.row_idx.iter().map(|&v| v as i64).collect();
@@ -160,6 +292,9 @@ pub fn silo_matrix<'py>(
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PySiloParams>()?;
+    m.add_class::<SiloTimings>()?;
+    m.add_class::<SiloSolution>()?;
     m.add_function(wrap_pyfunction!(silo_solve, m)?)?;
     m.add_function(wrap_pyfunction!(silo_matrix, m)?)?;
     Ok(())

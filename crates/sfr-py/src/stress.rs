@@ -1,82 +1,101 @@
 //! Bindings of the method-of-characteristics stress solver (`sfr_core::characteristics`).
 //! Angles in degrees, lengths in d, stresses in units of `f_g d`. Meshes are returned
-//! as dicts of 1-D numpy arrays (`triangles` flat, 3 indices per triangle).
+//! as [`MeshNodes`] of 1-D numpy arrays (`triangles` flat, 3 indices per triangle).
 
+use crate::enums::{Base, Branch};
 use crate::{arr2, to_py};
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
 use sfr_core::characteristics::goursat::goursat;
 use sfr_core::characteristics::lattice::{End, March};
-use sfr_core::characteristics::presets::{self, Base};
-use sfr_core::characteristics::{Branch, CharMesh, Moc, Node, MAX_NODES};
+use sfr_core::characteristics::presets;
+use sfr_core::characteristics::{CharMesh, Moc, Node, MAX_NODES};
 use sfr_core::grid::Grid;
 use sfr_core::stress::MohrCoulomb;
 
-pub(crate) fn branch(name: &str) -> PyResult<Branch> {
-    match name {
-        "active" => Ok(Branch::Active),
-        "passive" => Ok(Branch::Passive),
-        _ => Err(PyValueError::new_err(format!("invalid branch = {name:?}: allowed 'active' or 'passive'"))),
-    }
+/// A characteristic mesh's node arrays: `x`, `y`, `p`, `psi`, the α and β line indices
+/// `ia`, `ib`, the previous node on each line `prev_alpha`, `prev_beta` (-1: none), the
+/// node `kind`, and `triangles` (flat, 3 node indices per triangle).
+#[pyclass(frozen, module = "sfr._core")]
+pub struct MeshNodes {
+    #[pyo3(get)]
+    x: Py<PyArray1<f64>>,
+    #[pyo3(get)]
+    y: Py<PyArray1<f64>>,
+    #[pyo3(get)]
+    p: Py<PyArray1<f64>>,
+    #[pyo3(get)]
+    psi: Py<PyArray1<f64>>,
+    #[pyo3(get)]
+    ia: Py<PyArray1<i64>>,
+    #[pyo3(get)]
+    ib: Py<PyArray1<i64>>,
+    #[pyo3(get)]
+    prev_alpha: Py<PyArray1<i64>>,
+    #[pyo3(get)]
+    prev_beta: Py<PyArray1<i64>>,
+    #[pyo3(get)]
+    kind: Py<PyArray1<i64>>,
+    #[pyo3(get)]
+    triangles: Py<PyArray1<i64>>,
 }
 
-fn mesh_dict<'py>(py: Python<'py>, m: &CharMesh) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("x", PyArray1::from_vec(py, m.nodes.iter().map(|n| n.x).collect()))?;
-    d.set_item("y", PyArray1::from_vec(py, m.nodes.iter().map(|n| n.y).collect()))?;
-    d.set_item("p", PyArray1::from_vec(py, m.nodes.iter().map(|n| n.p).collect()))?;
-    d.set_item("psi", PyArray1::from_vec(py, m.nodes.iter().map(|n| n.psi).collect()))?;
-    d.set_item("ia", PyArray1::from_vec(py, m.ia.clone()))?;
-    d.set_item("ib", PyArray1::from_vec(py, m.ib.clone()))?;
-    d.set_item("prev_alpha", PyArray1::from_vec(py, m.prev_alpha.clone()))?;
-    d.set_item("prev_beta", PyArray1::from_vec(py, m.prev_beta.clone()))?;
-    d.set_item("kind", PyArray1::from_vec(py, m.kind.iter().map(|k| *k as i64).collect()))?;
-    d.set_item(
-        "triangles",
-        PyArray1::from_vec(py, m.triangles.iter().flat_map(|t| t.iter().map(|&v| v as i64)).collect()),
-    )?;
-    Ok(d)
+fn mesh_nodes(py: Python<'_>, m: &CharMesh) -> MeshNodes {
+    let f = |g: fn(&Node) -> f64| PyArray1::from_vec(py, m.nodes.iter().map(g).collect()).unbind();
+    let i = |v: &[i64]| PyArray1::from_vec(py, v.to_vec()).unbind();
+    MeshNodes {
+        x: f(|n| n.x),
+        y: f(|n| n.y),
+        p: f(|n| n.p),
+        psi: f(|n| n.psi),
+        ia: i(&m.ia),
+        ib: i(&m.ib),
+        prev_alpha: i(&m.prev_alpha),
+        prev_beta: i(&m.prev_beta),
+        kind: PyArray1::from_vec(py, m.kind.iter().map(|k| *k as i64).collect()).unbind(),
+        triangles: PyArray1::from_vec(py, m.triangles.iter().flat_map(|t| t.iter().map(|&v| v as i64)).collect())
+            .unbind(),
+    }
 }
 
 /// Half-space under a level or inclined free surface (Cauchy problem).
 #[pyfunction]
-#[pyo3(signature = (phi, slope=0.0, surcharge=0.0, branch="active", length=10.0, n=40))]
+#[pyo3(signature = (phi, slope=0.0, surcharge=0.0, branch=Branch::Active, length=10.0, n=40))]
 pub fn moc_half_space<'py>(
     py: Python<'py>,
     phi: f64,
     slope: f64,
     surcharge: f64,
-    branch: &str,
+    branch: Branch,
     length: f64,
     n: usize,
-) -> PyResult<Bound<'py, PyDict>> {
-    let b = self::branch(branch)?;
+) -> PyResult<MeshNodes> {
+    let b = branch.core();
     let s = crate::run_interruptible(py, || presets::half_space(phi, slope, surcharge, b, length, n))?;
-    mesh_dict(py, &s.mesh)
+    Ok(mesh_nodes(py, &s.mesh))
 }
 
 /// Material behind a vertical wall of friction angle `phi_w` (mixed problem).
 #[pyfunction]
-#[pyo3(signature = (phi, phi_w=0.0, surcharge=1.0, branch="active", length=10.0, n=40))]
+#[pyo3(signature = (phi, phi_w=0.0, surcharge=1.0, branch=Branch::Active, length=10.0, n=40))]
 pub fn moc_retaining_wall<'py>(
     py: Python<'py>,
     phi: f64,
     phi_w: f64,
     surcharge: f64,
-    branch: &str,
+    branch: Branch,
     length: f64,
     n: usize,
-) -> PyResult<Bound<'py, PyDict>> {
-    let b = self::branch(branch)?;
+) -> PyResult<MeshNodes> {
+    let b = branch.core();
     let s = crate::run_interruptible(py, || presets::retaining_wall(phi, phi_w, surcharge, b, length, n))?;
-    mesh_dict(py, &s.mesh)
+    Ok(mesh_nodes(py, &s.mesh))
 }
 
 /// Finite-width silo with walls of friction angle `phi_w`.
 #[pyfunction]
-#[pyo3(signature = (phi, phi_w, width, height, surcharge=0.0, n=40, branch="active"))]
+#[pyo3(signature = (phi, phi_w, width, height, surcharge=0.0, n=40, branch=Branch::Active))]
 #[allow(clippy::too_many_arguments)]
 pub fn moc_silo<'py>(
     py: Python<'py>,
@@ -86,16 +105,16 @@ pub fn moc_silo<'py>(
     height: f64,
     surcharge: f64,
     n: usize,
-    branch: &str,
-) -> PyResult<Bound<'py, PyDict>> {
-    let b = self::branch(branch)?;
+    branch: Branch,
+) -> PyResult<MeshNodes> {
+    let b = branch.core();
     let s = crate::run_interruptible(py, || presets::silo(phi, phi_w, width, height, surcharge, n, b))?;
-    mesh_dict(py, &s.mesh)
+    Ok(mesh_nodes(py, &s.mesh))
 }
 
 /// Wedge hopper (apex at the origin, walls at `theta_w` from the vertical).
 #[pyfunction]
-#[pyo3(signature = (phi, phi_w, theta_w, height, bottom, surcharge=0.0, n=40, branch="active"))]
+#[pyo3(signature = (phi, phi_w, theta_w, height, bottom, surcharge=0.0, n=40, branch=Branch::Active))]
 #[allow(clippy::too_many_arguments)]
 pub fn moc_hopper<'py>(
     py: Python<'py>,
@@ -106,44 +125,55 @@ pub fn moc_hopper<'py>(
     bottom: f64,
     surcharge: f64,
     n: usize,
-    branch: &str,
-) -> PyResult<Bound<'py, PyDict>> {
-    let b = self::branch(branch)?;
+    branch: Branch,
+) -> PyResult<MeshNodes> {
+    let b = branch.core();
     let s = crate::run_interruptible(py, || presets::hopper(phi, phi_w, theta_w, height, bottom, surcharge, n, b))?;
-    mesh_dict(py, &s.mesh)
+    Ok(mesh_nodes(py, &s.mesh))
 }
 
-/// Strip footing (right half): returns a dict with `qu`, `fan_angle` (degrees), `mesh`,
-/// `base_x`, `base_sigma` (smooth base only).
+/// A strip footing at collapse: `qu` (mean base pressure), `fan_angle` (degrees), the
+/// right-half `mesh`, the base pressure `base_sigma` at `base_x` (smooth base).
+#[pyclass(frozen, module = "sfr._core")]
+pub struct FootingSolution {
+    #[pyo3(get)]
+    qu: f64,
+    #[pyo3(get)]
+    fan_angle: f64,
+    #[pyo3(get)]
+    mesh: Py<MeshNodes>,
+    #[pyo3(get)]
+    base_x: Py<PyArray1<f64>>,
+    #[pyo3(get)]
+    base_sigma: Py<PyArray1<f64>>,
+}
+
+/// Strip footing (right half).
 #[pyfunction]
-#[pyo3(signature = (phi, half_width=1.0, surcharge=0.0, cohesion=0.0, gamma=1.0, base="smooth", n=80, fan_density=20.0))]
+#[pyo3(signature = (phi, half_width=1.0, surcharge=0.0, cohesion=0.0, gamma=1.0, base=Base::Smooth, n=80, fan_density=20.0))]
 #[allow(clippy::too_many_arguments)]
-pub fn moc_footing<'py>(
-    py: Python<'py>,
+pub fn moc_footing(
+    py: Python<'_>,
     phi: f64,
     half_width: f64,
     surcharge: f64,
     cohesion: f64,
     gamma: f64,
-    base: &str,
+    base: Base,
     n: usize,
     fan_density: f64,
-) -> PyResult<Bound<'py, PyDict>> {
-    let b = match base {
-        "smooth" => Base::Smooth,
-        "rough" => Base::Rough,
-        _ => return Err(PyValueError::new_err(format!("invalid base = {base:?}: allowed 'smooth' or 'rough'"))),
-    };
+) -> PyResult<FootingSolution> {
+    let b = base.core();
     let r = py
         .detach(|| presets::footing(phi, half_width, surcharge, cohesion, gamma, b, n, fan_density))
         .map_err(to_py)?;
-    let d = PyDict::new(py);
-    d.set_item("qu", r.qu)?;
-    d.set_item("fan_angle", r.fan_angle.to_degrees())?;
-    d.set_item("mesh", mesh_dict(py, &r.solution.mesh)?)?;
-    d.set_item("base_x", PyArray1::from_vec(py, r.base.iter().map(|b| b.0).collect()))?;
-    d.set_item("base_sigma", PyArray1::from_vec(py, r.base.iter().map(|b| b.1).collect()))?;
-    Ok(d)
+    Ok(FootingSolution {
+        qu: r.qu,
+        fan_angle: r.fan_angle.to_degrees(),
+        mesh: Py::new(py, mesh_nodes(py, &r.solution.mesh))?,
+        base_x: PyArray1::from_vec(py, r.base.iter().map(|b| b.0).collect()).unbind(),
+        base_sigma: PyArray1::from_vec(py, r.base.iter().map(|b| b.1).collect()).unbind(),
+    })
 }
 
 /// Linear interpolation of a mesh (node arrays and flat triangles) onto the cell
@@ -240,7 +270,7 @@ pub fn moc_cauchy<'py>(
     phi: f64,
     inward: (f64, f64),
     body: (f64, f64),
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<MeshNodes> {
     let data = nodes("data", &x, &y, &p, &psi)?;
     let mat = MohrCoulomb::from_degrees(phi).map_err(to_py)?;
     if !(inward.0.is_finite() && inward.1.is_finite()) || (inward.0 == 0.0 && inward.1 == 0.0) {
@@ -257,7 +287,7 @@ pub fn moc_cauchy<'py>(
         max_nodes: MAX_NODES,
     };
     let mesh = crate::run_interruptible(py, || presets::march_either(&moc, &spec))?;
-    mesh_dict(py, &mesh)
+    Ok(mesh_nodes(py, &mesh))
 }
 
 /// General Goursat problem: nodes along an α line `(ax, ay, ap, apsi)` and a β line
@@ -278,17 +308,19 @@ pub fn moc_goursat<'py>(
     bpsi: PyReadonlyArray1<'py, f64>,
     phi: f64,
     body: (f64, f64),
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<MeshNodes> {
     let a = nodes("alpha line", &ax, &ay, &ap, &apsi)?;
     let b = nodes("beta line", &bx, &by, &bp, &bpsi)?;
     let mat = MohrCoulomb::from_degrees(phi).map_err(to_py)?;
     let moc = Moc::new(mat, body).map_err(to_py)?;
     let mesh = crate::run_interruptible(py, || goursat(&moc, &a, &b))?;
-    mesh_dict(py, &mesh)
+    Ok(mesh_nodes(py, &mesh))
 }
 
 /// Registers the functions in `sfr._core`.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<MeshNodes>()?;
+    m.add_class::<FootingSolution>()?;
     m.add_function(wrap_pyfunction!(moc_half_space, m)?)?;
     m.add_function(wrap_pyfunction!(moc_retaining_wall, m)?)?;
     m.add_function(wrap_pyfunction!(moc_silo, m)?)?;

@@ -1,0 +1,221 @@
+//! The choices of the Python API as enums (`sfr.Kernel.DISK`, `sfr.Solver.MULTIGRID`, ...):
+//! one `choice!` block per enum, one registration line each in [`register`]. A choice
+//! crosses into Rust as the enum instance or as the lowercase name of a variant (what
+//! users and the command line pass); the conversion happens here, once, and its error
+//! names the parameter and lists the allowed values.
+
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyString;
+
+/// Declares a choice enum: the pyclass (Python names `UPPER`), its lowercase names
+/// (`value`, `str()`), and `FromPyObject` from an instance or a lowercase name.
+macro_rules! choice {
+    ($(#[$m:meta])* $name:ident, $param:literal, $core:ty, { $($(#[$vm:meta])* $var:ident = $py:literal, $s:literal => $cv:expr),+ $(,)? }) => {
+        $(#[$m])*
+        #[pyclass(eq, eq_int, frozen, module = "sfr._core")]
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        pub enum $name {
+            $($(#[$vm])* #[pyo3(name = $py)] $var),+
+        }
+
+        impl $name {
+            /// The parameter this choice is passed as (named in conversion errors).
+            pub const PARAM: &'static str = $param;
+            /// Every variant with its lowercase name.
+            pub const ALL: &'static [($name, &'static str)] = &[$(($name::$var, $s)),+];
+
+            /// The lowercase name.
+            pub fn name(self) -> &'static str {
+                match self { $($name::$var => $s),+ }
+            }
+
+            /// The variant named `s` (its lowercase name), else the error of a bad choice.
+            pub fn from_name(s: &str) -> PyResult<Self> {
+                match $name::ALL.iter().find(|(_, n)| *n == s) {
+                    Some((v, _)) => Ok(*v),
+                    None => Err(PyValueError::new_err(format!(
+                        "invalid {} = '{s}': allowed one of {}", $param, names($name::ALL)
+                    ))),
+                }
+            }
+
+            /// The core's value.
+            pub fn core(self) -> $core {
+                match self { $($name::$var => $cv),+ }
+            }
+        }
+
+        #[pymethods]
+        impl $name {
+            /// The variant named by `value` (a lowercase name, or a variant itself).
+            #[new]
+            fn py_new(value: &Bound<'_, PyAny>) -> PyResult<Self> {
+                value.extract()
+            }
+
+            /// The lowercase name, as the API also accepts it.
+            #[getter]
+            fn value(&self) -> &'static str {
+                self.name()
+            }
+
+            fn __str__(&self) -> &'static str {
+                self.name()
+            }
+        }
+
+        impl<'a, 'py> FromPyObject<'a, 'py> for $name {
+            type Error = PyErr;
+
+            fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+                parse(obj, $param, stringify!($name), $name::ALL)
+            }
+        }
+    };
+}
+
+/// `'a', 'b'`: the lowercase names of `all`.
+fn names<T>(all: &[(T, &'static str)]) -> String {
+    all.iter().map(|(_, s)| format!("'{s}'")).collect::<Vec<_>>().join(", ")
+}
+
+/// `obj` as one of `all`: an instance of the enum, or a str naming a variant.
+fn parse<'py, T>(obj: Borrowed<'_, 'py, PyAny>, param: &str, class: &str, all: &[(T, &'static str)]) -> PyResult<T>
+where
+    T: Copy + Sync + pyo3::PyClass<Frozen = pyo3::pyclass::boolean_struct::True>,
+{
+    if let Ok(v) = obj.cast::<T>() {
+        return Ok(*v.get());
+    }
+    let names = names(all);
+    if let Ok(s) = obj.cast::<PyString>() {
+        let text = s.to_cow()?;
+        if let Some((v, _)) = all.iter().find(|(_, n)| *n == text) {
+            return Ok(*v);
+        }
+        return Err(PyValueError::new_err(format!("invalid {param} = {}: allowed one of {names}", obj.repr()?)));
+    }
+    Err(PyTypeError::new_err(format!(
+        "{param} must be an sfr.{class} or one of {names}, got {}",
+        obj.get_type().name()?
+    )))
+}
+
+choice!(
+    /// The spot influence function of the convolution.
+    Kernel, "kernel", sfr_core::convolution::Kernel, {
+        /// Uniform disk of diameter `L_s` (the paper's).
+        Disk = "DISK", "disk" => sfr_core::convolution::Kernel::Disk,
+        /// `exp(-2 r²/L_s²)`.
+        Gaussian = "GAUSSIAN", "gaussian" => sfr_core::convolution::Kernel::Gaussian,
+    }
+);
+
+choice!(
+    /// Face fluxes of the spot equation.
+    Scheme, "scheme", sfr_core::spot::FluxScheme, {
+        /// Scharfetter–Gummel (positivity-preserving at every cell Péclet number).
+        Sg = "SG", "sg" => sfr_core::spot::FluxScheme::ScharfetterGummel,
+        /// Central differences.
+        Central = "CENTRAL", "central" => sfr_core::spot::FluxScheme::Central,
+    }
+);
+
+choice!(
+    /// Linear solver of the spot equation.
+    Solver, "solver", sfr_core::spot::SolverChoice, {
+        /// Multigrid where it applies and the grid is large, else direct.
+        Auto = "AUTO", "auto" => sfr_core::spot::SolverChoice::Auto,
+        /// Sparse LU (faer).
+        Direct = "DIRECT", "direct" => sfr_core::spot::SolverChoice::Direct,
+        /// Geometric multigrid-preconditioned BiCGStab.
+        Multigrid = "MULTIGRID", "multigrid" => sfr_core::spot::SolverChoice::Multigrid,
+    }
+);
+
+choice!(
+    /// The silo's free surface.
+    Top, "top", sfr_core::boundary::BoundaryKind, {
+        /// `rho = 0`: spots leave.
+        Absorbing = "ABSORBING", "absorbing" => sfr_core::boundary::BoundaryKind::Absorbing,
+        /// Spots leave by drift only (zero diffusive flux).
+        Outflow = "OUTFLOW", "outflow" => sfr_core::boundary::BoundaryKind::Outflow,
+    }
+);
+
+choice!(
+    /// The silo's orifice rule (its strength is `source_strength`).
+    SourceRule, "source", fn(f64) -> sfr_core::boundary::BoundaryKind, {
+        /// A uniform injected spot flux per unit length.
+        Flux = "FLUX", "flux" => sfr_core::boundary::BoundaryKind::SourceFlux,
+        /// A prescribed spot density.
+        Density = "DENSITY", "density" => sfr_core::boundary::BoundaryKind::SourceDensity,
+    }
+);
+
+choice!(
+    /// Differencing of `grad p` for the drift.
+    Gradient, "gradient", sfr_core::drift::GradientRule, {
+        /// Monotonised-central limited slopes (bounded drift jumps at shocks).
+        Limited = "LIMITED", "limited" => sfr_core::drift::GradientRule::Limited,
+        /// Plain central differences.
+        Central = "CENTRAL", "central" => sfr_core::drift::GradientRule::Central,
+    }
+);
+
+choice!(
+    /// Time discretisation of the transient spot equation.
+    TimeScheme, "time_scheme", sfr_core::transient::TimeScheme, {
+        /// ADI while its stiffest modes are damped enough, else implicit Euler.
+        Auto = "AUTO", "auto" => sfr_core::transient::TimeScheme::Auto,
+        /// Peaceman–Rachford ADI.
+        Adi = "ADI", "adi" => sfr_core::transient::TimeScheme::PeacemanRachford,
+        /// Implicit Euler.
+        Euler = "EULER", "euler" => sfr_core::transient::TimeScheme::ImplicitEuler,
+    }
+);
+
+choice!(
+    /// Slope limiter of the marching solver's MUSCL reconstruction.
+    Limiter, "limiter", sfr_core::marching::Limiter, {
+        /// Minmod (the default).
+        Minmod = "MINMOD", "minmod" => sfr_core::marching::Limiter::Minmod,
+        /// Monotonised central (sharper).
+        Mc = "MC", "mc" => sfr_core::marching::Limiter::MonotonizedCentral,
+    }
+);
+
+choice!(
+    /// Rankine branch of a limit stress state.
+    Branch, "branch", sfr_core::characteristics::Branch, {
+        /// Active.
+        Active = "ACTIVE", "active" => sfr_core::characteristics::Branch::Active,
+        /// Passive.
+        Passive = "PASSIVE", "passive" => sfr_core::characteristics::Branch::Passive,
+    }
+);
+
+choice!(
+    /// A strip footing's base.
+    Base, "base", sfr_core::characteristics::presets::Base, {
+        /// Smooth.
+        Smooth = "SMOOTH", "smooth" => sfr_core::characteristics::presets::Base::Smooth,
+        /// Fully rough.
+        Rough = "ROUGH", "rough" => sfr_core::characteristics::presets::Base::Rough,
+    }
+);
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Kernel>()?;
+    m.add_class::<Scheme>()?;
+    m.add_class::<Solver>()?;
+    m.add_class::<Top>()?;
+    m.add_class::<SourceRule>()?;
+    m.add_class::<Gradient>()?;
+    m.add_class::<TimeScheme>()?;
+    m.add_class::<Limiter>()?;
+    m.add_class::<Branch>()?;
+    m.add_class::<Base>()?;
+    Ok(())
+}
