@@ -388,6 +388,28 @@ class TransientSolution:
     def setup_seconds(self) -> float: ...
 
 @final
+class MarchSettings:
+    def __new__(
+        cls,
+        *,
+        cfl: float = 0.4,
+        limiter: _Limiter = ...,
+        grid: tuple[int, int, float, float, float] | None = None,
+        depths: list[float] | None = None,
+        all_rows: bool = False,
+    ) -> MarchSettings: ...
+    @property
+    def cfl(self) -> float: ...
+    @property
+    def limiter(self) -> Limiter: ...
+    @property
+    def depths(self) -> list[float] | None: ...
+    @property
+    def all_rows(self) -> bool: ...
+    @property
+    def grid_cells(self) -> int: ...
+
+@final
 class MarchForces:
     @property
     def top(self) -> tuple[float, float]: ...
@@ -646,11 +668,7 @@ def moc_to_grid(
     p: NDArray[np.float64],
     psi: NDArray[np.float64],
     triangles: NDArray[np.int64],
-    nx: int,
-    ny: int,
-    cell: float,
-    x0: float,
-    y0: float,
+    grid: tuple[int, int, float, float, float],
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]: ...
 def mc_heap_stationary(
     phi: float,
@@ -675,14 +693,8 @@ def moc_cauchy(
     body: tuple[float, float] = ...,
 ) -> MeshNodes: ...
 def moc_goursat(
-    ax: NDArray[np.float64],
-    ay: NDArray[np.float64],
-    ap: NDArray[np.float64],
-    apsi: NDArray[np.float64],
-    bx: NDArray[np.float64],
-    by: NDArray[np.float64],
-    bp: NDArray[np.float64],
-    bpsi: NDArray[np.float64],
+    alpha_line: NDArray[np.float64],
+    beta_line: NDArray[np.float64],
     phi: float,
     body: tuple[float, float] = ...,
 ) -> MeshNodes: ...
@@ -736,11 +748,7 @@ def march_bin(
     height: float,
     surcharge: float = 0.0,
     nx: int = 80,
-    cfl: float = 0.4,
-    limiter: _Limiter = ...,
-    grid: tuple[int, int, float, float, float] | None = None,
-    depths: list[float] | None = None,
-    all_rows: bool = False,
+    settings: MarchSettings | None = None,
     plan: bool = False,
 ) -> Any: ...
 def march_hopper(
@@ -751,11 +759,7 @@ def march_hopper(
     bottom: float,
     surcharge: float = 0.0,
     nx: int = 80,
-    cfl: float = 0.4,
-    limiter: _Limiter = ...,
-    grid: tuple[int, int, float, float, float] | None = None,
-    depths: list[float] | None = None,
-    all_rows: bool = False,
+    settings: MarchSettings | None = None,
     plan: bool = False,
 ) -> Any: ...
 def march_strip(
@@ -767,11 +771,7 @@ def march_strip(
     gravity: float = 1.0,
     periodic: bool = False,
     branch: _Branch = ...,
-    cfl: float = 0.4,
-    limiter: _Limiter = ...,
-    grid: tuple[int, int, float, float, float] | None = None,
-    depths: list[float] | None = None,
-    all_rows: bool = False,
+    settings: MarchSettings | None = None,
     plan: bool = False,
 ) -> Any: ...
 def jump_partner(phi: float, p_a: float, psi_a: float, c: float) -> tuple[float, float]: ...

@@ -127,13 +127,13 @@ def march_bin(
     """Vertical bin ``-width/2 <= x <= width/2`` filled to ``y = height`` (d), walls of
     friction ``phi_w`` (degrees, ``0 <= phi_w <= phi``; ``phi_w = phi`` allowed), principal
     surcharge ``surcharge`` (``f_g d``), ``nx`` cells across; interpolated onto ``grid`` (a
-    :class:`sfr.Domain`, same frame) when given. Rows kept (see :func:`_keep`): with a
+    :class:`sfr.Domain`, same frame) when given. Rows kept (see :func:`_settings`): with a
     ``grid`` only those its interpolation needs, with ``depths`` those bracketing them,
     else (or with ``all_rows``) every marched row; the estimated memory is checked first."""
     friction(phi)
     args = (float(phi), finite("phi_w", phi_w), positive("width", width), positive("height", height))
-    kw = dict(surcharge=finite("surcharge", surcharge), nx=_cells(nx), limiter=limiter, grid=_grid(grid, (0.0, 0.0)),
-              **_keep(depths, all_rows))
+    kw = dict(surcharge=finite("surcharge", surcharge), nx=_cells(nx),
+              settings=_settings(limiter, _grid(grid, (0.0, 0.0)), depths, all_rows))
     _guard(_core.march_bin, args, kw, "march_bin")
     return MarchedStress(_core.march_bin(*args, **kw))
 
@@ -160,8 +160,8 @@ def march_hopper(
     friction(phi)
     args = (float(phi), finite("phi_w", phi_w), finite("theta_w", theta_w), positive("height", height),
             finite("bottom", bottom))
-    kw = dict(surcharge=finite("surcharge", surcharge), nx=_cells(nx), limiter=limiter,
-              grid=_grid(grid, (-shift[0], -shift[1])), **_keep(depths, all_rows))
+    kw = dict(surcharge=finite("surcharge", surcharge), nx=_cells(nx),
+              settings=_settings(limiter, _grid(grid, (-shift[0], -shift[1])), depths, all_rows))
     _guard(_core.march_hopper, args, kw, "march_hopper")
     return MarchedStress(_core.march_hopper(*args, **kw))
 
@@ -188,19 +188,20 @@ def march_strip(
     pt = real_array("p_top", p_top).ravel()
     st = real_array("psi_top", psi_top).ravel()
     args = (float(phi), positive("width", width), positive("depth", depth), pt, st)
-    kw = dict(gravity=finite("gravity", gravity), periodic=bool(periodic), limiter=limiter, grid=_grid(grid, (0.0, 0.0)),
-              **_keep(depths, all_rows))
+    kw = dict(gravity=finite("gravity", gravity), periodic=bool(periodic),
+              settings=_settings(limiter, _grid(grid, (0.0, 0.0)), depths, all_rows))
     _guard(_core.march_strip, args, kw, "march_strip")
     return MarchedStress(_core.march_strip(*args, **kw))
 
 
-def _keep(depths: Any, all_rows: bool) -> dict[str, Any]:
-    """The rows a march keeps: ``depths`` (d below the free surface; the two rows
+def _settings(limiter: Any, grid: Any, depths: Any, all_rows: bool) -> "_core.MarchSettings":
+    """The march's settings (checked by the core): the limiter, the grid to interpolate
+    onto, and the rows a march keeps: ``depths`` (d below the free surface; the two rows
     bracketing each, with the first and last rows), or every row (``all_rows``, or
     neither ``depths`` nor a grid); with a grid and neither, the rows its interpolation
     needs (at most ``2 ny + 2``: the grid fields are identical to those from every row)."""
     d = None if depths is None else [float(v) for v in real_array("depths", depths).ravel()]
-    return {"depths": d, "all_rows": bool(all_rows)}
+    return _core.MarchSettings(limiter=limiter, grid=grid, depths=d, all_rows=bool(all_rows))
 
 
 def _guard(march: Any, args: tuple[Any, ...], kw: dict[str, Any], what: str) -> None:
@@ -209,9 +210,7 @@ def _guard(march: Any, args: tuple[Any, ...], kw: dict[str, Any], what: str) -> 
     if _memory._covered.get():
         return  # a preset has checked the whole pipeline
     rows, nx = march(*args, **kw, plan=True)
-    g = kw.get("grid")
-    cells = 0 if g is None else g[0] * g[1]
-    _memory.check(_core.memory_march(nx, rows, cells), f"{what} keeping {rows} rows of {nx} cells",
+    _memory.check(_core.memory_march(nx, rows, kw["settings"].grid_cells), f"{what} keeping {rows} rows of {nx} cells",
                   "interpolate onto a grid (grid=) or sample depths (depths=) instead of keeping every row, "
                   "or use fewer cells (nx)")
 

@@ -173,11 +173,7 @@ class CharacteristicMesh(Result):
             np.ascontiguousarray(self.p),
             np.ascontiguousarray(self.psi),
             np.ascontiguousarray(self.triangles.reshape(-1)),
-            int(nx),
-            int(ny),
-            float(cell),
-            float(x0),
-            float(y0),
+            (int(nx), int(ny), float(cell), float(x0), float(y0)),
         )
         return GriddedStress(p=p, psi=psi, mask=m > 0.5, cell=float(cell), x0=float(x0), y0=float(y0))
 
@@ -349,11 +345,7 @@ def goursat(alpha_line: Any, beta_line: Any, phi: float, body: tuple[float, floa
     b = np.asarray(beta_line, dtype=np.float64)
     if a.ndim != 2 or a.shape[1] != 4 or b.ndim != 2 or b.shape[1] != 4:
         raise ValueError(f"alpha_line and beta_line must have shape (n, 4), got {a.shape} and {b.shape}")
-    d = _core.moc_goursat(
-        _f(a[:, 0]), _f(a[:, 1]), _f(a[:, 2]), _f(a[:, 3]),
-        _f(b[:, 0]), _f(b[:, 1]), _f(b[:, 2]), _f(b[:, 3]),
-        float(phi), (float(body[0]), float(body[1])),
-    )
+    d = _core.moc_goursat(np.ascontiguousarray(a), np.ascontiguousarray(b), float(phi), (float(body[0]), float(body[1])))
     return CharacteristicMesh._from(d, phi)
 
 

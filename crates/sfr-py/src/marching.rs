@@ -131,8 +131,59 @@ fn result(py: Python<'_>, mut s: MarchSolution, grid: Option<&Grid>) -> PyResult
     })
 }
 
-fn grid(spec: Option<GridSpec>) -> PyResult<Option<Grid>> {
-    spec.map(|(nx, ny, h, x0, y0)| Grid::new(nx, ny, h, x0, y0).map_err(to_py)).transpose()
+/// How a march runs and what it keeps: the CFL number and slope limiter, the grid
+/// `(nx, ny, cell, x0, y0)` to interpolate onto (checked when made), the `depths` whose
+/// bracketing rows to keep, or `all_rows`.
+#[pyclass(frozen, module = "sfr._core")]
+pub struct MarchSettings {
+    #[pyo3(get)]
+    cfl: f64,
+    #[pyo3(get)]
+    limiter: Limiter,
+    grid: Option<Grid>,
+    #[pyo3(get)]
+    depths: Option<Vec<f64>>,
+    #[pyo3(get)]
+    all_rows: bool,
+}
+
+#[pymethods]
+impl MarchSettings {
+    #[new]
+    #[pyo3(signature = (*, cfl=0.4, limiter=Limiter::Minmod, grid=None, depths=None, all_rows=false))]
+    fn new(
+        cfl: f64,
+        limiter: Limiter,
+        grid: Option<GridSpec>,
+        depths: Option<Vec<f64>>,
+        all_rows: bool,
+    ) -> PyResult<Self> {
+        let grid = grid.map(|(nx, ny, h, x0, y0)| Grid::new(nx, ny, h, x0, y0).map_err(to_py)).transpose()?;
+        Ok(MarchSettings { cfl, limiter, grid, depths, all_rows })
+    }
+
+    /// Cells of the grid to interpolate onto (0 without one).
+    #[getter]
+    fn grid_cells(&self) -> usize {
+        self.grid.map_or(0, |g| g.nx * g.ny)
+    }
+}
+
+/// The settings given, or the defaults.
+fn settings(s: Option<&Bound<'_, MarchSettings>>) -> MarchSettings {
+    match s {
+        Some(s) => {
+            let s = s.get();
+            MarchSettings {
+                cfl: s.cfl,
+                limiter: s.limiter,
+                grid: s.grid,
+                depths: s.depths.clone(),
+                all_rows: s.all_rows,
+            }
+        }
+        None => MarchSettings { cfl: 0.4, limiter: Limiter::Minmod, grid: None, depths: None, all_rows: false },
+    }
 }
 
 /// The rows to keep: every row (`all_rows`, or neither a grid nor depths), those
@@ -153,9 +204,9 @@ fn plan_tuple(p: sfr_core::marching::MarchPlan) -> (usize, usize) {
 
 /// Marches a vertical bin `-width/2 <= x <= width/2` filled to `height` (active,
 /// walls of friction `phi_w` dragging the material up); optionally interpolated onto
-/// `grid = (nx, ny, cell, x0, y0)`.
+/// the grid of `settings`.
 #[pyfunction(name = "march_bin")]
-#[pyo3(signature = (phi, phi_w, width, height, surcharge=0.0, nx=80, cfl=0.4, limiter=Limiter::Minmod, grid=None, depths=None, all_rows=false, plan=false))]
+#[pyo3(signature = (phi, phi_w, width, height, surcharge=0.0, nx=80, settings=None, plan=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn py_march_bin<'py>(
     py: Python<'py>,
@@ -165,16 +216,14 @@ pub fn py_march_bin<'py>(
     height: f64,
     surcharge: f64,
     nx: usize,
-    cfl: f64,
-    limiter: Limiter,
-    grid: Option<GridSpec>,
-    depths: Option<Vec<f64>>,
-    all_rows: bool,
+    settings: Option<&Bound<'py, MarchSettings>>,
     plan: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let p = BinParams { phi_deg: phi, phi_w_deg: phi_w, width, height, surcharge, opts: options(nx, cfl, limiter) };
-    let g = self::grid(grid)?;
-    let k = keep(g.as_ref(), depths, all_rows);
+    let set = self::settings(settings);
+    let p =
+        BinParams { phi_deg: phi, phi_w_deg: phi_w, width, height, surcharge, opts: options(nx, set.cfl, set.limiter) };
+    let g = set.grid;
+    let k = keep(g.as_ref(), set.depths, set.all_rows);
     if plan {
         return plan_tuple(march_bin_plan(&p, &k).map_err(to_py)?).into_bound_py_any(py);
     }
@@ -185,7 +234,7 @@ pub fn py_march_bin<'py>(
 /// Marches a wedge hopper (apex at the origin, walls at `theta_w` from the vertical)
 /// from the free surface at `y = height` down to `y = bottom`.
 #[pyfunction(name = "march_hopper")]
-#[pyo3(signature = (phi, phi_w, theta_w, height, bottom, surcharge=0.0, nx=80, cfl=0.4, limiter=Limiter::Minmod, grid=None, depths=None, all_rows=false, plan=false))]
+#[pyo3(signature = (phi, phi_w, theta_w, height, bottom, surcharge=0.0, nx=80, settings=None, plan=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn py_march_hopper<'py>(
     py: Python<'py>,
@@ -196,13 +245,10 @@ pub fn py_march_hopper<'py>(
     bottom: f64,
     surcharge: f64,
     nx: usize,
-    cfl: f64,
-    limiter: Limiter,
-    grid: Option<GridSpec>,
-    depths: Option<Vec<f64>>,
-    all_rows: bool,
+    settings: Option<&Bound<'py, MarchSettings>>,
     plan: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
+    let set = self::settings(settings);
     let p = HopperParams {
         phi_deg: phi,
         phi_w_deg: phi_w,
@@ -210,10 +256,10 @@ pub fn py_march_hopper<'py>(
         height,
         bottom,
         surcharge,
-        opts: options(nx, cfl, limiter),
+        opts: options(nx, set.cfl, set.limiter),
     };
-    let g = self::grid(grid)?;
-    let k = keep(g.as_ref(), depths, all_rows);
+    let g = set.grid;
+    let k = keep(g.as_ref(), set.depths, set.all_rows);
     if plan {
         return plan_tuple(march_hopper_plan(&p, &k).map_err(to_py)?).into_bound_py_any(py);
     }
@@ -238,7 +284,7 @@ pub fn py_shock_states(phi: f64, p_a: f64, psi_a: f64, c: f64) -> PyResult<((f64
 /// `(p, psi)` per cell on the top row (one value per cell: `nx = len(p_top)`), with
 /// open or periodic ends and gravity `gravity` (units of `f_g`, >= 0).
 #[pyfunction(name = "march_strip")]
-#[pyo3(signature = (phi, width, depth, p_top, psi_top, gravity=1.0, periodic=false, branch=Branch::Active, cfl=0.4, limiter=Limiter::Minmod, grid=None, depths=None, all_rows=false, plan=false))]
+#[pyo3(signature = (phi, width, depth, p_top, psi_top, gravity=1.0, periodic=false, branch=Branch::Active, settings=None, plan=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn py_march_strip<'py>(
     py: Python<'py>,
@@ -250,13 +296,10 @@ pub fn py_march_strip<'py>(
     gravity: f64,
     periodic: bool,
     branch: Branch,
-    cfl: f64,
-    limiter: Limiter,
-    grid: Option<GridSpec>,
-    depths: Option<Vec<f64>>,
-    all_rows: bool,
+    settings: Option<&Bound<'py, MarchSettings>>,
     plan: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
+    let set = self::settings(settings);
     let branch = branch.core();
     let (pt, st): (Vec<f64>, Vec<f64>) =
         (p_top.as_array().iter().copied().collect(), psi_top.as_array().iter().copied().collect());
@@ -271,10 +314,10 @@ pub fn py_march_strip<'py>(
         gravity,
         periodic,
         top: pt.iter().copied().zip(st.iter().copied()).collect(),
-        opts: options(pt.len(), cfl, limiter),
+        opts: options(pt.len(), set.cfl, set.limiter),
     };
-    let g = self::grid(grid)?;
-    let k = keep(g.as_ref(), depths, all_rows);
+    let g = set.grid;
+    let k = keep(g.as_ref(), set.depths, set.all_rows);
     if plan {
         return plan_tuple(march_cauchy_plan(&p, &k).map_err(to_py)?).into_bound_py_any(py);
     }
@@ -358,6 +401,7 @@ pub fn py_radial_hopper<'py>(
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<MarchSettings>()?;
     m.add_class::<MarchForces>()?;
     m.add_class::<MarchResult>()?;
     m.add_class::<RadialHopperField>()?;

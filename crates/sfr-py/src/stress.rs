@@ -4,7 +4,7 @@
 
 use crate::enums::{Base, Branch};
 use crate::{arr2, to_py};
-use numpy::{PyArray1, PyReadonlyArray1};
+use numpy::{PyArray1, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use sfr_core::characteristics::goursat::goursat;
@@ -180,7 +180,7 @@ pub fn moc_footing(
 /// centres of the grid `(nx, ny, cell, x0, y0)`; returns `(p, psi, mask)` of shape
 /// `(ny, nx)` (`mask` 1.0 where solved, else 0.0; `p = psi = 0` there).
 #[pyfunction]
-#[allow(clippy::too_many_arguments, clippy::type_complexity)]
+#[allow(clippy::type_complexity)]
 pub fn moc_to_grid<'py>(
     py: Python<'py>,
     x: PyReadonlyArray1<'py, f64>,
@@ -188,12 +188,9 @@ pub fn moc_to_grid<'py>(
     p: PyReadonlyArray1<'py, f64>,
     psi: PyReadonlyArray1<'py, f64>,
     triangles: PyReadonlyArray1<'py, i64>,
-    nx: usize,
-    ny: usize,
-    cell: f64,
-    x0: f64,
-    y0: f64,
+    grid: (usize, usize, f64, f64, f64),
 ) -> PyResult<(Bound<'py, numpy::PyArray2<f64>>, Bound<'py, numpy::PyArray2<f64>>, Bound<'py, numpy::PyArray2<f64>>)> {
+    let (nx, ny, cell, x0, y0) = grid;
     let (x, y, p, psi, t) = (x.as_array(), y.as_array(), p.as_array(), psi.as_array(), triangles.as_array());
     let n = x.len();
     if y.len() != n || p.len() != n || psi.len() != n {
@@ -290,27 +287,29 @@ pub fn moc_cauchy<'py>(
     Ok(mesh_nodes(py, &mesh))
 }
 
-/// General Goursat problem: nodes along an α line `(ax, ay, ap, apsi)` and a β line
-/// `(bx, by, bp, bpsi)` from a common first point (a β "line" with all nodes at the
-/// first point is a centred fan).
+/// The nodes of a line given as an `(n, 4)` array of `(x, y, p, psi)` rows.
+fn line_nodes(name: &str, a: &PyReadonlyArray2<'_, f64>) -> PyResult<Vec<Node>> {
+    let v = a.as_array();
+    if v.ncols() != 4 {
+        return Err(PyValueError::new_err(format!("{name} must have shape (n, 4), got {:?}", v.dim())));
+    }
+    Ok(v.rows().into_iter().map(|r| Node { x: r[0], y: r[1], p: r[2], psi: r[3] }).collect())
+}
+
+/// General Goursat problem: nodes `(x, y, p, psi)` (rows of `(n, 4)` arrays) along an α
+/// line and a β line from a common first point (a β "line" with all nodes at the first
+/// point is a centred fan).
 #[pyfunction]
-#[pyo3(signature = (ax, ay, ap, apsi, bx, by, bp, bpsi, phi, body=(0.0, -1.0)))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (alpha_line, beta_line, phi, body=(0.0, -1.0)))]
 pub fn moc_goursat<'py>(
     py: Python<'py>,
-    ax: PyReadonlyArray1<'py, f64>,
-    ay: PyReadonlyArray1<'py, f64>,
-    ap: PyReadonlyArray1<'py, f64>,
-    apsi: PyReadonlyArray1<'py, f64>,
-    bx: PyReadonlyArray1<'py, f64>,
-    by: PyReadonlyArray1<'py, f64>,
-    bp: PyReadonlyArray1<'py, f64>,
-    bpsi: PyReadonlyArray1<'py, f64>,
+    alpha_line: PyReadonlyArray2<'py, f64>,
+    beta_line: PyReadonlyArray2<'py, f64>,
     phi: f64,
     body: (f64, f64),
 ) -> PyResult<MeshNodes> {
-    let a = nodes("alpha line", &ax, &ay, &ap, &apsi)?;
-    let b = nodes("beta line", &bx, &by, &bp, &bpsi)?;
+    let a = line_nodes("alpha_line", &alpha_line)?;
+    let b = line_nodes("beta_line", &beta_line)?;
     let mat = MohrCoulomb::from_degrees(phi).map_err(to_py)?;
     let moc = Moc::new(mat, body).map_err(to_py)?;
     let mesh = crate::run_interruptible(py, || goursat(&moc, &a, &b))?;
