@@ -88,7 +88,8 @@ def cases() -> dict[str, tuple[str, Callable[[], Any], float]]:
 def overhead(n: int = 200) -> tuple[float, float, float]:
     from sfr import _core
 
-    params = _core.SiloParams(phi=30.0, spot_size=3.0, width=10.0, height=10.0, orifice=4.0, cell=0.5)
+    params = _core.SiloParams(phi=30.0, spot_size=3.0, width=10.0, height=10.0, orifice=4.0, cell=0.5,
+                              source_strength=1.0)
     walls, cores = [], []
     for _ in range(n):
         t0 = time.perf_counter()

@@ -533,13 +533,25 @@ def test_stress_functions(name: str) -> None:
         assert ok[0] >= 1, "the strategies never reach a valid call"
 
 
+CHOICE_ENUMS = ("Kernel", "Scheme", "Solver", "Top", "SourceRule", "Gradient", "TimeScheme", "Limiter", "Branch", "Base")
+
+
+@SETTINGS
+@given(value=st.one_of(nasty, st.text(max_size=12), st.sampled_from(["disk", "multigrid", "adi", "mc", "rough", "FLUX"])))
+def test_choice_enums(value: Any) -> None:
+    """The choice enums convert any value: a variant's lowercase name, or a ValueError /
+    TypeError naming the parameter."""
+    for name in CHOICE_ENUMS:
+        check(getattr(sfr, name), value)
+
+
 def test_every_public_name_is_covered() -> None:
     """Each name of ``sfr.__all__`` is fuzzed above, or is listed here with the reason."""
     covered = {"Silo", "Couette", "PlateDrag", "Heap", "InclinedPlane", "PlanarShear", "SpotSimulation",
                "RoughSilo", "Hopper", "Couette2D", "PlateDrag2D", "Domain", "Wall", "Source", "FreeSurface", "Outflow",
                "marching",
                "heap_decay_length", "kinematic_velocity", "fit_kinematic_b", "profile_variance", "drift", "convolve",
-               "io", "sweep", "stress"}
+               "io", "sweep", "stress", *CHOICE_ENUMS}
     not_callables = {"__version__", "SingularSystemError", "SolverError", "MemoryLimitError"}  # data and exception classes
     # results are outputs: built by solve()/run() (whose fields are checked finite above),
     # their methods with user arguments are fuzzed (silo, composite/excess)

@@ -172,11 +172,11 @@ class SiloParams:
         height: float,
         orifice: float,
         cell: float,
+        source_strength: float,
         kernel: _Kernel = ...,
         scheme: _Scheme = ...,
         top: _Top = ...,
         source: _SourceRule = ...,
-        source_strength: float | None = None,
         solver: _Solver = ...,
     ) -> SiloParams: ...
     @property

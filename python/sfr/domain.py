@@ -252,17 +252,20 @@ class Domain:
         phi: float,
         spot_size: float = 3.0,
         body: tuple[float, float] = (0.0, -1.0),
-        kernel: str | None = "disk",
-        scheme: str = "sg",
-        solver: str = "auto",
-        gradient: str = "limited",
+        kernel: str | _core.Kernel | None = "disk",
+        scheme: str | _core.Scheme = "sg",
+        solver: str | _core.Solver = "auto",
+        gradient: str | _core.Gradient = "limited",
         shocks: Any = "auto",
     ) -> "Flow":
         """Runs the SFR with the stress field ``stress`` (a ``GriddedStress``, a
         ``MarchedStress``, or a pair ``(p, psi)`` of ``(ny, nx)`` arrays covering the
         material): drift, spot equation, ``u*``, convolution (``kernel`` ``"disk"``,
         ``"gaussian"`` or ``None`` for ``u = u*``). ``phi`` in degrees, ``spot_size``
-        in d (the cell must be at most ``spot_size / 2``). ``shocks``: bool ``(ny, nx)`` jump
+        in d (the cell must be at most ``spot_size / 2``); each choice is an enum
+        (``sfr.Kernel``, ``sfr.Scheme``, ``sfr.Solver``, ``sfr.Gradient``) or the lowercase name
+        of a variant, and every parameter is checked once, in the core
+        (``sfr._core.FlowParams``). ``shocks``: bool ``(ny, nx)`` jump
         cells of the stress, kept (with their neighbours) out of the drift's ``grad p``
         so that the drift jumps across a shock by the difference of the two sides'
         drifts; ``"auto"`` takes ``stress.shock_cells()`` when the stress has them (a
@@ -308,12 +311,12 @@ class Domain:
         steps: int,
         every: int = 1,
         body: tuple[float, float] = (0.0, -1.0),
-        scheme: str = "sg",
-        solver: str = "auto",
-        gradient: str = "limited",
+        scheme: str | _core.Scheme = "sg",
+        solver: str | _core.Solver = "auto",
+        gradient: str | _core.Gradient = "limited",
         progress: bool | None | Callable[[int, int], None] = None,
         shocks: Any = "auto",
-        time_scheme: str = "auto",
+        time_scheme: str | _core.TimeScheme = "auto",
     ) -> "TransientFlow":
         """The transient spot equation (the paper's ``spotfp``) from an empty domain
         (the sources open at ``t = 0``): ``steps`` steps of ``dt`` (units of the spot

@@ -95,6 +95,12 @@ class Silo:
         residual of 1e-10; needs grid sizes that halve down to at most 131072 cells) or
         ``"auto"`` (multigrid where it applies and the grid has more than 16384 cells).
 
+    Each choice also takes its enum (``sfr.Kernel``, ``sfr.Scheme``, ``sfr.Top``,
+    ``sfr.SourceRule``, ``sfr.Solver``) and is stored as its lowercase name. The parameters
+    are checked once, in the core, when the silo is made (``sfr._core.SiloParams``: types,
+    finiteness, ``phi``, ``spot_size``, ``cell``); the grid rules (multiples of ``cell``, the
+    orifice range, the grid limits) when it is solved.
+
     The walls are smooth, so the stress is the active state and the drift, computed
     from it by the general formula, is ``(0, 1)``. In the convolution the walls and
     the floor are at rest (their velocity, zero, fills the kernel beyond them); below

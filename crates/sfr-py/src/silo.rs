@@ -26,7 +26,7 @@ pub struct PySiloParams {
 #[pymethods]
 impl PySiloParams {
     #[new]
-    #[pyo3(signature = (*, phi, spot_size, width, height, orifice, cell, kernel=Kernel::Disk, scheme=Scheme::Sg, top=Top::Absorbing, source=SourceRule::Flux, source_strength=None, solver=Solver::Auto))]
+    #[pyo3(signature = (*, phi, spot_size, width, height, orifice, cell, source_strength, kernel=Kernel::Disk, scheme=Scheme::Sg, top=Top::Absorbing, source=SourceRule::Flux, solver=Solver::Auto))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         phi: &Bound<'_, PyAny>,
@@ -35,11 +35,11 @@ impl PySiloParams {
         height: &Bound<'_, PyAny>,
         orifice: &Bound<'_, PyAny>,
         cell: &Bound<'_, PyAny>,
+        source_strength: &Bound<'_, PyAny>,
         kernel: Kernel,
         scheme: Scheme,
         top: Top,
         source: SourceRule,
-        source_strength: Option<&Bound<'_, PyAny>>,
         solver: Solver,
     ) -> PyResult<Self> {
         let phi = real(phi, "phi")?;
@@ -48,7 +48,7 @@ impl PySiloParams {
         let height = finite(height, "height")?;
         let orifice = finite(orifice, "orifice")?;
         let cell = real(cell, "cell")?;
-        let source_strength = source_strength.map_or(Ok(1.0), |v| finite(v, "source_strength"))?;
+        let source_strength = finite(source_strength, "source_strength")?;
         if !(phi.is_finite() && 0.0 < phi && phi < 90.0) {
             return Err(PyValueError::new_err(format!(
                 "invalid phi = {}: allowed degrees in the open interval (0, 90)",
