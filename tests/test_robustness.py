@@ -84,6 +84,12 @@ def _finite(obj: Any, path: str = "result", seen: set[int] | None = None) -> Non
         for f in dataclasses.fields(obj):
             _finite(getattr(obj, f.name), f"{path}.{f.name}", seen)
         return
+    if type(obj).__module__ == "sfr._core":  # a core result object: its typed attributes
+        for name in dir(obj):
+            v = getattr(obj, name) if not name.startswith("_") else None
+            if v is not None and not callable(v) and not isinstance(v, type(obj)):  # not an enum's variants
+                _finite(v, f"{path}.{name}", seen)
+        return
     if hasattr(obj, "data_vars"):  # xarray Dataset
         for k, v in obj.variables.items():
             _finite(np.asarray(v.values), f"{path}[{k}]", seen)
@@ -527,13 +533,25 @@ def test_stress_functions(name: str) -> None:
         assert ok[0] >= 1, "the strategies never reach a valid call"
 
 
+CHOICE_ENUMS = ("Kernel", "Scheme", "Solver", "Top", "SourceRule", "Gradient", "TimeScheme", "Limiter", "Branch", "Base")
+
+
+@SETTINGS
+@given(value=st.one_of(nasty, st.text(max_size=12), st.sampled_from(["disk", "multigrid", "adi", "mc", "rough", "FLUX"])))
+def test_choice_enums(value: Any) -> None:
+    """The choice enums convert any value: a variant's lowercase name, or a ValueError /
+    TypeError naming the parameter."""
+    for name in CHOICE_ENUMS:
+        check(getattr(sfr, name), value)
+
+
 def test_every_public_name_is_covered() -> None:
     """Each name of ``sfr.__all__`` is fuzzed above, or is listed here with the reason."""
     covered = {"Silo", "Couette", "PlateDrag", "Heap", "InclinedPlane", "PlanarShear", "SpotSimulation",
                "RoughSilo", "Hopper", "Couette2D", "PlateDrag2D", "Domain", "Wall", "Source", "FreeSurface", "Outflow",
                "marching",
                "heap_decay_length", "kinematic_velocity", "fit_kinematic_b", "profile_variance", "drift", "convolve",
-               "io", "sweep", "stress"}
+               "io", "sweep", "stress", *CHOICE_ENUMS}
     not_callables = {"__version__", "SingularSystemError", "SolverError", "MemoryLimitError"}  # data and exception classes
     # results are outputs: built by solve()/run() (whose fields are checked finite above),
     # their methods with user arguments are fuzzed (silo, composite/excess)

@@ -3,6 +3,7 @@
 //! once by their keyword constructors; the solution is a pyclass with typed getters.
 
 use crate::arr2;
+use crate::enums::Solver;
 use crate::oned::args::{finite, friction, positive, Real};
 use crate::oned::choices::{Faces, Normalisation};
 use crate::oned::opt_kernel;
@@ -208,13 +209,13 @@ pub struct PyCouette2dParams {
     #[pyo3(get)]
     faces: &'static str,
     #[pyo3(get)]
-    solver: String,
+    solver: &'static str,
 }
 
 #[pymethods]
 impl PyCouette2dParams {
     #[new]
-    #[pyo3(signature = (*, phi, spot_size, r_w, r_outer, cell, cell_t, v_inner, v_outer, kernel, normalisation, faces, solver="auto"))]
+    #[pyo3(signature = (*, phi, spot_size, r_w, r_outer, cell, cell_t, v_inner, v_outer, kernel, normalisation, faces, solver=Solver::Auto))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         phi: Real,
@@ -228,7 +229,7 @@ impl PyCouette2dParams {
         kernel: &str,
         normalisation: Normalisation,
         faces: Faces,
-        solver: &str,
+        solver: Solver,
     ) -> PyResult<Self> {
         let phi = friction("phi", phi)?;
         let (spot_size, r_w) = (positive("spot_size", spot_size)?, positive("r_w", r_w)?);
@@ -246,7 +247,7 @@ impl PyCouette2dParams {
             frame: frame(v_inner, v_outer, Wall::Lo),
             convolution: convolution(kernel, normalisation)?,
             faces: faces.core(),
-            solver: crate::solver_choice(solver)?,
+            solver: solver.core(),
         };
         Ok(PyCouette2dParams {
             c,
@@ -255,7 +256,7 @@ impl PyCouette2dParams {
             kernel: kernel.to_owned(),
             normalisation: normalisation.text(),
             faces: faces.text(),
-            solver: solver.to_owned(),
+            solver: solver.name(),
         })
     }
     #[getter]
@@ -301,13 +302,13 @@ pub struct PyPlateDrag2dParams {
     #[pyo3(get)]
     faces: &'static str,
     #[pyo3(get)]
-    solver: String,
+    solver: &'static str,
 }
 
 #[pymethods]
 impl PyPlateDrag2dParams {
     #[new]
-    #[pyo3(signature = (*, phi, spot_size, q0, depth, width, cell, cell_t, v_plate, v_base, kernel, normalisation, faces, solver="auto"))]
+    #[pyo3(signature = (*, phi, spot_size, q0, depth, width, cell, cell_t, v_plate, v_base, kernel, normalisation, faces, solver=Solver::Auto))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         phi: Real,
@@ -322,7 +323,7 @@ impl PyPlateDrag2dParams {
         kernel: &str,
         normalisation: Normalisation,
         faces: Faces,
-        solver: &str,
+        solver: Solver,
     ) -> PyResult<Self> {
         let phi = friction("phi", phi)?;
         let (spot_size, q0) = (positive("spot_size", spot_size)?, positive("q0", q0)?);
@@ -341,7 +342,7 @@ impl PyPlateDrag2dParams {
             frame: frame(v_plate, v_base, Wall::Hi),
             convolution: convolution(kernel, normalisation)?,
             faces: faces.core(),
-            solver: crate::solver_choice(solver)?,
+            solver: solver.core(),
         };
         Ok(PyPlateDrag2dParams {
             c,
@@ -350,7 +351,7 @@ impl PyPlateDrag2dParams {
             kernel: kernel.to_owned(),
             normalisation: normalisation.text(),
             faces: faces.text(),
-            solver: solver.to_owned(),
+            solver: solver.name(),
         })
     }
     #[getter]
