@@ -533,7 +533,8 @@ def test_stress_functions(name: str) -> None:
         assert ok[0] >= 1, "the strategies never reach a valid call"
 
 
-CHOICE_ENUMS = ("Kernel", "Scheme", "Solver", "Top", "SourceRule", "Gradient", "TimeScheme", "Limiter", "Branch", "Base")
+CHOICE_ENUMS = ("Kernel", "Scheme", "Solver", "Top", "SourceRule", "Gradient", "TimeScheme", "Limiter", "Branch", "Base",
+                "Normalisation", "Bottom", "HeapFrame", "BoostLaw", "Faces")
 
 
 @SETTINGS

@@ -26,7 +26,7 @@ def test_solve_1d_returns_typed_results() -> None:
     assert pr.half_width is not None and pr.half_width > 0
     plate = _core.solve_1d(_core.PlateDragParams(phi=30.0, spot_size=5.0, q0=10.0, depth=30.0, cell=0.1,
                                                  kernel="none", normalisation="ustar", scheme="sg",
-                                                 bottom=_core.Bottom.Rest))
+                                                 bottom=_core.Bottom.REST))
     assert isinstance(plate, _core.PlateDragSolution) and plate.q.shape == plate.profile.s.shape
     heap = _core.solve_1d(_core.HeapParams(phi=30.0, spot_size=3.0, depth=30.0, cell=0.05, scheme="sg"))
     assert isinstance(heap, _core.HeapSolution)
@@ -60,21 +60,21 @@ def test_enums_name_their_lowercase_values(enum: type, names: tuple[str, ...]) -
 
 def test_choices_accept_the_enum_or_its_name() -> None:
     by_name = sfr.Couette(r_w=20, normalisation="convolved").solve()
-    by_enum = sfr.Couette(r_w=20, normalisation=_core.Normalisation.Convolved).solve()  # type: ignore[arg-type]
+    by_enum = sfr.Couette(r_w=20, normalisation=_core.Normalisation.CONVOLVED).solve()  # type: ignore[arg-type]
     assert np.array_equal(by_name.u, by_enum.u)
     assert by_enum.params.normalisation == "convolved"  # the public field keeps the lowercase name
-    pd = sfr.PlateDrag(depth=30, bottom=_core.Bottom.Rest)  # type: ignore[arg-type]
+    pd = sfr.PlateDrag(depth=30, bottom=_core.Bottom.REST)  # type: ignore[arg-type]
     assert pd.bottom == "rest"
-    lab = _core.exact_heap(30.0, np.zeros(2), np.array([-1.0, -2.0]), frame=_core.HeapFrame.Lab)
+    lab = _core.exact_heap(30.0, np.zeros(2), np.array([-1.0, -2.0]), frame=_core.HeapFrame.LAB)
     assert np.array_equal(lab[0], _core.exact_heap(30.0, np.zeros(2), np.array([-1.0, -2.0]), frame="lab")[0])
     c = sfr.Couette(r_w=20)
-    assert c.excess(law=_core.BoostLaw.Linear).law == "linear"  # type: ignore[arg-type]
+    assert c.excess(law=_core.BoostLaw.LINEAR).law == "linear"  # type: ignore[arg-type]
 
 
 def test_bad_choices_name_the_parameter_and_the_allowed_values() -> None:
     with pytest.raises(ValueError, match=r"invalid normalisation = 'wall': allowed one of 'ustar', 'convolved'"):
         sfr.Couette(normalisation="wall")  # type: ignore[arg-type]
-    with pytest.raises(ValueError, match=r"invalid bottom = None: allowed one of 'semi-infinite', 'rest'"):
+    with pytest.raises(TypeError, match=r"bottom must be an sfr.Bottom or one of 'semi-infinite', 'rest', got NoneType"):
         sfr.PlateDrag(bottom=None)  # type: ignore[arg-type]
     with pytest.raises(ValueError, match=r"invalid faces = 'EXACT': allowed one of 'exact', 'cell_mean'"):
         sfr.Couette2D(faces="EXACT")  # type: ignore[arg-type]

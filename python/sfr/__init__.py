@@ -17,6 +17,7 @@ from __future__ import annotations
 from . import _core
 from ._core import SingularSystemError, SolverError
 from ._core import Base, Branch, Gradient, Kernel, Limiter, Scheme, Solver, SourceRule, TimeScheme, Top
+from ._core import BoostLaw, Bottom, Faces, HeapFrame, Normalisation
 from ._result import Result
 from ._memory import MemoryLimitError
 from .fields import convolve, drift
@@ -45,6 +46,11 @@ __all__ = [
     "Limiter",
     "Branch",
     "Base",
+    "Normalisation",
+    "Bottom",
+    "HeapFrame",
+    "BoostLaw",
+    "Faces",
     "stress",
     "marching",
     "SpotSimulation",

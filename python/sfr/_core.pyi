@@ -548,43 +548,43 @@ def exact_silo(
 
 @final
 class Normalisation:
-    UStar: Normalisation
-    Convolved: Normalisation
+    USTAR: ClassVar[Normalisation]
+    CONVOLVED: ClassVar[Normalisation]
+    def __new__(cls, value: Normalisation | str) -> Normalisation: ...
     @property
     def value(self) -> str: ...
-    def __int__(self) -> int: ...
 
 @final
 class Bottom:
-    SemiInfinite: Bottom
-    Rest: Bottom
+    SEMI_INFINITE: ClassVar[Bottom]
+    REST: ClassVar[Bottom]
+    def __new__(cls, value: Bottom | str) -> Bottom: ...
     @property
     def value(self) -> str: ...
-    def __int__(self) -> int: ...
 
 @final
 class HeapFrame:
-    Heap: HeapFrame
-    Lab: HeapFrame
+    HEAP: ClassVar[HeapFrame]
+    LAB: ClassVar[HeapFrame]
+    def __new__(cls, value: HeapFrame | str) -> HeapFrame: ...
     @property
     def value(self) -> str: ...
-    def __int__(self) -> int: ...
 
 @final
 class BoostLaw:
-    Torque: BoostLaw
-    Linear: BoostLaw
+    TORQUE: ClassVar[BoostLaw]
+    LINEAR: ClassVar[BoostLaw]
+    def __new__(cls, value: BoostLaw | str) -> BoostLaw: ...
     @property
     def value(self) -> str: ...
-    def __int__(self) -> int: ...
 
 @final
 class Faces:
-    Exact: Faces
-    CellMean: Faces
+    EXACT: ClassVar[Faces]
+    CELL_MEAN: ClassVar[Faces]
+    def __new__(cls, value: Faces | str) -> Faces: ...
     @property
     def value(self) -> str: ...
-    def __int__(self) -> int: ...
 
 @final
 class Profile1d:

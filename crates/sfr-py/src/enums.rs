@@ -197,6 +197,56 @@ choice!(
 );
 
 choice!(
+    /// How the free amplitude and the rigid motion are matched (theory §5).
+    Normalisation, "normalisation", sfr_core::oned::Normalisation, {
+        /// On `u*` (the paper's figures), then convolved.
+        UStar = "USTAR", "ustar" => sfr_core::oned::Normalisation::UStar,
+        /// On the convolved field (slip ratio 1).
+        Convolved = "CONVOLVED", "convolved" => sfr_core::oned::Normalisation::Convolved,
+    }
+);
+
+choice!(
+    /// The bottom of the plate-drag bed (`core()`: whether the bed is semi-infinite).
+    Bottom, "bottom", bool, {
+        /// A deep bed: no rigid translation (`u -> 0` at depth).
+        SemiInfinite = "SEMI_INFINITE", "semi-infinite" => true,
+        /// A rough floor at rest at `depth`.
+        Rest = "REST", "rest" => false,
+    }
+);
+
+choice!(
+    /// The frame of the exact heap state's points (`core()`: whether it is the heap frame).
+    HeapFrame, "frame", bool, {
+        /// Surface along `+x`.
+        Heap = "HEAP", "heap" => true,
+        /// The lab frame.
+        Lab = "LAB", "lab" => false,
+    }
+);
+
+choice!(
+    /// How a wall boost of the Couette shear stress spreads over the circles.
+    BoostLaw, "law", sfr_core::oned::BoostLaw, {
+        /// `(r_w/r)^2`: torque balance (theory §7).
+        Torque = "TORQUE", "torque" => sfr_core::oned::BoostLaw::TorqueBalance,
+        /// `(r_w/r)`, as the paper writes.
+        Linear = "LINEAR", "linear" => sfr_core::oned::BoostLaw::Linear,
+    }
+);
+
+choice!(
+    /// Where the tensor-grid drift is evaluated.
+    Faces, "faces", sfr_core::polar::sfr::FaceDrift, {
+        /// Exact on the faces.
+        Exact = "EXACT", "exact" => sfr_core::polar::sfr::FaceDrift::Exact,
+        /// Averaged from the cells.
+        CellMean = "CELL_MEAN", "cell_mean" => sfr_core::polar::sfr::FaceDrift::CellMean,
+    }
+);
+
+choice!(
     /// A strip footing's base.
     Base, "base", sfr_core::presets::stress_fields::Base, {
         /// Smooth.
@@ -217,5 +267,10 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Limiter>()?;
     m.add_class::<Branch>()?;
     m.add_class::<Base>()?;
+    m.add_class::<Normalisation>()?;
+    m.add_class::<Bottom>()?;
+    m.add_class::<HeapFrame>()?;
+    m.add_class::<BoostLaw>()?;
+    m.add_class::<Faces>()?;
     Ok(())
 }

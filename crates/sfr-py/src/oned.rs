@@ -4,11 +4,10 @@
 //! are pyclasses with typed getters.
 
 pub(crate) mod args;
-pub(crate) mod choices;
 
+use crate::enums::{BoostLaw, Bottom, HeapFrame, Normalisation};
 use crate::{kernel, to_py};
 use args::{core, finite, friction, positive, Real};
-use choices::{BoostLaw, Bottom, HeapFrame, Normalisation};
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -336,8 +335,8 @@ impl PyCouetteParams {
     #[getter]
     fn normalisation(&self) -> &'static str {
         match self.c.normalisation {
-            oned::Normalisation::UStar => Normalisation::UStar.text(),
-            oned::Normalisation::Convolved => Normalisation::Convolved.text(),
+            oned::Normalisation::UStar => Normalisation::UStar.name(),
+            oned::Normalisation::Convolved => Normalisation::Convolved.name(),
         }
     }
     #[getter]
@@ -408,8 +407,8 @@ impl PyPlateDragParams {
     #[getter]
     fn normalisation(&self) -> &'static str {
         match self.c.normalisation {
-            oned::Normalisation::UStar => Normalisation::UStar.text(),
-            oned::Normalisation::Convolved => Normalisation::Convolved.text(),
+            oned::Normalisation::UStar => Normalisation::UStar.name(),
+            oned::Normalisation::Convolved => Normalisation::Convolved.name(),
         }
     }
     #[getter]
@@ -418,7 +417,7 @@ impl PyPlateDragParams {
     }
     #[getter]
     fn bottom(&self) -> &'static str {
-        if self.c.semi_infinite { Bottom::SemiInfinite } else { Bottom::Rest }.text()
+        if self.c.semi_infinite { Bottom::SemiInfinite } else { Bottom::Rest }.name()
     }
 }
 
@@ -695,7 +694,6 @@ fn composite<'py>(
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    choices::register(m)?;
     m.add_function(wrap_pyfunction!(exact_couette, m)?)?;
     m.add_function(wrap_pyfunction!(exact_plate_drag, m)?)?;
     m.add_function(wrap_pyfunction!(exact_heap, m)?)?;

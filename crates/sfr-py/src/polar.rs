@@ -4,8 +4,8 @@
 
 use crate::arr2;
 use crate::enums::Solver;
+use crate::enums::{Faces, Normalisation};
 use crate::oned::args::{finite, friction, positive, Real};
-use crate::oned::choices::{Faces, Normalisation};
 use crate::oned::opt_kernel;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
@@ -254,8 +254,8 @@ impl PyCouette2dParams {
             v_inner,
             v_outer,
             kernel: kernel.to_owned(),
-            normalisation: normalisation.text(),
-            faces: faces.text(),
+            normalisation: normalisation.name(),
+            faces: faces.name(),
             solver: solver.name(),
         })
     }
@@ -349,8 +349,8 @@ impl PyPlateDrag2dParams {
             v_plate,
             v_base,
             kernel: kernel.to_owned(),
-            normalisation: normalisation.text(),
-            faces: faces.text(),
+            normalisation: normalisation.name(),
+            faces: faces.name(),
             solver: solver.name(),
         })
     }
