@@ -587,6 +587,15 @@ class Faces:
     def value(self) -> str: ...
 
 @final
+class ProfileKernel:
+    DISK: ClassVar[ProfileKernel]
+    GAUSSIAN: ClassVar[ProfileKernel]
+    NONE: ClassVar[ProfileKernel]
+    def __new__(cls, value: ProfileKernel | str) -> ProfileKernel: ...
+    @property
+    def value(self) -> str: ...
+
+@final
 class Profile1d:
     @property
     def s(self) -> NDArray[np.float64]: ...
@@ -654,9 +663,9 @@ class CouetteParams:
         r_w: float,
         r_outer: float | None,
         cell: float,
-        kernel: str,
+        kernel: ProfileKernel | str,
         normalisation: Normalisation | str,
-        scheme: str,
+        scheme: _Scheme,
     ) -> CouetteParams: ...
     @property
     def phi(self) -> float: ...
@@ -685,9 +694,9 @@ class PlateDragParams:
         q0: float,
         depth: float,
         cell: float,
-        kernel: str,
+        kernel: ProfileKernel | str,
         normalisation: Normalisation | str,
-        scheme: str,
+        scheme: _Scheme,
         bottom: Bottom | str,
     ) -> PlateDragParams: ...
     @property
@@ -711,7 +720,7 @@ class PlateDragParams:
 
 @final
 class HeapParams:
-    def __new__(cls, *, phi: float, spot_size: float, depth: float, cell: float, scheme: str) -> HeapParams: ...
+    def __new__(cls, *, phi: float, spot_size: float, depth: float, cell: float, scheme: _Scheme) -> HeapParams: ...
     @property
     def phi(self) -> float: ...
     @property
@@ -734,7 +743,7 @@ class InclinedParams:
         tilt: float,
         bagnold_fraction: float,
         cell: float,
-        scheme: str,
+        scheme: _Scheme,
         beta: float,
         surface_speed: float | None,
     ) -> InclinedParams: ...
@@ -877,8 +886,8 @@ class SiloWalk:
         height: float,
         orifice: float,
         cell: float,
-        kernel: str,
-        top: str,
+        kernel: _Kernel,
+        top: _Top,
         substeps: int,
         max_steps: int,
     ) -> SiloWalk: ...
@@ -1084,7 +1093,7 @@ class Couette2dParams:
         cell_t: float,
         v_inner: float,
         v_outer: float | None,
-        kernel: str,
+        kernel: ProfileKernel | str,
         normalisation: Normalisation | str,
         faces: Faces | str,
         solver: _Solver = ...,
@@ -1128,7 +1137,7 @@ class PlateDrag2dParams:
         cell_t: float,
         v_plate: float,
         v_base: float | None,
-        kernel: str,
+        kernel: ProfileKernel | str,
         normalisation: Normalisation | str,
         faces: Faces | str,
         solver: _Solver = ...,

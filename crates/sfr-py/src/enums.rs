@@ -247,6 +247,37 @@ choice!(
 );
 
 choice!(
+    /// The kernel of a convolution that may be skipped (the shear presets: `"none"` gives
+    /// `u = u*`).
+    ProfileKernel, "kernel", Option<sfr_core::velocity::Kernel>, {
+        Disk = "DISK", "disk" => Some(sfr_core::velocity::Kernel::Disk),
+        Gaussian = "GAUSSIAN", "gaussian" => Some(sfr_core::velocity::Kernel::Gaussian),
+        None = "NONE", "none" => None,
+    }
+);
+
+impl ProfileKernel {
+    /// The choice a core value came from.
+    pub fn from_core(k: Option<sfr_core::velocity::Kernel>) -> Self {
+        match k {
+            Some(sfr_core::velocity::Kernel::Disk) => ProfileKernel::Disk,
+            Some(sfr_core::velocity::Kernel::Gaussian) => ProfileKernel::Gaussian,
+            None => ProfileKernel::None,
+        }
+    }
+}
+
+impl Scheme {
+    /// The choice a core value came from.
+    pub fn from_core(s: sfr_core::spot::FluxScheme) -> Self {
+        match s {
+            sfr_core::spot::FluxScheme::ScharfetterGummel => Scheme::Sg,
+            sfr_core::spot::FluxScheme::Central => Scheme::Central,
+        }
+    }
+}
+
+choice!(
     /// A strip footing's base.
     Base, "base", sfr_core::presets::stress_fields::Base, {
         /// Smooth.
@@ -272,5 +303,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<HeapFrame>()?;
     m.add_class::<BoostLaw>()?;
     m.add_class::<Faces>()?;
+    m.add_class::<ProfileKernel>()?;
     Ok(())
 }

@@ -180,18 +180,6 @@ pub(crate) fn vec2(a: &PyReadonlyArray2<'_, f64>) -> (usize, usize, Vec<f64>) {
     (ny, nx, v.iter().copied().collect())
 }
 
-/// A kernel named by a str, for the bindings that still take names (`oned`, `polar`,
-/// `montecarlo`); the others take [`enums::Kernel`].
-pub(crate) fn kernel(name: &str) -> PyResult<sfr_core::velocity::Kernel> {
-    enums::Kernel::from_name(name).map(enums::Kernel::core)
-}
-
-/// A flux scheme named by a str, for the bindings that still take names (`oned`); the
-/// others take [`enums::Scheme`].
-pub(crate) fn scheme(name: &str) -> PyResult<sfr_core::spot::FluxScheme> {
-    enums::Scheme::from_name(name).map(enums::Scheme::core)
-}
-
 /// Python's `repr` of a float (`nan`, `inf`, `1e+300`), for messages that quote a value
 /// as the Python layer did.
 pub(crate) fn pyf(v: f64) -> String {

@@ -3,6 +3,7 @@
 //! their keyword constructors (before any memory estimate reads them); results are
 //! pyclasses with typed getters.
 
+use crate::enums::{Kernel, Top};
 use crate::oned::args::{self, core, positive, Int, Real};
 use crate::{arr2, to_py};
 use numpy::ndarray::Array3;
@@ -127,16 +128,24 @@ impl SiloWalk {
         height: f64,
         orifice: f64,
         cell: f64,
-        kernel: &str,
-        top: &str,
+        kernel: Kernel,
+        top: Top,
         substeps: Int,
         max_steps: Int,
     ) -> PyResult<Self> {
         let substeps = self::substeps(&substeps)?;
         let max_steps = max_steps.count("max_steps", 1, Some(1 << 40))?;
-        let silo = crate::silo::silo_params(
-            phi, spot_size, width, height, orifice, cell, kernel, "sg", top, "flux", 1.0, "auto",
-        )?;
+        let silo = SiloParams {
+            phi_deg: phi,
+            spot_size,
+            width,
+            height,
+            orifice,
+            cell,
+            kernel: kernel.core(),
+            top: top.core(),
+            ..SiloParams::default()
+        };
         Ok(SiloWalk { silo, substeps, max_steps })
     }
 

@@ -5,8 +5,8 @@
 
 pub(crate) mod args;
 
-use crate::enums::{BoostLaw, Bottom, HeapFrame, Normalisation};
-use crate::{kernel, to_py};
+use crate::enums::{BoostLaw, Bottom, HeapFrame, Normalisation, ProfileKernel, Scheme};
+use crate::to_py;
 use args::{core, finite, friction, positive, Real};
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
@@ -16,23 +16,12 @@ use sfr_core::oned::{self, CouetteParams, PlateParams, Profile1d};
 use sfr_core::spot::FluxScheme;
 use sfr_core::stress::exact::{CouetteState, HeapState, PlateDragState};
 use sfr_core::stress::MohrCoulomb;
-use sfr_core::velocity::Kernel;
 use sfr_core::SfrError;
 
 type Pair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
 
 fn v1(a: &PyReadonlyArray1<'_, f64>) -> Vec<f64> {
     a.as_array().iter().copied().collect()
-}
-
-pub(crate) fn opt_kernel(name: &str) -> PyResult<Option<Kernel>> {
-    if name == "none" {
-        Ok(None)
-    } else {
-        kernel(name).map(Some).map_err(|_| {
-            PyValueError::new_err(format!("invalid kernel = {name:?}: allowed 'disk', 'gaussian' or 'none'"))
-        })
-    }
 }
 
 fn points<'py>(
@@ -252,22 +241,6 @@ pub struct HeapSolution {
     decay_length: f64,
 }
 
-/// `opt_kernel`'s name back (`"none"` for no convolution).
-fn kernel_text(k: Option<Kernel>) -> &'static str {
-    match k {
-        None => "none",
-        Some(Kernel::Disk) => "disk",
-        Some(Kernel::Gaussian) => "gaussian",
-    }
-}
-
-fn scheme_text(s: FluxScheme) -> &'static str {
-    match s {
-        FluxScheme::ScharfetterGummel => "sg",
-        FluxScheme::Central => "central",
-    }
-}
-
 /// Parameters of the annular Couette preset (paper §IV.B), validated once.
 #[pyclass(frozen, module = "sfr._core", name = "CouetteParams")]
 pub struct PyCouetteParams {
@@ -286,16 +259,16 @@ impl PyCouetteParams {
         r_w: Real,
         r_outer: Option<Real>,
         cell: Real,
-        kernel: &str,
+        kernel: ProfileKernel,
         normalisation: Normalisation,
-        scheme: &str,
+        scheme: Scheme,
     ) -> PyResult<Self> {
         let phi = friction("phi", phi)?;
         let spot_size = positive("spot_size", spot_size)?;
         let r_w = positive("r_w", r_w)?;
         let cell = positive("cell", cell)?;
         let r_outer = positive("r_outer", r_outer.unwrap_or(Real(Ok(r_w + 30.0))))?;
-        let (kernel, scheme) = (opt_kernel(kernel)?, crate::scheme(scheme)?);
+        let (kernel, scheme) = (kernel.core(), scheme.core());
         let c = CouetteParams {
             phi_deg: phi,
             spot_size,
@@ -330,7 +303,7 @@ impl PyCouetteParams {
     }
     #[getter]
     fn kernel(&self) -> &'static str {
-        kernel_text(self.c.kernel)
+        ProfileKernel::from_core(self.c.kernel).name()
     }
     #[getter]
     fn normalisation(&self) -> &'static str {
@@ -341,7 +314,7 @@ impl PyCouetteParams {
     }
     #[getter]
     fn scheme(&self) -> &'static str {
-        scheme_text(self.c.scheme)
+        Scheme::from_core(self.c.scheme).name()
     }
 }
 
@@ -362,9 +335,9 @@ impl PyPlateDragParams {
         q0: Real,
         depth: Real,
         cell: Real,
-        kernel: &str,
+        kernel: ProfileKernel,
         normalisation: Normalisation,
-        scheme: &str,
+        scheme: Scheme,
         bottom: Bottom,
     ) -> PyResult<Self> {
         let c = PlateParams {
@@ -373,9 +346,9 @@ impl PyPlateDragParams {
             q0: positive("q0", q0)?,
             depth: positive("depth", depth)?,
             cell: positive("cell", cell)?,
-            kernel: opt_kernel(kernel)?,
+            kernel: kernel.core(),
             normalisation: normalisation.core(),
-            scheme: crate::scheme(scheme)?,
+            scheme: scheme.core(),
             semi_infinite: bottom.core(),
         };
         Ok(PyPlateDragParams { c })
@@ -402,7 +375,7 @@ impl PyPlateDragParams {
     }
     #[getter]
     fn kernel(&self) -> &'static str {
-        kernel_text(self.c.kernel)
+        ProfileKernel::from_core(self.c.kernel).name()
     }
     #[getter]
     fn normalisation(&self) -> &'static str {
@@ -413,7 +386,7 @@ impl PyPlateDragParams {
     }
     #[getter]
     fn scheme(&self) -> &'static str {
-        scheme_text(self.c.scheme)
+        Scheme::from_core(self.c.scheme).name()
     }
     #[getter]
     fn bottom(&self) -> &'static str {
@@ -439,18 +412,18 @@ pub struct HeapParams {
 impl HeapParams {
     #[new]
     #[pyo3(signature = (*, phi, spot_size, depth, cell, scheme))]
-    fn new(phi: Real, spot_size: Real, depth: Real, cell: Real, scheme: &str) -> PyResult<Self> {
+    fn new(phi: Real, spot_size: Real, depth: Real, cell: Real, scheme: Scheme) -> PyResult<Self> {
         Ok(HeapParams {
             phi: friction("phi", phi)?,
             spot_size: positive("spot_size", spot_size)?,
             depth: positive("depth", depth)?,
             cell: positive("cell", cell)?,
-            sc: crate::scheme(scheme)?,
+            sc: scheme.core(),
         })
     }
     #[getter]
     fn scheme(&self) -> &'static str {
-        scheme_text(self.sc)
+        Scheme::from_core(self.sc).name()
     }
 }
 
@@ -489,7 +462,7 @@ impl InclinedParams {
         tilt: Real,
         bagnold_fraction: Real,
         cell: Real,
-        scheme: &str,
+        scheme: Scheme,
         beta: Real,
         surface_speed: Option<Real>,
     ) -> PyResult<Self> {
@@ -511,12 +484,12 @@ impl InclinedParams {
         }
         let beta = positive("beta", beta)?;
         let surface_speed = surface_speed.map(|v| positive("surface_speed", v)).transpose()?;
-        let sc = crate::scheme(scheme)?;
+        let sc = scheme.core();
         Ok(InclinedParams { phi, spot_size, height, tilt, bagnold_fraction: f, cell, beta, surface_speed, sc })
     }
     #[getter]
     fn scheme(&self) -> &'static str {
-        scheme_text(self.sc)
+        Scheme::from_core(self.sc).name()
     }
 }
 

@@ -3,10 +3,9 @@
 //! once by their keyword constructors; the solution is a pyclass with typed getters.
 
 use crate::arr2;
-use crate::enums::Solver;
 use crate::enums::{Faces, Normalisation};
+use crate::enums::{ProfileKernel, Solver};
 use crate::oned::args::{finite, friction, positive, Real};
-use crate::oned::opt_kernel;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use sfr_core::polar::sfr::{couette_2d, plate_drag_2d, Couette2dParams, Frame2d, Plate2dParams, Sfr2dSolution, Wall};
@@ -188,8 +187,8 @@ fn frame(v_moving: f64, v_far: Option<f64>, moving: Wall) -> Frame2d {
     }
 }
 
-fn convolution(kernel: &str, n: Normalisation) -> PyResult<Option<(Kernel, sfr_core::oned::Normalisation)>> {
-    Ok(opt_kernel(kernel)?.map(|k| (k, n.core())))
+fn convolution(kernel: ProfileKernel, n: Normalisation) -> PyResult<Option<(Kernel, sfr_core::oned::Normalisation)>> {
+    Ok(kernel.core().map(|k| (k, n.core())))
 }
 
 /// Parameters of the annular Couette cell on a polar grid (inner wall moving at
@@ -203,7 +202,7 @@ pub struct PyCouette2dParams {
     #[pyo3(get)]
     v_outer: Option<f64>,
     #[pyo3(get)]
-    kernel: String,
+    kernel: &'static str,
     #[pyo3(get)]
     normalisation: &'static str,
     #[pyo3(get)]
@@ -226,7 +225,7 @@ impl PyCouette2dParams {
         cell_t: Real,
         v_inner: Real,
         v_outer: Option<Real>,
-        kernel: &str,
+        kernel: ProfileKernel,
         normalisation: Normalisation,
         faces: Faces,
         solver: Solver,
@@ -253,7 +252,7 @@ impl PyCouette2dParams {
             c,
             v_inner,
             v_outer,
-            kernel: kernel.to_owned(),
+            kernel: kernel.name(),
             normalisation: normalisation.name(),
             faces: faces.name(),
             solver: solver.name(),
@@ -296,7 +295,7 @@ pub struct PyPlateDrag2dParams {
     #[pyo3(get)]
     v_base: Option<f64>,
     #[pyo3(get)]
-    kernel: String,
+    kernel: &'static str,
     #[pyo3(get)]
     normalisation: &'static str,
     #[pyo3(get)]
@@ -320,7 +319,7 @@ impl PyPlateDrag2dParams {
         cell_t: Real,
         v_plate: Real,
         v_base: Option<Real>,
-        kernel: &str,
+        kernel: ProfileKernel,
         normalisation: Normalisation,
         faces: Faces,
         solver: Solver,
@@ -348,7 +347,7 @@ impl PyPlateDrag2dParams {
             c,
             v_plate,
             v_base,
-            kernel: kernel.to_owned(),
+            kernel: kernel.name(),
             normalisation: normalisation.name(),
             faces: faces.name(),
             solver: solver.name(),

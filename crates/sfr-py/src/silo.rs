@@ -140,38 +140,6 @@ impl PySiloParams {
     }
 }
 
-/// Thin constructor from names, for the Monte Carlo bindings (`montecarlo.rs`) until they
-/// take a `SiloParams`.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn silo_params(
-    phi: f64,
-    spot_size: f64,
-    width: f64,
-    height: f64,
-    orifice: f64,
-    cell: f64,
-    kernel_name: &str,
-    scheme_name: &str,
-    top: &str,
-    source: &str,
-    source_strength: f64,
-    solver: &str,
-) -> PyResult<SiloParams> {
-    Ok(SiloParams {
-        phi_deg: phi,
-        spot_size,
-        width,
-        height,
-        orifice,
-        cell,
-        kernel: Kernel::from_name(kernel_name)?.core(),
-        scheme: Scheme::from_name(scheme_name)?.core(),
-        top: Top::from_name(top)?.core(),
-        source: SourceRule::from_name(source)?.core()(source_strength),
-        solver: Solver::from_name(solver)?.core(),
-    })
-}
-
 /// Seconds per stage of a silo solve (core).
 #[pyclass(frozen, module = "sfr._core")]
 pub struct SiloTimings {

@@ -203,27 +203,10 @@ impl Hierarchy {
         }
         self.vcycle(l + 1, rc, zc, rest);
         // bilinear prolongation, replicated at the boundary (wrapping along a periodic x)
-        {
-            let zc = &*zc;
-            let periodic = self.levels[l].periodic;
-            z.par_chunks_mut(nx).enumerate().for_each(|(j, row)| {
-                let jc = j / 2;
-                let jn = if j % 2 == 0 { jc.saturating_sub(1) } else { (jc + 1).min(cny - 1) };
-                for (i, v) in row.iter_mut().enumerate() {
-                    let ic = i / 2;
-                    let inb = match (i % 2 == 0, periodic) {
-                        (true, false) => ic.saturating_sub(1),
-                        (false, false) => (ic + 1).min(cnx - 1),
-                        (true, true) => (ic + cnx - 1) % cnx,
-                        (false, true) => (ic + 1) % cnx,
-                    };
-                    let c = zc[jc * cnx + ic];
-                    let cx = zc[jc * cnx + inb];
-                    let cy = zc[jn * cnx + ic];
-                    let cxy = zc[jn * cnx + inb];
-                    *v += (9.0 * c + 3.0 * cx + 3.0 * cy + cxy) / 16.0;
-                }
-            });
+        if self.levels[l].periodic {
+            prolong_add::<true>(zc, z, nx, cnx, cny);
+        } else {
+            prolong_add::<false>(zc, z, nx, cnx, cny);
         }
         for _ in 0..self.sweeps {
             a.rbgs(b, z, true);
@@ -366,4 +349,28 @@ impl Hierarchy {
         }
         Ok(res)
     }
+}
+
+/// `z += P zc`: bilinear prolongation of the coarse correction (weights 9/16, 3/16,
+/// 3/16, 1/16), replicated at the boundary, wrapping along `x` when `P` (periodic); a
+/// const parameter so that the closed grids' loop is free of the seam's branches.
+fn prolong_add<const P: bool>(zc: &[f64], z: &mut [f64], nx: usize, cnx: usize, cny: usize) {
+    z.par_chunks_mut(nx).enumerate().for_each(|(j, row)| {
+        let jc = j / 2;
+        let jn = if j % 2 == 0 { jc.saturating_sub(1) } else { (jc + 1).min(cny - 1) };
+        for (i, v) in row.iter_mut().enumerate() {
+            let ic = i / 2;
+            let inb = match (i % 2 == 0, P) {
+                (true, false) => ic.saturating_sub(1),
+                (false, false) => (ic + 1).min(cnx - 1),
+                (true, true) => (ic + cnx - 1) % cnx,
+                (false, true) => (ic + 1) % cnx,
+            };
+            let c = zc[jc * cnx + ic];
+            let cx = zc[jc * cnx + inb];
+            let cy = zc[jn * cnx + ic];
+            let cxy = zc[jn * cnx + inb];
+            *v += (9.0 * c + 3.0 * cx + 3.0 * cy + cxy) / 16.0;
+        }
+    });
 }

@@ -53,18 +53,18 @@ pub struct Op<'a, T: Coef> {
 impl<'a, T: Coef> Op<'a, T> {
     /// `A x` at cell `(i, j)`.
     #[inline(always)]
-    pub(super) fn row_dot(&self, x: &[f64], i: usize, j: usize) -> f64 {
+    pub(super) fn row_dot<const P: bool>(&self, x: &[f64], i: usize, j: usize) -> f64 {
         let (nx, ny) = (self.nx, self.ny);
         let k = j * nx + i;
         let mut v = self.diag[k].into() * x[k];
         if i > 0 {
             v += self.w[k].into() * x[k - 1];
-        } else if self.periodic {
+        } else if P {
             v += self.w[k].into() * x[k + nx - 1];
         }
         if i + 1 < nx {
             v += self.e[k].into() * x[k + 1];
-        } else if self.periodic {
+        } else if P {
             v += self.e[k].into() * x[k + 1 - nx];
         }
         if j > 0 {
@@ -78,26 +78,50 @@ impl<'a, T: Coef> Op<'a, T> {
 
     /// `y = A x`.
     pub fn apply(&self, x: &[f64], y: &mut [f64]) {
+        if self.periodic {
+            self.apply_p::<true>(x, y)
+        } else {
+            self.apply_p::<false>(x, y)
+        }
+    }
+
+    fn apply_p<const P: bool>(&self, x: &[f64], y: &mut [f64]) {
         let nx = self.nx;
         y.par_chunks_mut(nx).enumerate().for_each(|(j, yr)| {
             for (i, v) in yr.iter_mut().enumerate() {
-                *v = self.row_dot(x, i, j);
+                *v = self.row_dot::<P>(x, i, j);
             }
         });
     }
 
     /// `r = b - A x`.
     pub fn residual(&self, b: &[f64], x: &[f64], r: &mut [f64]) {
+        if self.periodic {
+            self.residual_p::<true>(b, x, r)
+        } else {
+            self.residual_p::<false>(b, x, r)
+        }
+    }
+
+    fn residual_p<const P: bool>(&self, b: &[f64], x: &[f64], r: &mut [f64]) {
         let nx = self.nx;
         r.par_chunks_mut(nx).enumerate().for_each(|(j, rr)| {
             for (i, v) in rr.iter_mut().enumerate() {
-                *v = b[j * nx + i] - self.row_dot(x, i, j);
+                *v = b[j * nx + i] - self.row_dot::<P>(x, i, j);
             }
         });
     }
 
     /// Sum of the residual `b - A x` over each 2×2 block: the coarse right-hand side.
     pub(super) fn restrict_residual(&self, b: &[f64], x: &[f64], rc: &mut [f64]) {
+        if self.periodic {
+            self.restrict_residual_p::<true>(b, x, rc)
+        } else {
+            self.restrict_residual_p::<false>(b, x, rc)
+        }
+    }
+
+    fn restrict_residual_p<const P: bool>(&self, b: &[f64], x: &[f64], rc: &mut [f64]) {
         let nx = self.nx;
         let cnx = nx / 2;
         rc.par_chunks_mut(cnx).enumerate().for_each(|(jc, row)| {
@@ -105,10 +129,10 @@ impl<'a, T: Coef> Op<'a, T> {
                 let (i, j) = (2 * ic, 2 * jc);
                 let k = j * nx + i;
                 *v = b[k] + b[k + 1] + b[k + nx] + b[k + nx + 1]
-                    - self.row_dot(x, i, j)
-                    - self.row_dot(x, i + 1, j)
-                    - self.row_dot(x, i, j + 1)
-                    - self.row_dot(x, i + 1, j + 1);
+                    - self.row_dot::<P>(x, i, j)
+                    - self.row_dot::<P>(x, i + 1, j)
+                    - self.row_dot::<P>(x, i, j + 1)
+                    - self.row_dot::<P>(x, i + 1, j + 1);
             }
         });
     }
@@ -121,7 +145,7 @@ impl<'a, T: Coef> Op<'a, T> {
     /// `x` must point to `nx * ny` values, and no other thread may write row `j` or
     /// the other-colour cells of rows `j - 1 ..= j + 1` meanwhile.
     #[inline]
-    unsafe fn gs_row(&self, b: &[f64], x: *mut f64, j: usize, color: usize) {
+    unsafe fn gs_row<const P: bool>(&self, b: &[f64], x: *mut f64, j: usize, color: usize) {
         let (nx, ny) = (self.nx, self.ny);
         let o = j * nx;
         let mut i = (j + color) % 2;
@@ -130,12 +154,12 @@ impl<'a, T: Coef> Op<'a, T> {
             let mut v = b[k];
             if i > 0 {
                 v -= self.w[k].into() * *x.add(k - 1);
-            } else if self.periodic {
+            } else if P {
                 v -= self.w[k].into() * *x.add(k + nx - 1);
             }
             if i + 1 < nx {
                 v -= self.e[k].into() * *x.add(k + 1);
-            } else if self.periodic {
+            } else if P {
                 v -= self.e[k].into() * *x.add(k + 1 - nx);
             }
             if j > 0 {
@@ -156,6 +180,14 @@ impl<'a, T: Coef> Op<'a, T> {
     /// result is exactly that of the two-pass sweep (each colour only reads the other),
     /// whatever the blocking or the number of threads.
     pub(super) fn rbgs(&self, b: &[f64], x: &mut [f64], reverse: bool) {
+        if self.periodic {
+            self.rbgs_p::<true>(b, x, reverse)
+        } else {
+            self.rbgs_p::<false>(b, x, reverse)
+        }
+    }
+
+    fn rbgs_p<const P: bool>(&self, b: &[f64], x: &mut [f64], reverse: bool) {
         let ny = self.ny;
         let (c0, c1) = if reverse { (1, 0) } else { (0, 1) };
         let nblocks = ny.div_ceil(BLOCK);
@@ -168,9 +200,9 @@ impl<'a, T: Coef> Op<'a, T> {
                 // for colour c1; the c1 cells of its edge rows (read by neighbours' c0
                 // updates) are written only in the second phase below.
                 unsafe {
-                    self.gs_row(b, p.0, j, c0);
+                    self.gs_row::<P>(b, p.0, j, c0);
                     if j >= j0 + 2 {
-                        self.gs_row(b, p.0, j - 1, c1);
+                        self.gs_row::<P>(b, p.0, j - 1, c1);
                     }
                 }
             }
@@ -180,9 +212,9 @@ impl<'a, T: Coef> Op<'a, T> {
             let (j0, j1) = (blk * BLOCK, ((blk + 1) * BLOCK).min(ny));
             // SAFETY: every c0 cell is final; the rows written here are distinct.
             unsafe {
-                self.gs_row(b, p.0, j0, c1);
+                self.gs_row::<P>(b, p.0, j0, c1);
                 if j1 - 1 > j0 {
-                    self.gs_row(b, p.0, j1 - 1, c1);
+                    self.gs_row::<P>(b, p.0, j1 - 1, c1);
                 }
             }
         });
@@ -195,7 +227,13 @@ impl<'a, T: Coef> Op<'a, T> {
         for c in [c0, c1] {
             for j in 0..self.ny {
                 // SAFETY: single-threaded.
-                unsafe { self.gs_row(b, x.as_mut_ptr(), j, c) };
+                unsafe {
+                    if self.periodic {
+                        self.gs_row::<true>(b, x.as_mut_ptr(), j, c)
+                    } else {
+                        self.gs_row::<false>(b, x.as_mut_ptr(), j, c)
+                    }
+                };
             }
         }
     }
