@@ -138,12 +138,9 @@ impl DomainLabels {
         let r = region.as_array();
         let (ny, nx) = r.dim();
         let grid = Grid::new(nx, ny, cell, origin.0, origin.1).map_err(to_py)?;
-        let e: Vec<Vec<u32>> = [&left, &right, &bottom, &top]
-            .iter()
-            .zip(["left", "right", "bottom", "top"])
-            .map(|(a, n)| labels(n, a.as_array().iter().copied()))
-            .collect::<PyResult<_>>()?;
-        let [left, right, bottom, top]: [Vec<u32>; 4] = e.try_into().expect("four sides");
+        let side = |name: &str, a: &PyReadonlyArray1<'_, i64>| labels(name, a.as_array().iter().copied());
+        let (left, right, bottom, top) =
+            (side("left", &left)?, side("right", &right)?, side("bottom", &bottom)?, side("top", &top)?);
         let dom = Domain {
             grid,
             region: labels("region", r.iter().copied())?,
