@@ -27,9 +27,9 @@ fn main() {
                 run_ensemble(&dom, n, &WalkParams { seed: 3, substeps: 8, ..Default::default() }, true).expect("run");
             println!(
                 "N {n}: relative L2 error u_y {:.5} u_x {:.5} rho {:.5} in {:.1} s",
-                relative_l2(&r.u.1, &cont.u.1, &[]).expect("same grid"),
-                relative_l2(&r.u.0, &cont.u.0, &[]).expect("same grid"),
-                relative_l2(&r.rho, &cont.rho, &[]).expect("same grid"),
+                relative_l2(&r.u.1, &cont.flow.u.1, &[]).expect("same grid"),
+                relative_l2(&r.u.0, &cont.flow.u.0, &[]).expect("same grid"),
+                relative_l2(&r.rho, &cont.flow.rho, &[]).expect("same grid"),
                 t.elapsed().as_secs_f64()
             );
         }
@@ -66,7 +66,7 @@ fn main() {
         let r = run_ensemble(&dom, n, &WalkParams { seed: n as u64, ..wp }, false).expect("run");
         let s = t.elapsed().as_secs_f64();
         total += s;
-        let e = relative_l2(&r.rho, &cont.rho, &[]).expect("l2");
+        let e = relative_l2(&r.rho, &cont.flow.rho, &[]).expect("l2");
         println!("N = {n:>8}: rho L2 error {e:.4}, run {s:.2} s, cumulative {total:.2} s");
         if e < 0.01 || n >= 3_200_000 {
             break;
@@ -79,7 +79,7 @@ fn main() {
     let t = Instant::now();
     let r = run_ensemble(&dom, n_u, &WalkParams { substeps: 8, seed: 7, ..wp }, true).expect("run");
     let s = t.elapsed().as_secs_f64();
-    let eu = relative_l2(&r.u.1, &cont.u.1, &[]).expect("l2");
-    let er = relative_l2(&r.rho, &cont.rho, &[]).expect("l2");
+    let eu = relative_l2(&r.u.1, &cont.flow.u.1, &[]).expect("l2");
+    let er = relative_l2(&r.rho, &cont.flow.rho, &[]).expect("l2");
     println!("substeps 8, N = {n_u}, kernel velocity: u_y L2 error {eu:.4}, rho {er:.4}, {s:.2} s");
 }

@@ -31,7 +31,7 @@ fn main() {
         for _ in 0..reps {
             for (slot, pool) in pools.iter().enumerate() {
                 let s = pool.install(|| solve_silo(&p)).expect("silo");
-                let t = s.timings;
+                let t = s.flow.timings;
                 best[slot].0 = best[slot].0.min(t.factor + t.solve);
                 best[slot].1 = best[slot].1.min(t.convolution);
                 best[slot].2 =
@@ -68,16 +68,16 @@ fn main() {
         }
     };
     let total = t0.elapsed().as_secs_f64();
-    let t = s.timings;
+    let t = s.flow.timings;
     let cells = (n * n) as f64;
     let rss = peak_rss_bytes().unwrap_or(f64::NAN);
     println!(
         "threads {}, {n} x {n} = {} cells, solver {} ({} iterations, residual {:.1e})",
         rayon::current_num_threads(),
         n * n,
-        s.method,
-        s.iterations,
-        s.residual
+        s.flow.method,
+        s.flow.iterations,
+        s.flow.residual
     );
     println!(
         "stress {:.3} s, drift {:.3} s, assembly {:.3} s, setup {:.3} s, solve {:.3} s, u* {:.3} s, convolution {:.3} s; total {:.3} s",

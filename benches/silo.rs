@@ -4,7 +4,7 @@
 //! Run: `cargo bench -p sfr-core --bench silo` (add `-- 256 512` to pick sizes).
 //! Prints the best of `REPEATS` runs of each stage, in seconds.
 
-use sfr_core::presets::{convolve_silo, silo_system, SiloParams};
+use sfr_core::presets::{silo_system, SiloParams};
 use sfr_core::spot::solve_lu;
 use sfr_core::velocity::{convolve_masked, DiscreteKernel, Kernel};
 use std::time::Instant;
@@ -38,9 +38,8 @@ fn main() {
         let (_, solved) = best(|| solve_lu(&sys).expect("solvable"));
         let t_fac = solved.factor_seconds;
         let t_sol = solved.solve_seconds;
-        let (g, _, _, _, _) = silo_system(&p).expect("valid silo");
-        let u = (solved.x.clone(), solved.x.clone());
-        let (t_conv, _) = best(|| convolve_silo(&p, &g, &u).expect("convolution"));
+        let dom = p.domain().expect("valid silo");
+        let (t_conv, _) = best(|| dom.convolve((&solved.x, &solved.x), p.kernel, p.spot_size).expect("convolution"));
         println!(
             "{:>6} {:>10} {:>10.4} {:>10.4} {:>10.4} {:>12.4} {:>10.1e}",
             n,

@@ -53,12 +53,18 @@ def test_silo_takes_enums_or_names_alike() -> None:
 
 def test_core_results_are_typed_objects() -> None:
     sol = _core.silo_solve(sfr.Silo(width=20, height=16)._params())
-    assert isinstance(sol, _core.SiloSolution) and isinstance(sol.fields, _core.FlowFields)
-    assert (sol.grid.nx, sol.grid.ny, sol.grid.h) == (40, 32, 0.5)
-    assert sol.fields.face_ux.shape == (32, 41) and sol.fields.face_uy.shape == (33, 40)
-    assert [k for k, _ in sol.timings.items()] == ["stress", "drift", "assembly", "factor", "solve", "velocity",
-                                                    "convolution"]
-    assert sol.fields.rho is sol.fields.rho  # made once, handed out without a copy
+    # the silo's result is the pipeline's flow on its domain, plus its stress source
+    assert isinstance(sol, _core.SiloSolution) and isinstance(sol.flow, _core.FlowSolution)
+    f = sol.flow.fields
+    assert isinstance(f, _core.FlowFields)
+    assert (sol.grid.nx, sol.grid.ny, sol.grid.h) == (40, 32, 0.5) and sol.p.shape == (32, 40)
+    assert f.face_ux.shape == (32, 41) and f.face_uy.shape == (33, 40)
+    assert [k for k, _ in sol.flow.timings.items()] == ["stress", "drift", "assembly", "factor", "solve",
+                                                         "velocity", "convolution"]
+    assert [n for n, _ in sol.flow.boundary_outflow] == ["left wall", "right wall", "floor", "free surface",
+                                                         "orifice"]
+    assert dict(sol.flow.boundary_outflow)["orifice"] == pytest.approx(4.0, rel=1e-12)
+    assert f.rho is f.rho  # made once, handed out without a copy
 
 
 def test_flow_params_check_once_in_rust() -> None:

@@ -206,8 +206,9 @@ class SiloResult(Result):
 
     @classmethod
     def _from_core(cls, silo: Silo, sol: "_core.SiloSolution", wall: float) -> "SiloResult":
-        g, f = sol.grid, sol.fields
-        timings = dict(sol.timings.items())
+        g, flow = sol.grid, sol.flow
+        f = flow.fields
+        timings = dict(flow.timings.items())
         timings["total"] = wall
         return cls(
             silo=silo,
@@ -221,10 +222,10 @@ class SiloResult(Result):
             face_ux=f.face_ux,
             face_uy=f.face_uy,
             u=np.stack([f.u_x, f.u_y]),
-            residual=sol.residual,
-            method=sol.method,
-            iterations=sol.iterations,
-            scale=sol.scale,
+            residual=flow.residual,
+            method=flow.method,
+            iterations=flow.iterations,
+            scale=flow.scale,
             drift_undefined=f.drift_undefined,
             timings=timings,
         )

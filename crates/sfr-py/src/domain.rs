@@ -4,7 +4,7 @@
 //! [`FlowSolution`] and [`TransientSolution`].
 
 use crate::enums::{Gradient, Kernel, Scheme, Solver, TimeScheme};
-use crate::results::{FlowFields, GridInfo};
+use crate::results::{FlowFields, GridInfo, Timings};
 use crate::{positive, to_py, vec2};
 use numpy::ndarray::Array3;
 use numpy::{IntoPyArray, PyArray1, PyArray3, PyReadonlyArray1, PyReadonlyArray2};
@@ -149,6 +149,7 @@ impl DomainLabels {
             bottom,
             top,
             boundaries: boundaries.into_iter().map(|(name, k)| Boundary { name, kind: k.0 }).collect(),
+            cut: Vec::new(),
         };
         Ok(DomainLabels { dom })
     }
@@ -286,27 +287,6 @@ impl PyFlowParams {
     }
 }
 
-/// Seconds per stage of a flow on a domain (core).
-#[pyclass(frozen, module = "sfr._core")]
-pub struct FlowTimings {
-    #[pyo3(get)]
-    drift: f64,
-    #[pyo3(get)]
-    spot: f64,
-    #[pyo3(get)]
-    velocity: f64,
-    #[pyo3(get)]
-    convolution: f64,
-}
-
-#[pymethods]
-impl FlowTimings {
-    /// `(stage, seconds)` in pipeline order.
-    fn items(&self) -> Vec<(&'static str, f64)> {
-        vec![("drift", self.drift), ("spot", self.spot), ("velocity", self.velocity), ("convolution", self.convolution)]
-    }
-}
-
 /// A steady flow on a labelled domain.
 #[pyclass(frozen, module = "sfr._core")]
 pub struct FlowSolution {
@@ -329,7 +309,7 @@ pub struct FlowSolution {
     #[pyo3(get)]
     boundary_outflow: Vec<(String, f64)>,
     #[pyo3(get)]
-    timings: Py<FlowTimings>,
+    timings: Py<Timings>,
 }
 
 /// The SFR on a labelled domain with a given stress field (see `sfr_core::domain`).
@@ -348,22 +328,25 @@ pub fn flow_solve<'py>(
     let fp = &params.get().fp;
     let flags = shock_flags(shocks, dom)?;
     let s = crate::run_interruptible(py, || solve_flow(dom, &st, fp, flags.as_deref()))?;
-    let g = &dom.grid;
-    let tm = s.timings;
-    Ok(FlowSolution {
-        grid: GridInfo::new(py, g)?,
-        fields: FlowFields::new(py, g, s.drift, s.rho, s.faces, s.u_star, s.u)?,
-        residual: s.residual,
-        method: s.method,
-        iterations: s.iterations,
-        scale: s.scale,
-        zero_drift: s.zero_drift,
-        boundary_outflow: dom.boundaries.iter().map(|b| b.name.clone()).zip(s.boundary_outflow).collect(),
-        timings: Py::new(
-            py,
-            FlowTimings { drift: tm.drift, spot: tm.spot, velocity: tm.velocity, convolution: tm.convolution },
-        )?,
-    })
+    FlowSolution::new(py, dom, s)
+}
+
+impl FlowSolution {
+    /// The binding's view of a core flow on `dom`.
+    pub(crate) fn new(py: Python<'_>, dom: &Domain, s: sfr_core::domain::FlowSolution) -> PyResult<Self> {
+        let g = &dom.grid;
+        Ok(FlowSolution {
+            grid: GridInfo::new(py, g)?,
+            fields: FlowFields::new(py, g, s.drift, s.rho, s.faces, s.u_star, s.u)?,
+            residual: s.residual,
+            method: s.method,
+            iterations: s.iterations,
+            scale: s.scale,
+            zero_drift: s.zero_drift,
+            boundary_outflow: dom.boundaries.iter().map(|b| b.name.clone()).zip(s.boundary_outflow).collect(),
+            timings: Timings::new(py, &s.timings)?,
+        })
+    }
 }
 
 /// A step count: an integer in `[1, 1000000]`.
@@ -516,7 +499,6 @@ pub fn flow_transient<'py>(
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<DomainLabels>()?;
     m.add_class::<PyFlowParams>()?;
-    m.add_class::<FlowTimings>()?;
     m.add_class::<FlowSolution>()?;
     m.add_class::<TransientParams>()?;
     m.add_class::<TransientSolution>()?;

@@ -96,8 +96,61 @@ impl FlowFields {
     }
 }
 
+/// Seconds per stage of the pipeline (core), as `sfr_core::domain::Timings`.
+#[pyclass(frozen, module = "sfr._core")]
+pub struct Timings {
+    #[pyo3(get)]
+    stress: f64,
+    #[pyo3(get)]
+    drift: f64,
+    #[pyo3(get)]
+    assembly: f64,
+    #[pyo3(get)]
+    factor: f64,
+    #[pyo3(get)]
+    solve: f64,
+    #[pyo3(get)]
+    velocity: f64,
+    #[pyo3(get)]
+    convolution: f64,
+}
+
+impl Timings {
+    pub fn new(py: Python<'_>, t: &sfr_core::domain::Timings) -> PyResult<Py<Timings>> {
+        Py::new(
+            py,
+            Timings {
+                stress: t.stress,
+                drift: t.drift,
+                assembly: t.assembly,
+                factor: t.factor,
+                solve: t.solve,
+                velocity: t.velocity,
+                convolution: t.convolution,
+            },
+        )
+    }
+}
+
+#[pymethods]
+impl Timings {
+    /// `(stage, seconds)` in pipeline order.
+    fn items(&self) -> Vec<(&'static str, f64)> {
+        vec![
+            ("stress", self.stress),
+            ("drift", self.drift),
+            ("assembly", self.assembly),
+            ("factor", self.factor),
+            ("solve", self.solve),
+            ("velocity", self.velocity),
+            ("convolution", self.convolution),
+        ]
+    }
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<GridInfo>()?;
+    m.add_class::<Timings>()?;
     m.add_class::<FlowFields>()?;
     Ok(())
 }

@@ -1,8 +1,9 @@
 //! Silo preset bindings: the parameters as one checked object ([`PySiloParams`],
 //! `sfr._core.SiloParams`), the result as [`SiloSolution`].
 
+use crate::domain::FlowSolution;
 use crate::enums::{Kernel, Scheme, Solver, SourceRule, Top};
-use crate::results::{FlowFields, GridInfo};
+use crate::results::GridInfo;
 use crate::{arr2, finite, pyf, real, to_py};
 use numpy::{PyArray1, PyArray2};
 use pyo3::exceptions::PyValueError;
@@ -140,43 +141,8 @@ impl PySiloParams {
     }
 }
 
-/// Seconds per stage of a silo solve (core).
-#[pyclass(frozen, module = "sfr._core")]
-pub struct SiloTimings {
-    #[pyo3(get)]
-    stress: f64,
-    #[pyo3(get)]
-    drift: f64,
-    #[pyo3(get)]
-    assembly: f64,
-    #[pyo3(get)]
-    factor: f64,
-    #[pyo3(get)]
-    solve: f64,
-    #[pyo3(get)]
-    velocity: f64,
-    #[pyo3(get)]
-    convolution: f64,
-}
-
-#[pymethods]
-impl SiloTimings {
-    /// `(stage, seconds)` in pipeline order.
-    fn items(&self) -> Vec<(&'static str, f64)> {
-        vec![
-            ("stress", self.stress),
-            ("drift", self.drift),
-            ("assembly", self.assembly),
-            ("factor", self.factor),
-            ("solve", self.solve),
-            ("velocity", self.velocity),
-            ("convolution", self.convolution),
-        ]
-    }
-}
-
-/// A silo prediction: the grid, the stress `p`, `psi` `(ny, nx)`, the flow fields, and
-/// the solver's diagnostics.
+/// A silo prediction: the grid, the stress source's `p`, `psi` `(ny, nx)`, and the
+/// pipeline's flow on the silo's domain (the same result as a flow on any domain).
 #[pyclass(frozen, module = "sfr._core")]
 pub struct SiloSolution {
     #[pyo3(get)]
@@ -185,52 +151,23 @@ pub struct SiloSolution {
     p: Py<PyArray2<f64>>,
     #[pyo3(get)]
     psi: Py<PyArray2<f64>>,
+    /// The flow (`sfr._core.FlowSolution`, boundaries `left wall`, `right wall`,
+    /// `floor`, `free surface`, `orifice`).
     #[pyo3(get)]
-    fields: Py<FlowFields>,
-    /// Relative residual of the linear solve.
-    #[pyo3(get)]
-    residual: f64,
-    /// `"direct"` or `"multigrid"`.
-    #[pyo3(get)]
-    method: &'static str,
-    #[pyo3(get)]
-    iterations: usize,
-    /// Factor applied to the raw solution to normalise it.
-    #[pyo3(get)]
-    scale: f64,
-    #[pyo3(get)]
-    timings: Py<SiloTimings>,
+    flow: Py<FlowSolution>,
 }
 
-/// Runs the silo prediction.
+/// Runs the silo prediction: its domain and stress source through the pipeline.
 #[pyfunction]
 pub fn silo_solve(py: Python<'_>, params: &Bound<'_, PySiloParams>) -> PyResult<SiloSolution> {
     let p = params.get().p;
     let s = crate::run_interruptible(py, || solve_silo(&p))?;
-    let g = s.grid;
-    let (nx, ny) = (g.nx, g.ny);
-    let tm = s.timings;
+    let g = &s.domain.grid;
     Ok(SiloSolution {
-        grid: GridInfo::new(py, &g)?,
-        p: arr2(py, ny, nx, s.stress.p)?.unbind(),
-        psi: arr2(py, ny, nx, s.stress.psi)?.unbind(),
-        fields: FlowFields::new(py, &g, s.drift, s.rho, s.faces, s.u_star, s.u)?,
-        residual: s.residual,
-        method: s.method,
-        iterations: s.iterations,
-        scale: s.scale,
-        timings: Py::new(
-            py,
-            SiloTimings {
-                stress: tm.stress,
-                drift: tm.drift,
-                assembly: tm.assembly,
-                factor: tm.factor,
-                solve: tm.solve,
-                velocity: tm.velocity,
-                convolution: tm.convolution,
-            },
-        )?,
+        grid: GridInfo::new(py, g)?,
+        p: arr2(py, g.ny, g.nx, s.stress.p)?.unbind(),
+        psi: arr2(py, g.ny, g.nx, s.stress.psi)?.unbind(),
+        flow: Py::new(py, FlowSolution::new(py, &s.domain, s.flow)?)?,
     })
 }
 
@@ -261,7 +198,6 @@ pub fn silo_matrix<'py>(
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySiloParams>()?;
-    m.add_class::<SiloTimings>()?;
     m.add_class::<SiloSolution>()?;
     m.add_function(wrap_pyfunction!(silo_solve, m)?)?;
     m.add_function(wrap_pyfunction!(silo_matrix, m)?)?;

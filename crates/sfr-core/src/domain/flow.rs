@@ -61,13 +61,19 @@ impl FlowParams {
     }
 }
 
-/// Wall-clock seconds of each stage.
+/// Wall-clock seconds of each stage of the pipeline.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct FlowTimings {
+pub struct Timings {
+    /// Stress field (0 when the stress was given, as in [`solve_flow`]).
+    pub stress: f64,
     /// Drift field.
     pub drift: f64,
-    /// Assembly, factorisation/setup and solve of the spot equation.
-    pub spot: f64,
+    /// Matrix assembly.
+    pub assembly: f64,
+    /// Sparse LU factorisation, or multigrid hierarchy setup.
+    pub factor: f64,
+    /// Triangular solves, or multigrid iterations.
+    pub solve: f64,
     /// Face fluxes and `u*`.
     pub velocity: f64,
     /// Convolution of both components.
@@ -101,7 +107,7 @@ pub struct FlowSolution {
     /// velocity is then zero (theory §3), every field is 0 and `method` is `"none"`.
     pub zero_drift: bool,
     /// Stage timings.
-    pub timings: FlowTimings,
+    pub timings: Timings,
 }
 
 /// The drift field of a stress field on a domain, with the stress field's shock cells
@@ -138,7 +144,7 @@ pub fn solve_flow(
     params: &FlowParams,
     shocks: Option<&[bool]>,
 ) -> Result<FlowSolution> {
-    let mut t = FlowTimings::default();
+    let mut t = Timings::default();
     let t0 = Instant::now();
     let drift = domain_drift(domain, stress, params, shocks)?;
     t.drift = t0.elapsed().as_secs_f64();
@@ -162,6 +168,7 @@ pub fn solve_flow(
             timings: t,
         });
     }
+    let all_material = domain.region.iter().all(|r| *r == 0);
     let prob = SpotProblem {
         grid: g,
         dx: &drift.dx,
@@ -169,13 +176,15 @@ pub fn solve_flow(
         spot_size: params.spot_size,
         bcs: &bcs,
         scheme: params.scheme,
-        mask: Some(&mask),
+        // a full rectangle needs no mask (the unmasked kernels are the faster ones)
+        mask: if all_material { None } else { Some(&mask) },
     };
-    let t1 = Instant::now();
     // solved with the source values divided by `strength` (rate independence, see
     // crate::spot): the normalised fields are the same for every strength
     let (solved, strength) = solve_spot_normalised(&prob, params.solver)?;
-    t.spot = t1.elapsed().as_secs_f64();
+    t.assembly = solved.assembly_seconds;
+    t.factor = solved.setup_seconds;
+    t.solve = solved.solve_seconds;
     cancel::check()?;
     let t2 = Instant::now();
     // the fluxes of the problem as solved (source values divided by `strength`)
@@ -190,15 +199,17 @@ pub fn solve_flow(
         )));
     }
     let scale_normalised = domain.source_length() / raw_out;
-    let scale = crate::presets::reported_scale(scale_normalised, strength, "source strength")?;
+    let scale = reported_scale(scale_normalised, strength, "source strength")?;
     faces.scale(scale_normalised);
     let mut rho = solved.rho;
     rho.iter_mut().for_each(|r| *r *= scale_normalised);
     let mut u_star = faces.cell_centred(g);
-    for (k, on) in mask.iter().enumerate() {
-        if !on {
-            u_star.0[k] = 0.0;
-            u_star.1[k] = 0.0;
+    if !all_material {
+        for (k, on) in mask.iter().enumerate() {
+            if !on {
+                u_star.0[k] = 0.0;
+                u_star.1[k] = 0.0;
+            }
         }
     }
     let boundary_outflow = raw.iter().map(|v| v * scale_normalised).collect();
@@ -223,4 +234,27 @@ pub fn solve_flow(
         zero_drift: false,
         timings: t,
     })
+}
+
+/// The factor from the raw solution (source strength `strength`) to the normalised
+/// one, `scale_normalised / strength`, given the factor from the solution with the
+/// source values divided by `strength`. Refused where it leaves the float range (a
+/// strength below about `1e-308`, subnormal): the normalised fields are fine, but the
+/// reported raw scale is not representable.
+pub(crate) fn reported_scale(scale_normalised: f64, strength: f64, name: &'static str) -> Result<f64> {
+    let scale = scale_normalised / strength;
+    if scale.is_finite() && scale > 0.0 {
+        return Ok(scale);
+    }
+    Err(SfrError::invalid(
+        name,
+        crate::error::fmt_f64(strength),
+        format!(
+            "a strength in [{:e}, {:e}] for this problem: the factor from the raw solution to the normalised one \
+             ({scale_normalised:e} / strength) must be a finite positive float (the normalised fields themselves \
+             do not depend on the strength)",
+            scale_normalised / f64::MAX,
+            f64::MAX
+        ),
+    ))
 }

@@ -4,7 +4,7 @@
 use crate::error::{Result, SfrError};
 use crate::mesh::BoundaryKind;
 use crate::mesh::Grid;
-use crate::spot::Boundaries;
+use crate::spot::{Boundaries, FaceBc};
 use crate::velocity::FaceVelocity;
 use crate::velocity::{convolve_masked_window, DiscreteKernel, Kernel, Window};
 use rayon::prelude::*;
@@ -16,6 +16,43 @@ pub struct Boundary {
     pub name: String,
     /// Kind.
     pub kind: BoundaryKind,
+}
+
+/// A side of the grid's edge.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Side {
+    /// `x = x0`, faces bottom to top.
+    Left,
+    /// The right edge, faces bottom to top.
+    Right,
+    /// `y = y0`, faces left to right.
+    Bottom,
+    /// The top edge, faces left to right.
+    Top,
+}
+
+impl Side {
+    fn index(self) -> usize {
+        self as usize
+    }
+}
+
+/// A grid-edge face cut by the end of a source (e.g. an orifice edge that falls inside a
+/// face): the fraction `share` of the face belongs to source `source`, the rest to the
+/// wall next to it. The face keeps its label (the boundary covering at least half of it)
+/// for the convolution's void rule and for a density source; a flux source injects
+/// `share q` on it, its length counts `share h` in the normalisation, and its outflow is
+/// the source's (the wall part carries none).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CutFace {
+    /// The side of the edge.
+    pub side: Side,
+    /// Face index along the side.
+    pub face: usize,
+    /// The source boundary's index.
+    pub source: u32,
+    /// The source's share of the face, in `(0, 1]`.
+    pub share: f64,
 }
 
 /// A labelled Cartesian domain (see the module docs for the label convention).
@@ -35,6 +72,8 @@ pub struct Domain {
     pub top: Vec<u32>,
     /// The boundaries.
     pub boundaries: Vec<Boundary>,
+    /// Edge faces only partly on a source ([`CutFace`]; usually none).
+    pub cut: Vec<CutFace>,
 }
 
 impl Domain {
@@ -49,6 +88,7 @@ impl Domain {
             top: vec![3; grid.nx],
             grid,
             boundaries: vec![left, right, bottom, top],
+            cut: Vec::new(),
         }
     }
 
@@ -191,24 +231,81 @@ impl Domain {
                 ));
             }
         }
+        self.validate_cuts()?;
         if !self.boundaries.iter().enumerate().any(|(b, bd)| bd.kind.is_source() && on_material[b] > 0) {
             return Err(SfrError::Singular("no spot source on the material's boundary (declare a source boundary on the grid edge): the only steady solution is rho = 0".into()));
         }
         Ok(())
     }
 
-    /// The spot equation's boundary conditions (per grid-edge face) and mask.
+    /// Cut faces: on a side's face in range, next to a material cell, of a source, with a
+    /// share in `(0, 1]`, at most one per face.
+    fn validate_cuts(&self) -> Result<()> {
+        let sides = self.sides();
+        for (a, c) in self.cut.iter().enumerate() {
+            let (name, labels, n) = sides[c.side.index()];
+            if c.face >= n {
+                return Err(SfrError::invalid(
+                    "cut face",
+                    c.face,
+                    format!("a face index in [0, {n}) on the {name} edge"),
+                ));
+            }
+            if !(c.share > 0.0 && c.share <= 1.0) {
+                return Err(SfrError::invalid("cut share", crate::error::fmt_f64(c.share), "a share in (0, 1]"));
+            }
+            let src = self.boundaries.get(c.source as usize);
+            if !src.is_some_and(|b| b.kind.is_source()) {
+                return Err(SfrError::invalid("cut source", c.source, "the index of a source boundary"));
+            }
+            let label = &self.boundaries[labels[c.face] as usize];
+            if label.kind.is_source() && labels[c.face] != c.source {
+                return Err(SfrError::invalid(
+                    "cut face",
+                    format!("{name} face {} (labelled '{}')", c.face, label.name),
+                    "a face labelled with its own source or with the wall next to it",
+                ));
+            }
+            if self.region[self.side_cell(c.side.index(), c.face)] != 0 {
+                return Err(SfrError::invalid(
+                    "cut face",
+                    format!("{name} face {}", c.face),
+                    "a face of a material cell",
+                ));
+            }
+            if self.cut[..a].iter().any(|d| d.side == c.side && d.face == c.face) {
+                return Err(SfrError::invalid(
+                    "cut face",
+                    format!("{name} face {}", c.face),
+                    "at most one cut per face",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The labels of a side.
+    fn side_labels(&self, side: Side) -> &[u32] {
+        match side {
+            Side::Left => &self.left,
+            Side::Right => &self.right,
+            Side::Bottom => &self.bottom,
+            Side::Top => &self.top,
+        }
+    }
+
+    /// The spot equation's boundary conditions (per grid-edge face) and mask: each face's
+    /// kind ([`BoundaryKind::face_bc`]); a cut face of a flux source injects its share.
     pub fn spot_conditions(&self) -> (Boundaries, Vec<bool>) {
         let conv = |v: &Vec<u32>| v.iter().map(|b| self.boundaries[*b as usize].kind.face_bc()).collect::<Vec<_>>();
-        (
-            Boundaries {
-                left: conv(&self.left),
-                right: conv(&self.right),
-                bottom: conv(&self.bottom),
-                top: conv(&self.top),
-            },
-            self.mask(),
-        )
+        let mut sides = [conv(&self.left), conv(&self.right), conv(&self.bottom), conv(&self.top)];
+        for c in &self.cut {
+            if let BoundaryKind::SourceFlux(q) = self.boundaries[c.source as usize].kind {
+                sides[c.side.index()][c.face] = FaceBc::Flux(c.share * q);
+            }
+        }
+        let [left, right, bottom, top] = sides;
+        (Boundaries { left, right, bottom, top }, self.mask())
     }
 
     /// Label of a cell of the grid extended by `m` cells on every side (see the module
@@ -314,6 +411,18 @@ impl Domain {
                 }
             }
         }
+        // a cut face's flux is its source's (the wall part of it carries none)
+        for c in &self.cut {
+            let f = c.face;
+            let v = match c.side {
+                Side::Left => -faces.ux[f * (nx + 1)],
+                Side::Right => faces.ux[f * (nx + 1) + nx],
+                Side::Bottom => -faces.uy[f],
+                Side::Top => faces.uy[ny * nx + f],
+            };
+            out[self.side_labels(c.side)[f] as usize] -= v * h;
+            out[c.source as usize] += v * h;
+        }
         out
     }
 
@@ -325,6 +434,10 @@ impl Domain {
                     len += self.grid.h;
                 }
             }
+        }
+        for c in &self.cut {
+            let own = self.boundaries[self.side_labels(c.side)[c.face] as usize].kind.is_source();
+            len += (c.share - if own { 1.0 } else { 0.0 }) * self.grid.h;
         }
         len
     }

@@ -45,6 +45,6 @@ mod tests;
 mod transient_run;
 
 pub use crate::mesh::{BoundaryKind, WallMotion};
-pub use flow::{domain_drift, solve_flow, FlowParams, FlowSolution, FlowTimings};
-pub use labels::{Boundary, Domain};
+pub use flow::{domain_drift, solve_flow, FlowParams, FlowSolution, Timings};
+pub use labels::{Boundary, CutFace, Domain, Side};
 pub use transient_run::{run_transient, TransientRun};

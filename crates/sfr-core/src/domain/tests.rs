@@ -34,11 +34,11 @@ fn wide_silo_through_the_general_pipeline_equals_the_silo() {
         ..Default::default()
     };
     let f = solve_flow(&d, &st, &fp, None).unwrap();
-    let umax = s.u.1.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let umax = s.flow.u.1.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     let mut worst = 0.0f64;
     for k in 0..d.grid.len() {
-        worst = worst.max((f.u.0[k] - s.u.0[k]).abs()).max((f.u.1[k] - s.u.1[k]).abs());
-        worst = worst.max((f.u_star.1[k] - s.u_star.1[k]).abs());
+        worst = worst.max((f.u.0[k] - s.flow.u.0[k]).abs()).max((f.u.1[k] - s.flow.u.1[k]).abs());
+        worst = worst.max((f.u_star.1[k] - s.flow.u_star.1[k]).abs());
     }
     eprintln!("wide silo: general pipeline vs silo, max |du| / max|u| = {:e}", worst / umax);
     assert!(worst < 1e-12 * umax.max(1.0), "{worst:e}");
@@ -291,4 +291,65 @@ fn transient_from_empty_converges_and_balances() {
         assert!(worst < 1e-11 && err < 1e-6, "{worst:e} {err:e}");
         assert_eq!(run.snapshots.len(), 4);
     }
+}
+
+/// An orifice whose edges fall inside bottom faces: the cut faces inject their share,
+/// the orifice's outflow is its exact width, the walls carry none, the flow stays
+/// symmetric, and a density source on the same silo takes the faces at least half inside.
+#[test]
+fn cut_orifice_faces_inject_their_share_and_the_outflow_is_the_exact_width() {
+    let p = SiloParams { width: 20.0, height: 16.0, orifice: 4.3, ..Default::default() };
+    let d = p.domain().unwrap();
+    // edges at +-2.15 in faces [2.0, 2.5] and [-2.5, -2.0]: 0.3 of each is orifice
+    assert_eq!(d.cut.len(), 2, "{:?}", d.cut);
+    for c in &d.cut {
+        assert_eq!((c.side, c.source), (Side::Bottom, 4));
+        assert!((c.share - 0.3).abs() < 1e-12, "{c:?}");
+        assert_eq!(d.bottom[c.face], 2, "a face less than half orifice is labelled floor");
+    }
+    let (bcs, _) = d.spot_conditions();
+    for c in &d.cut {
+        assert!(matches!(bcs.bottom[c.face], crate::spot::FaceBc::Flux(q) if (q - 0.3).abs() < 1e-12));
+    }
+    let s = solve_silo(&p).unwrap();
+    let out = &s.flow.boundary_outflow;
+    assert!((out[4] - 4.3).abs() < 1e-10, "{out:?}");
+    assert!(out[0].abs() < 1e-12 && out[1].abs() < 1e-12 && out[2].abs() < 1e-12, "{out:?}");
+    let g = d.grid;
+    for j in 0..g.ny {
+        for i in 0..g.nx {
+            let (a, m) = (g.idx(i, j), g.idx(g.nx - 1 - i, j));
+            assert!((s.flow.u.1[a] - s.flow.u.1[m]).abs() < 1e-10);
+        }
+    }
+    // the same orifice as a density source: the cut faces are walls (labels decide)
+    let pd = SiloParams { source: BoundaryKind::SourceDensity(1.0), ..p };
+    let (bd, _) = pd.domain().unwrap().spot_conditions();
+    assert_eq!(bd.bottom.iter().filter(|b| matches!(b, crate::spot::FaceBc::Dirichlet(_))).count(), 8);
+    let sd = solve_silo(&pd).unwrap();
+    assert!((sd.flow.boundary_outflow[4] - 4.3).abs() < 1e-10, "{:?}", sd.flow.boundary_outflow);
+}
+
+#[test]
+fn invalid_cut_faces_are_named_errors() {
+    let p = SiloParams { width: 20.0, height: 16.0, orifice: 4.3, ..Default::default() };
+    let good = p.domain().unwrap();
+    good.validate().unwrap();
+    let cases: [(fn(&mut CutFace), &str); 4] = [
+        (|c| c.share = 0.0, "cut share"),
+        (|c| c.share = f64::NAN, "cut share"),
+        (|c| c.source = 2, "cut source"),
+        (|c| c.face = 1000, "cut face"),
+    ];
+    for (edit, name) in cases {
+        let mut d = good.clone();
+        edit(&mut d.cut[0]);
+        match d.validate() {
+            Err(SfrError::InvalidParameter { name: n, .. }) => assert_eq!(n, name),
+            other => panic!("{name}: {other:?}"),
+        }
+    }
+    let mut d = good.clone();
+    d.cut.push(d.cut[0]);
+    assert!(matches!(d.validate(), Err(SfrError::InvalidParameter { name: "cut face", .. })));
 }

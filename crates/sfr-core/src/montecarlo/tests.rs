@@ -141,8 +141,8 @@ fn silo_matches_continuum() {
     let r = run_ensemble(&dom, 20_000, &WalkParams { seed: 3, substeps: 8, ..Default::default() }, true).unwrap();
     assert_eq!(r.truncated, 0);
     // measured: rho 0.036, u_y 0.016 (noise ~ N^-1/2 plus an O(1/substeps) bias in u)
-    let e_rho = relative_l2(&r.rho, &cont.rho, &[]).unwrap();
-    let e_u = relative_l2(&r.u.1, &cont.u.1, &[]).unwrap();
+    let e_rho = relative_l2(&r.rho, &cont.flow.rho, &[]).unwrap();
+    let e_u = relative_l2(&r.u.1, &cont.flow.u.1, &[]).unwrap();
     assert!(e_rho < 0.06, "rho error {e_rho}");
     assert!(e_u < 0.04, "u error {e_u}");
     let g = r.grid;

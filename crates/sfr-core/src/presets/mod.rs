@@ -8,5 +8,4 @@
 mod silo;
 pub mod stress_fields;
 
-pub(crate) use silo::reported_scale;
-pub use silo::{convolve_silo, silo_problem, silo_system, solve_silo, SiloParams, SiloSolution, Timings};
+pub use silo::{silo_problem, silo_system, solve_silo, SiloParams, SiloSolution};

@@ -1,5 +1,7 @@
-//! The wide flat-bottom silo with smooth walls (paper §IV.A): the first preset that
-//! runs the whole pipeline stress → drift → spot equation → `u*` → convolution.
+//! The wide flat-bottom silo with smooth walls (paper §IV.A): a labelled domain
+//! ([`SiloParams::domain`]) and a stress source (the active state, [`SiloParams::stress`])
+//! run by the one pipeline stress → drift → spot equation → `u*` → convolution
+//! ([`crate::domain::solve_flow`]).
 //!
 //! Geometry: `x ∈ [-W/2, W/2]`, `y ∈ [0, H]` (height above the floor, in d), orifice
 //! `|x| < w_o/2` in the floor. Stress: the active state. Drift: computed from the
@@ -25,14 +27,16 @@
 //! for any finite strength; only the reported `scale` (`~1/(L_s strength)`) can leave the
 //! float range (strength below ~2e-309), and is then refused.
 
-use crate::domain::{Boundary, BoundaryKind, Domain, WallMotion};
-use crate::drift::{drift_field, DriftField};
+use crate::domain::WallMotion;
+use crate::domain::{
+    domain_drift, solve_flow, Boundary, BoundaryKind, CutFace, Domain, FlowParams, FlowSolution, Side,
+};
+use crate::drift::{DriftField, GradientRule};
 use crate::error::{finite, positive, Result, SfrError};
 use crate::mesh::Grid;
-use crate::spot::{solve_spot_normalised, Boundaries, FaceBc, FluxScheme, SolverChoice, SparseSystem, SpotProblem};
+use crate::spot::{Boundaries, FluxScheme, SolverChoice, SparseSystem, SpotProblem};
 use crate::stress::{active_silo, MohrCoulomb, StressField};
-use crate::velocity::FaceVelocity;
-use crate::velocity::{convolve_masked_window, DiscreteKernel, Kernel, Window};
+use crate::velocity::Kernel;
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -158,18 +162,20 @@ impl SiloParams {
         ((b.min(hi) - a.max(lo)).max(0.0)) / g.h
     }
 
-    /// Whether `x` (d) lies in the orifice, `|x| < w_o/2`: the one definition of the
-    /// orifice for the convolution's void and the labelled [`SiloParams::domain`].
+    /// Whether a bottom face (or the cell column) centred at `x` (d) belongs to the
+    /// orifice: at least half of it is orifice, `|x| <= w_o/2`. The one definition of the
+    /// orifice for the convolution's void, the density rule and the labelled
+    /// [`SiloParams::domain`].
     #[inline]
     pub fn in_orifice(&self, x: f64) -> bool {
-        x.abs() < 0.5 * self.orifice
+        x.abs() <= 0.5 * self.orifice
     }
 
     /// The silo's convolution mask `chi` on the grid `g` padded by `m` cells on every
     /// side (row-major, `(ny + 2m) x (nx + 2m)`): 1 on the material and beyond the side
     /// walls and the floor (walls at rest), 0 (void) below the orifice and above the free
-    /// surface. The one silo void mask: [`convolve_silo`] and the Monte Carlo
-    /// [`crate::montecarlo::SpotDomain::silo`] both use it.
+    /// surface: the rule of the silo's [`Domain`] (whose convolution the pipeline runs),
+    /// as the Monte Carlo [`crate::montecarlo::SpotDomain::silo`] needs it.
     pub fn void_mask(&self, g: &Grid, m: usize) -> Vec<f64> {
         let (nxe, nye) = (g.nx + 2 * m, g.ny + 2 * m);
         let mut chi = vec![0.0; nxe * nye];
@@ -188,11 +194,13 @@ impl SiloParams {
         chi
     }
 
-    /// The silo as a labelled [`Domain`]: walls `left wall`, `right wall`, `floor` at
-    /// rest, `free surface` ([`SiloParams::top`]) on top, and the `orifice`
-    /// ([`SiloParams::source`]) on the bottom faces whose centre is in the orifice
-    /// (the preset injects by overlap instead: identical when the orifice edges fall on
-    /// faces).
+    /// The silo as a labelled [`Domain`], the geometry the pipeline runs: walls
+    /// `left wall`, `right wall`, `floor` at rest, `free surface` ([`SiloParams::top`]) on
+    /// top, and the `orifice` ([`SiloParams::source`]) on the bottom faces at least half
+    /// inside it ([`SiloParams::in_orifice`]). A bottom face cut by an orifice edge is a
+    /// [`CutFace`] with the orifice's share of it (a flux source injects in proportion to
+    /// the overlap and the orifice length is exactly `w_o`); none when the edges fall on
+    /// faces. Validates every parameter ([`SiloParams::grid`]).
     pub fn domain(&self) -> Result<Domain> {
         let g = self.grid()?;
         let named = |name: &str, kind| Boundary { name: name.into(), kind };
@@ -206,93 +214,65 @@ impl SiloParams {
         d.boundaries.push(named("orifice", self.source));
         for i in 0..g.nx {
             if self.in_orifice(g.xc(i)) {
-                d.bottom[i] = 4;
+                d.bottom[i] = ORIFICE;
+            }
+            let share = self.orifice_fraction(&g, i);
+            if share > 0.0 && share < 1.0 {
+                d.cut.push(CutFace { side: Side::Bottom, face: i, source: ORIFICE, share });
             }
         }
         Ok(d)
     }
 
-    /// The boundary conditions of the spot equation.
-    pub fn boundaries(&self, g: &Grid) -> Boundaries {
-        let mut b = Boundaries::uniform(g, FaceBc::Wall);
-        for i in 0..g.nx {
-            let f = self.orifice_fraction(g, i);
-            b.bottom[i] = match self.source {
-                BoundaryKind::SourceFlux(q) if f > 0.0 => FaceBc::Flux(f * q),
-                BoundaryKind::SourceDensity(r) if f >= 0.5 => FaceBc::Dirichlet(r),
-                _ => FaceBc::Wall,
-            };
-            b.top[i] = self.top.face_bc();
+    /// The pipeline's parameters of the silo: gravity, the silo's kernel, scheme and
+    /// solver, central differences for `grad p` (the active state's `p` is linear in
+    /// `y`: the drift is exactly `(0, 1)` with either rule).
+    pub fn flow_params(&self) -> FlowParams {
+        FlowParams {
+            phi_deg: self.phi_deg,
+            spot_size: self.spot_size,
+            body: (0.0, -1.0),
+            scheme: self.scheme,
+            solver: self.solver,
+            kernel: Some(self.kernel),
+            gradient: GradientRule::Central,
         }
-        b
+    }
+
+    /// The silo's stress source: the active state below the free surface `y = H`.
+    pub fn stress(&self, g: &Grid) -> Result<StressField> {
+        active_silo(g, &MohrCoulomb::from_degrees(self.phi_deg)?, self.height)
     }
 }
 
-/// Wall-clock seconds of each stage.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Timings {
-    /// Stress field.
-    pub stress: f64,
-    /// Drift field.
-    pub drift: f64,
-    /// Matrix assembly.
-    pub assembly: f64,
-    /// Sparse LU factorisation, or multigrid hierarchy setup.
-    pub factor: f64,
-    /// Triangular solves, or multigrid iterations.
-    pub solve: f64,
-    /// Face fluxes and `u*`.
-    pub velocity: f64,
-    /// Convolution of both components.
-    pub convolution: f64,
-}
+/// Boundary index of the orifice in [`SiloParams::domain`].
+const ORIFICE: u32 = 4;
 
-/// Everything the silo prediction computes.
+/// Everything the silo prediction computes: the domain's grid, the stress source's
+/// field, and the pipeline's [`FlowSolution`] (normalised: mean exit speed 1).
 #[derive(Debug, Clone)]
 pub struct SiloSolution {
-    /// The grid.
-    pub grid: Grid,
+    /// The silo's domain ([`SiloParams::domain`]; its grid is `domain.grid`).
+    pub domain: Domain,
     /// `(p, psi)` per cell.
     pub stress: StressField,
-    /// Drift direction per cell.
-    pub drift: DriftField,
-    /// Spot density per cell (normalised as described in the module docs).
-    pub rho: Vec<f64>,
-    /// `u*` on the faces (normalised).
-    pub faces: FaceVelocity,
-    /// Cell-centred `u*` components.
-    pub u_star: (Vec<f64>, Vec<f64>),
-    /// Convolved velocity components per cell.
-    pub u: (Vec<f64>, Vec<f64>),
-    /// Relative residual of the linear solve.
-    pub residual: f64,
-    /// Solver used: `"direct"` or `"multigrid"`.
-    pub method: &'static str,
-    /// Multigrid iterations (0 for the direct solver).
-    pub iterations: usize,
-    /// Scale applied to the raw solution (raw outflow = `orifice / scale`).
-    pub scale: f64,
-    /// Stage timings.
-    pub timings: Timings,
+    /// The flow.
+    pub flow: FlowSolution,
 }
 
-/// Grid, stress, drift and boundary conditions of a silo (no matrix).
+/// Grid, stress, drift and boundary conditions of a silo (no matrix): the inputs the
+/// pipeline gives the spot equation.
 pub fn silo_problem(p: &SiloParams) -> Result<(Grid, StressField, DriftField, Boundaries)> {
-    let g = p.grid()?;
-    let mat = MohrCoulomb::from_degrees(p.phi_deg)?;
-    let stress = active_silo(&g, &mat, p.height)?;
-    let drift = drift_field(&g, &mat, &stress, (0.0, -1.0))?;
-    let bcs = p.boundaries(&g);
-    Ok((g, stress, drift, bcs))
+    let d = p.domain()?;
+    let stress = p.stress(&d.grid)?;
+    let drift = domain_drift(&d, &stress, &p.flow_params(), None)?;
+    let (bcs, _) = d.spot_conditions();
+    Ok((d.grid, stress, drift, bcs))
 }
 
 /// Stress, drift and the spot-equation system of a silo, without solving it.
 pub fn silo_system(p: &SiloParams) -> Result<(Grid, StressField, DriftField, Boundaries, SparseSystem)> {
-    let g = p.grid()?;
-    let mat = MohrCoulomb::from_degrees(p.phi_deg)?;
-    let stress = active_silo(&g, &mat, p.height)?;
-    let drift = drift_field(&g, &mat, &stress, (0.0, -1.0))?;
-    let bcs = p.boundaries(&g);
+    let (g, stress, drift, bcs) = silo_problem(p)?;
     let prob = SpotProblem {
         grid: &g,
         dx: &drift.dx,
@@ -306,110 +286,22 @@ pub fn silo_system(p: &SiloParams) -> Result<(Grid, StressField, DriftField, Bou
     Ok((g, stress, drift, bcs, sys))
 }
 
-/// Runs the whole silo prediction.
+/// Runs the silo prediction: the silo's domain and stress source through the one
+/// pipeline ([`solve_flow`]).
 pub fn solve_silo(p: &SiloParams) -> Result<SiloSolution> {
-    let mut t = Timings::default();
     let t0 = Instant::now();
-    let g = p.grid()?;
-    let mat = MohrCoulomb::from_degrees(p.phi_deg)?;
-    let stress = active_silo(&g, &mat, p.height)?;
-    let t1 = Instant::now();
-    t.stress = (t1 - t0).as_secs_f64();
-    let drift = drift_field(&g, &mat, &stress, (0.0, -1.0))?;
-    let t2 = Instant::now();
-    t.drift = (t2 - t1).as_secs_f64();
-    let bcs = p.boundaries(&g);
-    let prob = SpotProblem {
-        grid: &g,
-        dx: &drift.dx,
-        dy: &drift.dy,
-        spot_size: p.spot_size,
-        bcs: &bcs,
-        scheme: p.scheme,
-        mask: None,
-    };
-    // solved with the source values divided by `strength` (rate independence: the
-    // normalised fields do not depend on it, see crate::spot)
-    let (solved, strength) = solve_spot_normalised(&prob, p.solver)?;
-    t.assembly = solved.assembly_seconds;
-    t.factor = solved.setup_seconds;
-    t.solve = solved.solve_seconds;
-    let t3 = Instant::now();
-    // the fluxes of the problem as solved (source values divided by `strength`)
-    let scaled = prob.scaled_boundaries(strength);
-    let fl = SpotProblem { bcs: &scaled, ..prob }.fluxes(&solved.rho)?;
-    let mut faces = FaceVelocity::from_fluxes(&fl, p.spot_size);
-    let raw_outflow: f64 = -faces.uy[..g.nx].iter().sum::<f64>() * g.h;
-    if !(raw_outflow > 0.0) || !raw_outflow.is_finite() {
-        return Err(SfrError::Solver(format!("no outflow through the orifice (raw outflow {raw_outflow:e})")));
-    }
-    let scale_normalised = p.orifice / raw_outflow;
-    let scale = reported_scale(scale_normalised, strength, "source_strength")?;
-    faces.scale(scale_normalised);
-    let mut rho = solved.rho;
-    rho.iter_mut().for_each(|r| *r *= scale_normalised);
-    let u_star = faces.cell_centred(&g);
-    t.velocity = t3.elapsed().as_secs_f64();
-    let t4 = Instant::now();
-    let u = convolve_silo(p, &g, &u_star)?;
-    t.convolution = t4.elapsed().as_secs_f64();
-    Ok(SiloSolution {
-        grid: g,
-        stress,
-        drift,
-        rho,
-        faces,
-        u_star,
-        u,
-        residual: solved.residual,
-        method: solved.method,
-        iterations: solved.iterations,
-        scale,
-        timings: t,
-    })
-}
-
-/// The factor from the raw solution (source strength `strength`) to the normalised
-/// one, `scale_normalised / strength`, given the factor from the solution with the
-/// source values divided by `strength`. Refused where it leaves the float range (a
-/// strength below about `1e-308`, subnormal): the normalised fields are fine, but the
-/// reported raw scale is not representable.
-pub(crate) fn reported_scale(scale_normalised: f64, strength: f64, name: &'static str) -> Result<f64> {
-    let scale = scale_normalised / strength;
-    if scale.is_finite() && scale > 0.0 {
-        return Ok(scale);
-    }
-    Err(SfrError::invalid(
-        name,
-        crate::error::fmt_f64(strength),
-        format!(
-            "a strength in [{:e}, {:e}] for this problem: the factor from the raw solution to the normalised one \
-             ({scale_normalised:e} / strength) must be a finite positive float (the normalised fields themselves \
-             do not depend on the strength)",
-            scale_normalised / f64::MAX,
-            f64::MAX
-        ),
-    ))
-}
-
-/// Convolution of the cell-centred `u*` with the silo's wall/void rule
-/// ([`SiloParams::void_mask`]).
-pub fn convolve_silo(p: &SiloParams, g: &Grid, u_star: &(Vec<f64>, Vec<f64>)) -> Result<(Vec<f64>, Vec<f64>)> {
-    let k = DiscreteKernel::new(p.kernel, p.spot_size, g.h)?;
-    let m = k.m;
-    let (nxe, nye) = (g.nx + 2 * m, g.ny + 2 * m);
-    let chi = p.void_mask(g, m);
-    let mut ex = vec![0.0; nxe * nye];
-    let mut ey = vec![0.0; nxe * nye];
-    ex.par_chunks_mut(nxe).zip(ey.par_chunks_mut(nxe)).skip(m).take(g.ny).enumerate().for_each(|(j, (xrow, yrow))| {
-        let k = g.idx(0, j);
-        xrow[m..m + g.nx].copy_from_slice(&u_star.0[k..k + g.nx]);
-        yrow[m..m + g.nx].copy_from_slice(&u_star.1[k..k + g.nx]);
-    });
-    let mut r = convolve_masked_window(nxe, nye, &[&ex, &ey], &chi, &k, Window { i0: m, j0: m, nx: g.nx, ny: g.ny })?;
-    let uy = r.pop().unwrap_or_default();
-    let ux = r.pop().unwrap_or_default();
-    Ok((ux, uy))
+    let domain = p.domain()?;
+    let stress = p.stress(&domain.grid)?;
+    let t_stress = t0.elapsed().as_secs_f64();
+    let mut flow = solve_flow(&domain, &stress, &p.flow_params(), None).map_err(|e| match e {
+        // the silo's parameter is `source_strength`
+        SfrError::InvalidParameter { name: "source strength", value, allowed } => {
+            SfrError::InvalidParameter { name: "source_strength", value, allowed }
+        }
+        e => e,
+    })?;
+    flow.timings.stress = t_stress;
+    Ok(SiloSolution { domain, stress, flow })
 }
 
 #[cfg(test)]
@@ -420,20 +312,20 @@ mod tests {
     fn conservation_and_symmetry() {
         let p = SiloParams { width: 40.0, height: 30.0, ..Default::default() };
         let s = solve_silo(&p).unwrap();
-        let g = s.grid;
-        let div = s.faces.divergence(&g);
-        let umax = s.faces.uy.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        let g = s.domain.grid;
+        let div = s.flow.faces.divergence(&g);
+        let umax = s.flow.faces.uy.iter().fold(0.0f64, |a, b| a.max(b.abs()));
         assert!(div.iter().all(|d| d.abs() < 1e-11 * umax), "divergence");
-        let fl = s.faces.section_fluxes(&g);
+        let fl = s.flow.faces.section_fluxes(&g);
         for f in &fl {
             assert!((f + p.orifice).abs() < 1e-10 * p.orifice, "{f}");
         }
         for j in 0..g.ny {
             for i in 0..g.nx {
                 let (a, b) = (g.idx(i, j), g.idx(g.nx - 1 - i, j));
-                assert!((s.rho[a] - s.rho[b]).abs() < 1e-10 * s.rho[a].abs().max(1e-30) + 1e-14);
-                assert!((s.u.1[a] - s.u.1[b]).abs() < 1e-10);
-                assert!((s.u.0[a] + s.u.0[b]).abs() < 1e-10);
+                assert!((s.flow.rho[a] - s.flow.rho[b]).abs() < 1e-10 * s.flow.rho[a].abs().max(1e-30) + 1e-14);
+                assert!((s.flow.u.1[a] - s.flow.u.1[b]).abs() < 1e-10);
+                assert!((s.flow.u.0[a] + s.flow.u.0[b]).abs() < 1e-10);
             }
         }
     }
@@ -449,15 +341,17 @@ mod tests {
             let r = solve_silo(&base).unwrap();
             for q in [1e-300, 1e-200, 7.25, 1e200, 1e300, f64::MAX] {
                 let s = solve_silo(&SiloParams { source: kind(q), ..base }).unwrap();
-                let m = r.u.1.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-                let worst =
-                    s.u.1
-                        .iter()
-                        .zip(&r.u.1)
-                        .chain(s.rho.iter().zip(&r.rho))
-                        .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+                let m = r.flow.u.1.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                let worst = s
+                    .flow
+                    .u
+                    .1
+                    .iter()
+                    .zip(&r.flow.u.1)
+                    .chain(s.flow.rho.iter().zip(&r.flow.rho))
+                    .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
                 assert!(worst <= 1e-13 * m, "{:?} {q:e}: {worst:e}", kind(q));
-                assert!(((s.scale * q) / r.scale - 1.0).abs() < 1e-12, "{q:e}");
+                assert!(((s.flow.scale * q) / r.flow.scale - 1.0).abs() < 1e-12, "{q:e}");
             }
             match solve_silo(&SiloParams { source: kind(1e-310), ..base }) {
                 Err(SfrError::InvalidParameter { name: "source_strength", allowed, .. }) => {
