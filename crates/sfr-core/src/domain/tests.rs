@@ -335,7 +335,8 @@ fn invalid_cut_faces_are_named_errors() {
     let p = SiloParams { width: 20.0, height: 16.0, orifice: 4.3, ..Default::default() };
     let good = p.domain().unwrap();
     good.validate().unwrap();
-    let cases: [(fn(&mut CutFace), &str); 4] = [
+    type Edit = fn(&mut CutFace);
+    let cases: [(Edit, &str); 4] = [
         (|c| c.share = 0.0, "cut share"),
         (|c| c.share = f64::NAN, "cut share"),
         (|c| c.source = 2, "cut source"),

@@ -41,6 +41,11 @@ impl TensorLevel {
 }
 
 /// Volume of every cell on the diagonal times `shift`.
+/// `shift` times each cell's volume (row-major, `t` fast).
+fn mass(g: &TensorGrid, shift: f64) -> Vec<f64> {
+    (0..g.ns).flat_map(|i| std::iter::repeat_n(shift * g.volume(i), g.nt)).collect()
+}
+
 fn add_shift(g: &TensorGrid, a: &mut Stencil5, shift: f64) {
     if shift != 0.0 {
         for i in 0..g.ns {
@@ -99,6 +104,9 @@ impl MgLevel for Spot2d<'_> {
         add_shift(self.grid, &mut a, shift);
         Ok(a)
     }
+    fn mg_mass(&self, shift: f64) -> Vec<f64> {
+        mass(self.grid, shift)
+    }
     fn mg_coarsen(&self) -> Result<TensorLevel> {
         Ok(coarsen(self))
     }
@@ -113,6 +121,9 @@ impl MgLevel for TensorLevel {
         let mut a = self.spot().build_stencil()?;
         add_shift(&self.grid, &mut a, shift);
         Ok(a)
+    }
+    fn mg_mass(&self, shift: f64) -> Vec<f64> {
+        mass(&self.grid, shift)
     }
     fn mg_coarsen(&self) -> Result<TensorLevel> {
         Ok(coarsen(&self.spot()))

@@ -37,6 +37,10 @@
 //! divergence is the row residual); cell-centred components are the means of opposite
 //! faces ([`FaceVelocity2d`]). Submodules: [`conv`] (the convolution of theory §5 with exact
 //! rotational / translational invariance), [`sfr`] (frames, presets).
+//!
+//! ## Transients
+//! [`Transient2d`]: implicit-Euler steps of the same operator (the stepper every mesh
+//! shares, [`crate::spot::transient::EulerSteps`]), LU or shifted multigrid.
 
 mod bcs;
 pub mod conv;
@@ -48,12 +52,16 @@ pub mod sfr;
 mod spot;
 #[cfg(test)]
 mod tests;
+mod transient;
+#[cfg(test)]
+mod transient_tests;
 mod velocity;
 
 pub use crate::mesh::{Metric, TensorGrid};
 pub use bcs::*;
 pub use drift::*;
 pub use spot::*;
+pub use transient::Transient2d;
 pub use velocity::*;
 
 use crate::error::{all_finite, positive, Result, SfrError};

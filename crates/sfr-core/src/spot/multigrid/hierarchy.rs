@@ -60,10 +60,17 @@ impl Hierarchy {
     /// A hierarchy for the shifted operator `A + c |cell| I` (`|cell|` = cell area on each
     /// level), the matrix of an implicit time step of the spot equation.
     pub fn with_shift(problem: &SpotProblem<'_>, shift_per_area: f64) -> Result<Self> {
-        if !(shift_per_area.is_finite() && shift_per_area >= 0.0) {
-            return Err(SfrError::invalid("shift", shift_per_area, "finite and >= 0"));
+        Self::for_mesh_shifted(problem, COARSEST_MAX, shift_per_area)
+    }
+
+    /// The hierarchy of any mesh level for the shifted operator `A + c V` (`V` = cell
+    /// volume on each level, [`MgLevel::mg_mass`]): the matrix of an implicit time step;
+    /// coarsest level at most `coarsest_max` cells.
+    pub fn for_mesh_shifted<L: MgLevel>(fine: &L, coarsest_max: usize, shift: f64) -> Result<Self> {
+        if !(shift.is_finite() && shift >= 0.0) {
+            return Err(SfrError::invalid("shift", shift, "finite and >= 0"));
         }
-        Self::build(problem, COARSEST_MAX, shift_per_area, None)
+        Self::build(fine, coarsest_max, shift, None)
     }
 
     /// The hierarchy of any mesh level ([`MgLevel`]), coarsest level at most

@@ -83,6 +83,9 @@ pub trait MgLevel {
     /// The level's operator with its right-hand side, plus `shift` times each cell's
     /// volume on the diagonal (the matrix of an implicit time step; 0 for steady).
     fn mg_stencil(&self, shift: f64) -> Result<Stencil5>;
+    /// `shift` times each cell's volume: what [`MgLevel::mg_stencil`] adds to the
+    /// diagonal (the mass term of an implicit time step).
+    fn mg_mass(&self, shift: f64) -> Vec<f64>;
     /// The 2×2-merged level (both sizes are even).
     fn mg_coarsen(&self) -> Result<Self::Coarse>;
 }
@@ -122,6 +125,9 @@ impl MgLevel for SpotProblem<'_> {
         a.add_to_diagonal(shift * self.grid.h * self.grid.h);
         Ok(a)
     }
+    fn mg_mass(&self, shift: f64) -> Vec<f64> {
+        vec![shift * self.grid.h * self.grid.h; self.grid.len()]
+    }
     /// The Cartesian way: drift = mean of the material children, a coarse cell is
     /// material if any child is, boundary faces merged pairwise, cell `2h`.
     fn mg_coarsen(&self) -> Result<CartesianLevel> {
@@ -146,6 +152,9 @@ impl MgLevel for CartesianLevel {
     }
     fn mg_stencil(&self, shift: f64) -> Result<Stencil5> {
         self.problem().mg_stencil(shift)
+    }
+    fn mg_mass(&self, shift: f64) -> Vec<f64> {
+        self.problem().mg_mass(shift)
     }
     fn mg_coarsen(&self) -> Result<CartesianLevel> {
         self.problem().mg_coarsen()

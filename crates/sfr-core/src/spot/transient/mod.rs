@@ -25,11 +25,12 @@
 //! returns both terms so callers can check it to round-off.
 
 use crate::error::{positive, Result, SfrError};
-use crate::spot::multigrid::{norm, Hierarchy};
-use crate::spot::{factor_lu, lu_solve_in_place, SolverChoice, SpotProblem, Stencil5, ITERATIVE_TOL};
+use crate::spot::{SolverChoice, SpotProblem};
 
 pub mod adi;
+mod euler;
 pub use adi::Adi;
+pub use euler::EulerSteps;
 
 /// Time discretisation of the transient spot equation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -63,18 +64,9 @@ pub const ADI_MAX_STIFF_AMPLIFICATION: f64 = 0.95;
 pub const ADI_STARTUP_STEPS: usize = 1;
 
 #[allow(clippy::large_enum_variant)]
-enum Solver {
-    Direct(faer::sparse::linalg::solvers::Lu<usize, f64>),
-    Multigrid(Box<Hierarchy>),
-}
-
-#[allow(clippy::large_enum_variant)]
 enum Backend {
-    /// Implicit Euler with the unshifted operator (for the exit flux and the balance).
-    Euler {
-        a: Stencil5,
-        solver: Solver,
-    },
+    /// Implicit Euler.
+    Euler(EulerSteps),
     Adi(Box<Adi>),
 }
 
@@ -96,16 +88,12 @@ pub struct StepReport {
 /// Time stepper for one spot problem and one time step.
 pub struct Transient<'a> {
     problem: SpotProblem<'a>,
-    /// `c h²` on the fine level.
-    mass: f64,
     dt: f64,
     backend: Backend,
     /// Density at the current time.
     pub rho: Vec<f64>,
     /// Time reached (units of `dt_s`).
     pub time: f64,
-    /// Density one step back (multigrid predictor).
-    previous: Option<Vec<f64>>,
     /// Steps taken.
     steps: usize,
 }
@@ -120,7 +108,6 @@ impl<'a> Transient<'a> {
         let g = problem.grid;
         let a = problem.stencil()?;
         let c = 1.0 / (problem.spot_size * dt);
-        let mass = c * g.h * g.h;
         let (adi, a) = match scheme {
             TimeScheme::ImplicitEuler => (None, Some(a)),
             TimeScheme::PeacemanRachford => (Some(Adi::new(&problem, a, dt)?), None),
@@ -155,25 +142,22 @@ impl<'a> Transient<'a> {
                     SolverChoice::Multigrid => true,
                     SolverChoice::Auto => mg_ok && g.len() > crate::spot::AUTO_MULTIGRID_CELLS,
                 };
-                let solver = if use_mg {
-                    Solver::Multigrid(Box::new(Hierarchy::with_shift(&problem, c)?))
-                } else {
-                    let mut m = a.clone();
-                    m.add_to_diagonal(mass);
-                    Solver::Direct(factor_lu(&m.to_csc())?)
-                };
-                Backend::Euler { a, solver }
+                Backend::Euler(EulerSteps::with_operator(
+                    &problem,
+                    a,
+                    c,
+                    use_mg.then_some(crate::spot::multigrid::COARSEST_MAX),
+                )?)
             }
         };
-        Ok(Transient { rho: vec![0.0; g.len()], time: 0.0, problem, mass, dt, backend, previous: None, steps: 0 })
+        Ok(Transient { rho: vec![0.0; g.len()], time: 0.0, problem, dt, backend, steps: 0 })
     }
 
     /// `"direct"`, `"multigrid"` (implicit Euler) or `"adi"` (Peaceman–Rachford): the
     /// backend the steps reuse.
     pub fn method(&self) -> &'static str {
-        match self.backend {
-            Backend::Euler { solver: Solver::Direct(_), .. } => "direct",
-            Backend::Euler { solver: Solver::Multigrid(_), .. } => "multigrid",
+        match &self.backend {
+            Backend::Euler(e) => e.method(),
             Backend::Adi(_) => "adi",
         }
     }
@@ -200,7 +184,7 @@ impl<'a> Transient<'a> {
         let step = self.steps + 1;
         let non_finite =
             || SfrError::Solver(format!("non-finite density at time step {step} (t = {})", self.time + self.dt));
-        let (a, solver) = match &mut self.backend {
+        let euler = match &mut self.backend {
             Backend::Adi(adi) => {
                 let bal =
                     if self.steps < ADI_STARTUP_STEPS { adi.lie_step(&mut self.rho) } else { adi.step(&mut self.rho) };
@@ -217,49 +201,15 @@ impl<'a> Transient<'a> {
                 let exited = injected - h2 * (bal.inflow - bal.outflow);
                 return Ok(StepReport { total: bal.sum * h2, injected, exited, iterations: 0, residual: 0.0 });
             }
-            Backend::Euler { a, solver } => (a, solver),
+            Backend::Euler(e) => e,
         };
-        let n = self.rho.len();
-        let rhs: Vec<f64> = a.rhs.iter().zip(&self.rho).map(|(b, r)| b + self.mass * r).collect();
-        let (iterations, residual) = match solver {
-            Solver::Direct(lu) => {
-                let mut x = rhs.clone();
-                lu_solve_in_place(lu, &mut x);
-                if x.iter().any(|v| !v.is_finite()) {
-                    return Err(non_finite());
-                }
-                self.rho = x;
-                let mut r = vec![0.0; n];
-                let mut m = vec![0.0; n];
-                a.apply(&self.rho, &mut m);
-                r.iter_mut()
-                    .zip(m.iter().zip(&self.rho))
-                    .zip(&rhs)
-                    .for_each(|((ri, (mi, x)), b)| *ri = b - mi - self.mass * x);
-                (0, norm(&r) / norm(&rhs).max(f64::MIN_POSITIVE))
-            }
-            Solver::Multigrid(h) => {
-                // start from the linear extrapolation 2 rho^n - rho^(n-1): its error is
-                // O(dt²) instead of O(dt), so fewer cycles reach the same tolerance
-                let current = self.rho.clone();
-                if let Some(prev) = &self.previous {
-                    self.rho.iter_mut().zip(prev).for_each(|(r, p)| *r = 2.0 * *r - p);
-                }
-                let st = h.solve(&rhs, &mut self.rho, ITERATIVE_TOL, 200)?;
-                self.previous = Some(current);
-                (st.iterations, st.residual)
-            }
-        };
-        if !residual.is_finite() {
-            return Err(non_finite());
-        }
+        let (iterations, residual) = euler.step(&mut self.rho, step, self.time + self.dt)?;
         self.steps += 1;
         self.time += self.dt;
         // exited: the rest of the balance of the unshifted operator,
         // sum(A rho) - sum(b) = net outflux
-        let mut arho = vec![0.0; n];
-        a.apply(&self.rho, &mut arho);
-        let net_out: f64 = arho.iter().sum::<f64>() - a.rhs.iter().sum::<f64>();
+        let (inflow, outflux) = euler.boundary_rates(&self.rho);
+        let net_out = outflux - inflow;
         // the density sources' net inflow at the new density counts as injected (not as
         // negative exited)
         let density_in: f64 = self
