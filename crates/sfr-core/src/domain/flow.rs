@@ -130,7 +130,9 @@ pub fn domain_drift(
             "a mean stress >= 0 on every material cell (compression positive; no tension)",
         ));
     }
-    drift_field_masked(&domain.grid, &mat, stress, params.body, Some(&mask), params.gradient, shocks)
+    // a full rectangle needs no mask (the unmasked gradient is the faster one)
+    let mask = if mask.iter().all(|m| *m) { None } else { Some(&mask[..]) };
+    drift_field_masked(&domain.grid, &mat, stress, params.body, mask, params.gradient, shocks)
 }
 
 /// Runs the SFR on a domain with a given stress field (`p`, `psi` per cell; values
