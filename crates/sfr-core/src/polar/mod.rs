@@ -36,24 +36,48 @@
 //! `u* = -L_s J` on the faces (exactly divergence-free with the metric: the discrete
 //! divergence is the row residual); cell-centred components are the means of opposite
 //! faces ([`FaceVelocity2d`]). Submodules: [`conv`] (the convolution of theory §5 with exact
-//! rotational / translational invariance), [`sfr`] (frames, presets).
+//! rotational / translational invariance), [`sfr`] (frames, the pipeline, presets).
+//!
+//! ## One pipeline
+//! A flow is a labelled domain plus a stress source, run by [`solve_flow`]:
+//! - [`TensorDomain`]: the grid with named [`Boundary`]s (the one boundary vocabulary,
+//!   [`crate::mesh::BoundaryKind`], as on the Cartesian [`crate::domain::Domain`]) on every
+//!   boundary face; the spot conditions are the kinds' [`crate::mesh::BoundaryKind::face_bc`],
+//!   the frame's wall speeds the walls' motions ([`tangential_speed`]: polar, a rotation
+//!   about the origin, `omega r`; planar, a translation along `x`, `vx`).
+//! - [`TensorStress`]: an exact state depending on `s` only ([`ExactState`], exact drift
+//!   on cells and faces) or a gridded `(p, psi)` field, whose drift is the Cartesian
+//!   formula of theory §3 with `grad p = (dp/ds) e_s + (1/g)(dp/dt) e_t`
+//!   ([`tensor_gradient`], theory §3.2).
+//! - [`TensorFlowParams`]: spot size, convolution, amplitude rule ([`AmplitudeRule`]),
+//!   reference wall, solver, face-drift rule ([`FaceDrift`]).
+//!
+//! The presets [`sfr::couette_2d`] (`"inner wall"` rotating, `"outer wall"`) and
+//! [`sfr::plate_drag_2d`] (`"bed"`, `"plate"` translating) are such declarations.
 
 mod bcs;
 pub mod conv;
+mod domain;
 mod drift;
+#[cfg(test)]
+mod flow_tests;
 pub mod mg;
 #[cfg(test)]
 mod mg_tests;
 pub mod sfr;
 mod spot;
+mod stress;
 #[cfg(test)]
 mod tests;
 mod velocity;
 
 pub use crate::mesh::{Metric, TensorGrid};
 pub use bcs::*;
+pub use domain::{tangential_speed, Boundary, TensorDomain};
 pub use drift::*;
+pub use sfr::{solve_flow, AmplitudeRule, FaceDrift, TensorFlowParams};
 pub use spot::*;
+pub use stress::{tensor_gradient, ExactState, TensorStress};
 pub use velocity::*;
 
 use crate::error::{all_finite, positive, Result, SfrError};

@@ -1,6 +1,9 @@
-//! The SFR pipeline on a tensor grid: spot equation, frame (amplitude and rigid motion,
-//! theory §4), convolution with the wall baths (theory §5), and the presets
-//! [`couette_2d`] and [`plate_drag_2d`].
+//! The SFR pipeline on a tensor grid, [`solve_flow`]: drift from the stress source
+//! ([`super::TensorStress`]), spot equation with the boundaries' conditions, frame
+//! (amplitude and rigid motion, theory §4) from the walls' motions
+//! ([`super::TensorDomain::wall_speed`]), convolution with the wall baths (theory §5); and
+//! the presets [`couette_2d`] and [`plate_drag_2d`], which declare a domain and an exact
+//! stress state and run it.
 //!
 //! ## Frame
 //! `u* = A u*_raw + c g_rig(s) e_t` with `g_rig = r` (rigid rotation `Omega = c`, polar)
@@ -9,6 +12,8 @@
 //! [`crate::oned::Frame::TwoWalls`]); [`Frame2d::OneWall`] has no rigid motion and the
 //! medium beyond the other wall at rest (as [`crate::oned::Frame::OneWall`]). Rigid
 //! motions need a periodic `t` (a sector's radial walls / side walls are at rest).
+//! [`solve_flow`] takes the rule as [`AmplitudeRule`] and the speeds from the walls;
+//! [`Frame2d`] (speeds included) remains the presets' parameter.
 //!
 //! ## Convolution
 //! `u = A w*(u*_raw, zero beyond the walls) + w*(ũ_rigid)` where `ũ_rigid` is `c g_rig`
@@ -22,9 +27,12 @@
 //! angular velocity `v/r`).
 
 use super::conv::{nodes, ConvPlan};
-use super::{Bcs2d, CellVelocity, Drift2d, FaceVelocity2d, Metric, Spot2d, TensorGrid, WallVelocity};
-use crate::error::{finite, positive, Result, SfrError};
-use crate::oned::{couette_drift, plate_drift, solve2, Normalisation};
+use super::{
+    Boundary, CellVelocity, ExactState, FaceVelocity2d, Spot2d, TensorDomain, TensorGrid, TensorStress, WallVelocity,
+};
+use crate::error::{finite, fmt_f64, positive, Result, SfrError};
+use crate::mesh::{BoundaryKind, WallMotion};
+use crate::oned::{solve2, Normalisation};
 pub use crate::spot::SolverChoice;
 use crate::stress::exact::{CouetteState, PlateDragState};
 use crate::velocity::Kernel;
@@ -69,9 +77,10 @@ impl Frame2d {
     }
 }
 
-/// A full SFR problem on a tensor grid.
+/// The engine of [`solve_flow`]: a spot equation with its drift and conditions, and the
+/// frame with the wall speeds already read from the boundaries.
 #[derive(Debug, Clone, Copy)]
-pub struct Sfr2dProblem<'a> {
+pub(crate) struct Sfr2dProblem<'a> {
     /// Spot equation.
     pub spot: Spot2d<'a>,
     /// Frame rule.
@@ -125,6 +134,9 @@ pub struct Sfr2dSolution {
     pub method: &'static str,
     /// Multigrid iterations (0 for the direct solver).
     pub iterations: usize,
+    /// Cells where the drift of a gridded stress is undefined (`sigma F_net = 0`:
+    /// `d = 0` there); 0 for an exact state.
+    pub drift_undefined: usize,
 }
 
 impl Sfr2dSolution {
@@ -352,44 +364,133 @@ impl<'a> Sfr2dProblem<'a> {
             dropped_row_residual: sol.dropped_row_residual,
             method: sol.method,
             iterations: sol.iterations,
+            drift_undefined: 0,
         })
     }
 }
 
-/// How the drift reaches the faces in the presets.
+/// How the drift reaches the `s`-faces.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum FaceDrift {
-    /// Exact on the `s`-faces and walls (as [`crate::oned`]; default).
+    /// Exact on the `s`-faces and walls (as [`crate::oned`]; default): exact stress
+    /// states only ([`super::TensorStress::Exact`]).
     #[default]
     Exact,
     /// Mean of the two cells (the generic rule of [`super::Spot2d`]).
     CellMean,
 }
 
-/// Builds the drift of a state depending on `s` only: `f(s) -> (d_s, d_t)`.
-fn drift_1d(g: &TensorGrid, faces: FaceDrift, f: &dyn Fn(f64) -> Result<(f64, f64)>) -> Result<Drift2d> {
-    let (ns, nt) = (g.ns, g.nt);
-    let mut ds = Vec::with_capacity(g.len());
-    let mut dt = Vec::with_capacity(g.len());
-    for i in 0..ns {
-        crate::cancel::check()?;
-        let (a, b) = f(g.sc(i))?;
-        ds.extend(std::iter::repeat_n(a, nt));
-        dt.extend(std::iter::repeat_n(b, nt));
-    }
-    let mut d = Drift2d::cells(ds, dt);
-    if faces == FaceDrift::Exact {
-        let mut fs = Vec::with_capacity((ns + 1) * nt);
-        for i in 0..=ns {
-            crate::cancel::check()?;
-            let a = f(g.sf(i))?.0;
-            fs.extend(std::iter::repeat_n(a, nt));
+/// How the amplitude and the rigid motion are fixed from the walls' speeds (the wall
+/// speeds themselves come from the domain's boundaries, [`TensorDomain::wall_speed`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AmplitudeRule {
+    /// Both `s`-walls: amplitude and rigid motion ([`Frame2d::TwoWalls`]).
+    TwoWalls,
+    /// One moving wall, no rigid motion, the medium beyond the other wall at rest (that
+    /// wall must be at rest; [`Frame2d::OneWall`]).
+    OneWall(Wall),
+}
+
+/// Parameters of [`solve_flow`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TensorFlowParams {
+    /// `L_s` (d).
+    pub spot_size: f64,
+    /// Kernel and normalisation (`None`: `u = u*`).
+    pub convolution: Option<(Kernel, Normalisation)>,
+    /// Amplitude rule.
+    pub amplitude: AmplitudeRule,
+    /// The wall whose convolved speed normalises the profile (slip ratio); its speed
+    /// must be nonzero.
+    pub reference: Wall,
+    /// Linear solver of the spot equation.
+    pub solver: SolverChoice,
+    /// Face drift rule ([`FaceDrift::CellMean`] for a gridded stress).
+    pub faces: FaceDrift,
+}
+
+/// The SFR on a labelled tensor grid: drift from the stress source, spot equation with
+/// the boundaries' spot conditions, frame from the walls' motions (theory §4),
+/// convolution with the wall baths (theory §5).
+///
+/// A wall-driven flow: both `s`-sides must be walls, each with one rigid motion
+/// tangential to it ([`TensorDomain::wall_speed`]), and the `t`-sides of a closed grid
+/// walls at rest. Errors name the offending boundary or parameter.
+pub fn solve_flow(domain: &TensorDomain, stress: &TensorStress, p: &TensorFlowParams) -> Result<Sfr2dSolution> {
+    domain.validate()?;
+    let g = &domain.grid;
+    let (v_lo, v_hi) = (domain.wall_speed(Wall::Lo)?, domain.wall_speed(Wall::Hi)?);
+    domain.check_t_walls_at_rest()?;
+    let frame = match p.amplitude {
+        AmplitudeRule::TwoWalls => Frame2d::TwoWalls { v_lo, v_hi },
+        AmplitudeRule::OneWall(wall) => {
+            let (v, far, far_labels) = match wall {
+                Wall::Lo => (v_lo, v_hi, &domain.s_hi),
+                Wall::Hi => (v_hi, v_lo, &domain.s_lo),
+            };
+            if far != 0.0 {
+                let name = &domain.boundaries[far_labels[0] as usize].name;
+                return Err(SfrError::invalid(
+                    "amplitude",
+                    format!("one moving wall, but '{name}' moves at {}", fmt_f64(far)),
+                    "the two-wall rule, or the other wall at rest (one-wall rule: the medium beyond it at rest)",
+                ));
+            }
+            Frame2d::OneWall { wall, v }
         }
-        d.face_ds = Some(fs);
-        let (lo, hi) = (f(g.s_lo)?.1, f(g.s_hi)?.1);
-        d.wall_dt = Some((vec![lo; nt], vec![hi; nt]));
+    };
+    let (drift, undefined) = stress.drift(g, p.faces)?;
+    let bcs = domain.bcs();
+    let spot = Spot2d { grid: g, drift: &drift, spot_size: p.spot_size, bcs: &bcs };
+    let problem = Sfr2dProblem { spot, frame, reference: p.reference, convolution: p.convolution, solver: p.solver };
+    let mut sol = problem.solve()?;
+    sol.drift_undefined = undefined;
+    Ok(sol)
+}
+
+/// The float angular velocity `omega` of a circular wall of radius `r` about the origin
+/// with tangential speed `v` (`Fixed` for `v = 0`): among `v/r` and its neighbours within
+/// two ulps, the first whose product with `r` rounds to `v` (else `v/r`), so that the
+/// speed the frame reads back ([`super::tangential_speed`], `omega r`) is `v` itself
+/// wherever a float `omega` allows it.
+pub(super) fn rotation_with_speed(v: f64, r: f64) -> WallMotion {
+    if v == 0.0 {
+        return WallMotion::Fixed;
     }
-    Ok(d)
+    let w0 = v / r;
+    let b = w0.to_bits();
+    let omega = [b, b.wrapping_add(1), b.wrapping_sub(1), b.wrapping_add(2), b.wrapping_sub(2)]
+        .into_iter()
+        .map(f64::from_bits)
+        .find(|w| w * r == v)
+        .unwrap_or(w0);
+    WallMotion::Rotating { omega, cx: 0.0, cy: 0.0 }
+}
+
+/// A wall of a planar grid translating along `+x` at `v` (`Fixed` for `v = 0`).
+fn translation(v: f64) -> WallMotion {
+    if v == 0.0 {
+        WallMotion::Fixed
+    } else {
+        WallMotion::Translating { vx: v, vy: 0.0 }
+    }
+}
+
+/// The wall speeds `(s_lo, s_hi)` and the amplitude rule of a preset's frame (finite
+/// speeds, named as the frame's).
+fn frame_walls(frame: &Frame2d) -> Result<(f64, f64, AmplitudeRule)> {
+    let (v_lo, v_hi) = frame.speeds();
+    finite("v_lo", v_lo)?;
+    finite("v_hi", v_hi)?;
+    let rule = match *frame {
+        Frame2d::TwoWalls { .. } => AmplitudeRule::TwoWalls,
+        Frame2d::OneWall { wall, .. } => AmplitudeRule::OneWall(wall),
+    };
+    Ok((v_lo, v_hi, rule))
+}
+
+fn wall(name: &str, motion: WallMotion) -> Boundary {
+    Boundary { name: name.into(), kind: BoundaryKind::Wall(motion) }
 }
 
 /// Number of cells of `len` at about `cell` (at least 4).
@@ -409,7 +510,7 @@ fn cells(name: &'static str, len: f64, cell: f64) -> Result<usize> {
 /// Annular Couette on a full annulus (paper §IV.B, theory §2): fully rough inner wall of
 /// radius `r_w` (d), outer wall at `r_outer`, no gravity; stress state
 /// [`CouetteState`] (inner wall turning anticlockwise relative to the material: the
-/// drift of [`couette_drift`]).
+/// drift of [`crate::oned::couette_drift`]).
 #[derive(Debug, Clone, Copy)]
 pub struct Couette2dParams {
     /// Friction angle (degrees).
@@ -457,13 +558,24 @@ pub fn couette_2d(c: &Couette2dParams) -> Result<Sfr2dSolution> {
         return Err(SfrError::invalid("r_outer", c.r_outer, format!("> r_w = {}", c.r_w)));
     }
     let (nr, nth) = couette_2d_shape(c.r_w, c.r_outer, c.cell, c.cell_t)?;
-    let g = TensorGrid::annulus(c.r_w, c.r_outer, nr, nth)?;
-    let mat = st.mat;
-    let f = move |r: f64| -> Result<(f64, f64)> { couette_drift(&mat, st.at_radius(r.max(c.r_w))?.1) };
-    let drift = drift_1d(&g, c.faces, &f)?;
-    let bcs = Bcs2d::walls(&g);
-    let spot = Spot2d { grid: &g, drift: &drift, spot_size: c.spot_size, bcs: &bcs };
-    Sfr2dProblem { spot, frame: c.frame, reference: Wall::Lo, convolution: c.convolution, solver: c.solver }.solve()
+    let grid = TensorGrid::annulus(c.r_w, c.r_outer, nr, nth)?;
+    let (v_in, v_out, amplitude) = frame_walls(&c.frame)?;
+    let domain = TensorDomain::walled(
+        grid,
+        wall("inner wall", rotation_with_speed(v_in, c.r_w)),
+        wall("outer wall", rotation_with_speed(v_out, c.r_outer)),
+        None,
+    )?;
+    let stress = TensorStress::Exact(ExactState::Couette(st));
+    let params = TensorFlowParams {
+        spot_size: c.spot_size,
+        convolution: c.convolution,
+        amplitude,
+        reference: Wall::Lo,
+        solver: c.solver,
+        faces: c.faces,
+    };
+    solve_flow(&domain, &stress, &params)
 }
 
 /// Plate dragging (paper §IV.C, theory §2) on a planar grid periodic in `x`: rough plate at
@@ -503,15 +615,18 @@ pub fn plate_drag_2d(c: &Plate2dParams) -> Result<Sfr2dSolution> {
     positive("depth", c.depth)?;
     positive("width", c.width)?;
     let (ny, nx) = plate_drag_2d_shape(c.depth, c.width, c.cell, c.cell_t)?;
-    let g = TensorGrid::planar(-c.depth, 0.0, 0.0, c.width, ny, nx, true)?;
-    let mat = st.mat;
-    let f = move |y: f64| -> Result<(f64, f64)> {
-        let (dd, dx) = plate_drift(&mat, st.at_depth((-y).max(0.0))?.1)?;
-        Ok((-dd, dx))
+    let grid = TensorGrid::planar(-c.depth, 0.0, 0.0, c.width, ny, nx, true)?;
+    let (v_bed, v_plate, amplitude) = frame_walls(&c.frame)?;
+    let domain =
+        TensorDomain::walled(grid, wall("bed", translation(v_bed)), wall("plate", translation(v_plate)), None)?;
+    let stress = TensorStress::Exact(ExactState::PlateDrag(st));
+    let params = TensorFlowParams {
+        spot_size: c.spot_size,
+        convolution: c.convolution,
+        amplitude,
+        reference: Wall::Hi,
+        solver: c.solver,
+        faces: c.faces,
     };
-    let drift = drift_1d(&g, c.faces, &f)?;
-    let bcs = Bcs2d::walls(&g);
-    let spot = Spot2d { grid: &g, drift: &drift, spot_size: c.spot_size, bcs: &bcs };
-    debug_assert_eq!(g.metric, Metric::Planar);
-    Sfr2dProblem { spot, frame: c.frame, reference: Wall::Hi, convolution: c.convolution, solver: c.solver }.solve()
+    solve_flow(&domain, &stress, &params)
 }
