@@ -18,6 +18,26 @@ pub struct Boundary {
     pub kind: BoundaryKind,
 }
 
+impl Boundary {
+    /// Checks a domain's boundary list, on any mesh: at least one, names non-empty and
+    /// unique, kinds valid ([`BoundaryKind::validate`]).
+    pub fn validate_all(boundaries: &[Boundary]) -> Result<()> {
+        if boundaries.is_empty() {
+            return Err(SfrError::invalid("boundaries", "none", "at least one named boundary"));
+        }
+        for (a, b) in boundaries.iter().enumerate() {
+            if b.name.is_empty() {
+                return Err(SfrError::invalid("boundary name", "''", "a non-empty name"));
+            }
+            if boundaries[..a].iter().any(|c| c.name == b.name) {
+                return Err(SfrError::invalid("boundary name", format!("'{}'", b.name), "unique names"));
+            }
+            b.kind.validate()?;
+        }
+        Ok(())
+    }
+}
+
 /// A side of the grid's edge.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Side {
@@ -122,18 +142,7 @@ impl Domain {
     pub fn validate(&self) -> Result<()> {
         let g = &self.grid;
         let nb = self.boundaries.len();
-        if nb == 0 {
-            return Err(SfrError::invalid("boundaries", "none", "at least one named boundary"));
-        }
-        for (a, b) in self.boundaries.iter().enumerate() {
-            if b.name.is_empty() {
-                return Err(SfrError::invalid("boundary name", "''", "a non-empty name"));
-            }
-            if self.boundaries[..a].iter().any(|c| c.name == b.name) {
-                return Err(SfrError::invalid("boundary name", format!("'{}'", b.name), "unique names"));
-            }
-            b.kind.validate()?;
-        }
+        Boundary::validate_all(&self.boundaries)?;
         if self.region.len() != g.len() {
             return Err(SfrError::Shape(format!(
                 "region has {} labels, the grid has {} cells",

@@ -74,18 +74,7 @@ impl TensorDomain {
     /// boundary face is labelled with an index in range (a periodic grid has no `t`-faces).
     pub fn validate(&self) -> Result<()> {
         let nb = self.boundaries.len();
-        if nb == 0 {
-            return Err(SfrError::invalid("boundaries", "none", "at least one named boundary"));
-        }
-        for (a, b) in self.boundaries.iter().enumerate() {
-            if b.name.is_empty() {
-                return Err(SfrError::invalid("boundary name", "''", "a non-empty name"));
-            }
-            if self.boundaries[..a].iter().any(|c| c.name == b.name) {
-                return Err(SfrError::invalid("boundary name", format!("'{}'", b.name), "unique names"));
-            }
-            b.kind.validate()?;
-        }
+        Boundary::validate_all(&self.boundaries)?;
         for (name, v, n) in self.sides() {
             if v.len() != n {
                 let why = if n == 0 { " (the grid is periodic in t)" } else { "" };

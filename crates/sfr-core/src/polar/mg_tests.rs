@@ -31,6 +31,21 @@ fn drift(g: &TensorGrid, out: f64) -> Drift2d {
     Drift2d::cells(ds, dt)
 }
 
+/// The exact Couette drift (phi = 30°, inner wall at `s_lo`) at the cell centres.
+pub(super) fn couette_drift(g: &TensorGrid) -> Drift2d {
+    let st = crate::stress::exact::CouetteState::new(30.0, g.s_lo, 1.0).unwrap();
+    let mut ds = vec![0.0; g.len()];
+    let mut dt = vec![0.0; g.len()];
+    for i in 0..g.ns {
+        let (a, b) = oned::couette_drift(&st.mat, st.at_radius(g.sc(i)).unwrap().1).unwrap();
+        for j in 0..g.nt {
+            ds[g.idx(i, j)] = a;
+            dt[g.idx(i, j)] = b;
+        }
+    }
+    Drift2d::cells(ds, dt)
+}
+
 /// Solves by LU and by multigrid (coarsest level at most `coarsest` cells), checks the
 /// multigrid against the LU to 1e-9 and its convergence factor below `max_factor`, and
 /// returns (relative difference, factor, levels).
@@ -75,20 +90,7 @@ fn annulus_walls_only_pinned() {
     // Cells of aspect ratio 0.8-2.4 (r h_theta / h_r): the point smoother and the 2x2
     // coarsening converge fast
     let g = TensorGrid::annulus(10.0, 30.0, 64, 256).unwrap();
-    let couette = |g: &TensorGrid| {
-        let st = crate::stress::exact::CouetteState::new(30.0, g.s_lo, 1.0).unwrap();
-        let mut ds = vec![0.0; g.len()];
-        let mut dt = vec![0.0; g.len()];
-        for i in 0..g.ns {
-            let (a, b) = oned::couette_drift(&st.mat, st.at_radius(g.sc(i)).unwrap().1).unwrap();
-            for j in 0..g.nt {
-                ds[g.idx(i, j)] = a;
-                dt[g.idx(i, j)] = b;
-            }
-        }
-        Drift2d::cells(ds, dt)
-    };
-    let d = couette(&g);
+    let d = couette_drift(&g);
     let b = Bcs2d::walls(&g);
     let spot = Spot2d { grid: &g, drift: &d, spot_size: 3.0, bcs: &b };
     mg_vs_lu("annulus Couette, walls only (pinned)", &spot, 0, 64, 0.3);
@@ -97,17 +99,7 @@ fn annulus_walls_only_pinned() {
     // there (semi-coarsening or line smoothing would be needed), BiCGStab still reaches
     // the tolerance
     let g = TensorGrid::annulus(20.0, 30.0, 64, 128).unwrap();
-    let st = crate::stress::exact::CouetteState::new(30.0, 20.0, 1.0).unwrap();
-    let mut ds = vec![0.0; g.len()];
-    let mut dt = vec![0.0; g.len()];
-    for i in 0..g.ns {
-        let (a, b) = oned::couette_drift(&st.mat, st.at_radius(g.sc(i)).unwrap().1).unwrap();
-        for j in 0..g.nt {
-            ds[g.idx(i, j)] = a;
-            dt[g.idx(i, j)] = b;
-        }
-    }
-    let d = Drift2d::cells(ds, dt);
+    let d = couette_drift(&g);
     let b = Bcs2d::walls(&g);
     let spot = Spot2d { grid: &g, drift: &d, spot_size: 3.0, bcs: &b };
     mg_vs_lu("annulus Couette, anisotropic cells, walls only (pinned)", &spot, 0, 64, 0.6);

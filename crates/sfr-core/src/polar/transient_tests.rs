@@ -2,28 +2,13 @@
 //! relaxation to the steady profile, first order in the time step, the balance with
 //! sources and sinks on a periodic planar grid, and multigrid against LU steps.
 
+use super::mg_tests::couette_drift;
 use super::*;
-use crate::oned;
 use crate::spot::transient::StepReport;
 
 fn rel_diff(a: &[f64], b: &[f64]) -> f64 {
     let m = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     a.iter().zip(b).fold(0.0f64, |d, (x, y)| d.max((x - y).abs())) / m
-}
-
-/// The exact Couette drift on an annulus (inner wall `r_lo`).
-fn couette_drift(g: &TensorGrid) -> Drift2d {
-    let st = crate::stress::exact::CouetteState::new(30.0, g.s_lo, 1.0).unwrap();
-    let mut ds = vec![0.0; g.len()];
-    let mut dt = vec![0.0; g.len()];
-    for i in 0..g.ns {
-        let (a, b) = oned::couette_drift(&st.mat, st.at_radius(g.sc(i)).unwrap().1).unwrap();
-        for j in 0..g.nt {
-            ds[g.idx(i, j)] = a;
-            dt[g.idx(i, j)] = b;
-        }
-    }
-    Drift2d::cells(ds, dt)
 }
 
 fn volume_sum(g: &TensorGrid, f: &[f64]) -> f64 {
