@@ -1154,8 +1154,8 @@ def march_bin(
     phi_w: float,
     width: float,
     height: float,
-    surcharge: float = 0.0,
-    nx: int = 80,
+    surcharge: float | None = None,  # 0
+    nx: int | None = None,  # 80
     settings: MarchSettings | None = None,
     plan: bool = False,
 ) -> Any: ...
@@ -1165,8 +1165,8 @@ def march_hopper(
     theta_w: float,
     height: float,
     bottom: float,
-    surcharge: float = 0.0,
-    nx: int = 80,
+    surcharge: float | None = None,  # 0
+    nx: int | None = None,  # 80
     settings: MarchSettings | None = None,
     plan: bool = False,
 ) -> Any: ...
@@ -1176,7 +1176,7 @@ def march_strip(
     depth: float,
     p_top: NDArray[np.float64],
     psi_top: NDArray[np.float64],
-    gravity: float = 1.0,
+    gravity: float | None = None,  # 1
     periodic: bool = False,
     branch: _Branch = ...,
     settings: MarchSettings | None = None,

@@ -26,7 +26,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _core, _memory
-from ._validate import finite, friction, positive, real_array
+from ._validate import positive, real_array
 
 __all__ = ["MarchedStress", "march_bin", "march_hopper", "march_strip", "jump_partner", "shock_states", "radial_hopper",
            "janssen_saturation", "SHOCK_THRESHOLD"]
@@ -130,9 +130,8 @@ def march_bin(
     :class:`sfr.Domain`, same frame) when given. Rows kept (see :func:`_settings`): with a
     ``grid`` only those its interpolation needs, with ``depths`` those bracketing them,
     else (or with ``all_rows``) every marched row; the estimated memory is checked first."""
-    friction(phi)
-    args = (float(phi), finite("phi_w", phi_w), positive("width", width), positive("height", height))
-    kw = dict(surcharge=finite("surcharge", surcharge), nx=_cells(nx),
+    args = (phi, phi_w, width, height)  # checked by the core
+    kw = dict(surcharge=surcharge, nx=nx,
               settings=_settings(limiter, _grid(grid, (0.0, 0.0)), depths, all_rows))
     _guard(_core.march_bin, args, kw, "march_bin")
     return MarchedStress(_core.march_bin(*args, **kw))
@@ -157,10 +156,8 @@ def march_hopper(
     apex). ``grid`` (a :class:`sfr.Domain`) is in a frame whose origin is at ``shift`` in
     the apex frame (``Hopper`` passes the apex height). Rows kept and memory guard as in
     :func:`march_bin`."""
-    friction(phi)
-    args = (float(phi), finite("phi_w", phi_w), finite("theta_w", theta_w), positive("height", height),
-            finite("bottom", bottom))
-    kw = dict(surcharge=finite("surcharge", surcharge), nx=_cells(nx),
+    args = (phi, phi_w, theta_w, height, bottom)  # checked by the core
+    kw = dict(surcharge=surcharge, nx=nx,
               settings=_settings(limiter, _grid(grid, (-shift[0], -shift[1])), depths, all_rows))
     _guard(_core.march_hopper, args, kw, "march_hopper")
     return MarchedStress(_core.march_hopper(*args, **kw))
@@ -184,11 +181,10 @@ def march_strip(
     open (zero-gradient) or periodic ends, gravity ``gravity`` (``f_g``, >= 0): the test bed
     for stress discontinuities (piecewise-constant data from :func:`jump_partner`). Rows
     kept and memory guard as in :func:`march_bin`."""
-    friction(phi)
     pt = real_array("p_top", p_top).ravel()
     st = real_array("psi_top", psi_top).ravel()
-    args = (float(phi), positive("width", width), positive("depth", depth), pt, st)
-    kw = dict(gravity=finite("gravity", gravity), periodic=bool(periodic),
+    args = (phi, width, depth, pt, st)  # checked by the core
+    kw = dict(gravity=gravity, periodic=bool(periodic),
               settings=_settings(limiter, _grid(grid, (0.0, 0.0)), depths, all_rows))
     _guard(_core.march_strip, args, kw, "march_strip")
     return MarchedStress(_core.march_strip(*args, **kw))
@@ -220,8 +216,7 @@ def jump_partner(phi: float, p_a: float, psi_a: float, c: float) -> tuple[float,
     (``c = dx/dzeta``) from ``(p_a, psi_a)``: traction continuity on the line (the paper's
     jump relation, §II.A, in the spec's conventions). ``psi`` is returned on the active
     branch's range ``(eps, pi - eps)``, ``eps = 45° - phi/2``."""
-    friction(phi)
-    return _core.jump_partner(float(phi), finite("p_a", p_a), finite("psi_a", psi_a), finite("c", c))
+    return _core.jump_partner(phi, p_a, psi_a, c)
 
 
 def shock_states(phi: float, p_a: float, psi_a: float, c: float) -> tuple[tuple[float, float], tuple[float, float]]:
@@ -229,16 +224,7 @@ def shock_states(phi: float, p_a: float, psi_a: float, c: float) -> tuple[tuple[
     ``x = x0 + c zeta`` through ``(p_a, psi_a)`` and its :func:`jump_partner`, ordered
     (smaller ``x`` first) so that it is a Lax shock: a characteristic of one family runs
     into the line from each side. ``ValueError`` if no ordering is."""
-    friction(phi)
-    return _core.shock_states(float(phi), finite("p_a", p_a), finite("psi_a", psi_a), finite("c", c))
-
-
-def _cells(n: Any) -> int:
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)):
-        raise TypeError(f"nx must be an integer, got {type(n).__name__}")
-    if not 4 <= int(n) <= 65536:
-        raise ValueError(f"invalid nx = {n}: allowed an integer in [4, 65536]")
-    return int(n)
+    return _core.shock_states(phi, p_a, psi_a, c)
 
 
 def radial_hopper(
@@ -251,13 +237,11 @@ def radial_hopper(
     ``SolverError`` otherwise). ``psi`` is in ``(0, pi)`` (not reduced). Returns ``(p, psi,
     info)`` at the points ``(x, y)`` (d, apex at the origin, inside the wedge) with
     ``info`` = ``theta``, ``q``, ``psi_theta`` (the ODE solution) and ``q0``."""
-    friction(phi)
     xa = real_array("x", x)
     ya = real_array("y", y)
     if xa.shape != ya.shape:
         raise ValueError(f"x has shape {xa.shape} but y has {ya.shape}")
-    d = _core.radial_hopper(float(phi), finite("phi_w", phi_w), finite("theta_w", theta_w), xa.ravel(), ya.ravel(),
-                            branch=branch)
+    d = _core.radial_hopper(phi, phi_w, theta_w, xa.ravel(), ya.ravel(), branch=branch)  # checked by the core
     info = {k: getattr(d, k) for k in ("theta", "q", "psi_theta", "q0")}
     return d.p.reshape(xa.shape), d.psi.reshape(xa.shape), info
 

@@ -17,9 +17,10 @@ use pyo3::create_exception;
 use pyo3::exceptions::PyTypeError;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyFloat, PyInt, PyList, PyTuple};
+use pyo3::types::{PyList, PyTuple};
 use sfr_core::SfrError;
 
+pub(crate) mod args;
 mod domain;
 pub(crate) mod enums;
 mod fields;
@@ -199,20 +200,10 @@ pub(crate) fn pyf(v: f64) -> String {
     format!("{v:?}")
 }
 
-/// A real number: `int`, `float` or a numpy number; `bool` and non-numbers refused with
-/// a `TypeError` naming `name`.
+/// A real number: `int`, `float`, a numpy number or any `numbers.Real`; `bool` and
+/// non-numbers refused with a `TypeError` naming `name` (the one check, [`args::Real`]).
 pub(crate) fn real(v: &Bound<'_, PyAny>, name: &str) -> PyResult<f64> {
-    let np = v.py().import("numpy")?;
-    let numeric = !v.is_instance_of::<PyBool>()
-        && !v.is_instance(&np.getattr("bool_")?)?
-        && (v.is_instance_of::<PyFloat>()
-            || v.is_instance_of::<PyInt>()
-            || v.is_instance(&np.getattr("integer")?)?
-            || v.is_instance(&np.getattr("floating")?)?);
-    if !numeric {
-        return Err(PyTypeError::new_err(format!("{name} must be a real number, got {}", v.get_type().name()?)));
-    }
-    v.extract::<f64>()
+    v.extract::<args::Real>()?.get(name)
 }
 
 /// A finite real number.

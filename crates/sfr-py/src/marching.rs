@@ -1,6 +1,7 @@
 //! Bindings of the conservative marching stress solver (`sfr_core::stress::marching`) and the
 //! radial (Jenike) hopper field.
 
+use crate::args::{Int, Real};
 use crate::enums::{Branch, Limiter};
 use crate::{arr2, to_py};
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
@@ -16,6 +17,11 @@ use sfr_core::stress::marching::{
 
 /// `(nx, ny, cell, x0, y0)` of a grid to interpolate onto.
 type GridSpec = (usize, usize, f64, f64, f64);
+
+/// The cells across a march: an integer in `[4, 65536]`, default 80.
+fn cells(nx: Option<Int>) -> PyResult<usize> {
+    nx.map_or(Ok(80), |n| n.count("nx", 4, Some(65536)))
+}
 
 fn options(nx: usize, cfl: f64, limiter: Limiter) -> MarchOptions {
     MarchOptions { nx, cfl, limiter: limiter.core() }
@@ -207,22 +213,28 @@ fn plan_tuple(p: sfr_core::stress::marching::MarchPlan) -> (usize, usize) {
 /// walls of friction `phi_w` dragging the material up); optionally interpolated onto
 /// the grid of `settings`.
 #[pyfunction(name = "march_bin")]
-#[pyo3(signature = (phi, phi_w, width, height, surcharge=0.0, nx=80, settings=None, plan=false))]
+#[pyo3(signature = (phi, phi_w, width, height, surcharge=None, nx=None, settings=None, plan=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn py_march_bin<'py>(
     py: Python<'py>,
-    phi: f64,
-    phi_w: f64,
-    width: f64,
-    height: f64,
-    surcharge: f64,
-    nx: usize,
+    phi: Real,
+    phi_w: Real,
+    width: Real,
+    height: Real,
+    surcharge: Option<Real>,
+    nx: Option<Int>,
     settings: Option<&Bound<'py, MarchSettings>>,
     plan: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
     let set = self::settings(settings);
-    let p =
-        BinParams { phi_deg: phi, phi_w_deg: phi_w, width, height, surcharge, opts: options(nx, set.cfl, set.limiter) };
+    let p = BinParams {
+        phi_deg: phi.get("phi")?,
+        phi_w_deg: phi_w.get("phi_w")?,
+        width: width.get("width")?,
+        height: height.get("height")?,
+        surcharge: Real::or(surcharge, "surcharge", 0.0)?,
+        opts: options(cells(nx)?, set.cfl, set.limiter),
+    };
     let g = set.grid;
     let k = keep(g.as_ref(), set.depths, set.all_rows);
     if plan {
@@ -235,29 +247,29 @@ pub fn py_march_bin<'py>(
 /// Marches a wedge hopper (apex at the origin, walls at `theta_w` from the vertical)
 /// from the free surface at `y = height` down to `y = bottom`.
 #[pyfunction(name = "march_hopper")]
-#[pyo3(signature = (phi, phi_w, theta_w, height, bottom, surcharge=0.0, nx=80, settings=None, plan=false))]
+#[pyo3(signature = (phi, phi_w, theta_w, height, bottom, surcharge=None, nx=None, settings=None, plan=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn py_march_hopper<'py>(
     py: Python<'py>,
-    phi: f64,
-    phi_w: f64,
-    theta_w: f64,
-    height: f64,
-    bottom: f64,
-    surcharge: f64,
-    nx: usize,
+    phi: Real,
+    phi_w: Real,
+    theta_w: Real,
+    height: Real,
+    bottom: Real,
+    surcharge: Option<Real>,
+    nx: Option<Int>,
     settings: Option<&Bound<'py, MarchSettings>>,
     plan: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
     let set = self::settings(settings);
     let p = HopperParams {
-        phi_deg: phi,
-        phi_w_deg: phi_w,
-        theta_w_deg: theta_w,
-        height,
-        bottom,
-        surcharge,
-        opts: options(nx, set.cfl, set.limiter),
+        phi_deg: phi.get("phi")?,
+        phi_w_deg: phi_w.get("phi_w")?,
+        theta_w_deg: theta_w.get("theta_w")?,
+        height: height.get("height")?,
+        bottom: bottom.get("bottom")?,
+        surcharge: Real::or(surcharge, "surcharge", 0.0)?,
+        opts: options(cells(nx)?, set.cfl, set.limiter),
     };
     let g = set.grid;
     let k = keep(g.as_ref(), set.depths, set.all_rows);
@@ -272,7 +284,8 @@ pub fn py_march_hopper<'py>(
 /// `x = x0 + c zeta` through `(p_a, psi_a)`.
 #[pyfunction(name = "shock_states")]
 #[allow(clippy::type_complexity)]
-pub fn py_shock_states(phi: f64, p_a: f64, psi_a: f64, c: f64) -> PyResult<((f64, f64), (f64, f64))> {
+pub fn py_shock_states(phi: Real, p_a: Real, psi_a: Real, c: Real) -> PyResult<((f64, f64), (f64, f64))> {
+    let (phi, p_a, psi_a, c) = (phi.get("phi")?, p_a.get("p_a")?, psi_a.get("psi_a")?, c.get("c")?);
     let mat = sfr_core::stress::MohrCoulomb::from_degrees(phi).map_err(to_py)?;
     for (n, v) in [("p_a", p_a), ("psi_a", psi_a), ("c", c)] {
         sfr_core::error::finite(n, v).map_err(to_py)?;
@@ -285,16 +298,16 @@ pub fn py_shock_states(phi: f64, p_a: f64, psi_a: f64, c: f64) -> PyResult<((f64
 /// `(p, psi)` per cell on the top row (one value per cell: `nx = len(p_top)`), with
 /// open or periodic ends and gravity `gravity` (units of `f_g`, >= 0).
 #[pyfunction(name = "march_strip")]
-#[pyo3(signature = (phi, width, depth, p_top, psi_top, gravity=1.0, periodic=false, branch=Branch::Active, settings=None, plan=false))]
+#[pyo3(signature = (phi, width, depth, p_top, psi_top, gravity=None, periodic=false, branch=Branch::Active, settings=None, plan=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn py_march_strip<'py>(
     py: Python<'py>,
-    phi: f64,
-    width: f64,
-    depth: f64,
+    phi: Real,
+    width: Real,
+    depth: Real,
     p_top: PyReadonlyArray1<'py, f64>,
     psi_top: PyReadonlyArray1<'py, f64>,
-    gravity: f64,
+    gravity: Option<Real>,
     periodic: bool,
     branch: Branch,
     settings: Option<&Bound<'py, MarchSettings>>,
@@ -308,11 +321,11 @@ pub fn py_march_strip<'py>(
         return Err(PyValueError::new_err(format!("p_top has {} values but psi_top has {}", pt.len(), st.len())));
     }
     let p = CauchyParams {
-        phi_deg: phi,
+        phi_deg: phi.get("phi")?,
         branch,
-        width,
-        depth,
-        gravity,
+        width: width.get("width")?,
+        depth: depth.get("depth")?,
+        gravity: Real::or(gravity, "gravity", 1.0)?,
         periodic,
         top: pt.iter().copied().zip(st.iter().copied()).collect(),
         opts: options(pt.len(), set.cfl, set.limiter),
@@ -329,7 +342,8 @@ pub fn py_march_strip<'py>(
 /// The state `(p, psi)` across a straight stress discontinuity `x = x0 + c zeta` from
 /// `(p_a, psi_a)` (active branch, traction continuity).
 #[pyfunction(name = "jump_partner")]
-pub fn py_jump_partner(phi: f64, p_a: f64, psi_a: f64, c: f64) -> PyResult<(f64, f64)> {
+pub fn py_jump_partner(phi: Real, p_a: Real, psi_a: Real, c: Real) -> PyResult<(f64, f64)> {
+    let (phi, p_a, psi_a, c) = (phi.get("phi")?, p_a.get("p_a")?, psi_a.get("psi_a")?, c.get("c")?);
     let mat = sfr_core::stress::MohrCoulomb::from_degrees(phi).map_err(to_py)?;
     for (n, v) in [("p_a", p_a), ("psi_a", psi_a), ("c", c)] {
         sfr_core::error::finite(n, v).map_err(to_py)?;
@@ -370,14 +384,15 @@ pub struct RadialHopperField {
 #[pyo3(signature = (phi, phi_w, theta_w, x, y, branch=Branch::Passive))]
 pub fn py_radial_hopper<'py>(
     py: Python<'py>,
-    phi: f64,
-    phi_w: f64,
-    theta_w: f64,
+    phi: Real,
+    phi_w: Real,
+    theta_w: Real,
     x: PyReadonlyArray1<'py, f64>,
     y: PyReadonlyArray1<'py, f64>,
     branch: Branch,
 ) -> PyResult<RadialHopperField> {
     let b = branch.core();
+    let (phi, phi_w, theta_w) = (phi.get("phi")?, phi_w.get("phi_w")?, theta_w.get("theta_w")?);
     let (xs, ys): (Vec<f64>, Vec<f64>) =
         (x.as_array().iter().copied().collect(), y.as_array().iter().copied().collect());
     if xs.len() != ys.len() {

@@ -3,8 +3,8 @@
 //! their keyword constructors (before any memory estimate reads them); results are
 //! pyclasses with typed getters.
 
+use crate::args::{self, core, positive, Int, Real};
 use crate::enums::{Kernel, Top};
-use crate::oned::args::{self, core, positive, Int, Real};
 use crate::{arr2, to_py};
 use numpy::ndarray::Array3;
 use numpy::IntoPyArray;

@@ -3,11 +3,9 @@
 //! keyword constructor, one function ([`solve_1d`]) solves any of them, and the results
 //! are pyclasses with typed getters.
 
-pub(crate) mod args;
-
+use crate::args::{core, finite, friction, positive, Real};
 use crate::enums::{BoostLaw, Bottom, HeapFrame, Normalisation, ProfileKernel, Scheme};
 use crate::to_py;
-use args::{core, finite, friction, positive, Real};
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;

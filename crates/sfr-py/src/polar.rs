@@ -2,10 +2,10 @@
 //! x-periodic plate dragging, with their frames. Parameters are pyclasses validated
 //! once by their keyword constructors; the solution is a pyclass with typed getters.
 
+use crate::args::{finite, friction, positive, Real};
 use crate::arr2;
 use crate::enums::{Faces, Normalisation};
 use crate::enums::{ProfileKernel, Solver};
-use crate::oned::args::{finite, friction, positive, Real};
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use sfr_core::polar::sfr::{couette_2d, plate_drag_2d, Couette2dParams, Frame2d, Plate2dParams, Sfr2dSolution, Wall};

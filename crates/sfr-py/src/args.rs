@@ -1,4 +1,4 @@
-//! Typed arguments of the 1D, Monte Carlo and tensor-grid bindings: real numbers and
+//! Typed arguments of the bindings (1D, Monte Carlo, tensor grids, marching): real numbers and
 //! integers extracted once, with the messages the Python presets used to write
 //! (`bool` is not a number; an integer out of range names the parameter and its range).
 
@@ -20,6 +20,11 @@ static INDEX: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 pub(crate) struct Real(pub(crate) Result<f64, String>);
 
 impl Real {
+    /// The value of an optional argument, `default` when it was not given.
+    pub(crate) fn or(x: Option<Real>, name: &str, default: f64) -> PyResult<f64> {
+        x.map_or(Ok(default), |r| r.get(name))
+    }
+
     /// The value, or a `TypeError` naming `name`.
     pub(crate) fn get(&self, name: &str) -> PyResult<f64> {
         match &self.0 {
