@@ -18,6 +18,25 @@ pub struct Boundary {
     pub kind: BoundaryKind,
 }
 
+/// The convolution's mask and baths on a domain's grid padded by `m` cells on every
+/// side (row-major `ny x nx`, `nx = grid.nx + 2m`, `ny = grid.ny + 2m`), from
+/// [`Domain::convolution_field`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConvolutionField {
+    /// Padding (cells on every side).
+    pub m: usize,
+    /// Padded width (cells).
+    pub nx: usize,
+    /// Padded height (cells).
+    pub ny: usize,
+    /// 1 on the material and the wall baths, 0 in voids.
+    pub chi: Vec<f64>,
+    /// Material cells (`u~ = u*` there).
+    pub material: Vec<bool>,
+    /// The walls' rigid velocity `(x, y)` in the baths, 0 elsewhere.
+    pub bath: (Vec<f64>, Vec<f64>),
+}
+
 /// A labelled Cartesian domain (see the module docs for the label convention).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Domain {
@@ -244,28 +263,31 @@ impl Domain {
         }
     }
 
-    /// Convolves the cell-centred `u*` (material cells) with the wall/void rule of the
-    /// module docs; returns the convolved components per cell (0 outside the material).
-    pub fn convolve(&self, u_star: (&[f64], &[f64]), kernel: Kernel, spot_size: f64) -> Result<(Vec<f64>, Vec<f64>)> {
+    /// The convolution's mask and wall baths on the grid padded by `m` cells on every
+    /// side (the module docs' wall/void rule, cells beyond the edge labelled by their
+    /// edge face): `chi = 1` on the material and beyond walls, 0 in voids; the bath
+    /// velocity beyond walls, 0 elsewhere. The one rule that
+    /// [`Domain::convolve`] and the Monte Carlo walker
+    /// ([`crate::montecarlo::SpotDomain::from_domain`]) share.
+    pub fn convolution_field(&self, m: usize) -> ConvolutionField {
         let g = &self.grid;
-        g.check_field("u* x", u_star.0)?;
-        g.check_field("u* y", u_star.1)?;
-        let k = DiscreteKernel::new(kernel, spot_size, g.h)?;
-        let m = k.m;
         let (nxe, nye) = (g.nx + 2 * m, g.ny + 2 * m);
         let mut chi = vec![0.0; nxe * nye];
-        let mut ex = vec![0.0; nxe * nye];
-        let mut ey = vec![0.0; nxe * nye];
-        chi.par_chunks_mut(nxe).zip(ex.par_chunks_mut(nxe)).zip(ey.par_chunks_mut(nxe)).enumerate().for_each(
-            |(je, ((crow, xrow), yrow))| {
+        let mut material = vec![false; nxe * nye];
+        let mut bx = vec![0.0; nxe * nye];
+        let mut by = vec![0.0; nxe * nye];
+        chi.par_chunks_mut(nxe)
+            .zip(material.par_chunks_mut(nxe))
+            .zip(bx.par_chunks_mut(nxe))
+            .zip(by.par_chunks_mut(nxe))
+            .enumerate()
+            .for_each(|(je, (((crow, mrow), xrow), yrow))| {
                 for ie in 0..nxe {
                     let (i, j) = (ie as isize - m as isize, je as isize - m as isize);
                     let label = self.extended_label(i, j);
                     if label == 0 {
-                        let q = g.idx(i as usize, j as usize);
                         crow[ie] = 1.0;
-                        xrow[ie] = u_star.0[q];
-                        yrow[ie] = u_star.1[q];
+                        mrow[ie] = true;
                     } else if let Some((vx, vy)) = self.boundaries[(label - 1) as usize]
                         .kind
                         .bath_velocity(g.x0 + (i as f64 + 0.5) * g.h, g.y0 + (j as f64 + 0.5) * g.h)
@@ -273,6 +295,30 @@ impl Domain {
                         crow[ie] = 1.0;
                         xrow[ie] = vx;
                         yrow[ie] = vy;
+                    }
+                }
+            });
+        ConvolutionField { m, nx: nxe, ny: nye, chi, material, bath: (bx, by) }
+    }
+
+    /// Convolves the cell-centred `u*` (material cells) with the wall/void rule of the
+    /// module docs ([`Domain::convolution_field`]); returns the convolved components per
+    /// cell (0 outside the material).
+    pub fn convolve(&self, u_star: (&[f64], &[f64]), kernel: Kernel, spot_size: f64) -> Result<(Vec<f64>, Vec<f64>)> {
+        let g = &self.grid;
+        g.check_field("u* x", u_star.0)?;
+        g.check_field("u* y", u_star.1)?;
+        let k = DiscreteKernel::new(kernel, spot_size, g.h)?;
+        let m = k.m;
+        let ConvolutionField { nx: nxe, ny: nye, chi, material, bath: (mut ex, mut ey), .. } =
+            self.convolution_field(m);
+        ex.par_chunks_mut(nxe).zip(ey.par_chunks_mut(nxe)).zip(material.par_chunks(nxe)).enumerate().for_each(
+            |(je, ((xrow, yrow), mrow))| {
+                for ie in 0..nxe {
+                    if mrow[ie] {
+                        let q = g.idx(ie - m, je - m);
+                        xrow[ie] = u_star.0[q];
+                        yrow[ie] = u_star.1[q];
                     }
                 }
             },

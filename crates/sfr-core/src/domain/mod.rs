@@ -46,5 +46,5 @@ mod transient_run;
 
 pub use crate::mesh::{BoundaryKind, WallMotion};
 pub use flow::{domain_drift, solve_flow, FlowParams, FlowSolution, FlowTimings};
-pub use labels::{Boundary, Domain};
+pub use labels::{Boundary, ConvolutionField, Domain};
 pub use transient_run::{run_transient, TransientRun};
