@@ -64,6 +64,13 @@ pub fn run_drain(dom: &SpotDomain, p: &DrainParams) -> Result<DrainResult> {
         return Err(SfrError::invalid("substeps", p.substeps, format!("an integer in [1, {MAX_SUBSTEPS}]")));
     }
     positive("spot_volume", p.spot_volume)?;
+    if dom.bath.is_some() {
+        return Err(SfrError::invalid(
+            "domain",
+            "a moving wall (a bath with a non-zero velocity)",
+            "walls at rest in the drain (tracers are moved by the spots alone; the ensemble's `u` includes the baths)",
+        ));
+    }
     if p.record_every == 0 {
         return Err(SfrError::invalid("record_every", p.record_every, "an integer >= 1"));
     }

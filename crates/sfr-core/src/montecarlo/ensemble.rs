@@ -316,20 +316,20 @@ pub fn run_ensemble(
     let area = g.h * g.h;
     let dt_sub = 1.0 / wp.substeps as f64;
     let rho: Vec<f64> = t.visits.iter().map(|&c| per * (c as f64 / FIXED) * dt_sub / area).collect();
-    let conv = |v: &[i128], norm: Option<&[f64]>| -> Vec<f64> {
+    // the walks' deposits plus the wall baths' share (moving walls), over N = w*chi
+    let conv = |v: &[i128], bath: Option<&[f64]>| -> Vec<f64> {
         v.iter()
             .enumerate()
             .map(|(k, &s)| {
                 let base = -per * (s as f64 / FIXED);
-                match norm {
-                    None => base / area,
-                    Some(nv) => {
-                        if nv[k] > 1e-9 {
-                            base / nv[k]
-                        } else {
-                            0.0
-                        }
+                let nv = dom.norm[k];
+                if nv > 1e-9 {
+                    match bath {
+                        None => base / nv,
+                        Some(b) => (base + b[k]) / nv,
                     }
+                } else {
+                    0.0
                 }
             })
             .collect()
@@ -338,7 +338,8 @@ pub fn run_ensemble(
     let faces = FaceVelocity { ux: fc(&t.sx), uy: fc(&t.sy) };
     let u_star = faces.cell_centred(&g);
     let u = if kernel_velocity {
-        (conv(&t.kx, Some(&dom.norm)), conv(&t.ky, Some(&dom.norm)))
+        let (bx, by) = dom.bath.as_ref().map_or((None, None), |(x, y)| (Some(&x[..]), Some(&y[..])));
+        (conv(&t.kx, bx), conv(&t.ky, by))
     } else {
         (Vec::new(), Vec::new())
     };

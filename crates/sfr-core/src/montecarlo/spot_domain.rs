@@ -3,6 +3,8 @@
 
 use super::rng::Rng;
 use super::walker::inside;
+use crate::domain::Domain;
+use crate::drift::DriftField;
 use crate::error::{all_finite, positive, Result, SfrError};
 use crate::mesh::Grid;
 use crate::mesh::{BoundaryKind, WalkerRule};
@@ -41,6 +43,12 @@ pub struct SpotDomain {
     pub kernel: Kernel,
     /// `N(r_c) = (w*chi)(r_c)` per cell.
     pub norm: Vec<f64>,
+    /// The wall baths' share of the convolution, `(w * (chi_bath v_bath))(r_c)` per cell
+    /// `(x, y)`, added to the walks' deposits before dividing by `N` (the continuum's
+    /// [`Domain::convolve`]); `None` when every wall is at rest. In the units of the
+    /// outputs (for [`SpotDomain::from_domain`]: the mean exit speed through the sources,
+    /// as [`crate::domain::solve_flow`]).
+    pub bath: Option<(Vec<f64>, Vec<f64>)>,
     /// Factor applied to every output (a preset's normalisation; 1 = raw continuum units).
     pub scale: f64,
     rules: [Vec<WalkerRule>; 4],
@@ -94,6 +102,73 @@ impl SpotDomain {
             }
         }
         Self::with_chi(grid, dx, dy, bcs, spot_size, kernel, &chi)
+    }
+
+    /// The walk on a labelled [`Domain`] with the drift `drift` (e.g.
+    /// [`crate::domain::domain_drift`]): the spot conditions of
+    /// [`Domain::spot_conditions`] on the grid-edge faces, each face's walker rule from
+    /// its kind ([`BoundaryKind`]'s walker rule: walls and flux sources reflect, free
+    /// surfaces and outflows absorb, prescribed densities are refused), and the kernel
+    /// normalisation `N = w*chi` and wall baths of [`Domain::convolution_field`], the
+    /// continuum's convolution rule. Outputs are normalised as
+    /// [`crate::domain::solve_flow`]'s: the mean exit speed of `u*` through the sources is
+    /// 1 (the free volume created per `dt` equals the sources' length).
+    ///
+    /// Domains with cells outside the material (a mask: staircase walls inside the grid)
+    /// are refused: the walker reflects at the grid's edge faces only.
+    pub fn from_domain(domain: &Domain, drift: &DriftField, spot_size: f64, kernel: Kernel) -> Result<Self> {
+        domain.validate()?;
+        let g = domain.grid;
+        let masked = domain.region.iter().filter(|r| **r != 0).count();
+        if masked > 0 {
+            return Err(SfrError::invalid(
+                "domain",
+                format!("{masked} cells outside the material (a mask: walls inside the grid)"),
+                "a domain whose every cell is material in the Monte Carlo (walker reflection at wall faces \
+                 inside the grid is not implemented; walls on the grid's edge faces only)",
+            ));
+        }
+        let (bcs, _) = domain.spot_conditions();
+        let k = DiscreteKernel::new(kernel, spot_size, g.h)?;
+        let field = domain.convolution_field(k.m);
+        let mut d = Self::build(g, drift.dx.clone(), drift.dy.clone(), bcs, spot_size, kernel, &field.chi, false)?;
+        let (bx, by) = &field.bath;
+        if bx.iter().chain(by).any(|v| *v != 0.0) {
+            let conv = Convolver::new(field.nx, field.ny, &k)?;
+            let window = |full: Vec<f64>| -> Vec<f64> {
+                let mut w = vec![0.0; g.len()];
+                for j in 0..g.ny {
+                    let q = (j + k.m) * field.nx + k.m;
+                    w[j * g.nx..(j + 1) * g.nx].copy_from_slice(&full[q..q + g.nx]);
+                }
+                w
+            };
+            d.bath = Some((window(conv.apply(bx)?), window(conv.apply(by)?)));
+        }
+        // solve_flow's normalisation: the outflow through the sources is their length (every
+        // cell is material here), each face counted by its share of its source's strength
+        let mut length = 0.0;
+        for (labels, faces) in [
+            (&domain.left, &d.bcs.left),
+            (&domain.right, &d.bcs.right),
+            (&domain.bottom, &d.bcs.bottom),
+            (&domain.top, &d.bcs.top),
+        ] {
+            for (b, bc) in labels.iter().zip(faces) {
+                if let (BoundaryKind::SourceFlux(q), FaceBc::Flux(qf)) = (domain.boundaries[*b as usize].kind, *bc) {
+                    length += qf / q * g.h;
+                }
+            }
+        }
+        d.scale = length / (spot_size * d.total_source);
+        if !d.scale.is_finite() {
+            return Err(SfrError::invalid(
+                "source strength",
+                d.total_source,
+                "a total injected spot flux whose inverse is finite",
+            ));
+        }
+        Ok(d)
     }
 
     /// A domain with an explicit mask `chi` on the grid padded by the kernel half-width
@@ -230,6 +305,7 @@ impl SpotDomain {
             spot_size,
             kernel,
             norm,
+            bath: None,
             scale: 1.0,
             rules,
             periodic_x: false,
@@ -238,9 +314,10 @@ impl SpotDomain {
         })
     }
 
-    /// The silo preset ([`crate::presets`]): the same grid, drift, boundary conditions,
-    /// void mask and normalisation (outflow of `u*` = `w_o`) as [`crate::presets::solve_silo`].
-    /// Requires the flux source rule.
+    /// The silo preset ([`crate::presets`]): [`SpotDomain::from_domain`] of the silo's
+    /// labelled domain ([`SiloParams::domain`]) with its drift, normalised as
+    /// [`crate::presets::solve_silo`] (outflow of `u*` = `w_o`). Requires the flux source
+    /// rule.
     pub fn silo(p: &SiloParams) -> Result<Self> {
         if !matches!(p.source, BoundaryKind::SourceFlux(_)) {
             return Err(SfrError::invalid(
@@ -249,11 +326,8 @@ impl SpotDomain {
                 "'flux' in the Monte Carlo (spots are injected at the orifice)",
             ));
         }
-        let (g, _, drift, bcs, _) = crate::presets::silo_system(p)?;
-        let k = DiscreteKernel::new(p.kernel, p.spot_size, g.h)?;
-        let m = k.m;
-        let chi = p.void_mask(&g, m);
-        let mut d = Self::with_chi(g, drift.dx, drift.dy, bcs, p.spot_size, p.kernel, &chi)?;
+        let (_, _, drift, _) = crate::presets::silo_problem(p)?;
+        let mut d = Self::from_domain(&p.domain()?, &drift, p.spot_size, p.kernel)?;
         d.scale = p.orifice / (p.spot_size * d.total_source);
         Ok(d)
     }

@@ -244,3 +244,36 @@ fn drain_is_deterministic_and_tracers_fall() {
     let mean_dy: f64 = (0..nt).map(|k| last[2 * k + 1] - 6.0).sum::<f64>() / nt as f64;
     assert!(mean_dy < -0.5, "tracers above the orifice must fall: {mean_dy}");
 }
+
+/// The silo's walk through its labelled domain is the old construction field by field
+/// (grid, drift, spot conditions, walker rules, sources, `N = w*chi`, scale) on aligned
+/// orifices, so the walks are bit-identical; the domain's convolution mask is the silo's
+/// void mask.
+#[test]
+fn silo_from_domain_equals_the_old_construction() {
+    for p in [
+        small(),
+        SiloParams { width: 20.0, height: 12.0, orifice: 6.0, cell: 0.25, ..Default::default() },
+        SiloParams { kernel: Kernel::Gaussian, top: BoundaryKind::Outflow, ..small() },
+        SiloParams { width: 12.0, height: 10.0, orifice: 3.0, cell: 0.5, spot_size: 2.0, ..Default::default() },
+    ] {
+        let new = SpotDomain::silo(&p).unwrap();
+        let (g, _, drift, bcs, _) = crate::presets::silo_system(&p).unwrap();
+        let m = crate::velocity::DiscreteKernel::new(p.kernel, p.spot_size, g.h).unwrap().m;
+        let chi = p.void_mask(&g, m);
+        assert_eq!(p.domain().unwrap().convolution_field(m).chi, chi);
+        let mut old = SpotDomain::with_chi(g, drift.dx, drift.dy, bcs, p.spot_size, p.kernel, &chi).unwrap();
+        old.scale = p.orifice / (p.spot_size * old.total_source());
+        assert_eq!(new.grid, old.grid);
+        assert_eq!((&new.dx, &new.dy), (&old.dx, &old.dy));
+        assert_eq!(new.bcs, old.bcs);
+        assert_eq!(new.norm, old.norm);
+        assert_eq!(new.bath, None);
+        assert_eq!(new.scale.to_bits(), old.scale.to_bits());
+        assert_eq!(new.total_source().to_bits(), old.total_source().to_bits());
+        assert_eq!(format!("{new:?}"), format!("{old:?}"));
+        let wp = WalkParams { seed: 5, substeps: 2, ..Default::default() };
+        let (a, b) = (run_ensemble(&new, 600, &wp, true).unwrap(), run_ensemble(&old, 600, &wp, true).unwrap());
+        assert_eq!((a.rho, a.u, a.faces.uy, a.substeps), (b.rho, b.u, b.faces.uy, b.substeps));
+    }
+}
