@@ -68,7 +68,12 @@
 //! `2.5 L_s`), `V_s` the spot's free volume (area, d²), and `N(r) = (w*chi)(r)` the
 //! continuum's kernel renormalisation over material and wall baths (`chi = 1`; voids —
 //! orifice, free surface — `chi = 0`; `N = 1` in the bulk). Beyond a wall no spots exist,
-//! which is exactly the continuum's bath at rest. With the midpoint rule
+//! which is exactly the continuum's bath at rest; a moving wall's bath adds its
+//! deterministic share `w * (chi_bath v_wall)` to the ensemble's `u` before the division by
+//! `N`, as [`Domain::convolve`](crate::domain::Domain::convolve) does (the drain refuses
+//! moving walls). `chi` and the baths are the continuum's, from
+//! [`Domain::convolution_field`](crate::domain::Domain::convolution_field): the walk of a
+//! labelled domain is [`SpotDomain::from_domain`]. With the midpoint rule
 //! `E[Σ f(M) ΔX]` per unit time is `∫ f J_phys`, where `J_phys = (L_s/dt)(d ρ_n -
 //! (L_s/2) ∇ρ_n)` is the spot number flux (`ρ_n` spots per area), so the mean particle
 //! velocity is

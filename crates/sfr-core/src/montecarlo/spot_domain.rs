@@ -25,8 +25,9 @@ pub(super) enum Side {
 /// cell-centred drift, the boundary conditions of the continuum spot equation (mapped by
 /// the rules in the module docs), and the kernel renormalisation `N = w*chi`.
 ///
-/// Any preset plugs in by supplying the same `(grid, drift, Boundaries)` it gives the
-/// continuum [`crate::spot::SpotProblem`], plus the void mask of its convolution rule.
+/// Any geometry plugs in as the labelled [`Domain`] of the continuum pipeline
+/// ([`SpotDomain::from_domain`]) with its drift; closed periodic layers (the shear
+/// presets) through [`SpotDomain::periodic_layer`].
 #[derive(Debug, Clone)]
 pub struct SpotDomain {
     /// The grid (cell `h`, in d).
@@ -60,50 +61,6 @@ pub struct SpotDomain {
 }
 
 impl SpotDomain {
-    /// A domain whose void mask follows the faces: beyond `Wall` faces is a wall bath
-    /// (`chi = 1`), beyond every other face (sources, sinks) is void (`chi = 0`); corner
-    /// regions take the bottom/top face at the nearest column. For the silo this is its
-    /// convolution rule exactly (orifice-aligned grids).
-    pub fn new(
-        grid: Grid,
-        dx: Vec<f64>,
-        dy: Vec<f64>,
-        bcs: Boundaries,
-        spot_size: f64,
-        kernel: Kernel,
-    ) -> Result<Self> {
-        let k = DiscreteKernel::new(kernel, spot_size, grid.h)?;
-        let m = k.m;
-        let (nxe, nye) = (grid.nx + 2 * m, grid.ny + 2 * m);
-        if bcs.left.len() != grid.ny
-            || bcs.right.len() != grid.ny
-            || bcs.bottom.len() != grid.nx
-            || bcs.top.len() != grid.nx
-        {
-            return Err(SfrError::Shape("boundary face counts do not match the grid".into()));
-        }
-        let bath = |bc: FaceBc| if bc.kind().is_wall() { 1.0 } else { 0.0 };
-        let mut chi = vec![0.0; nxe * nye];
-        for je in 0..nye {
-            for ie in 0..nxe {
-                let ic = ie.saturating_sub(m).min(grid.nx - 1);
-                let jc = je.saturating_sub(m).min(grid.ny - 1);
-                chi[je * nxe + ie] = if je < m {
-                    bath(bcs.bottom[ic])
-                } else if je >= m + grid.ny {
-                    bath(bcs.top[ic])
-                } else if ie < m {
-                    bath(bcs.left[jc])
-                } else if ie >= m + grid.nx {
-                    bath(bcs.right[jc])
-                } else {
-                    1.0
-                };
-            }
-        }
-        Self::with_chi(grid, dx, dy, bcs, spot_size, kernel, &chi)
-    }
-
     /// The walk on a labelled [`Domain`] with the drift `drift` (e.g.
     /// [`crate::domain::domain_drift`]): the spot conditions of
     /// [`Domain::spot_conditions`] on the grid-edge faces, each face's walker rule from
@@ -169,20 +126,6 @@ impl SpotDomain {
             ));
         }
         Ok(d)
-    }
-
-    /// A domain with an explicit mask `chi` on the grid padded by the kernel half-width
-    /// `m` cells each side (shape `(ny + 2m, nx + 2m)`; `m` from [`DiscreteKernel`]).
-    pub fn with_chi(
-        grid: Grid,
-        dx: Vec<f64>,
-        dy: Vec<f64>,
-        bcs: Boundaries,
-        spot_size: f64,
-        kernel: Kernel,
-        chi: &[f64],
-    ) -> Result<Self> {
-        Self::build(grid, dx, dy, bcs, spot_size, kernel, chi, false)
     }
 
     /// A closed layer for the stationary mode ([`super::run_stationary`]), periodic in `x`

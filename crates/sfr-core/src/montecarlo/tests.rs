@@ -1,11 +1,13 @@
 use super::walker::{Move, Stepper};
 use super::*;
+use crate::domain::{Boundary, Domain, WallMotion};
+use crate::drift::DriftField;
 use crate::error::SfrError;
 use crate::mesh::BoundaryKind;
 use crate::mesh::Grid;
 use crate::presets::solve_silo;
 use crate::presets::SiloParams;
-use crate::spot::{Boundaries, FaceBc};
+use crate::spot::FaceBc;
 use crate::velocity::Kernel;
 
 fn small() -> SiloParams {
@@ -37,11 +39,10 @@ fn rng_streams_are_uniform_and_normal() {
 #[test]
 fn step_moments_match_the_spot_equation() {
     let g = Grid::new(400, 400, 1.0, -200.0, -200.0).unwrap();
-    let mut bcs = Boundaries::uniform(&g, FaceBc::Dirichlet(0.0));
-    bcs.bottom[0] = FaceBc::Flux(1.0);
-    let dx = vec![0.6; g.len()];
-    let dy = vec![0.8; g.len()];
-    let dom = SpotDomain::new(g, dx, dy, bcs, 3.0, Kernel::Disk).unwrap();
+    let mut domain = open_box(g, BoundaryKind::Absorbing);
+    domain.bottom[0] = 4;
+    let drift = DriftField { dx: vec![0.6; g.len()], dy: vec![0.8; g.len()], undefined: 0 };
+    let dom = SpotDomain::from_domain(&domain, &drift, 3.0, Kernel::Disk).unwrap();
     let st = Stepper::new(&dom, 4);
     let mut rng = Rng::stream(1, 1);
     let n = 100_000;
@@ -221,10 +222,95 @@ fn bad_parameters() {
     assert!(matches!(run_drain(&dom, &dp), Err(SfrError::InvalidParameter { name: "tracer", .. })));
     let sp = SiloParams { source: BoundaryKind::SourceDensity(1.0), ..small() };
     assert!(matches!(SpotDomain::silo(&sp), Err(SfrError::InvalidParameter { name: "source", .. })));
+    // a closed box with a source: spots never leave
     let g = Grid::new(4, 4, 1.0, 0.0, 0.0).unwrap();
-    let z = vec![0.0; 16];
-    let walls = Boundaries::uniform(&g, FaceBc::Wall);
-    assert!(matches!(SpotDomain::new(g, z.clone(), z.clone(), walls, 3.0, Kernel::Disk), Err(SfrError::Singular(_))));
+    let z = DriftField { dx: vec![0.0; 16], dy: vec![0.0; 16], undefined: 16 };
+    let mut closed = open_box(g, BoundaryKind::Wall(WallMotion::Fixed));
+    closed.bottom[1] = 4;
+    assert!(matches!(SpotDomain::from_domain(&closed, &z, 3.0, Kernel::Disk), Err(SfrError::Singular(_))));
+    // no source at all: the domain itself is refused
+    let wall = || Boundary { name: "wall".into(), kind: BoundaryKind::Wall(WallMotion::Fixed) };
+    let mut walls = Domain::rectangle(g, wall(), wall(), wall(), wall());
+    walls.boundaries.truncate(1);
+    (walls.right, walls.bottom, walls.top) = (vec![0; 4], vec![0; 4], vec![0; 4]);
+    assert!(matches!(SpotDomain::from_domain(&walls, &z, 3.0, Kernel::Disk), Err(SfrError::Singular(_))));
+    // a prescribed density has no injection rule
+    let mut dens = open_box(g, BoundaryKind::Absorbing);
+    dens.boundaries[4].kind = BoundaryKind::SourceDensity(1.0);
+    dens.bottom[1] = 4;
+    assert!(matches!(
+        SpotDomain::from_domain(&dens, &z, 3.0, Kernel::Disk),
+        Err(SfrError::InvalidParameter { name: "boundary spot density", .. })
+    ));
+    // the drift must be on the domain's grid
+    let short = DriftField { dx: vec![0.0; 15], dy: vec![0.0; 15], undefined: 0 };
+    let mut ok = open_box(g, BoundaryKind::Absorbing);
+    ok.bottom[1] = 4;
+    assert!(SpotDomain::from_domain(&ok, &z, 3.0, Kernel::Disk).is_ok());
+    assert!(matches!(SpotDomain::from_domain(&ok, &short, 3.0, Kernel::Disk), Err(SfrError::Shape(_))));
+}
+
+/// A rectangle of material with the same kind on all four sides and a flux source
+/// (index 4, on no face yet).
+fn open_box(g: Grid, side: BoundaryKind) -> Domain {
+    let named = |name: &str, kind| Boundary { name: name.into(), kind };
+    let mut d =
+        Domain::rectangle(g, named("left", side), named("right", side), named("bottom", side), named("top", side));
+    d.boundaries.push(named("source", BoundaryKind::SourceFlux(1.0)));
+    d
+}
+
+/// Cells outside the material (a staircase wall inside the grid) are refused, naming
+/// the missing feature, rather than walked through.
+#[test]
+fn masked_domains_are_refused() {
+    let p = small();
+    let mut d = p.domain().unwrap();
+    let (_, _, drift, _) = crate::presets::silo_problem(&p).unwrap();
+    let g = d.grid;
+    d.region[g.idx(0, g.ny - 1)] = 1; // beyond the left wall
+    d.validate().unwrap();
+    match SpotDomain::from_domain(&d, &drift, p.spot_size, p.kernel) {
+        Err(SfrError::InvalidParameter { name: "domain", value, allowed }) => {
+            assert!(value.contains("1 cells outside the material"), "{value}");
+            assert!(allowed.contains("not implemented"), "{allowed}");
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+/// Moving walls: the ensemble's `u` adds the wall baths exactly as `Domain::convolve`
+/// does (the same walks with the walls at rest differ by the convolution of `u* = 0`),
+/// and the drain, whose tracers only spots move, refuses them.
+#[test]
+fn moving_wall_baths_are_the_continuum_s() {
+    let p = small();
+    let rest = p.domain().unwrap();
+    let (_, _, drift, _) = crate::presets::silo_problem(&p).unwrap();
+    let mut moving = rest.clone();
+    moving.boundaries[0].kind = BoundaryKind::Wall(WallMotion::Translating { vx: 0.3, vy: -0.7 });
+    moving.boundaries[2].kind = BoundaryKind::Wall(WallMotion::Rotating { omega: 0.05, cx: 1.0, cy: 4.0 });
+    let (a, b) = (
+        SpotDomain::from_domain(&rest, &drift, p.spot_size, p.kernel).unwrap(),
+        SpotDomain::from_domain(&moving, &drift, p.spot_size, p.kernel).unwrap(),
+    );
+    assert!(a.bath.is_none() && b.bath.is_some());
+    assert_eq!(a.norm, b.norm);
+    let wp = WalkParams { seed: 2, substeps: 2, ..Default::default() };
+    let (ra, rb) = (run_ensemble(&a, 700, &wp, true).unwrap(), run_ensemble(&b, 700, &wp, true).unwrap());
+    assert_eq!(ra.rho, rb.rho);
+    let g = rest.grid;
+    let zero = vec![0.0; g.len()];
+    let (cx, cy) = moving.convolve((&zero, &zero), p.kernel, p.spot_size).unwrap();
+    let scale = cx.iter().chain(&cy).fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(scale > 0.1);
+    for k in 0..g.len() {
+        assert!((rb.u.0[k] - ra.u.0[k] - cx[k]).abs() < 1e-12 * scale, "u_x at {k}");
+        assert!((rb.u.1[k] - ra.u.1[k] - cy[k]).abs() < 1e-12 * scale, "u_y at {k}");
+    }
+    let dp = DrainParams { steps: 1, substeps: 1, spot_volume: 0.2, tracers: vec![], record_every: 1, seed: 0 };
+    assert!(matches!(run_drain(&b, &dp), Err(SfrError::InvalidParameter { name: "domain", .. })));
+    assert!(run_drain(&a, &dp).is_ok());
 }
 
 #[test]
@@ -245,35 +331,38 @@ fn drain_is_deterministic_and_tracers_fall() {
     assert!(mean_dy < -0.5, "tracers above the orifice must fall: {mean_dy}");
 }
 
-/// The silo's walk through its labelled domain is the old construction field by field
-/// (grid, drift, spot conditions, walker rules, sources, `N = w*chi`, scale) on aligned
-/// orifices, so the walks are bit-identical; the domain's convolution mask is the silo's
-/// void mask.
+/// The silo's walk through its labelled domain has the inputs of the former
+/// construction from the preset's own pieces, field by field, on aligned orifices
+/// (grid, drift, spot conditions, `N = w*chi` from the silo's void mask, sources,
+/// scale), so its walks are bit-identical to it (checked against the former path before
+/// it was removed); the domain's convolution mask is the silo's void mask.
 #[test]
-fn silo_from_domain_equals_the_old_construction() {
+fn silo_from_domain_has_the_preset_s_inputs() {
     for p in [
         small(),
         SiloParams { width: 20.0, height: 12.0, orifice: 6.0, cell: 0.25, ..Default::default() },
         SiloParams { kernel: Kernel::Gaussian, top: BoundaryKind::Outflow, ..small() },
         SiloParams { width: 12.0, height: 10.0, orifice: 3.0, cell: 0.5, spot_size: 2.0, ..Default::default() },
     ] {
-        let new = SpotDomain::silo(&p).unwrap();
+        let dom = SpotDomain::silo(&p).unwrap();
         let (g, _, drift, bcs, _) = crate::presets::silo_system(&p).unwrap();
-        let m = crate::velocity::DiscreteKernel::new(p.kernel, p.spot_size, g.h).unwrap().m;
-        let chi = p.void_mask(&g, m);
-        assert_eq!(p.domain().unwrap().convolution_field(m).chi, chi);
-        let mut old = SpotDomain::with_chi(g, drift.dx, drift.dy, bcs, p.spot_size, p.kernel, &chi).unwrap();
-        old.scale = p.orifice / (p.spot_size * old.total_source());
-        assert_eq!(new.grid, old.grid);
-        assert_eq!((&new.dx, &new.dy), (&old.dx, &old.dy));
-        assert_eq!(new.bcs, old.bcs);
-        assert_eq!(new.norm, old.norm);
-        assert_eq!(new.bath, None);
-        assert_eq!(new.scale.to_bits(), old.scale.to_bits());
-        assert_eq!(new.total_source().to_bits(), old.total_source().to_bits());
-        assert_eq!(format!("{new:?}"), format!("{old:?}"));
-        let wp = WalkParams { seed: 5, substeps: 2, ..Default::default() };
-        let (a, b) = (run_ensemble(&new, 600, &wp, true).unwrap(), run_ensemble(&old, 600, &wp, true).unwrap());
-        assert_eq!((a.rho, a.u, a.faces.uy, a.substeps), (b.rho, b.u, b.faces.uy, b.substeps));
+        let k = crate::velocity::DiscreteKernel::new(p.kernel, p.spot_size, g.h).unwrap();
+        let chi = p.void_mask(&g, k.m);
+        assert_eq!(p.domain().unwrap().convolution_field(k.m).chi, chi);
+        let nxe = g.nx + 2 * k.m;
+        let full = crate::velocity::Convolver::new(nxe, g.ny + 2 * k.m, &k).unwrap().apply(&chi).unwrap();
+        let norm: Vec<f64> =
+            (0..g.ny).flat_map(|j| (0..g.nx).map(move |i| (j + k.m) * nxe + i + k.m)).map(|q| full[q]).collect();
+        assert_eq!(dom.grid, g);
+        assert_eq!((&dom.dx, &dom.dy), (&drift.dx, &drift.dy));
+        assert_eq!(dom.bcs, bcs);
+        assert_eq!(dom.norm, norm);
+        assert_eq!(dom.bath, None);
+        let q: f64 = bcs.bottom.iter().map(|b| if let FaceBc::Flux(q) = b { q * g.h } else { 0.0 }).sum();
+        assert_eq!(dom.total_source().to_bits(), q.to_bits());
+        assert_eq!(dom.scale.to_bits(), (p.orifice / (p.spot_size * q)).to_bits());
+        // the domain's own normalisation (solve_flow's) is the silo's on aligned orifices
+        let plain = SpotDomain::from_domain(&p.domain().unwrap(), &drift, p.spot_size, p.kernel).unwrap();
+        assert!((plain.free_volume_rate() - p.orifice).abs() < 1e-12 * p.orifice);
     }
 }
