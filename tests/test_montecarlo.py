@@ -177,3 +177,54 @@ def test_heap_layer_decay_length_and_tangential_flux() -> None:
     rho_c = np.asarray(prof.rho, dtype=float)[1:-1]
     assert rho_c.shape == r["rho"].shape
     assert relative_l2(r["rho"] / r["rho"].sum(), rho_c / rho_c.sum()) < 0.03
+
+
+def test_domain_walk_of_the_silo_domain_is_the_silo_walk(continuum: sfr.SiloResult) -> None:
+    """The walk of the labelled silo domain with the silo's stress is the silo's walk:
+    same spot conditions, N = w*chi, normalisation and streams. The domain's drift
+    (``Domain.flow``'s masked gradient) differs from the preset's in the last bits of
+    its ~4e-17 x component, which moves no crossing or occupation sample (rho, u* and
+    the counts are bit-identical) and the influence-function u by round-off (measured
+    1.2e-14 at one cell). Its mean is the domain's continuum flow."""
+    from sfr.domain import silo_domain
+
+    d = silo_domain(SILO.width, SILO.height, SILO.orifice, SILO.cell)
+    stress = (continuum.p, continuum.psi)
+    walk = d.walk(stress, phi=SILO.phi, spot_size=SILO.spot_size, substeps=2)
+    a = walk.run(3000, seed=4)
+    b = SpotSimulation(SILO, substeps=2).run(3000, seed=4)
+    for k in ("rho", "u_star", "face_ux", "face_uy", "norm"):
+        np.testing.assert_array_equal(getattr(a, k), getattr(b, k), err_msg=k)
+    assert a.u is not None and b.u is not None
+    np.testing.assert_allclose(a.u, b.u, rtol=0, atol=1e-12 * np.abs(b.u).max())
+    assert (a.n_spots, a.substeps_total, a.absorbed, a.truncated) == (b.n_spots, b.substeps_total, b.absorbed,
+                                                                      b.truncated)
+    ds = a.to_dataset()
+    assert ds.attrs["preset"] == "montecarlo-domain" and ds.attrs["substeps"] == 2 and ds.attrs["nx"] == d.nx
+    flow = d.flow(stress, phi=SILO.phi, spot_size=SILO.spot_size)
+    e = a.compare(flow)
+    # statistical error at N = 3000 and 2 substeps (measured: rho 0.165, u_y 0.032; the
+    # silo walk against the silo's continuum gives the same numbers)
+    assert e["rho"] < 0.25 and e["u_y"] < 0.06, e
+
+
+def test_domain_walk_refusals(continuum: sfr.SiloResult) -> None:
+    from sfr.domain import Source, silo_domain, wedge_domain
+
+    d = silo_domain(SILO.width, SILO.height, SILO.orifice, SILO.cell)
+    stress = (continuum.p, continuum.psi)
+    with pytest.raises(ValueError, match="kernel"):
+        d.walk(stress, phi=30, kernel=None)  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="substeps"):
+        d.walk(stress, phi=30, substeps=0)
+    with pytest.raises(ValueError, match="max_steps"):
+        d.walk(stress, phi=30, max_steps=0)
+    with pytest.raises(ValueError, match="phi"):
+        d.walk(stress, phi=95)
+    dens = silo_domain(SILO.width, SILO.height, SILO.orifice, SILO.cell, source=Source(flux=None, density=1.0))
+    with pytest.raises(ValueError, match="spot density"):
+        dens.walk(stress, phi=30)
+    w = wedge_domain(20.0, 4.0, 8.0, 0.5)
+    Y = np.broadcast_to(w.y[:, None], (w.ny, w.nx))
+    with pytest.raises(ValueError, match="outside the material.*not implemented"):
+        w.walk((8.0 - Y, np.full((w.ny, w.nx), np.pi / 2)), phi=30)

@@ -37,6 +37,11 @@ def _flow() -> Any:
     return d.flow(st, phi=30, spot_size=3)
 
 
+def _domain_walk() -> Any:
+    d, st = _flow_stress()
+    return d.walk(st, phi=30, spot_size=3, substeps=2).run(20, seed=1)
+
+
 def _transient() -> Any:
     d, st = _flow_stress()
     return d.transient(st, phi=30, spot_size=3, dt=0.5, steps=4, every=2, progress=False)
@@ -56,6 +61,7 @@ RESULTS: dict[str, Callable[[], Any]] = {
     "flow": _flow,
     "transient": _transient,
     "montecarlo": lambda: _MC.run(20, seed=1),
+    "domain-walk": _domain_walk,
     "drain": lambda: _MC.drain(6, record_every=2, seed=1),
     "couette-2d": lambda: sfr.Couette2D(r_w=10, r_outer=16, cell=0.5, cell_t=1.5).solve(),
     "stress-grid": lambda: sfr.stress.silo_stress(30, 20, 12, 16, n=20).to_grid(12, 16, 1.0, 0.0, 0.0),
@@ -65,7 +71,7 @@ RESULTS: dict[str, Callable[[], Any]] = {
 
 #: the grid type each result's native VTK file has (None: only unstructured .vtu)
 NATIVE = {"silo": ".vtr", "rough-silo": ".vtr", "hopper": ".vtr", "flow": ".vtr", "transient": ".vtr",
-          "montecarlo": ".vtr", "plate-drag-2d": ".vtr", "couette-2d": ".vts", "couette": ".vtr", "plate-drag": ".vtr",
+          "montecarlo": ".vtr", "domain-walk": ".vtr", "plate-drag-2d": ".vtr", "couette-2d": ".vts", "couette": ".vtr", "plate-drag": ".vtr",
           "heap": ".vtr", "inclined-plane": ".vtr", "planar-shear": ".vtr", "drain": None,
           "stress-grid": ".vtr", "characteristics": None}
 

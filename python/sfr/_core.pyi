@@ -898,6 +898,25 @@ class SiloWalk:
     def ensemble(self, run: EnsembleRun, progress: Any = None) -> SpotEnsembleFields: ...
     def drain(self, run: DrainRun, tracers: NDArray[np.float64], progress: Any = None) -> SpotDrainFields: ...
 
+@final
+class DomainWalk:
+    def __new__(
+        cls,
+        *,
+        labels: DomainLabels,
+        p: NDArray[np.float64],
+        psi: NDArray[np.float64],
+        params: FlowParams,
+        substeps: int,
+        max_steps: int,
+        shocks: NDArray[np.bool_] | None = None,
+    ) -> DomainWalk: ...
+    @property
+    def substeps(self) -> int: ...
+    @property
+    def max_steps(self) -> int: ...
+    def ensemble(self, run: EnsembleRun, progress: Any = None) -> SpotEnsembleFields: ...
+
 def moc_half_space(
     phi: float,
     slope: float = 0.0,

@@ -35,7 +35,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Callable, Literal, Union
+from typing import TYPE_CHECKING, Any, Callable, Literal, Union
 
 import numpy as np
 from numpy.typing import NDArray
@@ -44,6 +44,9 @@ from . import _core, _memory
 from ._result import Result, no_options, coord, dataset, grid_coords, var
 from ._progress import _close, _progress_callback
 from ._validate import choice, finite, positive, real_array
+
+if TYPE_CHECKING:
+    from .montecarlo import DomainWalk
 
 __all__ = ["Wall", "Source", "FreeSurface", "Outflow", "Domain", "Flow", "TransientFlow"]
 
@@ -288,6 +291,40 @@ class Domain:
         sol = _core.flow_solve(self._labels(), p, psi, params, shocks=shocks)
         kname = None if params.kernel is None else params.kernel.value
         return Flow(domain=self, p=p, psi=psi, phi=params.phi, spot_size=params.spot_size, kernel=kname, core=sol)
+
+    def walk(
+        self,
+        stress: Any,
+        phi: float,
+        spot_size: float = 3.0,
+        body: tuple[float, float] = (0.0, -1.0),
+        kernel: str | _core.Kernel = "disk",
+        gradient: str | _core.Gradient = "limited",
+        shocks: Any = "auto",
+        substeps: int = 8,
+        max_steps: int = 100_000,
+    ) -> "DomainWalk":
+        """The Monte Carlo Spot Model on this domain (:class:`sfr.montecarlo.DomainWalk`;
+        run it with ``.run(n_spots, seed=...)``): spots created on the sources, walking
+        with the drift of :meth:`flow` (same ``stress``, ``phi``, ``body``, ``gradient``,
+        ``shocks``), reflected at walls, absorbed at free surfaces and outflows, moving
+        particles through the influence function ``kernel`` (``"disk"`` or
+        ``"gaussian"``) renormalised as the continuum's convolution (``N = w*chi`` over
+        the material and the wall baths; moving walls add their bath). ``substeps`` in
+        ``[1, 1024]`` and ``max_steps`` as :class:`sfr.SpotSimulation`. Its ensemble mean
+        is ``self.flow(stress, ...)``.
+
+        Every cell must be material (a staircase mask is refused: the walker reflects at
+        the grid's edge faces only) and every source a flux source; each parameter is
+        checked once, in the core (``sfr._core.DomainWalk``)."""
+        from .montecarlo import DomainWalk
+
+        params = _core.FlowParams(phi=phi, spot_size=spot_size, body=body, kernel=kernel, gradient=gradient)
+        p, psi = _stress_arrays(stress, (self.ny, self.nx), self.material)
+        core = _core.DomainWalk(labels=self._labels(), p=p, psi=psi, params=params, substeps=substeps,
+                                max_steps=max_steps, shocks=self._shocks(shocks, stress))
+        kname = params.kernel.value if params.kernel is not None else "none"
+        return DomainWalk(self, core, params.phi, params.spot_size, kname)
 
     def _shocks(self, shocks: Any, stress: Any) -> NDArray[np.bool_] | None:
         """The shock flags: ``"auto"`` (the stress's own, if any), ``None``, or a bool

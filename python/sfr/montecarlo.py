@@ -29,7 +29,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Any, Callable
 
 import numpy as np
 from numpy.typing import NDArray
@@ -41,7 +41,10 @@ from .silo import Silo, SiloResult, flow_variables
 
 from ._progress import _close, _progress_callback
 
-__all__ = ["SpotSimulation", "SpotEnsemble", "SpotDrain", "relative_l2", "convergence_exponent", "tracer_dispersion", "heap_stationary"]
+if TYPE_CHECKING:
+    from .domain import Domain
+
+__all__ = ["SpotSimulation", "DomainWalk", "SpotEnsemble", "SpotDrain", "relative_l2", "convergence_exponent", "tracer_dispersion", "heap_stationary"]
 
 Array = NDArray[np.float64]
 
@@ -184,6 +187,63 @@ class SpotSimulation:
         )
 
 
+class DomainWalk:
+    """Monte Carlo Spot Model over a labelled :class:`sfr.Domain` with a stress field:
+    the walk of ``sfr_core::montecarlo::SpotDomain::from_domain``, made by
+    :meth:`sfr.Domain.walk` (which documents the parameters). The drift, the spot
+    conditions of the edge faces, the kernel normalisation ``N = w*chi`` and the wall
+    baths are the continuum's (:meth:`sfr.Domain.flow`), so the ensemble's mean is that
+    flow; velocities are normalised as there (mean exit speed of ``u*`` through the
+    sources = 1). Every parameter is checked once, in the core (``sfr._core.DomainWalk``).
+
+    Attributes
+    ----------
+    domain : the domain. phi, spot_size, kernel : the material, spot size and influence
+        function. substeps, max_steps : as :class:`SpotSimulation`.
+    """
+
+    def __init__(self, domain: "Domain", core: "_core.DomainWalk", phi: float, spot_size: float, kernel: str) -> None:
+        self.domain = domain
+        self.phi = phi
+        self.spot_size = spot_size
+        self.kernel = kernel
+        self.substeps = core.substeps
+        self.max_steps = core.max_steps
+        self._core = core
+
+    def __repr__(self) -> str:
+        d = self.domain
+        return (f"DomainWalk({d.nx} x {d.ny} cells, cell={d.cell}; phi={self.phi}, spot_size={self.spot_size}, "
+                f"kernel={self.kernel!r}, substeps={self.substeps})")
+
+    def parameters(self) -> dict[str, Any]:
+        """The walk's parameters and the grid, as a Dataset's attributes."""
+        d = self.domain
+        return {"phi": self.phi, "spot_size": self.spot_size, "kernel": self.kernel, "substeps": self.substeps,
+                "max_steps": self.max_steps, "nx": d.nx, "ny": d.ny, "cell": d.cell, "origin": d.origin}
+
+    def run(
+        self,
+        n_spots: int,
+        seed: int = 0,
+        threads: int | None = None,
+        kernel_velocity: bool = True,
+        progress: "bool | Callable[[int, int], Any] | None" = None,
+    ) -> "SpotEnsemble":
+        """``n_spots`` independent walks from creation to absorption, as
+        :meth:`SpotSimulation.run` (same arguments, same guarantees)."""
+        run = _core.EnsembleRun(n_spots=n_spots, seed=seed, kernel_velocity=bool(kernel_velocity), threads=threads)
+        nx, ny = self.domain.nx, self.domain.ny
+        _memory.check(_core.memory_ensemble(nx, ny, run.threads or _core.num_threads()),
+                      f"the spot ensemble on {nx} x {ny} cells", "use a coarser cell or a smaller domain")
+        cb = _progress_callback(progress, "spot walks", "walk")
+        try:
+            fields = self._core.ensemble(run, progress=cb)
+        finally:
+            _close(cb)
+        return SpotEnsemble._from_core(self, fields)
+
+
 _SPEED = "in units of the mean exit speed of u* through the orifice"
 _ENSEMBLE_FIELDS: dict[str, tuple[tuple[str, ...], str, str]] = {
     "rho": (("y", "x"), "1", "spot density (continuum normalisation)"),
@@ -201,7 +261,8 @@ _ENSEMBLE_FIELDS: dict[str, tuple[tuple[str, ...], str, str]] = {
 
 @dataclass(repr=False)
 class SpotEnsemble(Result):
-    """Ensemble estimates on the silo grid, arrays of shape ``(ny, nx)`` unless stated.
+    """Ensemble estimates on the grid of a silo (:class:`SpotSimulation`) or of a
+    domain (:class:`DomainWalk`), arrays of shape ``(ny, nx)`` unless stated.
 
     rho : spot density (continuum normalisation). u_star : ``(2, ny, nx)`` spot-flux
     velocity ``-L_s J`` (cell-centred from the faces). face_ux ``(ny, nx+1)``, face_uy
@@ -210,7 +271,7 @@ class SpotEnsemble(Result):
     (influence-function estimator; ``None`` if not computed). norm : ``w*chi``.
     """
 
-    simulation: SpotSimulation
+    simulation: SpotSimulation | DomainWalk
     x: Array
     y: Array
     rho: Array
@@ -225,27 +286,38 @@ class SpotEnsemble(Result):
     truncated: int
 
     @classmethod
-    def _from_core(cls, sim: SpotSimulation, f: "_core.SpotEnsembleFields") -> "SpotEnsemble":
+    def _from_core(cls, sim: SpotSimulation | DomainWalk, f: "_core.SpotEnsembleFields") -> "SpotEnsemble":
         return cls(
             simulation=sim, x=f.x, y=f.y, rho=f.rho, u_star=f.u_star, face_ux=f.face_ux, face_uy=f.face_uy, u=f.u,
             norm=f.norm, n_spots=f.n_spots, substeps_total=f.substeps_total, absorbed=f.absorbed,
             truncated=f.truncated,
         )
 
+    def _cell(self) -> float:
+        sim = self.simulation
+        return sim.domain.cell if isinstance(sim, DomainWalk) else sim.silo.cell
+
     def to_dataset(self) -> Any:
-        """The ensemble estimates on the silo grid (the layout of
+        """The ensemble estimates on the grid (the layout of
         :meth:`sfr.SiloResult.to_dataset`), the walk counts as 0-d variables, the
-        simulation's parameters (the silo's flattened) as attributes."""
-        coords = grid_coords(self.x, self.y, self.simulation.silo.cell, where=" (0 on the silo axis)")
-        return dataset(flow_variables(self, _ENSEMBLE_FIELDS), coords, "montecarlo", self.simulation)
+        simulation's parameters as attributes: the silo's flattened (preset
+        ``"montecarlo"``), or a domain walk's with the grid (``"montecarlo-domain"``)."""
+        sim = self.simulation
+        data = flow_variables(self, _ENSEMBLE_FIELDS)
+        if isinstance(sim, DomainWalk):
+            return dataset(data, grid_coords(self.x, self.y, self._cell()), "montecarlo-domain", sim.parameters(),
+                           {"boundaries": " | ".join(sim.domain.boundaries)})
+        coords = grid_coords(self.x, self.y, self._cell(), where=" (0 on the silo axis)")
+        return dataset(data, coords, "montecarlo", sim)
 
     def face_divergence(self) -> Array:
         """Discrete divergence of ``u*`` on the faces, per cell (1/dt)."""
-        h = self.simulation.silo.cell
-        return (np.diff(self.face_ux, axis=1) + np.diff(self.face_uy, axis=0)) / h
+        return (np.diff(self.face_ux, axis=1) + np.diff(self.face_uy, axis=0)) / self._cell()
 
-    def compare(self, continuum: SiloResult) -> dict[str, float]:
-        """Relative L2 differences from the continuum solution of the same silo."""
+    def compare(self, continuum: Any) -> dict[str, float]:
+        """Relative L2 differences from the continuum solution of the same geometry (a
+        :class:`sfr.SiloResult`, or the :class:`sfr.domain.Flow` of the same domain and
+        stress)."""
         out = {"rho": relative_l2(self.rho, continuum.rho),
                "u_star_y": relative_l2(self.u_star[1], continuum.u_star[1])}
         if self.u is not None:

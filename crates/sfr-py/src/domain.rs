@@ -117,7 +117,7 @@ fn labels(name: &str, v: impl Iterator<Item = i64>) -> PyResult<Vec<u32>> {
 /// boundaries with their kinds, the cell size and the lower-left corner (d).
 #[pyclass(frozen, module = "sfr._core")]
 pub struct DomainLabels {
-    dom: Domain,
+    pub(crate) dom: Domain,
 }
 
 #[pymethods]
@@ -167,7 +167,11 @@ impl DomainLabels {
 }
 
 /// `(p, psi)` of shape `(ny, nx)` on the domain's grid.
-fn stress(dom: &Domain, p: &PyReadonlyArray2<'_, f64>, psi: &PyReadonlyArray2<'_, f64>) -> PyResult<StressField> {
+pub(crate) fn stress(
+    dom: &Domain,
+    p: &PyReadonlyArray2<'_, f64>,
+    psi: &PyReadonlyArray2<'_, f64>,
+) -> PyResult<StressField> {
     let (ny, nx) = (dom.grid.ny, dom.grid.nx);
     let (pny, pnx, pv) = vec2(p);
     let (sny, snx, sv) = vec2(psi);
@@ -179,7 +183,7 @@ fn stress(dom: &Domain, p: &PyReadonlyArray2<'_, f64>, psi: &PyReadonlyArray2<'_
     Ok(StressField { p: pv, psi: sv })
 }
 
-fn shock_flags(shocks: Option<PyReadonlyArray2<'_, bool>>, dom: &Domain) -> PyResult<Option<Vec<bool>>> {
+pub(crate) fn shock_flags(shocks: Option<PyReadonlyArray2<'_, bool>>, dom: &Domain) -> PyResult<Option<Vec<bool>>> {
     match shocks {
         None => Ok(None),
         Some(a) => {
@@ -205,7 +209,7 @@ const BODY: &str = "a force (fx, fy) of finite numbers";
 /// kernel (`None`: `u = u*`), scheme, solver and gradient rule.
 #[pyclass(frozen, module = "sfr._core", name = "FlowParams")]
 pub struct PyFlowParams {
-    fp: FlowParams,
+    pub(crate) fp: FlowParams,
     kernel: Option<Kernel>,
     scheme: Scheme,
     solver: Solver,

@@ -3,6 +3,7 @@
 //! their keyword constructors (before any memory estimate reads them); results are
 //! pyclasses with typed getters.
 
+use crate::domain::{DomainLabels, PyFlowParams};
 use crate::enums::{Kernel, Top};
 use crate::oned::args::{self, core, positive, Int, Real};
 use crate::{arr2, to_py};
@@ -11,6 +12,7 @@ use numpy::IntoPyArray;
 use numpy::{PyArray1, PyArray2, PyArray3, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use sfr_core::domain::domain_drift;
 use sfr_core::mesh::Grid;
 use sfr_core::montecarlo::{
     run_drain, run_ensemble, run_stationary, DrainParams, EnsembleResult, SpotDomain, WalkParams, MAX_SUBSTEPS,
@@ -154,10 +156,7 @@ impl SiloWalk {
     #[pyo3(signature = (run, progress=None))]
     fn ensemble(&self, py: Python<'_>, run: &EnsembleRun, progress: Option<Py<PyAny>>) -> PyResult<SpotEnsembleFields> {
         let dom = core(SpotDomain::silo(&self.silo))?;
-        let wp = WalkParams { substeps: self.substeps, max_steps: self.max_steps, seed: run.seed };
-        let (n, kv) = (run.n_spots, run.kernel_velocity);
-        let r = with_threads(py, run.threads, progress, || run_ensemble(&dom, n, &wp, kv))?;
-        Ok(SpotEnsembleFields { free_volume_rate: dom.free_volume_rate(), norm: dom.norm, kernel_velocity: kv, r })
+        ensemble(py, &dom, self.substeps, self.max_steps, run, progress)
     }
 
     /// Time-stepped drain from an empty spot population with tracers `(n, 2)` (d);
@@ -195,6 +194,77 @@ impl SiloWalk {
             creation_rate: r.creation_rate,
             created: r.created,
         })
+    }
+}
+
+/// The ensemble of `run` on a walk's domain.
+fn ensemble(
+    py: Python<'_>,
+    dom: &SpotDomain,
+    substeps: usize,
+    max_steps: usize,
+    run: &EnsembleRun,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<SpotEnsembleFields> {
+    let wp = WalkParams { substeps, max_steps, seed: run.seed };
+    let (n, kv) = (run.n_spots, run.kernel_velocity);
+    let r = with_threads(py, run.threads, progress, || run_ensemble(dom, n, &wp, kv))?;
+    Ok(SpotEnsembleFields { free_volume_rate: dom.free_volume_rate(), norm: dom.norm.clone(), kernel_velocity: kv, r })
+}
+
+/// The Monte Carlo walk of a labelled domain (`sfr_core::montecarlo::SpotDomain::from_domain`)
+/// with a stress field `p`, `psi` `(ny, nx)` and the flow parameters of `flow_solve`
+/// (their kernel is required; scheme and solver are not used), validated and built once:
+/// the drift as `flow_solve` computes it, `substeps` in `[1, 1024]`, `max_steps` in
+/// `[1, 2^40]`. Every cell must be material (no masks) and the sources flux sources.
+#[pyclass(frozen, module = "sfr._core")]
+pub struct DomainWalk {
+    dom: SpotDomain,
+    #[pyo3(get)]
+    substeps: usize,
+    #[pyo3(get)]
+    max_steps: usize,
+}
+
+#[pymethods]
+impl DomainWalk {
+    #[new]
+    #[pyo3(signature = (*, labels, p, psi, params, substeps, max_steps, shocks=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        labels: &Bound<'_, DomainLabels>,
+        p: PyReadonlyArray2<'_, f64>,
+        psi: PyReadonlyArray2<'_, f64>,
+        params: &Bound<'_, PyFlowParams>,
+        substeps: Int,
+        max_steps: Int,
+        shocks: Option<PyReadonlyArray2<'_, bool>>,
+    ) -> PyResult<Self> {
+        let substeps = self::substeps(&substeps)?;
+        let max_steps = max_steps.count("max_steps", 1, Some(1 << 40))?;
+        let d = &labels.get().dom;
+        let fp = params.get().fp;
+        let kernel = fp.kernel.ok_or_else(|| {
+            PyValueError::new_err(
+                "invalid kernel = None: allowed 'disk' or 'gaussian' in the Monte Carlo (spots move particles \
+                 through the influence function)",
+            )
+        })?;
+        let st = crate::domain::stress(d, &p, &psi)?;
+        let flags = crate::domain::shock_flags(shocks, d)?;
+        let dom = crate::run_interruptible(py, || {
+            let drift = domain_drift(d, &st, &fp, flags.as_deref())?;
+            SpotDomain::from_domain(d, &drift, fp.spot_size, kernel)
+        })?;
+        Ok(DomainWalk { dom, substeps, max_steps })
+    }
+
+    /// Independent spot walks from creation to absorption, as `SiloWalk.ensemble`;
+    /// velocities normalised as `flow_solve`'s (mean exit speed through the sources 1).
+    #[pyo3(signature = (run, progress=None))]
+    fn ensemble(&self, py: Python<'_>, run: &EnsembleRun, progress: Option<Py<PyAny>>) -> PyResult<SpotEnsembleFields> {
+        ensemble(py, &self.dom, self.substeps, self.max_steps, run, progress)
     }
 }
 
@@ -433,6 +503,7 @@ impl HeapWalkFields {
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<SiloWalk>()?;
+    m.add_class::<DomainWalk>()?;
     m.add_class::<EnsembleRun>()?;
     m.add_class::<DrainRun>()?;
     m.add_class::<SpotEnsembleFields>()?;
