@@ -118,11 +118,12 @@ impl SpotDomain {
             }
         }
         d.scale = length / (spot_size * d.total_source);
-        if !d.scale.is_finite() {
+        if !(d.total_source.is_finite() && d.scale.is_finite() && d.scale > 0.0) {
             return Err(SfrError::invalid(
                 "source strength",
-                d.total_source,
-                "a total injected spot flux whose inverse is finite",
+                crate::error::fmt_f64(d.total_source),
+                "sources whose total injected spot flux sum(q h) and its inverse are finite (the walk samples \
+                 the sources by their share of it)",
             ));
         }
         Ok(d)

@@ -248,6 +248,20 @@ fn bad_parameters() {
     ok.bottom[1] = 4;
     assert!(SpotDomain::from_domain(&ok, &z, 3.0, Kernel::Disk).is_ok());
     assert!(matches!(SpotDomain::from_domain(&ok, &short, 3.0, Kernel::Disk), Err(SfrError::Shape(_))));
+    // strengths whose total or its inverse leave the float range
+    for q in [f64::MAX, 1e-320] {
+        let mut strong = ok.clone();
+        strong.boundaries[4].kind = BoundaryKind::SourceFlux(q);
+        strong.bottom[2] = 4;
+        assert!(matches!(
+            SpotDomain::from_domain(&strong, &z, 3.0, Kernel::Disk),
+            Err(SfrError::InvalidParameter { name: "source strength", .. })
+        ));
+    }
+    let mut tiny = ok.clone();
+    tiny.boundaries[4].kind = BoundaryKind::SourceFlux(1e-300);
+    let t = SpotDomain::from_domain(&tiny, &z, 3.0, Kernel::Disk).unwrap();
+    assert!((t.free_volume_rate() - 1.0).abs() < 1e-12, "{}", t.free_volume_rate());
 }
 
 /// A rectangle of material with the same kind on all four sides and a flux source
