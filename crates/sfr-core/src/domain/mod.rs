@@ -46,5 +46,5 @@ mod transient_run;
 
 pub use crate::mesh::{BoundaryKind, WallMotion};
 pub use flow::{domain_drift, solve_flow, FlowParams, FlowSolution, Timings};
-pub use labels::{Boundary, CutFace, Domain, Side};
+pub use labels::{Boundary, ConvolutionField, CutFace, Domain, Side};
 pub use transient_run::{run_transient, TransientRun};

@@ -37,7 +37,6 @@ use crate::mesh::Grid;
 use crate::spot::{Boundaries, FluxScheme, SolverChoice, SparseSystem, SpotProblem};
 use crate::stress::{active_silo, MohrCoulomb, StressField};
 use crate::velocity::Kernel;
-use rayon::prelude::*;
 use std::time::Instant;
 
 /// Parameters of the silo preset (lengths in d, angles in degrees).
@@ -164,34 +163,11 @@ impl SiloParams {
 
     /// Whether a bottom face (or the cell column) centred at `x` (d) belongs to the
     /// orifice: at least half of it is orifice, `|x| <= w_o/2`. The one definition of the
-    /// orifice for the convolution's void, the density rule and the labelled
-    /// [`SiloParams::domain`].
+    /// orifice: the labels of [`SiloParams::domain`] (and through them the convolution's
+    /// void and the density rule).
     #[inline]
     pub fn in_orifice(&self, x: f64) -> bool {
         x.abs() <= 0.5 * self.orifice
-    }
-
-    /// The silo's convolution mask `chi` on the grid `g` padded by `m` cells on every
-    /// side (row-major, `(ny + 2m) x (nx + 2m)`): 1 on the material and beyond the side
-    /// walls and the floor (walls at rest), 0 (void) below the orifice and above the free
-    /// surface: the rule of the silo's [`Domain`] (whose convolution the pipeline runs),
-    /// as the Monte Carlo [`crate::montecarlo::SpotDomain::silo`] needs it.
-    pub fn void_mask(&self, g: &Grid, m: usize) -> Vec<f64> {
-        let (nxe, nye) = (g.nx + 2 * m, g.ny + 2 * m);
-        let mut chi = vec![0.0; nxe * nye];
-        chi.par_chunks_mut(nxe).enumerate().for_each(|(je, row)| {
-            if je >= m + g.ny {
-                return; // above the free surface: void
-            }
-            for (ie, c) in row.iter_mut().enumerate() {
-                let inside_x = ie >= m && ie < m + g.nx;
-                let below_orifice = je < m && inside_x && self.in_orifice(g.x0 + (ie as f64 - m as f64 + 0.5) * g.h);
-                if !below_orifice {
-                    *c = 1.0;
-                }
-            }
-        });
-        chi
     }
 
     /// The silo as a labelled [`Domain`], the geometry the pipeline runs: walls
