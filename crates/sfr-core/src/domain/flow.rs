@@ -170,7 +170,7 @@ pub fn solve_flow(
             timings: t,
         });
     }
-    let all_material = domain.region.iter().all(|r| *r == 0);
+    let all_material = domain.is_rectangle();
     let prob = SpotProblem {
         grid: g,
         dx: &drift.dx,

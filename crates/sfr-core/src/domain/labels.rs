@@ -131,6 +131,11 @@ impl Domain {
         }
     }
 
+    /// Whether every cell is material (a full rectangle, no mask).
+    pub fn is_rectangle(&self) -> bool {
+        self.region.iter().all(|r| *r == 0)
+    }
+
     /// Material mask (`true` = material).
     pub fn mask(&self) -> Vec<bool> {
         self.region.iter().map(|r| *r == 0).collect()
@@ -187,9 +192,11 @@ impl Domain {
         if !self.region.contains(&0) {
             return Err(SfrError::invalid("region", "no material cell", "at least one material cell (label 0)"));
         }
-        // non-wall regions must not border the material inside the grid
+        // non-wall regions must not border the material inside the grid (nothing to look
+        // at on a full rectangle)
         let mut touching = vec![0usize; nb];
-        for j in 0..g.ny {
+        let solid_rows = if self.is_rectangle() { 0 } else { g.ny };
+        for j in 0..solid_rows {
             for i in 0..g.nx {
                 let k = g.idx(i, j);
                 if self.region[k] != 0 {
@@ -447,8 +454,15 @@ impl Domain {
         let g = &self.grid;
         let (nx, ny, h) = (g.nx, g.ny, g.h);
         let mut out = vec![0.0; self.boundaries.len()];
+        // a full rectangle has boundary faces on the grid's edge only: its edge rows and
+        // columns (the cells of the others are skipped by the `edge` test)
+        let rect = self.is_rectangle();
         for j in 0..ny {
+            let edge_row = j == 0 || j + 1 == ny;
             for i in 0..nx {
+                if rect && !edge_row && i != 0 && i + 1 != nx {
+                    continue;
+                }
                 let k = g.idx(i, j);
                 if self.region[k] != 0 {
                     continue;
