@@ -17,7 +17,7 @@ from __future__ import annotations
 from . import _core
 from ._core import SingularSystemError, SolverError
 from ._core import Base, Branch, Gradient, Kernel, Limiter, Scheme, Solver, SourceRule, TimeScheme, Top
-from ._core import BoostLaw, Bottom, Faces, HeapFrame, Normalisation, ProfileKernel
+from ._core import BoostLaw, Bottom, Faces, HeapFrame, Normalisation, ProfileKernel, StressSource
 from ._result import Result
 from ._memory import MemoryLimitError
 from .fields import convolve, drift
@@ -52,6 +52,7 @@ __all__ = [
     "BoostLaw",
     "Faces",
     "ProfileKernel",
+    "StressSource",
     "stress",
     "marching",
     "SpotSimulation",

@@ -123,6 +123,68 @@ class Base:
 
 _Base: TypeAlias = Base | str
 
+@final
+class StressSource:
+    MOC: ClassVar[StressSource]
+    MARCH: ClassVar[StressSource]
+    def __new__(cls, value: StressSource | str) -> StressSource: ...
+    @property
+    def value(self) -> str: ...
+
+_StressSource: TypeAlias = StressSource | str
+
+@final
+class RoughSiloParams:
+    def __new__(
+        cls,
+        *,
+        phi: float,
+        phi_w: float,
+        spot_size: float,
+        width: float,
+        height: float,
+        orifice: float,
+        cell: float,
+        kernel: _Kernel,
+        stress: _StressSource,
+        nodes: float,
+    ) -> RoughSiloParams: ...
+    @property
+    def phi(self) -> float: ...
+    @property
+    def phi_w(self) -> float: ...
+    @property
+    def kernel(self) -> Kernel: ...
+    @property
+    def stress(self) -> StressSource: ...
+    @property
+    def nodes(self) -> int: ...
+
+@final
+class HopperParams:
+    def __new__(
+        cls,
+        *,
+        phi: float,
+        phi_w: float,
+        theta_w: float,
+        spot_size: float,
+        orifice: float,
+        height: float,
+        cell: float,
+        kernel: _Kernel,
+        stress: _StressSource,
+        nodes: float,
+    ) -> HopperParams: ...
+    @property
+    def theta_w(self) -> float: ...
+    @property
+    def kernel(self) -> Kernel: ...
+    @property
+    def stress(self) -> StressSource: ...
+    @property
+    def nodes(self) -> int: ...
+
 
 # results
 @final

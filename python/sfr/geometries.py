@@ -26,30 +26,12 @@ import numpy as np
 
 from . import _core, _memory
 from . import stress as _stress
-from ._validate import choice, finite, friction, positive
 from .domain import Domain, Flow, silo_domain, wedge_domain
 
 __all__ = ["RoughSilo", "Hopper"]
 
-StressSource = Literal["moc", "march"]
+StressSource = Union[Literal["moc", "march"], _core.StressSource]  # sfr.StressSource or its lowercase name
 Kernel = Union[Literal["disk", "gaussian"], _core.Kernel]  # sfr.Kernel or its lowercase name
-
-
-def _wall_angle(phi_w: float, phi: float) -> float:
-    v = finite("phi_w", phi_w)
-    if not 0 <= v <= phi:
-        raise ValueError(f"invalid phi_w = {v}: allowed degrees in [0, phi = {phi}]")
-    return v
-
-
-def _nodes(n: Any) -> int:
-    """A node count in [2, 65536] (the characteristic solver's range); integral floats
-    (from the command line) accepted."""
-    if isinstance(n, bool) or not isinstance(n, (int, float, np.integer, np.floating)):
-        raise TypeError(f"nodes must be an integer, got {type(n).__name__}")
-    if not (math.isfinite(n) and float(n).is_integer() and 2 <= n <= 65536):
-        raise ValueError(f"invalid nodes = {n}: allowed an integer in [2, 65536]")
-    return int(n)
 
 
 def _mesh(fn: Any, *args: Any, n: int) -> Any:
@@ -63,15 +45,12 @@ def _mesh(fn: Any, *args: Any, n: int) -> Any:
         raise
 
 
-def _check_common(obj: Any, lengths: tuple[str, ...]) -> None:
-    """Validation shared by the presets: angles, lengths, kernel, stress source, nodes."""
-    friction(obj.phi)
-    _wall_angle(obj.phi_w, obj.phi)
-    for n in lengths:
-        positive(n, getattr(obj, n))
-    object.__setattr__(obj, "kernel", _core.Kernel(obj.kernel).value)  # converted (and checked) by the core
-    choice("stress", obj.stress, ("moc", "march"))
-    object.__setattr__(obj, "nodes", _nodes(obj.nodes))
+def _checked(obj: Any, core: Any) -> None:
+    """Keeps the core's normalised choices (checked there, once): kernel, stress source,
+    node count."""
+    object.__setattr__(obj, "kernel", core.kernel.value)
+    object.__setattr__(obj, "stress", core.stress.value)
+    object.__setattr__(obj, "nodes", core.nodes)
 
 
 class _Preset:
@@ -150,12 +129,9 @@ class RoughSilo(_Preset):
     nodes: int = 80  # characteristic-mesh nodes on the free surface (stress='moc')
 
     def __post_init__(self) -> None:
-        _check_common(self, ("spot_size", "width", "height", "orifice", "cell"))
-        if not 2 * self.cell <= self.orifice <= self.width:
-            raise ValueError(f"invalid orifice = {self.orifice}: allowed [2 cell, width] = [{2 * self.cell}, {self.width}] (d)")
-        for n in ("width", "height"):
-            if getattr(self, n) < 2 * self.cell:
-                raise ValueError(f"invalid {n} = {getattr(self, n)}: allowed at least 2 cells = {2 * self.cell} (d)")
+        _checked(self, _core.RoughSiloParams(
+            phi=self.phi, phi_w=self.phi_w, spot_size=self.spot_size, width=self.width, height=self.height,
+            orifice=self.orifice, cell=self.cell, kernel=self.kernel, stress=self.stress, nodes=self.nodes))
 
     def shape(self) -> tuple[int, int]:
         """Grid shape ``(ny, nx)``."""
@@ -173,7 +149,7 @@ class RoughSilo(_Preset):
             from .marching import march_bin
 
             return march_bin(self.phi, self.phi_w, self.width, self.height, nx=dom.nx, grid=dom)
-        mesh = _mesh(_stress.silo_stress, self.phi, self.phi_w, self.width, self.height, n=_nodes(self.nodes))
+        mesh = _mesh(_stress.silo_stress, self.phi, self.phi_w, self.width, self.height, n=self.nodes)
         return mesh.to_grid(dom.nx, dom.ny, dom.cell, dom.origin[0] + self.width / 2, dom.origin[1])
 
 
@@ -196,10 +172,9 @@ class Hopper(_Preset):
     nodes: int = 80  # characteristic-mesh nodes on the free surface (stress='moc')
 
     def __post_init__(self) -> None:
-        t = finite("theta_w", self.theta_w)
-        if not 0 < t < 80:
-            raise ValueError(f"invalid theta_w = {t}: allowed degrees in (0, 80)")
-        _check_common(self, ("spot_size", "orifice", "height", "cell"))
+        _checked(self, _core.HopperParams(
+            phi=self.phi, phi_w=self.phi_w, theta_w=self.theta_w, spot_size=self.spot_size, orifice=self.orifice,
+            height=self.height, cell=self.cell, kernel=self.kernel, stress=self.stress, nodes=self.nodes))
 
     @property
     def apex(self) -> float:
@@ -224,7 +199,7 @@ class Hopper(_Preset):
             from .marching import march_hopper
 
             return march_hopper(self.phi, self.phi_w, self.theta_w, self.height - ya, -ya, nx=dom.nx, grid=dom, shift=(0.0, -ya))
-        mesh = _mesh(_stress.hopper_stress, self.phi, self.phi_w, self.theta_w, self.height - ya, -ya, n=_nodes(self.nodes))
+        mesh = _mesh(_stress.hopper_stress, self.phi, self.phi_w, self.theta_w, self.height - ya, -ya, n=self.nodes)
         return mesh.to_grid(dom.nx, dom.ny, dom.cell, dom.origin[0], dom.origin[1] - ya)
 
     def centreline(self, flow: Flow) -> tuple[np.ndarray, np.ndarray]:

@@ -25,6 +25,15 @@ impl Real {
         x.map_or(Ok(default), |r| r.get(name))
     }
 
+    /// The argument's type name when it is not a real number (for a caller's own
+    /// `TypeError`).
+    pub(crate) fn type_name(&self) -> &str {
+        match &self.0 {
+            Ok(_) => "float",
+            Err(ty) => ty,
+        }
+    }
+
     /// The value, or a `TypeError` naming `name`.
     pub(crate) fn get(&self, name: &str) -> PyResult<f64> {
         match &self.0 {

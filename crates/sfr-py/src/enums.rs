@@ -287,6 +287,16 @@ choice!(
     }
 );
 
+choice!(
+    /// The stress source of a walled vessel preset (`RoughSilo`, `Hopper`).
+    StressSource, "stress", &'static str, {
+        /// The method of characteristics (smooth fields).
+        Moc = "MOC", "moc" => "moc",
+        /// The shock-capturing march (fields with stress discontinuities).
+        March = "MARCH", "march" => "march",
+    }
+);
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Kernel>()?;
     m.add_class::<Scheme>()?;
@@ -304,5 +314,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<BoostLaw>()?;
     m.add_class::<Faces>()?;
     m.add_class::<ProfileKernel>()?;
+    m.add_class::<StressSource>()?;
     Ok(())
 }

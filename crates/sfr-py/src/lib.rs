@@ -32,6 +32,7 @@ mod polar;
 mod results;
 mod silo;
 mod stress;
+mod vessels;
 
 create_exception!(_core, SingularSystemError, PyValueError, "The spot equation has no unique solution.");
 create_exception!(_core, SolverError, PyRuntimeError, "A solver failed to reach its tolerance.");
@@ -282,6 +283,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     enums::register(m)?;
     results::register(m)?;
     silo::register(m)?;
+    vessels::register(m)?;
     stress::register(m)?;
     fields::register(m)?;
     domain::register(m)?;

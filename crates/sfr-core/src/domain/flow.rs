@@ -9,6 +9,7 @@ use crate::spot::{solve_spot_normalised, FluxScheme, SolverChoice, SpotProblem};
 use crate::stress::{MohrCoulomb, StressField};
 use crate::velocity::FaceVelocity;
 use crate::velocity::Kernel;
+use rayon::prelude::*;
 use std::time::Instant;
 
 /// Parameters of a flow prediction on a [`Domain`].
@@ -121,18 +122,18 @@ pub fn domain_drift(
 ) -> Result<DriftField> {
     domain.validate()?;
     let mat = params.validate(&domain.grid)?;
-    let mask = domain.mask();
     domain.grid.check_field("p", &stress.p)?;
-    if let Some(k) = (0..mask.len()).find(|&k| mask[k] && !(stress.p[k] >= 0.0)) {
+    // a full rectangle needs no mask (the unmasked gradient is the faster one)
+    let mask = (!domain.is_rectangle()).then(|| domain.mask());
+    let on = |k: usize| mask.as_ref().is_none_or(|m| m[k]);
+    if let Some((k, p)) = stress.p.par_iter().enumerate().find_first(|(k, p)| on(*k) && !(**p >= 0.0)) {
         return Err(SfrError::invalid(
             "p",
-            format!("{} at material cell {k}", crate::error::fmt_f64(stress.p[k])),
+            format!("{} at material cell {k}", crate::error::fmt_f64(*p)),
             "a mean stress >= 0 on every material cell (compression positive; no tension)",
         ));
     }
-    // a full rectangle needs no mask (the unmasked gradient is the faster one)
-    let mask = if mask.iter().all(|m| *m) { None } else { Some(&mask[..]) };
-    drift_field_masked(&domain.grid, &mat, stress, params.body, mask, params.gradient, shocks)
+    drift_field_masked(&domain.grid, &mat, stress, params.body, mask.as_deref(), params.gradient, shocks)
 }
 
 /// Runs the SFR on a domain with a given stress field (`p`, `psi` per cell; values
@@ -151,8 +152,11 @@ pub fn solve_flow(
     let drift = domain_drift(domain, stress, params, shocks)?;
     t.drift = t0.elapsed().as_secs_f64();
     let g = &domain.grid;
-    let (bcs, mask) = domain.spot_conditions();
-    if drift.undefined == mask.iter().filter(|m| **m).count() {
+    let all_material = domain.is_rectangle();
+    let bcs = domain.spot_boundaries();
+    let mask = if all_material { Vec::new() } else { domain.mask() };
+    let material_cells = if all_material { g.len() } else { mask.iter().filter(|m| **m).count() };
+    if drift.undefined == material_cells {
         // F_net = 0 on the whole material (e.g. no body force, uniform p): u = 0 (theory §3)
         let z = vec![0.0; g.len()];
         return Ok(FlowSolution {
@@ -170,7 +174,6 @@ pub fn solve_flow(
             timings: t,
         });
     }
-    let all_material = domain.is_rectangle();
     let prob = SpotProblem {
         grid: g,
         dx: &drift.dx,

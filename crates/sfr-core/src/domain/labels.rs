@@ -133,7 +133,7 @@ impl Domain {
 
     /// Whether every cell is material (a full rectangle, no mask).
     pub fn is_rectangle(&self) -> bool {
-        self.region.iter().all(|r| *r == 0)
+        self.region.par_iter().all(|r| *r == 0)
     }
 
     /// Material mask (`true` = material).
@@ -332,6 +332,11 @@ impl Domain {
     /// The spot equation's boundary conditions (per grid-edge face) and mask: each face's
     /// kind ([`BoundaryKind::face_bc`]); a cut face of a flux source injects its share.
     pub fn spot_conditions(&self) -> (Boundaries, Vec<bool>) {
+        (self.spot_boundaries(), self.mask())
+    }
+
+    /// The spot equation's boundary conditions of [`Domain::spot_conditions`] alone.
+    pub fn spot_boundaries(&self) -> Boundaries {
         let conv = |v: &Vec<u32>| v.iter().map(|b| self.boundaries[*b as usize].kind.face_bc()).collect::<Vec<_>>();
         let mut sides = [conv(&self.left), conv(&self.right), conv(&self.bottom), conv(&self.top)];
         for c in &self.cut {
@@ -340,7 +345,7 @@ impl Domain {
             }
         }
         let [left, right, bottom, top] = sides;
-        (Boundaries { left, right, bottom, top }, self.mask())
+        Boundaries { left, right, bottom, top }
     }
 
     /// Label of a cell of the grid extended by `m` cells on every side (see the module
@@ -439,6 +444,9 @@ impl Domain {
         let mut r =
             convolve_masked_window(nxe, nye, &[&ex, &ey], &chi, &k, Window { i0: m, j0: m, nx: g.nx, ny: g.ny })?;
         let (mut uy, mut ux) = (r.pop().unwrap_or_default(), r.pop().unwrap_or_default());
+        if self.is_rectangle() {
+            return Ok((ux, uy));
+        }
         // 0 outside the material
         ux.par_iter_mut().zip(uy.par_iter_mut()).zip(self.region.par_iter()).for_each(|((x, y), reg)| {
             if *reg != 0 {
@@ -454,15 +462,22 @@ impl Domain {
         let g = &self.grid;
         let (nx, ny, h) = (g.nx, g.ny, g.h);
         let mut out = vec![0.0; self.boundaries.len()];
-        // a full rectangle has boundary faces on the grid's edge only: its edge rows and
-        // columns (the cells of the others are skipped by the `edge` test)
-        let rect = self.is_rectangle();
-        for j in 0..ny {
-            let edge_row = j == 0 || j + 1 == ny;
+        let rows = if self.is_rectangle() {
+            // a full rectangle has boundary faces on the grid's edge only
+            for j in 0..ny {
+                out[self.left[j] as usize] -= faces.ux[j * (nx + 1)] * h;
+                out[self.right[j] as usize] += faces.ux[j * (nx + 1) + nx] * h;
+            }
             for i in 0..nx {
-                if rect && !edge_row && i != 0 && i + 1 != nx {
-                    continue;
-                }
+                out[self.bottom[i] as usize] -= faces.uy[i] * h;
+                out[self.top[i] as usize] += faces.uy[ny * nx + i] * h;
+            }
+            0
+        } else {
+            ny
+        };
+        for j in 0..rows {
+            for i in 0..nx {
                 let k = g.idx(i, j);
                 if self.region[k] != 0 {
                     continue;

@@ -1,0 +1,169 @@
+//! The geometry checks of the walled-vessel presets that run the pipeline on a labelled
+//! [`crate::domain::Domain`] with a stress source from the method of characteristics or
+//! the marching solver: the rough-walled silo and the wedge hopper (paper §IV.A, theory
+//! §6). Lengths in d, angles in degrees; every check names the parameter and its range.
+
+use crate::error::{finite, fmt_f64, friction_angle, positive, Result, SfrError};
+
+/// The wall friction angle `phi_w` (degrees) of a wall in a material of friction `phi`:
+/// in `[0, phi]` (a wall cannot be rougher than the material it shears).
+pub fn wall_friction(phi_w: f64, phi: f64) -> Result<f64> {
+    let v = finite("phi_w", phi_w)?;
+    if !(0.0..=phi).contains(&v) {
+        return Err(SfrError::invalid("phi_w", fmt_f64(v), format!("degrees in [0, phi = {}]", fmt_f64(phi))));
+    }
+    Ok(v)
+}
+
+/// A length of at least two cells.
+fn two_cells(name: &'static str, length: f64, cell: f64) -> Result<()> {
+    if length < 2.0 * cell {
+        return Err(SfrError::invalid(
+            name,
+            fmt_f64(length),
+            format!("at least 2 cells = {} (d)", fmt_f64(2.0 * cell)),
+        ));
+    }
+    Ok(())
+}
+
+/// A rough-walled silo: `x` in `[-width/2, width/2]`, filled to `height`, walls of
+/// friction `phi_w`, a centred orifice of width `orifice` on the floor, grid cell `cell`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RoughSiloGeometry {
+    /// Internal friction angle (degrees, in (0, 90)).
+    pub phi_deg: f64,
+    /// Wall friction angle (degrees, in [0, phi]).
+    pub phi_w_deg: f64,
+    /// Spot size `L_s` (d, > 0).
+    pub spot_size: f64,
+    /// Width (d, at least 2 cells).
+    pub width: f64,
+    /// Fill height (d, at least 2 cells).
+    pub height: f64,
+    /// Orifice width (d, in [2 cell, width]).
+    pub orifice: f64,
+    /// Cell (d, > 0).
+    pub cell: f64,
+}
+
+impl RoughSiloGeometry {
+    /// Checks every parameter (in the order above).
+    pub fn validate(&self) -> Result<()> {
+        friction_angle("phi", self.phi_deg)?;
+        wall_friction(self.phi_w_deg, self.phi_deg)?;
+        for (name, v) in [
+            ("spot_size", self.spot_size),
+            ("width", self.width),
+            ("height", self.height),
+            ("orifice", self.orifice),
+            ("cell", self.cell),
+        ] {
+            positive(name, v)?;
+        }
+        if !(2.0 * self.cell <= self.orifice && self.orifice <= self.width) {
+            return Err(SfrError::invalid(
+                "orifice",
+                fmt_f64(self.orifice),
+                format!("[2 cell, width] = [{}, {}] (d)", fmt_f64(2.0 * self.cell), fmt_f64(self.width)),
+            ));
+        }
+        two_cells("width", self.width, self.cell)?;
+        two_cells("height", self.height, self.cell)
+    }
+}
+
+/// A wedge hopper: walls at `theta_w` degrees from the vertical through the orifice edges
+/// `x = ±orifice/2` at `y = 0`, filled to `height`, walls of friction `phi_w`, cell `cell`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HopperGeometry {
+    /// Internal friction angle (degrees, in (0, 90)).
+    pub phi_deg: f64,
+    /// Wall friction angle (degrees, in [0, phi]).
+    pub phi_w_deg: f64,
+    /// Wall angle from the vertical (degrees, in (0, 80)).
+    pub theta_w_deg: f64,
+    /// Spot size `L_s` (d, > 0).
+    pub spot_size: f64,
+    /// Orifice width (d, > 0).
+    pub orifice: f64,
+    /// Fill height above the orifice (d, > 0).
+    pub height: f64,
+    /// Cell (d, > 0).
+    pub cell: f64,
+}
+
+impl HopperGeometry {
+    /// Checks every parameter (the wall angle first).
+    pub fn validate(&self) -> Result<()> {
+        let t = finite("theta_w", self.theta_w_deg)?;
+        if !(0.0 < t && t < 80.0) {
+            return Err(SfrError::invalid("theta_w", fmt_f64(t), "degrees in (0, 80)"));
+        }
+        friction_angle("phi", self.phi_deg)?;
+        wall_friction(self.phi_w_deg, self.phi_deg)?;
+        for (name, v) in
+            [("spot_size", self.spot_size), ("orifice", self.orifice), ("height", self.height), ("cell", self.cell)]
+        {
+            positive(name, v)?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn name_of(r: Result<()>) -> &'static str {
+        match r {
+            Err(SfrError::InvalidParameter { name, .. }) => name,
+            Err(e) => panic!("{e}"),
+            Ok(()) => "ok",
+        }
+    }
+
+    #[test]
+    fn bad_vessels_name_their_parameter() {
+        let s = RoughSiloGeometry {
+            phi_deg: 30.0,
+            phi_w_deg: 20.0,
+            spot_size: 3.0,
+            width: 20.0,
+            height: 40.0,
+            orifice: 6.0,
+            cell: 0.5,
+        };
+        assert_eq!(name_of(s.validate()), "ok");
+        for (bad, name) in [
+            (RoughSiloGeometry { phi_deg: 90.0, ..s }, "phi"),
+            (RoughSiloGeometry { phi_w_deg: 35.0, ..s }, "phi_w"),
+            (RoughSiloGeometry { phi_w_deg: -1.0, ..s }, "phi_w"),
+            (RoughSiloGeometry { spot_size: f64::NAN, ..s }, "spot_size"),
+            (RoughSiloGeometry { orifice: 30.0, ..s }, "orifice"),
+            (RoughSiloGeometry { orifice: 0.75, ..s }, "orifice"),
+            (RoughSiloGeometry { height: 0.75, ..s }, "height"),
+            (RoughSiloGeometry { cell: 0.0, ..s }, "cell"),
+        ] {
+            assert_eq!(name_of(bad.validate()), name, "{bad:?}");
+        }
+        let h = HopperGeometry {
+            phi_deg: 30.0,
+            phi_w_deg: 20.0,
+            theta_w_deg: 10.0,
+            spot_size: 3.0,
+            orifice: 6.0,
+            height: 30.0,
+            cell: 0.5,
+        };
+        assert_eq!(name_of(h.validate()), "ok");
+        for (bad, name) in [
+            (HopperGeometry { theta_w_deg: 80.0, ..h }, "theta_w"),
+            (HopperGeometry { theta_w_deg: 0.0, ..h }, "theta_w"),
+            (HopperGeometry { phi_w_deg: 31.0, ..h }, "phi_w"),
+            (HopperGeometry { height: -2.0, ..h }, "height"),
+        ] {
+            assert_eq!(name_of(bad.validate()), name, "{bad:?}");
+        }
+    }
+}
