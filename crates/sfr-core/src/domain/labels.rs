@@ -419,32 +419,91 @@ impl Domain {
         ConvolutionField { m, nx: nxe, ny: nye, chi, material, bath: (bx, by) }
     }
 
+    /// [`Domain::convolution_field`] of a full rectangle with `u*` already in place:
+    /// `(nx, ny, chi, u~ x, u~ y)` on the padded grid. The grid's own rows are copied
+    /// whole; only the padding asks the labels (the same values as the general path).
+    fn rectangle_convolution_field(
+        &self,
+        m: usize,
+        u_star: (&[f64], &[f64]),
+    ) -> (usize, usize, Vec<f64>, Vec<f64>, Vec<f64>) {
+        let g = &self.grid;
+        let (nxe, nye) = (g.nx + 2 * m, g.ny + 2 * m);
+        let mut chi = vec![0.0; nxe * nye];
+        let mut ex = vec![0.0; nxe * nye];
+        let mut ey = vec![0.0; nxe * nye];
+        chi.par_chunks_mut(nxe).zip(ex.par_chunks_mut(nxe)).zip(ey.par_chunks_mut(nxe)).enumerate().for_each(
+            |(je, ((crow, xrow), yrow))| {
+                let inside = je >= m && je < m + g.ny;
+                let mut pad = |ie: usize| {
+                    let (i, j) = (ie as isize - m as isize, je as isize - m as isize);
+                    let label = self.extended_label(i, j);
+                    if let Some((vx, vy)) = self.boundaries[(label - 1) as usize]
+                        .kind
+                        .bath_velocity(g.x0 + (i as f64 + 0.5) * g.h, g.y0 + (j as f64 + 0.5) * g.h)
+                    {
+                        crow[ie] = 1.0;
+                        xrow[ie] = vx;
+                        yrow[ie] = vy;
+                    }
+                };
+                if !inside {
+                    (0..nxe).for_each(&mut pad);
+                    return;
+                }
+                (0..m).chain(m + g.nx..nxe).for_each(&mut pad);
+                let k = g.idx(0, je - m);
+                crow[m..m + g.nx].fill(1.0);
+                xrow[m..m + g.nx].copy_from_slice(&u_star.0[k..k + g.nx]);
+                yrow[m..m + g.nx].copy_from_slice(&u_star.1[k..k + g.nx]);
+            },
+        );
+        (nxe, nye, chi, ex, ey)
+    }
+
     /// Convolves the cell-centred `u*` (material cells) with the wall/void rule of the
     /// module docs ([`Domain::convolution_field`]); returns the convolved components per
     /// cell (0 outside the material).
     pub fn convolve(&self, u_star: (&[f64], &[f64]), kernel: Kernel, spot_size: f64) -> Result<(Vec<f64>, Vec<f64>)> {
+        self.convolve_by(u_star, kernel, spot_size, self.is_rectangle())
+    }
+
+    /// [`Domain::convolve`], through the rectangle's fast fill (`rect`, a full rectangle
+    /// only) or the general one.
+    pub(super) fn convolve_by(
+        &self,
+        u_star: (&[f64], &[f64]),
+        kernel: Kernel,
+        spot_size: f64,
+        rect: bool,
+    ) -> Result<(Vec<f64>, Vec<f64>)> {
         let g = &self.grid;
         g.check_field("u* x", u_star.0)?;
         g.check_field("u* y", u_star.1)?;
         let k = DiscreteKernel::new(kernel, spot_size, g.h)?;
         let m = k.m;
-        let ConvolutionField { nx: nxe, ny: nye, chi, material, bath: (mut ex, mut ey), .. } =
-            self.convolution_field(m);
-        ex.par_chunks_mut(nxe).zip(ey.par_chunks_mut(nxe)).zip(material.par_chunks(nxe)).enumerate().for_each(
-            |(je, ((xrow, yrow), mrow))| {
-                for ie in 0..nxe {
-                    if mrow[ie] {
-                        let q = g.idx(ie - m, je - m);
-                        xrow[ie] = u_star.0[q];
-                        yrow[ie] = u_star.1[q];
+        let (nxe, nye, chi, ex, ey) = if rect {
+            self.rectangle_convolution_field(m, u_star)
+        } else {
+            let ConvolutionField { nx: nxe, ny: nye, chi, material, bath: (mut ex, mut ey), .. } =
+                self.convolution_field(m);
+            ex.par_chunks_mut(nxe).zip(ey.par_chunks_mut(nxe)).zip(material.par_chunks(nxe)).enumerate().for_each(
+                |(je, ((xrow, yrow), mrow))| {
+                    for ie in 0..nxe {
+                        if mrow[ie] {
+                            let q = g.idx(ie - m, je - m);
+                            xrow[ie] = u_star.0[q];
+                            yrow[ie] = u_star.1[q];
+                        }
                     }
-                }
-            },
-        );
+                },
+            );
+            (nxe, nye, chi, ex, ey)
+        };
         let mut r =
             convolve_masked_window(nxe, nye, &[&ex, &ey], &chi, &k, Window { i0: m, j0: m, nx: g.nx, ny: g.ny })?;
         let (mut uy, mut ux) = (r.pop().unwrap_or_default(), r.pop().unwrap_or_default());
-        if self.is_rectangle() {
+        if rect {
             return Ok((ux, uy));
         }
         // 0 outside the material

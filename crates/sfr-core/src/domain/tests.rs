@@ -354,3 +354,24 @@ fn invalid_cut_faces_are_named_errors() {
     d.cut.push(d.cut[0]);
     assert!(matches!(d.validate(), Err(SfrError::InvalidParameter { name: "cut face", .. })));
 }
+
+/// The rectangle's fast convolution fill gives the general fill's values exactly, with
+/// walls at rest, a moving wall and void sides.
+#[test]
+fn rectangle_convolution_equals_the_general_fill() {
+    let g = Grid::new(24, 18, 0.5, -6.0, 0.0).unwrap();
+    let d = Domain::rectangle(
+        g,
+        b("left", BoundaryKind::Wall(WallMotion::Fixed)),
+        b("right", BoundaryKind::Wall(WallMotion::Translating { vx: 0.3, vy: -1.0 })),
+        b("floor", BoundaryKind::SourceFlux(1.0)),
+        b("top", BoundaryKind::Absorbing),
+    );
+    let ux: Vec<f64> = (0..g.len()).map(|k| (k as f64 * 0.37).sin()).collect();
+    let uy: Vec<f64> = (0..g.len()).map(|k| (k as f64 * 0.11).cos()).collect();
+    for kernel in [Kernel::Disk, Kernel::Gaussian] {
+        let fast = d.convolve_by((&ux, &uy), kernel, 3.0, true).unwrap();
+        let general = d.convolve_by((&ux, &uy), kernel, 3.0, false).unwrap();
+        assert_eq!(fast, general, "{kernel:?}");
+    }
+}
