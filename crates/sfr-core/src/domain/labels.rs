@@ -406,10 +406,7 @@ impl Domain {
                     if label == 0 {
                         crow[ie] = 1.0;
                         mrow[ie] = true;
-                    } else if let Some((vx, vy)) = self.boundaries[(label - 1) as usize]
-                        .kind
-                        .bath_velocity(g.x0 + (i as f64 + 0.5) * g.h, g.y0 + (j as f64 + 0.5) * g.h)
-                    {
+                    } else if let Some((vx, vy)) = self.bath_at(label, i, j) {
                         crow[ie] = 1.0;
                         xrow[ie] = vx;
                         yrow[ie] = vy;
@@ -417,6 +414,15 @@ impl Domain {
                 }
             });
         ConvolutionField { m, nx: nxe, ny: nye, chi, material, bath: (bx, by) }
+    }
+
+    /// The bath velocity of the padded cell `(i, j)` beyond boundary `label - 1` (the
+    /// wall's rigid velocity at the cell centre), `None` beyond a void (non-wall) boundary.
+    fn bath_at(&self, label: u32, i: isize, j: isize) -> Option<(f64, f64)> {
+        let g = &self.grid;
+        self.boundaries[(label - 1) as usize]
+            .kind
+            .bath_velocity(g.x0 + (i as f64 + 0.5) * g.h, g.y0 + (j as f64 + 0.5) * g.h)
     }
 
     /// [`Domain::convolution_field`] of a full rectangle with `u*` already in place:
@@ -437,11 +443,7 @@ impl Domain {
                 let inside = je >= m && je < m + g.ny;
                 let mut pad = |ie: usize| {
                     let (i, j) = (ie as isize - m as isize, je as isize - m as isize);
-                    let label = self.extended_label(i, j);
-                    if let Some((vx, vy)) = self.boundaries[(label - 1) as usize]
-                        .kind
-                        .bath_velocity(g.x0 + (i as f64 + 0.5) * g.h, g.y0 + (j as f64 + 0.5) * g.h)
-                    {
+                    if let Some((vx, vy)) = self.bath_at(self.extended_label(i, j), i, j) {
                         crow[ie] = 1.0;
                         xrow[ie] = vx;
                         yrow[ie] = vy;
