@@ -1,14 +1,32 @@
-//! Uniform Cartesian cell-centred grids.
+//! Uniform cell-centred grids of square cells, planar or axisymmetric.
 //!
 //! Lengths are in grain diameters `d`. Cell `(i, j)` (column `i` along `x`, row `j`
 //! along `y`, `y` up) has its centre at `(x0 + (i + 1/2) h, y0 + (j + 1/2) h)`, and
 //! fields are stored row-major with `y` slow: flat index `j * nx + i`, i.e. a numpy
 //! array of shape `(ny, nx)`.
+//!
+//! The [`Frame`] says what a cell is. Planar: a square of side `h` (per unit depth).
+//! Axisymmetric: `x = r >= 0` is the distance from the axis and `y = z`, and a cell is
+//! the ring swept by the square about the axis, per radian of azimuth (theory §9): volume
+//! `r_c h²`, a vertical (radial) face at `r_f` has area `r_f h`, a horizontal (axial) face
+//! `r_c h`. The face at `r = 0` has zero area. Distances between centres are `h` in both
+//! frames; only areas and volumes carry the weight `w(r) = r`.
 
 use crate::error::{positive, Result, SfrError};
 
 /// Largest number of cells accepted (guards against absurd memory requests).
 pub const MAX_CELLS: usize = 1 << 27;
+
+/// What a cell of a [`Grid`] is: a planar square, or the ring it sweeps about the axis
+/// `x = 0` (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum Frame {
+    /// Plane strain: cells are squares per unit depth (weight 1).
+    #[default]
+    Planar,
+    /// Axisymmetric `(r, z) = (x, y)`, `x0 >= 0`: cells are rings per radian (weight `r`).
+    Axisymmetric,
+}
 
 /// A uniform grid of `nx * ny` square cells of side `h`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -23,6 +41,8 @@ pub struct Grid {
     pub x0: f64,
     /// `y` of the bottom edge (d).
     pub y0: f64,
+    /// Planar or axisymmetric.
+    pub frame: Frame,
 }
 
 impl Grid {
@@ -41,7 +61,56 @@ impl Grid {
         if !x0.is_finite() || !y0.is_finite() {
             return Err(SfrError::invalid("origin", format!("({x0}, {y0})"), "finite"));
         }
-        Ok(Grid { nx, ny, h, x0, y0 })
+        Ok(Grid { nx, ny, h, x0, y0, frame: Frame::Planar })
+    }
+
+    /// An axisymmetric grid: `x = r` from `r0 >= 0` (0: the axis is the left edge),
+    /// `y = z` from `z0`, validated as [`Grid::new`].
+    pub fn axisymmetric(nr: usize, nz: usize, h: f64, r0: f64, z0: f64) -> Result<Self> {
+        let g = Grid::new(nr, nz, h, r0, z0)?;
+        if r0 < 0.0 {
+            return Err(SfrError::invalid("r0", r0, ">= 0 (the axis is r = 0)"));
+        }
+        Ok(Grid { frame: Frame::Axisymmetric, ..g })
+    }
+
+    /// Whether cells are rings about the axis.
+    #[inline]
+    pub fn is_axisymmetric(&self) -> bool {
+        self.frame == Frame::Axisymmetric
+    }
+
+    /// Weight `w(x)` of areas and volumes: 1 (planar) or `x = r` (axisymmetric).
+    #[inline]
+    pub fn weight(&self, x: f64) -> f64 {
+        match self.frame {
+            Frame::Planar => 1.0,
+            Frame::Axisymmetric => x,
+        }
+    }
+
+    /// `x` of the vertical face `i` (`0..=nx`, face `i` left of column `i`).
+    #[inline]
+    pub fn xf(&self, i: usize) -> f64 {
+        self.x0 + i as f64 * self.h
+    }
+
+    /// Area of the vertical face `i` (`0..=nx`): `h w(x_f)` (0 on the axis).
+    #[inline]
+    pub fn x_face_area(&self, i: usize) -> f64 {
+        self.h * self.weight(self.xf(i))
+    }
+
+    /// Area of a horizontal face above or below column `i`: `h w(x_c)`.
+    #[inline]
+    pub fn y_face_area(&self, i: usize) -> f64 {
+        self.h * self.weight(self.xc(i))
+    }
+
+    /// Volume of a cell of column `i`: `h² w(x_c)`.
+    #[inline]
+    pub fn cell_volume(&self, i: usize) -> f64 {
+        self.h * self.h * self.weight(self.xc(i))
     }
 
     /// Number of cells.

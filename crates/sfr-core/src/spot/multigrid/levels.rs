@@ -134,7 +134,7 @@ impl MgLevel for SpotProblem<'_> {
         let g = self.grid;
         let (cnx, cny) = (g.nx / 2, g.ny / 2);
         Ok(CartesianLevel {
-            grid: Grid::new(cnx, cny, 2.0 * g.h, g.x0, g.y0)?,
+            grid: Grid { frame: g.frame, ..Grid::new(cnx, cny, 2.0 * g.h, g.x0, g.y0)? },
             dx: coarse_drift(g, self.dx, self.mask, cnx, cny),
             dy: coarse_drift(g, self.dy, self.mask, cnx, cny),
             bcs: coarse_bcs(self.bcs, cnx, cny),
