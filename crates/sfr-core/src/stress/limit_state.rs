@@ -45,6 +45,30 @@ impl MohrCoulomb {
     }
 }
 
+/// The Haar–von Kármán closure of an axisymmetric limit state (theory §9): the hoop stress
+/// `sigma_theta` is principal and equal to one of the meridional principal stresses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum HoopClosure {
+    /// `sigma_theta = sigma_3 = p (1 - sin phi)`, the minor stress: the active (filling)
+    /// state of a silo.
+    #[default]
+    Active,
+    /// `sigma_theta = sigma_1 = p (1 + sin phi)`, the major stress: converging flow in a
+    /// hopper (Jenike's radial field).
+    Converging,
+}
+
+impl HoopClosure {
+    /// The hoop stress `sigma_theta` of the limit state with mean stress `p`.
+    #[inline]
+    pub fn hoop_stress(self, mat: &MohrCoulomb, p: f64) -> f64 {
+        match self {
+            HoopClosure::Active => p * (1.0 - mat.s()),
+            HoopClosure::Converging => p * (1.0 + mat.s()),
+        }
+    }
+}
+
 /// A stress field on a grid: `p` and `psi` per cell, flat row-major.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StressField {

@@ -16,4 +16,4 @@ pub mod exact;
 pub mod marching;
 pub mod tensor;
 
-pub use limit_state::{active_silo, equilibrium_residual, MohrCoulomb, StressField};
+pub use limit_state::{active_silo, equilibrium_residual, HoopClosure, MohrCoulomb, StressField};
