@@ -12,4 +12,4 @@ pub mod stress_fields;
 mod vessels;
 
 pub use silo::{silo_problem, silo_system, solve_silo, SiloParams, SiloSolution};
-pub use vessels::{wall_friction, HopperGeometry, RoughSiloGeometry};
+pub use vessels::{wall_friction, ConeGeometry, CylinderGeometry, HopperGeometry, RoughSiloGeometry};

@@ -111,6 +111,92 @@ impl HopperGeometry {
     }
 }
 
+/// A cylindrical silo (axisymmetric, theory §9): radius `diameter/2`, filled to `height`,
+/// walls of friction `phi_w`, a central circular orifice of diameter `orifice` in the
+/// flat floor, grid cell `cell` (the meridional half-plane `0 <= r <= diameter/2`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CylinderGeometry {
+    /// Internal friction angle (degrees, in (0, 90)).
+    pub phi_deg: f64,
+    /// Wall friction angle (degrees, in [0, phi]).
+    pub phi_w_deg: f64,
+    /// Spot size `L_s` (d, > 0).
+    pub spot_size: f64,
+    /// Diameter (d, at least 4 cells: 2 across the radius).
+    pub diameter: f64,
+    /// Fill height (d, at least 2 cells).
+    pub height: f64,
+    /// Orifice diameter (d, in [2 cell, diameter]).
+    pub orifice: f64,
+    /// Cell (d, > 0).
+    pub cell: f64,
+}
+
+impl CylinderGeometry {
+    /// Checks every parameter (in the order above).
+    pub fn validate(&self) -> Result<()> {
+        friction_angle("phi", self.phi_deg)?;
+        wall_friction(self.phi_w_deg, self.phi_deg)?;
+        for (name, v) in [
+            ("spot_size", self.spot_size),
+            ("diameter", self.diameter),
+            ("height", self.height),
+            ("orifice", self.orifice),
+            ("cell", self.cell),
+        ] {
+            positive(name, v)?;
+        }
+        if !(2.0 * self.cell <= self.orifice && self.orifice <= self.diameter) {
+            return Err(SfrError::invalid(
+                "orifice",
+                fmt_f64(self.orifice),
+                format!("diameters in [2 cell, diameter] = [{}, {}] (d)", fmt_f64(2.0 * self.cell), fmt_f64(self.diameter)),
+            ));
+        }
+        two_cells("diameter", 0.5 * self.diameter, self.cell)?;
+        two_cells("height", self.height, self.cell)
+    }
+}
+
+/// A conical hopper (axisymmetric, theory §9): a cone of half-angle `theta_w` from the
+/// vertical through the orifice rim `r = orifice/2` at `z = 0`, filled to `height`
+/// (level free surface), walls of friction `phi_w`, cell `cell`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConeGeometry {
+    /// Internal friction angle (degrees, in (0, 90)).
+    pub phi_deg: f64,
+    /// Wall friction angle (degrees, in [0, phi]).
+    pub phi_w_deg: f64,
+    /// Cone half-angle from the vertical (degrees, in (0, 80)).
+    pub theta_w_deg: f64,
+    /// Spot size `L_s` (d, > 0).
+    pub spot_size: f64,
+    /// Orifice diameter (d, at least 2 cells).
+    pub orifice: f64,
+    /// Fill height above the orifice (d, at least 2 cells).
+    pub height: f64,
+    /// Cell (d, > 0).
+    pub cell: f64,
+}
+
+impl ConeGeometry {
+    /// Checks every parameter (the wall angle first).
+    pub fn validate(&self) -> Result<()> {
+        HopperGeometry {
+            phi_deg: self.phi_deg,
+            phi_w_deg: self.phi_w_deg,
+            theta_w_deg: self.theta_w_deg,
+            spot_size: self.spot_size,
+            orifice: self.orifice,
+            height: self.height,
+            cell: self.cell,
+        }
+        .validate()?;
+        two_cells("orifice", self.orifice, self.cell)?;
+        two_cells("height", self.height, self.cell)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -162,6 +248,43 @@ mod tests {
             (HopperGeometry { theta_w_deg: 0.0, ..h }, "theta_w"),
             (HopperGeometry { phi_w_deg: 31.0, ..h }, "phi_w"),
             (HopperGeometry { height: -2.0, ..h }, "height"),
+        ] {
+            assert_eq!(name_of(bad.validate()), name, "{bad:?}");
+        }
+        let c = CylinderGeometry {
+            phi_deg: 30.0,
+            phi_w_deg: 20.0,
+            spot_size: 3.0,
+            diameter: 20.0,
+            height: 40.0,
+            orifice: 6.0,
+            cell: 0.5,
+        };
+        assert_eq!(name_of(c.validate()), "ok");
+        for (bad, name) in [
+            (CylinderGeometry { phi_w_deg: 31.0, ..c }, "phi_w"),
+            (CylinderGeometry { diameter: -1.0, ..c }, "diameter"),
+            (CylinderGeometry { diameter: 1.5, orifice: 1.0, ..c }, "diameter"),
+            (CylinderGeometry { orifice: 21.0, ..c }, "orifice"),
+            (CylinderGeometry { orifice: 0.9, ..c }, "orifice"),
+            (CylinderGeometry { height: 0.9, ..c }, "height"),
+        ] {
+            assert_eq!(name_of(bad.validate()), name, "{bad:?}");
+        }
+        let k = ConeGeometry {
+            phi_deg: 30.0,
+            phi_w_deg: 20.0,
+            theta_w_deg: 15.0,
+            spot_size: 3.0,
+            orifice: 6.0,
+            height: 30.0,
+            cell: 0.5,
+        };
+        assert_eq!(name_of(k.validate()), "ok");
+        for (bad, name) in [
+            (ConeGeometry { theta_w_deg: 85.0, ..k }, "theta_w"),
+            (ConeGeometry { orifice: 0.5, ..k }, "orifice"),
+            (ConeGeometry { height: 0.5, ..k }, "height"),
         ] {
             assert_eq!(name_of(bad.validate()), name, "{bad:?}");
         }
