@@ -80,7 +80,8 @@ impl Side {
 /// face): the fraction `share` of the face belongs to source `source`, the rest to the
 /// wall next to it. The face keeps its label (the boundary covering at least half of it)
 /// for the convolution's void rule and for a density source; a flux source injects
-/// `share q` on it, its length counts `share h` in the normalisation, and its outflow is
+/// `share q` on it, it counts `share` of the face's length (area, axisymmetric: a share of
+/// the ring's area) in the normalisation, and its outflow is
 /// the source's (the wall part carries none).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CutFace {
@@ -263,6 +264,16 @@ impl Domain {
                     "source",
                     format!("'{}' has no face on the material", bd.name),
                     "a source with at least one face on a material cell",
+                ));
+            }
+        }
+        if g.is_axisymmetric() && g.x_face_area(0) == 0.0 {
+            if let Some(b) = self.left.iter().find(|b| self.boundaries[**b as usize].kind.is_source()) {
+                let bd = &self.boundaries[*b as usize];
+                return Err(SfrError::invalid(
+                    "source",
+                    format!("'{}' lies on the left edge, the axis r = 0", bd.name),
+                    "a source on faces with r > 0: the axis faces have zero area (no flux passes them)",
                 ));
             }
         }
@@ -518,9 +529,13 @@ impl Domain {
     }
 
     /// Volume flux of `u*` out of the material through each boundary (edge faces and
-    /// mask faces), in the units of `faces`.
+    /// mask faces), in the units of `faces` times an area: the face length in the plane,
+    /// the face area per radian on an axisymmetric grid (the axis faces have none).
     pub fn boundary_outflow(&self, faces: &FaceVelocity) -> Vec<f64> {
         let g = &self.grid;
+        if g.is_axisymmetric() {
+            return self.boundary_outflow_axisymmetric(faces);
+        }
         let (nx, ny, h) = (g.nx, g.ny, g.h);
         let mut out = vec![0.0; self.boundaries.len()];
         let rows = if self.is_rectangle() {
@@ -571,19 +586,78 @@ impl Domain {
         out
     }
 
-    /// The sources' length on the material's edge (a cut face counts its share).
+    /// [`Domain::boundary_outflow`] with the axisymmetric face areas (one loop over every
+    /// material cell's faces; the axis faces have zero area and carry nothing).
+    fn boundary_outflow_axisymmetric(&self, faces: &FaceVelocity) -> Vec<f64> {
+        let g = &self.grid;
+        let (nx, ny) = (g.nx, g.ny);
+        let (ax, ay) = crate::spot::face_areas(g);
+        let mut out = vec![0.0; self.boundaries.len()];
+        for j in 0..ny {
+            for i in 0..nx {
+                let k = g.idx(i, j);
+                if self.region[k] != 0 {
+                    continue;
+                }
+                // (outward volume flux, label beyond)
+                let w =
+                    (-faces.ux[j * (nx + 1) + i] * ax[i], if i == 0 { self.left[j] + 1 } else { self.region[k - 1] });
+                let e = (
+                    faces.ux[j * (nx + 1) + i + 1] * ax[i + 1],
+                    if i + 1 == nx { self.right[j] + 1 } else { self.region[k + 1] },
+                );
+                let s = (-faces.uy[j * nx + i] * ay[i], if j == 0 { self.bottom[i] + 1 } else { self.region[k - nx] });
+                let n = (
+                    faces.uy[(j + 1) * nx + i] * ay[i],
+                    if j + 1 == ny { self.top[i] + 1 } else { self.region[k + nx] },
+                );
+                for (v, l) in [w, e, s, n] {
+                    if l != 0 {
+                        out[(l - 1) as usize] += v;
+                    }
+                }
+            }
+        }
+        for c in &self.cut {
+            let f = c.face;
+            let v = match c.side {
+                Side::Left => -faces.ux[f * (nx + 1)] * ax[0],
+                Side::Right => faces.ux[f * (nx + 1) + nx] * ax[nx],
+                Side::Bottom => -faces.uy[f] * ay[f],
+                Side::Top => faces.uy[ny * nx + f] * ay[f],
+            };
+            out[self.side_labels(c.side)[f] as usize] -= v;
+            out[c.source as usize] += v;
+        }
+        out
+    }
+
+    /// Area of the edge face `f` of side `s` (0 left, 1 right, 2 bottom, 3 top): `h` in
+    /// the plane, per radian on an axisymmetric grid (0 on the axis).
+    fn edge_face_area(&self, s: usize, f: usize) -> f64 {
+        let g = &self.grid;
+        match s {
+            0 => g.x_face_area(0),
+            1 => g.x_face_area(g.nx),
+            _ => g.y_face_area(f),
+        }
+    }
+
+    /// The sources' measure on the material's edge: their length in the plane, their
+    /// area per radian (`∫ r dr` on the floor, `r h` on a side) on an axisymmetric grid;
+    /// a cut face counts its share of the face.
     pub(crate) fn source_length(&self) -> f64 {
         let mut len = 0.0;
         for (s, (_, v, _)) in self.sides().iter().enumerate() {
             for (f, b) in v.iter().enumerate() {
                 if self.boundaries[*b as usize].kind.is_source() && self.region[self.side_cell(s, f)] == 0 {
-                    len += self.grid.h;
+                    len += self.edge_face_area(s, f);
                 }
             }
         }
         for c in &self.cut {
             let own = self.boundaries[self.side_labels(c.side)[c.face] as usize].kind.is_source();
-            len += (c.share - if own { 1.0 } else { 0.0 }) * self.grid.h;
+            len += (c.share - if own { 1.0 } else { 0.0 }) * self.edge_face_area(c.side.index(), c.face);
         }
         len
     }

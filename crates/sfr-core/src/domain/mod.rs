@@ -38,6 +38,8 @@
 //! equation is pure diffusion; the count is reported ([`DriftField::undefined`](crate::drift::DriftField::undefined)).
 //! Lengths are in grain diameters `d`, stresses in `f_g d`, body force in `f_g`.
 
+#[cfg(test)]
+mod axi_tests;
 mod flow;
 mod labels;
 #[cfg(test)]

@@ -14,7 +14,7 @@ use rayon::prelude::*;
 pub struct TransientRun {
     /// Times after each step (units of the spot step time `dt_s`).
     pub times: Vec<f64>,
-    /// Spot number `sum rho h²` after each step.
+    /// Spot number `sum rho V` (cell volumes `V`) after each step.
     pub totals: Vec<f64>,
     /// Spots injected during each step.
     pub injected: Vec<f64>,

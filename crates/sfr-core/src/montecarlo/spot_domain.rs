@@ -76,6 +76,14 @@ impl SpotDomain {
     pub fn from_domain(domain: &Domain, drift: &DriftField, spot_size: f64, kernel: Kernel) -> Result<Self> {
         domain.validate()?;
         let g = domain.grid;
+        if g.is_axisymmetric() {
+            return Err(SfrError::invalid(
+                "frame",
+                "axisymmetric",
+                "a planar domain in the Monte Carlo walk (the walker steps in the plane; an axisymmetric walk \
+                 is not implemented)",
+            ));
+        }
         let masked = domain.region.iter().filter(|r| **r != 0).count();
         if masked > 0 {
             return Err(SfrError::invalid(

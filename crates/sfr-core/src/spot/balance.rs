@@ -8,7 +8,8 @@ pub const BALANCE_TOL: f64 = 1e-6;
 
 /// Spot balance of a steady solution, of the problem as solved (for
 /// [`solve_spot_normalised`]: with the normalised source values). Fluxes are spot
-/// fluxes times the face length.
+/// fluxes times the face area (the length `h` in the plane, per radian on an
+/// axisymmetric grid).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct SpotBalance {
     /// Net spot flux into the material through the source faces (`Flux`, and
@@ -65,34 +66,37 @@ impl SpotBalance {
 }
 
 impl<'a> SpotProblem<'a> {
-    /// Grid-edge faces of material cells with their outward drift: `(cell, condition,
-    /// d·n, on the left/right edge)`, as the stencil sees them.
-    pub(crate) fn edge_faces_drift_sides(&self) -> Vec<(usize, FaceBc, f64, bool)> {
+    /// Grid-edge faces of material cells with their outward drift and area: `(cell,
+    /// condition, d·n, on the left/right edge, face area)`, as the stencil sees them.
+    /// Faces of zero area (the axis of an axisymmetric grid) are left out.
+    pub(crate) fn edge_faces_drift_sides(&self) -> Vec<(usize, FaceBc, f64, bool, f64)> {
         let g = self.grid;
         let mut v = Vec::with_capacity(2 * (g.nx + g.ny));
         for i in 0..g.nx {
             let (b, t) = (g.idx(i, 0), g.idx(i, g.ny - 1));
-            v.push((b, self.bcs.bottom[i], -self.dy[b], false));
-            v.push((t, self.bcs.top[i], self.dy[t], false));
+            let a = g.y_face_area(i);
+            v.push((b, self.bcs.bottom[i], -self.dy[b], false, a));
+            v.push((t, self.bcs.top[i], self.dy[t], false, a));
         }
+        let (al, ar) = (g.x_face_area(0), g.x_face_area(g.nx));
         for j in 0..g.ny {
             let (l, r) = (g.idx(0, j), g.idx(g.nx - 1, j));
-            v.push((l, self.bcs.left[j], -self.dx[l], true));
-            v.push((r, self.bcs.right[j], self.dx[r], true));
+            v.push((l, self.bcs.left[j], -self.dx[l], true, al));
+            v.push((r, self.bcs.right[j], self.dx[r], true, ar));
         }
-        v.retain(|(k, _, _, _)| self.active(*k));
+        v.retain(|(k, _, _, _, a)| self.active(*k) && *a > 0.0);
         v
     }
 
-    fn edge_faces_drift(&self) -> Vec<(usize, FaceBc, f64)> {
-        self.edge_faces_drift_sides().into_iter().map(|(k, b, d, _)| (k, b, d)).collect()
+    fn edge_faces_drift(&self) -> Vec<(usize, FaceBc, f64, f64)> {
+        self.edge_faces_drift_sides().into_iter().map(|(k, b, d, _, a)| (k, b, d, a)).collect()
     }
 
     /// Steady rule 1 of the module docs: some face of the material is absorbing, or an
     /// outflow the drift points out of. Transients do not need one (spots accumulate).
     pub fn check_sink_reached(&self) -> Result<()> {
         let faces = self.edge_faces_drift();
-        let sink = faces.iter().any(|(_, b, dn)| match b {
+        let sink = faces.iter().any(|(_, b, dn, _)| match b {
             FaceBc::Dirichlet(r) => *r == 0.0,
             FaceBc::Outflow => *dn > 0.0,
             _ => false,
@@ -100,8 +104,8 @@ impl<'a> SpotProblem<'a> {
         if sink {
             return Ok(());
         }
-        let outflows = faces.iter().filter(|(_, b, _)| matches!(b, FaceBc::Outflow)).count();
-        let density = faces.iter().any(|(_, b, _)| matches!(b, FaceBc::Dirichlet(r) if *r > 0.0));
+        let outflows = faces.iter().filter(|(_, b, _, _)| matches!(b, FaceBc::Outflow)).count();
+        let density = faces.iter().any(|(_, b, _, _)| matches!(b, FaceBc::Dirichlet(r) if *r > 0.0));
         let what = if outflows > 0 {
             format!("no sink is reached: the drift points out of none of the {outflows} outflow faces")
         } else if density {
@@ -120,7 +124,7 @@ impl<'a> SpotProblem<'a> {
     /// Largest source value (`|q|` of `Flux` faces, `rho` of `Dirichlet` faces) on the
     /// material's edge faces: the strength [`solve_spot_normalised`] divides by.
     pub fn source_strength(&self) -> f64 {
-        self.edge_faces_drift().iter().fold(0.0f64, |a, (_, b, _)| match *b {
+        self.edge_faces_drift().iter().fold(0.0f64, |a, (_, b, _, _)| match *b {
             FaceBc::Flux(q) | FaceBc::Dirichlet(q) => a.max(q.abs()),
             _ => a,
         })
@@ -159,8 +163,8 @@ impl<'a> SpotProblem<'a> {
             })
             .reduce(|| (0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1));
         let (mut injected, mut exited) = (0.0, 0.0);
-        for (k, bc, dn) in self.edge_faces_drift() {
-            let (d, r) = self.boundary_coeffs(bc, dn);
+        for (k, bc, dn, area) in self.edge_faces_drift() {
+            let (d, r) = self.boundary_coeffs(bc, dn, area);
             let out = d * rho[k] - r;
             match bc {
                 FaceBc::Flux(_) => injected -= out,

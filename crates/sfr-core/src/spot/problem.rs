@@ -52,11 +52,30 @@ impl Boundaries {
                 }
             }
         }
+        if grid.is_axisymmetric() && grid.x_face_area(0) == 0.0 {
+            if let Some(j) = self.left.iter().position(|b| {
+                matches!(*b, FaceBc::Flux(q) if q != 0.0) || matches!(*b, FaceBc::Dirichlet(r) if r > 0.0)
+            }) {
+                return Err(SfrError::invalid(
+                    "boundary condition",
+                    format!("a spot source on left face {j}, which lies on the axis r = 0"),
+                    "no source on the axis: its faces have zero area (no flux passes them); put the source on a face \
+                     with r > 0",
+                ));
+            }
+        }
         Ok(())
     }
 
-    fn all(&self) -> impl Iterator<Item = &FaceBc> {
-        self.left.iter().chain(&self.right).chain(&self.bottom).chain(&self.top)
+    /// Every face condition of the grid's edge that has an area (on an axisymmetric grid
+    /// starting at `r = 0` the left faces lie on the axis: zero area, no flux, ignored).
+    fn all<'s>(&'s self, grid: &Grid) -> impl Iterator<Item = &'s FaceBc> {
+        let axis = grid.x_face_area(0) == 0.0;
+        self.left[..if axis { 0 } else { self.left.len() }]
+            .iter()
+            .chain(&self.right)
+            .chain(&self.bottom)
+            .chain(&self.top)
     }
 }
 
@@ -84,7 +103,8 @@ pub struct SpotProblem<'a> {
     pub mask: Option<&'a [bool]>,
 }
 
-/// Face fluxes of a solution: spot flux per unit length through every face.
+/// Face fluxes of a solution: spot flux per unit length (planar) or per unit area
+/// (axisymmetric) through every face.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FaceFluxes {
     /// `J_x` on vertical faces, `ny * (nx + 1)`, flat `j * (nx + 1) + i` (face left of cell `i`).
@@ -112,13 +132,13 @@ impl<'a> SpotProblem<'a> {
             }
             return self.validate_masked(m);
         }
-        let sink = self.bcs.all().any(|b| matches!(b, FaceBc::Dirichlet(_) | FaceBc::Outflow));
+        let sink = self.bcs.all(self.grid).any(|b| matches!(b, FaceBc::Dirichlet(_) | FaceBc::Outflow));
         if !sink {
             return Err(SfrError::Singular(
                 "no boundary lets spots leave (no Dirichlet/absorbing or outflow face): the steady spot density is undetermined".into(),
             ));
         }
-        let source = self.bcs.all().any(|b| matches!(*b, FaceBc::Flux(q) | FaceBc::Dirichlet(q) if q != 0.0));
+        let source = self.bcs.all(self.grid).any(|b| matches!(*b, FaceBc::Flux(q) | FaceBc::Dirichlet(q) if q != 0.0));
         if !source {
             return Err(SfrError::Singular("no spot source: the only steady solution is rho = 0".into()));
         }
@@ -131,7 +151,8 @@ impl<'a> SpotProblem<'a> {
         self.mask.is_none_or(|m| m[k])
     }
 
-    /// Grid-edge faces of material cells: `(cell, condition)`.
+    /// Grid-edge faces of material cells: `(cell, condition)`; faces of zero area (on the
+    /// axis of an axisymmetric grid) are left out.
     pub fn edge_faces(&self) -> Vec<(usize, FaceBc)> {
         let g = self.grid;
         let mut v = Vec::with_capacity(2 * (g.nx + g.ny));
@@ -139,8 +160,11 @@ impl<'a> SpotProblem<'a> {
             v.push((g.idx(i, 0), self.bcs.bottom[i]));
             v.push((g.idx(i, g.ny - 1), self.bcs.top[i]));
         }
+        let axis = g.x_face_area(0) == 0.0;
         for j in 0..g.ny {
-            v.push((g.idx(0, j), self.bcs.left[j]));
+            if !axis {
+                v.push((g.idx(0, j), self.bcs.left[j]));
+            }
             v.push((g.idx(g.nx - 1, j), self.bcs.right[j]));
         }
         v.retain(|(k, _)| self.active(*k));
@@ -212,14 +236,14 @@ impl<'a> SpotProblem<'a> {
         Ok(())
     }
 
-    /// Total injected spot flux (per unit time, times the face length) of the `Flux`
-    /// faces of material cells.
+    /// Total injected spot flux (per unit time, times the face area: the face length in
+    /// the plane, `r h` per radian on an axisymmetric grid) of the `Flux` faces of
+    /// material cells.
     pub fn injected_rate(&self) -> f64 {
-        let h = self.grid.h;
-        if self.mask.is_some() {
-            return self.edge_faces().iter().map(|(_, b)| if let FaceBc::Flux(q) = b { q * h } else { 0.0 }).sum();
-        }
-        self.bcs.all().map(|b| if let FaceBc::Flux(q) = b { q * h } else { 0.0 }).sum()
+        self.edge_faces_drift_sides()
+            .iter()
+            .map(|(_, b, _, _, area)| if let FaceBc::Flux(q) = b { q * area } else { 0.0 })
+            .sum()
     }
 
     fn diffusivity(&self) -> f64 {
@@ -235,18 +259,18 @@ impl<'a> SpotProblem<'a> {
     }
 
     /// `(diagonal, right-hand side)` contributions of one grid-edge face of a material
-    /// cell with condition `bc`, outward drift component `dn` (times the face length).
+    /// cell with condition `bc`, outward drift component `dn`, times the face's `area`
+    /// (its length `h` in the plane; [`Grid::x_face_area`] / [`Grid::y_face_area`]).
     #[inline]
-    pub(crate) fn boundary_coeffs(&self, bc: FaceBc, dn: f64) -> (f64, f64) {
-        let h = self.grid.h;
+    pub(crate) fn boundary_coeffs(&self, bc: FaceBc, dn: f64, area: f64) -> (f64, f64) {
         match bc {
             FaceBc::Wall => (0.0, 0.0),
-            FaceBc::Flux(q) => (0.0, q * h),
+            FaceBc::Flux(q) => (0.0, q * area),
             FaceBc::Dirichlet(rb) => {
-                let (own, other) = self.face_coeffs(dn, 0.5 * h);
-                (own * h, other * h * rb)
+                let (own, other) = self.face_coeffs(dn, 0.5 * self.grid.h);
+                (own * area, other * area * rb)
             }
-            FaceBc::Outflow => (dn.max(0.0) * h, 0.0),
+            FaceBc::Outflow => (dn.max(0.0) * area, 0.0),
         }
     }
 
@@ -259,8 +283,10 @@ impl<'a> SpotProblem<'a> {
 
     /// Assembles the operator row by row as a five-point stencil (no source check:
     /// coarse multigrid levels use it for homogeneous corrections). Row `k` is the net
-    /// outward spot flux of cell `k` (times the face length `h`); the right-hand side
-    /// holds the injected fluxes and the Dirichlet data.
+    /// outward spot flux of cell `k`, each face's flux per unit area times the face's
+    /// area (the length `h` in the plane; `r_f h` and `r_c h` per radian on an
+    /// axisymmetric grid, theory §9.1); the right-hand side holds the injected fluxes and
+    /// the Dirichlet data.
     pub fn stencil(&self) -> Result<Stencil5> {
         positive("spot_size", self.spot_size)?;
         self.grid.check_field("drift x", self.dx)?;
@@ -278,6 +304,9 @@ impl<'a> SpotProblem<'a> {
         let g = self.grid;
         let (nx, ny, h) = (g.nx, g.ny, g.h);
         let n = g.len();
+        // face areas per column: vertical face i (0..=nx), horizontal faces of column i
+        let (ax, ay) = face_areas(g);
+        let (ax, ay) = (&ax[..], &ay[..]);
         let mut st = Stencil5::zeros(nx, ny);
         let tok = crate::cancel::current(); // checked per block, on rayon's threads
         {
@@ -318,47 +347,48 @@ impl<'a> SpotProblem<'a> {
                         let mut dg = 0.0;
                         // interior faces: (own, other) for the direction k -> neighbour;
                         // a face to a non-material cell is a wall
+                        let (aw, ae, ayi) = (ax[i], ax[i + 1], ay[i]);
                         if let Some((other, own)) = south {
-                            dg += own * h;
-                            so[o + i] = -other * h;
+                            dg += own * ayi;
+                            so[o + i] = -other * ayi;
                         } else if r == 0 && j > 0 && self.active(k - nx) {
                             let (own, other) = self.face_coeffs(-self.face_drift(k, k - nx, 1), h);
-                            dg += own * h;
-                            so[o + i] = -other * h;
+                            dg += own * ayi;
+                            so[o + i] = -other * ayi;
                         }
                         if let Some((other, own)) = west {
-                            dg += own * h;
-                            w[o + i] = -other * h;
+                            dg += own * aw;
+                            w[o + i] = -other * aw;
                         }
                         if i + 1 < nx && self.active(k + 1) {
                             let (own, other) = self.face_coeffs(self.face_drift(k, k + 1, 0), h);
-                            dg += own * h;
-                            e[o + i] = -other * h;
+                            dg += own * ae;
+                            e[o + i] = -other * ae;
                             east = Some((own, other));
                         }
                         if j + 1 < ny && self.active(k + nx) {
                             let (own, other) = self.face_coeffs(self.face_drift(k, k + nx, 1), h);
-                            dg += own * h;
-                            no[o + i] = -other * h;
+                            dg += own * ayi;
+                            no[o + i] = -other * ayi;
                             below[i] = Some((own, other));
                         }
                         let mut b = 0.0;
-                        let mut boundary = |bc: FaceBc, dn: f64| {
-                            let (d, r) = self.boundary_coeffs(bc, dn);
+                        let mut boundary = |bc: FaceBc, dn: f64, area: f64| {
+                            let (d, r) = self.boundary_coeffs(bc, dn, area);
                             dg += d;
                             b += r;
                         };
                         if j == 0 {
-                            boundary(self.bcs.bottom[i], -self.dy[k]);
+                            boundary(self.bcs.bottom[i], -self.dy[k], ayi);
                         }
                         if i == 0 {
-                            boundary(self.bcs.left[j], -self.dx[k]);
+                            boundary(self.bcs.left[j], -self.dx[k], aw);
                         }
                         if i + 1 == nx {
-                            boundary(self.bcs.right[j], self.dx[k]);
+                            boundary(self.bcs.right[j], self.dx[k], ae);
                         }
                         if j + 1 == ny {
-                            boundary(self.bcs.top[i], self.dy[k]);
+                            boundary(self.bcs.top[i], self.dy[k], ayi);
                         }
                         diag[o + i] = dg;
                         rhs[o + i] = b;
@@ -378,11 +408,13 @@ impl<'a> SpotProblem<'a> {
         Ok(self.stencil()?.to_csc())
     }
 
-    /// Spot flux per unit length through every face for a density `rho`.
+    /// Spot flux per unit length (per unit area on an axisymmetric grid) through every
+    /// face for a density `rho`; 0 on faces of zero area (the axis `r = 0`).
     pub fn fluxes(&self, rho: &[f64]) -> Result<FaceFluxes> {
         let g = self.grid;
         g.check_field("rho", rho)?;
         let (nx, ny, h) = (g.nx, g.ny, g.h);
+        let axis = g.x_face_area(0) == 0.0;
         let mut jx = vec![0.0; ny * (nx + 1)];
         let mut jy = vec![0.0; (ny + 1) * nx];
         let boundary = |bc: FaceBc, dn_out: f64, r: f64| -> f64 {
@@ -402,7 +434,7 @@ impl<'a> SpotProblem<'a> {
                 let f = j * (nx + 1) + i;
                 jx[f] = if i == 0 {
                     let k = g.idx(0, j);
-                    if !self.active(k) {
+                    if !self.active(k) || axis {
                         0.0
                     } else {
                         -boundary(self.bcs.left[j], -self.dx[k], rho[k])
@@ -455,4 +487,15 @@ impl<'a> SpotProblem<'a> {
         }
         Ok(FaceFluxes { jx, jy })
     }
+}
+
+/// Face areas of a grid per column (theory §9.1): `ax[i]` of the vertical face `i`
+/// (`0..=nx`), `ay[i]` of the horizontal faces of column `i`; all `h` in the plane.
+pub fn face_areas(g: &Grid) -> (Vec<f64>, Vec<f64>) {
+    ((0..=g.nx).map(|i| g.x_face_area(i)).collect(), (0..g.nx).map(|i| g.y_face_area(i)).collect())
+}
+
+/// Cell volumes per column (`h²` in the plane, `r_c h²` per radian on an axisymmetric grid).
+pub fn column_volumes(g: &Grid) -> Vec<f64> {
+    (0..g.nx).map(|i| g.cell_volume(i)).collect()
 }

@@ -46,10 +46,24 @@ impl FaceVelocity {
         (cx, cy)
     }
 
-    /// Discrete divergence per cell: `(sum of outward face velocities) / h`.
+    /// Discrete divergence per cell: the outward volume flux (face velocities times face
+    /// areas) over the cell volume, `(sum of outward face velocities) / h` in the plane,
+    /// `(r_e u_e - r_w u_w + r_c (u_n - u_s)) / (r_c h)` on an axisymmetric grid
+    /// (theory §9.1).
     pub fn divergence(&self, g: &Grid) -> Vec<f64> {
         let (nx, ny, h) = (g.nx, g.ny, g.h);
         let mut d = vec![0.0; g.len()];
+        if g.is_axisymmetric() {
+            let (ax, ay) = crate::spot::face_areas(g);
+            for j in 0..ny {
+                for i in 0..nx {
+                    let out = ax[i + 1] * self.ux[j * (nx + 1) + i + 1] - ax[i] * self.ux[j * (nx + 1) + i]
+                        + ay[i] * (self.uy[(j + 1) * nx + i] - self.uy[j * nx + i]);
+                    d[g.idx(i, j)] = out / g.cell_volume(i);
+                }
+            }
+            return d;
+        }
         for j in 0..ny {
             for i in 0..nx {
                 d[g.idx(i, j)] = (self.ux[j * (nx + 1) + i + 1] - self.ux[j * (nx + 1) + i]
@@ -61,10 +75,16 @@ impl FaceVelocity {
         d
     }
 
-    /// Volume flux `∫ u_y dx` through each horizontal face line `j = 0..=ny`
-    /// (positive upward).
+    /// Volume flux `∫ u_y dx` (planar) or `∫ u_z r dr` per radian (axisymmetric)
+    /// through each horizontal face line `j = 0..=ny` (positive upward).
     pub fn section_fluxes(&self, g: &Grid) -> Vec<f64> {
         let nx = g.nx;
+        if g.is_axisymmetric() {
+            let (_, ay) = crate::spot::face_areas(g);
+            return (0..=g.ny)
+                .map(|j| self.uy[j * nx..(j + 1) * nx].iter().zip(&ay).map(|(u, a)| u * a).sum())
+                .collect();
+        }
         (0..=g.ny).map(|j| self.uy[j * nx..(j + 1) * nx].iter().sum::<f64>() * g.h).collect()
     }
 }

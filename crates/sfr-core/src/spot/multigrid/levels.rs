@@ -122,11 +122,22 @@ impl MgLevel for SpotProblem<'_> {
     }
     fn mg_stencil(&self, shift: f64) -> Result<Stencil5> {
         let mut a = self.stencil()?;
-        a.add_to_diagonal(shift * self.grid.h * self.grid.h);
+        let g = self.grid;
+        if g.is_axisymmetric() {
+            let vol = crate::spot::column_volumes(g);
+            a.diag.par_chunks_mut(g.nx).for_each(|row| row.iter_mut().zip(&vol).for_each(|(d, v)| *d += shift * v));
+        } else {
+            a.add_to_diagonal(shift * g.h * g.h);
+        }
         Ok(a)
     }
     fn mg_mass(&self, shift: f64) -> Vec<f64> {
-        vec![shift * self.grid.h * self.grid.h; self.grid.len()]
+        let g = self.grid;
+        if !g.is_axisymmetric() {
+            return vec![shift * g.h * g.h; g.len()];
+        }
+        let vol = crate::spot::column_volumes(g);
+        (0..g.len()).map(|k| shift * vol[k % g.nx]).collect()
     }
     /// The Cartesian way: drift = mean of the material children, a coarse cell is
     /// material if any child is, boundary faces merged pairwise, cell `2h`.

@@ -245,6 +245,13 @@ impl Adi {
     pub fn new(problem: &SpotProblem<'_>, a: Stencil5, dt: f64) -> Result<Self> {
         crate::error::positive("dt", dt)?;
         let g = problem.grid;
+        if g.is_axisymmetric() {
+            return Err(crate::error::SfrError::invalid(
+                "time_scheme",
+                "'peaceman-rachford'",
+                "'implicit-euler' or 'auto' on an axisymmetric grid (the ADI split uses the planar metric)",
+            ));
+        }
         g.check_field("drift x", problem.dx)?;
         g.check_field("drift y", problem.dy)?;
         problem.bcs.check(g)?;
@@ -266,27 +273,27 @@ impl Adi {
         for j in 0..ny {
             let (kl, kr) = (g.idx(0, j), g.idx(nx - 1, j));
             if problem.active(kl) {
-                left[j] = problem.boundary_coeffs(problem.bcs.left[j], -problem.dx[kl]).0;
+                left[j] = problem.boundary_coeffs(problem.bcs.left[j], -problem.dx[kl], g.h).0;
             }
             if problem.active(kr) {
-                right[j] = problem.boundary_coeffs(problem.bcs.right[j], problem.dx[kr]).0;
+                right[j] = problem.boundary_coeffs(problem.bcs.right[j], problem.dx[kr], g.h).0;
             }
         }
         for i in 0..nx {
             let (kb, kt) = (g.idx(i, 0), g.idx(i, ny - 1));
             if problem.active(kb) {
-                bottom[i] = problem.boundary_coeffs(problem.bcs.bottom[i], -problem.dy[kb]).0;
+                bottom[i] = problem.boundary_coeffs(problem.bcs.bottom[i], -problem.dy[kb], g.h).0;
             }
             if problem.active(kt) {
-                top[i] = problem.boundary_coeffs(problem.bcs.top[i], problem.dy[kt]).0;
+                top[i] = problem.boundary_coeffs(problem.bcs.top[i], problem.dy[kt], g.h).0;
             }
         }
         let mut density_faces = Vec::new();
         let mut density_b = 0.0;
-        for (k, bc, dn, along_x) in problem.edge_faces_drift_sides() {
+        for (k, bc, dn, along_x, area) in problem.edge_faces_drift_sides() {
             if let FaceBc::Dirichlet(rb) = bc {
                 if rb > 0.0 {
-                    let (d, r) = problem.boundary_coeffs(bc, dn);
+                    let (d, r) = problem.boundary_coeffs(bc, dn, area);
                     density_faces.push((k, along_x, d));
                     density_b += r;
                 }

@@ -73,7 +73,7 @@ enum Backend {
 /// One step's bookkeeping.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepReport {
-    /// Spot number `sum rho h²` after the step.
+    /// Spot number `sum rho V` after the step (cell volumes `V`).
     pub total: f64,
     /// Spots injected during the step, `Δt L_s (sum of source fluxes × face length)`.
     pub injected: f64,
@@ -111,6 +111,8 @@ impl<'a> Transient<'a> {
         let (adi, a) = match scheme {
             TimeScheme::ImplicitEuler => (None, Some(a)),
             TimeScheme::PeacemanRachford => (Some(Adi::new(&problem, a, dt)?), None),
+            // ADI splits the planar operator: an axisymmetric grid steps by implicit Euler
+            TimeScheme::Auto if g.is_axisymmetric() => (None, Some(a)),
             TimeScheme::Auto => {
                 let adi = Adi::new(&problem, a, dt)?;
                 if adi.stiff_amplification() <= ADI_MAX_STIFF_AMPLIFICATION {
@@ -167,10 +169,15 @@ impl<'a> Transient<'a> {
         self.dt
     }
 
-    /// Spot number `sum rho h²`.
+    /// Spot number `sum rho V` (`V = h²` in the plane, `r_c h²` per radian on an
+    /// axisymmetric grid).
     pub fn total(&self) -> f64 {
-        let h2 = self.problem.grid.h * self.problem.grid.h;
-        self.rho.iter().sum::<f64>() * h2
+        let g = self.problem.grid;
+        if !g.is_axisymmetric() {
+            return self.rho.iter().sum::<f64>() * g.h * g.h;
+        }
+        let vol = crate::spot::column_volumes(g);
+        self.rho.chunks(g.nx).map(|row| row.iter().zip(&vol).map(|(r, v)| r * v).sum::<f64>()).sum()
     }
 
     /// Advances one step.
@@ -216,9 +223,9 @@ impl<'a> Transient<'a> {
             .problem
             .edge_faces_drift_sides()
             .into_iter()
-            .filter(|(_, b, _, _)| matches!(b, crate::spot::FaceBc::Dirichlet(r) if *r > 0.0))
-            .map(|(k, b, dn, _)| {
-                let (d, r) = self.problem.boundary_coeffs(b, dn);
+            .filter(|(_, b, _, _, _)| matches!(b, crate::spot::FaceBc::Dirichlet(r) if *r > 0.0))
+            .map(|(k, b, dn, _, area)| {
+                let (d, r) = self.problem.boundary_coeffs(b, dn, area);
                 r - d * self.rho[k]
             })
             .sum();
