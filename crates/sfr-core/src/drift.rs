@@ -9,7 +9,7 @@
 use crate::error::{all_finite, Result};
 use crate::mesh::Grid;
 use crate::stress::tensor::{limit_stress, Vec2};
-use crate::stress::{MohrCoulomb, StressField};
+use crate::stress::{HoopClosure, MohrCoulomb, StressField};
 use rayon::prelude::*;
 
 /// A unit drift field per cell, with the cells where it is undefined.
@@ -235,18 +235,61 @@ pub fn gradient_excluding_shocks(
 /// Cells searched on each side of a shock cell for smooth gradients.
 pub const SHOCK_REACH: usize = 4;
 
+/// Whether the net force on a fluidised cell of an axisymmetric grid carries the hoop
+/// term (theory §9.3): the force of the cell's two azimuthal faces, which adds
+/// `(sigma_theta - p cos² phi) / r` to the radial component of `F_body - cos² phi grad p`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum HoopForce {
+    /// The meridional force only, `F_body - cos² phi grad p`, exactly as in the plane
+    /// (the default: the hoop term is singular on the axis, theory §9.3).
+    #[default]
+    Meridional,
+    /// The meridional force plus the hoop term, with `sigma_theta` from the closure.
+    Included(HoopClosure),
+}
+
+/// The hoop term of the net force (theory §9.3): `(sigma_theta - p cos² phi) / r`, radial,
+/// at radius `r > 0` with mean stress `p`.
+#[inline]
+pub fn hoop_force(mat: &MohrCoulomb, closure: HoopClosure, p: f64, r: f64) -> f64 {
+    (closure.hoop_stress(mat, p) - p * mat.phi.cos().powi(2)) / r
+}
+
 /// The drift direction at one point from `psi`, `grad p` and the body force
 /// (units of `f_g`). Returns `None` where the drift is undefined.
 #[inline]
 pub fn drift_at(mat: &MohrCoulomb, psi: f64, gpx: f64, gpy: f64, body: (f64, f64)) -> Option<(f64, f64)> {
+    drift_from_force(mat, psi, gpx, gpy, body, None)
+}
+
+/// [`drift_at`] with an extra force `fr` along `x` (the hoop term [`hoop_force`] of an
+/// axisymmetric cell, `x = r`) added to `F_body - cos² phi grad p`.
+#[inline]
+pub fn drift_at_hoop(mat: &MohrCoulomb, psi: f64, gpx: f64, gpy: f64, body: (f64, f64), fr: f64) -> Option<(f64, f64)> {
+    drift_from_force(mat, psi, gpx, gpy, body, Some(fr))
+}
+
+#[inline]
+fn drift_from_force(
+    mat: &MohrCoulomb,
+    psi: f64,
+    gpx: f64,
+    gpy: f64,
+    body: (f64, f64),
+    extra: Option<f64>,
+) -> Option<(f64, f64)> {
     let c2 = mat.phi.cos().powi(2);
-    let fx = body.0 - c2 * gpx;
+    let mut fx = body.0 - c2 * gpx;
     let fy = body.1 - c2 * gpy;
+    let mut scale = body.0.hypot(body.1) + c2 * gpx.hypot(gpy);
+    if let Some(fr) = extra {
+        fx += fr;
+        scale += fr.abs();
+    }
     // -(I + s R(2 psi)) F = -(sigma / p) F
     let v = -(limit_stress(1.0, mat.s(), psi) * Vec2::new(fx, fy));
     let (vx, vy) = (v.x, v.y);
     let norm = vx.hypot(vy);
-    let scale = body.0.hypot(body.1) + c2 * gpx.hypot(gpy);
     if !(norm > UNDEFINED_TOL * scale) || scale == 0.0 {
         None
     } else {
@@ -257,14 +300,17 @@ pub fn drift_at(mat: &MohrCoulomb, psi: f64, gpx: f64, gpy: f64, body: (f64, f64
 /// Drift field from a gridded stress field and a uniform body force `body`
 /// (units of `f_g`; gravity is `(0, -1)`).
 pub fn drift_field(grid: &Grid, mat: &MohrCoulomb, stress: &StressField, body: (f64, f64)) -> Result<DriftField> {
-    drift_field_masked(grid, mat, stress, body, None, GradientRule::Central, None)
+    drift_field_masked(grid, mat, stress, body, None, GradientRule::Central, None, HoopForce::Meridional)
 }
 
 /// Drift field on a masked grid with a chosen gradient rule: cells outside the
 /// material (`mask[k] == false`) get `d = 0` and are not counted as undefined; their
 /// `(p, psi)` values are ignored (they may be anything finite). `shocks` flags the jump
 /// cells of the stress field, kept out of the `grad p` stencils
-/// ([`gradient_excluding_shocks`]); `None` differences across everything.
+/// ([`gradient_excluding_shocks`]); `None` differences across everything. `hoop` adds
+/// the hoop term of the net force ([`HoopForce::Included`], axisymmetric grids only:
+/// refused naming `hoop_force` on a planar one).
+#[allow(clippy::too_many_arguments)]
 pub fn drift_field_masked(
     grid: &Grid,
     mat: &MohrCoulomb,
@@ -273,7 +319,15 @@ pub fn drift_field_masked(
     mask: Option<&[bool]>,
     rule: GradientRule,
     shocks: Option<&[bool]>,
+    hoop: HoopForce,
 ) -> Result<DriftField> {
+    if hoop != HoopForce::Meridional && !grid.is_axisymmetric() {
+        return Err(crate::error::SfrError::invalid(
+            "hoop_force",
+            "'included'",
+            "'meridional' on a planar grid (the hoop force exists on axisymmetric grids only)",
+        ));
+    }
     grid.check_field("p", &stress.p)?;
     grid.check_field("psi", &stress.psi)?;
     all_finite("p", &stress.p)?;
@@ -297,7 +351,15 @@ pub fn drift_field_masked(
                     ry[i] = 0.0;
                     continue;
                 }
-                match drift_at(mat, stress.psi[j * grid.nx + i], rx[i], ry[i], body) {
+                let k = j * grid.nx + i;
+                let d = match hoop {
+                    HoopForce::Meridional => drift_at(mat, stress.psi[k], rx[i], ry[i], body),
+                    HoopForce::Included(c) => {
+                        let fr = hoop_force(mat, c, stress.p[k], grid.xc(i));
+                        drift_at_hoop(mat, stress.psi[k], rx[i], ry[i], body, fr)
+                    }
+                };
+                match d {
                     Some((a, b)) => {
                         rx[i] = a;
                         ry[i] = b;
@@ -395,7 +457,9 @@ mod tests {
             assert!(lmax == 0.0, "{lmax}");
             assert!(ly.iter().all(|v| (v + 1.0).abs() < 1e-12));
             let st = StressField { p, psi: vec![std::f64::consts::FRAC_PI_2; g.len()] };
-            let d = drift_field_masked(&g, &m, &st, (0.0, -1.0), None, GradientRule::Limited, None).unwrap();
+            let d =
+                drift_field_masked(&g, &m, &st, (0.0, -1.0), None, GradientRule::Limited, None, HoopForce::Meridional)
+                    .unwrap();
             assert!(d.dx.iter().all(|v| v.abs() < 1e-12));
         }
     }
@@ -414,6 +478,91 @@ mod tests {
                 assert!(gx[k] == 0.0 && gy[k] == 0.0);
             }
         }
+    }
+
+    /// The hoop term by an independent route: the normal force on a ring-sector cell
+    /// `[r1, r2] x [z1, z2] x [-a/2, a/2]` integrated over its six faces in 3D Cartesian
+    /// components (normal stress `p cos² phi` on the four meridional faces, `sigma_theta`
+    /// on the two azimuthal ones), over the cell volume, tends to
+    /// `-cos² phi grad p + (sigma_theta - p cos² phi)/r e_r` as the cell shrinks
+    /// (second order about its centre).
+    #[test]
+    fn hoop_term_is_the_force_of_the_azimuthal_faces() {
+        let m = MohrCoulomb::from_degrees(30.0).unwrap();
+        let c2 = m.phi.cos().powi(2);
+        // a smooth, non-trivial mean stress
+        let p = |r: f64, z: f64| 4.0 + 0.7 * r - 0.3 * z + 0.2 * r * z + 0.1 * r * r;
+        let gp = |r: f64, z: f64| (0.7 + 0.2 * z + 0.2 * r, -0.3 + 0.2 * r);
+        for closure in [HoopClosure::Active, HoopClosure::Converging] {
+            let (rc, zc) = (1.3, 2.1);
+            let mut errs = Vec::new();
+            for size in [0.2, 0.1, 0.05] {
+                let (r1, r2, z1, z2, a) = (rc - size / 2.0, rc + size / 2.0, zc - size / 2.0, zc + size / 2.0, size);
+                // Gauss-Legendre, 3 points per direction (exact to degree 5)
+                let gl =
+                    [(-0.774_596_669_241_483_4, 5.0 / 9.0), (0.0, 8.0 / 9.0), (0.774_596_669_241_483_4, 5.0 / 9.0)];
+                let q = |lo: f64, hi: f64, f: &dyn Fn(f64) -> f64| -> f64 {
+                    gl.iter().map(|(x, w)| w * f(0.5 * (lo + hi) + 0.5 * (hi - lo) * x)).sum::<f64>() * 0.5 * (hi - lo)
+                };
+                let (mut fx, mut fz) = (0.0, 0.0);
+                // radial faces r = r1, r2: outward normal ±(cos t, sin t, 0), area r dt dz
+                for (r, sgn) in [(r1, -1.0), (r2, 1.0)] {
+                    fx -= sgn * q(-a / 2.0, a / 2.0, &|t| t.cos() * q(z1, z2, &|z| c2 * p(r, z)) * r);
+                }
+                // axial faces z = z1, z2: normal ±e_z, area r dr dt
+                for (z, sgn) in [(z1, -1.0), (z2, 1.0)] {
+                    fz -= sgn * a * q(r1, r2, &|r| c2 * p(r, z) * r);
+                }
+                // azimuthal faces t = ±a/2: outward normals ±e_t(±a/2), x components
+                // -sin(a/2) each: the pair's traction -sigma_t n sums to +2 sin(a/2) ∫ sigma_t
+                let st = q(r1, r2, &|r| q(z1, z2, &|z| closure.hoop_stress(&m, p(r, z))));
+                fx += 2.0 * (a / 2.0).sin() * st;
+                let vol = a * q(r1, r2, &|r| r) * (z2 - z1);
+                let (gr, gz) = gp(rc, zc);
+                let want_x = -c2 * gr + hoop_force(&m, closure, p(rc, zc), rc);
+                let want_z = -c2 * gz;
+                errs.push((fx / vol - want_x).abs().max((fz / vol - want_z).abs()));
+            }
+            let orders: Vec<f64> = errs.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+            eprintln!("hoop term ({closure:?}): cell force vs formula {errs:?}, orders {orders:.2?}");
+            assert!(orders.iter().all(|o| *o > 1.8) && errs[2] < 1e-3, "{errs:?}");
+        }
+    }
+
+    #[test]
+    fn hoop_force_in_the_active_cylinder_and_on_the_axis() {
+        // active state p = (H - z)/(1 + s), psi = pi/2: F_net = (-p s (1 - s)/r, -s), so
+        // the drift is along ((1 - s)² p / r, 1 + s): outward, and radial on the axis
+        let g = Grid::axisymmetric(8, 10, 0.5, 0.0, 0.0).unwrap();
+        let m = MohrCoulomb::from_degrees(30.0).unwrap();
+        let s = m.s();
+        let st = active_silo(&g, &m, 20.0).unwrap();
+        let mer =
+            drift_field_masked(&g, &m, &st, (0.0, -1.0), None, GradientRule::Central, None, HoopForce::Meridional)
+                .unwrap();
+        assert!(mer.dx.iter().all(|v| v.abs() < 1e-13) && mer.dy.iter().all(|v| (v - 1.0).abs() < 1e-13));
+        let inc = HoopForce::Included(HoopClosure::Active);
+        let d = drift_field_masked(&g, &m, &st, (0.0, -1.0), None, GradientRule::Central, None, inc).unwrap();
+        for j in 0..g.ny {
+            for i in 0..g.nx {
+                let k = g.idx(i, j);
+                let (ex, ey) = ((1.0 - s).powi(2) * st.p[k] / g.xc(i), 1.0 + s);
+                let n = ex.hypot(ey);
+                assert!((d.dx[k] - ex / n).abs() < 1e-12 && (d.dy[k] - ey / n).abs() < 1e-12, "{i} {j}");
+            }
+        }
+        // toward the axis the included drift turns radial (|d_r| -> 1 as r -> 0): the term
+        // is singular there (sigma_theta - p cos² phi = -p s (1 - s) != 0 on the axis)
+        let fine = Grid::axisymmetric(64, 4, 1.0 / 64.0, 0.0, 0.0).unwrap();
+        let st = active_silo(&fine, &m, 20.0).unwrap();
+        let d = drift_field_masked(&fine, &m, &st, (0.0, -1.0), None, GradientRule::Central, None, inc).unwrap();
+        assert!(d.dx[0] > 0.9999 && d.dx[0] > d.dx[63], "{} {}", d.dx[0], d.dx[63]);
+        // a planar grid has no hoop force
+        let planar = Grid::new(8, 10, 0.5, 0.0, 0.0).unwrap();
+        let st = active_silo(&planar, &m, 20.0).unwrap();
+        let e =
+            drift_field_masked(&planar, &m, &st, (0.0, -1.0), None, GradientRule::Central, None, inc).err().unwrap();
+        assert!(matches!(e, crate::error::SfrError::InvalidParameter { name: "hoop_force", .. }), "{e}");
     }
 
     #[test]

@@ -2,7 +2,7 @@
 
 use super::labels::Domain;
 use crate::cancel;
-use crate::drift::{drift_field_masked, DriftField, GradientRule};
+use crate::drift::{drift_field_masked, DriftField, GradientRule, HoopForce};
 use crate::error::{finite, positive, Result, SfrError};
 use crate::mesh::Grid;
 use crate::spot::{solve_spot_normalised, FluxScheme, SolverChoice, SpotProblem};
@@ -29,6 +29,8 @@ pub struct FlowParams {
     pub kernel: Option<Kernel>,
     /// Differencing of `grad p` for the drift.
     pub gradient: GradientRule,
+    /// The hoop term of the net force (axisymmetric grids; theory §9.3).
+    pub hoop: HoopForce,
 }
 
 impl Default for FlowParams {
@@ -41,6 +43,7 @@ impl Default for FlowParams {
             solver: SolverChoice::Auto,
             kernel: Some(Kernel::Disk),
             gradient: GradientRule::Limited,
+            hoop: HoopForce::Meridional,
         }
     }
 }
@@ -133,7 +136,7 @@ pub fn domain_drift(
             "a mean stress >= 0 on every material cell (compression positive; no tension)",
         ));
     }
-    drift_field_masked(&domain.grid, &mat, stress, params.body, mask.as_deref(), params.gradient, shocks)
+    drift_field_masked(&domain.grid, &mat, stress, params.body, mask.as_deref(), params.gradient, shocks, params.hoop)
 }
 
 /// Runs the SFR on a domain with a given stress field (`p`, `psi` per cell; values

@@ -212,6 +212,7 @@ impl SiloParams {
             solver: self.solver,
             kernel: Some(self.kernel),
             gradient: GradientRule::Central,
+            hoop: crate::drift::HoopForce::Meridional,
         }
     }
 
