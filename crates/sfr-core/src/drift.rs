@@ -259,33 +259,27 @@ pub fn hoop_force(mat: &MohrCoulomb, closure: HoopClosure, p: f64, r: f64) -> f6
 /// (units of `f_g`). Returns `None` where the drift is undefined.
 #[inline]
 pub fn drift_at(mat: &MohrCoulomb, psi: f64, gpx: f64, gpy: f64, body: (f64, f64)) -> Option<(f64, f64)> {
-    drift_from_force(mat, psi, gpx, gpy, body, None)
+    let c2 = mat.phi.cos().powi(2);
+    let fx = body.0 - c2 * gpx;
+    let fy = body.1 - c2 * gpy;
+    let scale = body.0.hypot(body.1) + c2 * gpx.hypot(gpy);
+    unit_drift(mat, psi, fx, fy, scale)
 }
 
 /// [`drift_at`] with an extra force `fr` along `x` (the hoop term [`hoop_force`] of an
 /// axisymmetric cell, `x = r`) added to `F_body - cos² phi grad p`.
 #[inline]
 pub fn drift_at_hoop(mat: &MohrCoulomb, psi: f64, gpx: f64, gpy: f64, body: (f64, f64), fr: f64) -> Option<(f64, f64)> {
-    drift_from_force(mat, psi, gpx, gpy, body, Some(fr))
+    let c2 = mat.phi.cos().powi(2);
+    let fx = body.0 - c2 * gpx + fr;
+    let fy = body.1 - c2 * gpy;
+    let scale = body.0.hypot(body.1) + c2 * gpx.hypot(gpy) + fr.abs();
+    unit_drift(mat, psi, fx, fy, scale)
 }
 
+/// `-(sigma/p) F` normalised, `None` where it is below [`UNDEFINED_TOL`] times `scale`.
 #[inline]
-fn drift_from_force(
-    mat: &MohrCoulomb,
-    psi: f64,
-    gpx: f64,
-    gpy: f64,
-    body: (f64, f64),
-    extra: Option<f64>,
-) -> Option<(f64, f64)> {
-    let c2 = mat.phi.cos().powi(2);
-    let mut fx = body.0 - c2 * gpx;
-    let fy = body.1 - c2 * gpy;
-    let mut scale = body.0.hypot(body.1) + c2 * gpx.hypot(gpy);
-    if let Some(fr) = extra {
-        fx += fr;
-        scale += fr.abs();
-    }
+fn unit_drift(mat: &MohrCoulomb, psi: f64, fx: f64, fy: f64, scale: f64) -> Option<(f64, f64)> {
     // -(I + s R(2 psi)) F = -(sigma / p) F
     let v = -(limit_stress(1.0, mat.s(), psi) * Vec2::new(fx, fy));
     let (vx, vy) = (v.x, v.y);
@@ -338,28 +332,42 @@ pub fn drift_field_masked(
         None => gradient_masked(grid, &stress.p, mask, rule)?,
     };
     let on = |k: usize| mask.is_none_or(|m| m[k]);
-    // overwrite the gradient in place with the drift
-    let undefined: usize = dx
-        .par_chunks_mut(grid.nx)
+    // overwrite the gradient in place with the drift (one monomorphised loop per hoop
+    // option: the planar path is the loop it always was)
+    let undefined = match hoop {
+        HoopForce::Meridional => {
+            overwrite_with_drift(grid, &mut dx, &mut dy, on, |k, _, gx, gy| drift_at(mat, stress.psi[k], gx, gy, body))
+        }
+        HoopForce::Included(c) => overwrite_with_drift(grid, &mut dx, &mut dy, on, |k, i, gx, gy| {
+            let fr = hoop_force(mat, c, stress.p[k], grid.xc(i));
+            drift_at_hoop(mat, stress.psi[k], gx, gy, body, fr)
+        }),
+    };
+    Ok(DriftField { dx, dy, undefined })
+}
+
+/// Replaces the gradient `(gx, gy)` of every material cell (`on`) by `drift(k, i, gx, gy)`
+/// (0 where undefined, counted; 0 off the material).
+fn overwrite_with_drift(
+    grid: &Grid,
+    dx: &mut [f64],
+    dy: &mut [f64],
+    on: impl Fn(usize) -> bool + Sync,
+    drift: impl Fn(usize, usize, f64, f64) -> Option<(f64, f64)> + Sync,
+) -> usize {
+    dx.par_chunks_mut(grid.nx)
         .zip(dy.par_chunks_mut(grid.nx))
         .enumerate()
         .map(|(j, (rx, ry))| {
             let mut u = 0;
             for i in 0..grid.nx {
-                if !on(j * grid.nx + i) {
+                let k = j * grid.nx + i;
+                if !on(k) {
                     rx[i] = 0.0;
                     ry[i] = 0.0;
                     continue;
                 }
-                let k = j * grid.nx + i;
-                let d = match hoop {
-                    HoopForce::Meridional => drift_at(mat, stress.psi[k], rx[i], ry[i], body),
-                    HoopForce::Included(c) => {
-                        let fr = hoop_force(mat, c, stress.p[k], grid.xc(i));
-                        drift_at_hoop(mat, stress.psi[k], rx[i], ry[i], body, fr)
-                    }
-                };
-                match d {
+                match drift(k, i, rx[i], ry[i]) {
                     Some((a, b)) => {
                         rx[i] = a;
                         ry[i] = b;
@@ -373,8 +381,7 @@ pub fn drift_field_masked(
             }
             u
         })
-        .sum();
-    Ok(DriftField { dx, dy, undefined })
+        .sum()
 }
 
 /// The slip-line directions `(psi - eps, psi + eps)` at one point (radians from `+x`).
