@@ -18,6 +18,7 @@ from . import _core
 from ._core import SingularSystemError, SolverError
 from ._core import Base, Branch, Gradient, Kernel, Limiter, Scheme, Solver, SourceRule, TimeScheme, Top
 from ._core import BoostLaw, Bottom, Faces, HeapFrame, Normalisation, ProfileKernel, StressSource
+from ._core import Frame, HoopForce
 from ._result import Result
 from ._memory import MemoryLimitError
 from .fields import convolve, drift
@@ -42,6 +43,8 @@ __all__ = [
     "Top",
     "SourceRule",
     "Gradient",
+    "Frame",
+    "HoopForce",
     "TimeScheme",
     "Limiter",
     "Branch",

@@ -94,6 +94,27 @@ class TimeScheme:
 _TimeScheme: TypeAlias = TimeScheme | str
 
 @final
+class Frame:
+    PLANAR: ClassVar[Frame]
+    AXISYMMETRIC: ClassVar[Frame]
+    def __new__(cls, value: Frame | str) -> Frame: ...
+    @property
+    def value(self) -> str: ...
+
+_Frame: TypeAlias = Frame | str
+
+@final
+class HoopForce:
+    MERIDIONAL: ClassVar[HoopForce]
+    INCLUDED_ACTIVE: ClassVar[HoopForce]
+    INCLUDED_CONVERGING: ClassVar[HoopForce]
+    def __new__(cls, value: HoopForce | str) -> HoopForce: ...
+    @property
+    def value(self) -> str: ...
+
+_HoopForce: TypeAlias = HoopForce | str
+
+@final
 class Limiter:
     MINMOD: ClassVar[Limiter]
     MC: ClassVar[Limiter]
@@ -199,6 +220,8 @@ class GridInfo:
     def x0(self) -> float: ...
     @property
     def y0(self) -> float: ...
+    @property
+    def frame(self) -> Frame: ...
 
 @final
 class FlowFields:
@@ -290,11 +313,14 @@ class DomainLabels:
         boundaries: list[tuple[str, BoundaryKind]],
         cell: float,
         origin: tuple[float, float],
+        frame: _Frame = ...,
     ) -> DomainLabels: ...
     @property
     def nx(self) -> int: ...
     @property
     def ny(self) -> int: ...
+    @property
+    def frame(self) -> Frame: ...
 
 @final
 class FlowParams:
@@ -308,6 +334,7 @@ class FlowParams:
         scheme: _Scheme = ...,
         solver: _Solver = ...,
         gradient: _Gradient = ...,
+        hoop_force: _HoopForce = ...,
     ) -> FlowParams: ...
     @property
     def phi(self) -> float: ...
@@ -323,6 +350,8 @@ class FlowParams:
     def solver(self) -> Solver: ...
     @property
     def gradient(self) -> Gradient: ...
+    @property
+    def hoop_force(self) -> HoopForce: ...
 
 @final
 class Timings:
@@ -378,6 +407,7 @@ class TransientParams:
         solver: _Solver = ...,
         gradient: _Gradient = ...,
         time_scheme: _TimeScheme = ...,
+        hoop_force: _HoopForce = ...,
     ) -> TransientParams: ...
     @property
     def phi(self) -> float: ...
@@ -399,6 +429,8 @@ class TransientParams:
     def solver(self) -> Solver: ...
     @property
     def gradient(self) -> Gradient: ...
+    @property
+    def hoop_force(self) -> HoopForce: ...
 
 @final
 class TransientSolution:
@@ -1059,6 +1091,7 @@ def moc_goursat(
     body: tuple[float, float] = ...,
 ) -> MeshNodes: ...
 def check_boundary_kind(kind: BoundaryKind) -> None: ...
+def check_grid(nx: int, ny: int, cell: float, origin: tuple[float, float], frame: _Frame = ...) -> Frame: ...
 def flow_solve(
     labels: DomainLabels,
     p: NDArray[np.float64],

@@ -142,7 +142,18 @@ class Domain:
     starts as material. Grids beyond the core's ``2^27`` cells are refused
     (``ValueError``), and so are label arrays larger than the memory available
     (:class:`sfr.MemoryLimitError`); :meth:`flow` and :meth:`transient` check their own
-    estimates before calling the core."""
+    estimates before calling the core.
+
+    ``frame`` (:class:`sfr.Frame` or its lowercase name): ``"planar"`` (plane strain), or
+    ``"axisymmetric"``: ``x`` is the distance ``r >= 0`` from the axis and ``y = z``, and a
+    cell is the ring its square sweeps about the axis (theory §9.1; ``origin[0] >= 0``,
+    checked in the core). Fluxes and ``u*`` stay per unit area; sources count by their
+    area per radian (``∫ r dr`` on the floor), so the mean exit speed through them is 1.
+    When the grid starts on the axis (``origin[0] == 0``) its left faces have zero area:
+    they carry no flux and need no condition. They are put on a boundary named ``"axis"``
+    (a wall, declared here), which the spot equation never sees; a source there is
+    refused (``ValueError`` naming ``source``). The Monte Carlo walk and ADI time steps
+    are planar only."""
 
     def __init__(
         self,
@@ -152,6 +163,7 @@ class Domain:
         origin: tuple[float, float] = (0.0, 0.0),
         default: str = "wall",
         default_kind: BoundaryKind | None = None,
+        frame: str | _core.Frame = "planar",
     ) -> None:
         for name, n in (("nx", nx), ("ny", ny)):
             if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 2:
@@ -160,6 +172,7 @@ class Domain:
         self.cell = positive("cell", cell)
         _check_labels(self.nx, self.ny, self.cell)
         self.origin = _pair("origin", origin)
+        self.frame: _core.Frame = _core.check_grid(self.nx, self.ny, self.cell, self.origin, frame)
         self._names: list[str] = []
         self._kinds: list[BoundaryKind] = []
         self.region = np.zeros((self.ny, self.nx), dtype=np.int64)
@@ -167,6 +180,19 @@ class Domain:
             s: np.zeros(self.ny if s in ("left", "right") else self.nx, dtype=np.int64) for s in SIDES
         }
         self.add(default, default_kind if default_kind is not None else Wall())
+        if self.on_axis and default != "axis":
+            self.add("axis", Wall()).set_edge("left", "axis")
+
+    @property
+    def axisymmetric(self) -> bool:
+        """Whether cells are rings about the axis ``x = r = 0``."""
+        return bool(self.frame == _core.Frame.AXISYMMETRIC)
+
+    @property
+    def on_axis(self) -> bool:
+        """Whether the grid is axisymmetric and starts on the axis (its left faces have
+        zero area)."""
+        return self.axisymmetric and self.origin[0] == 0.0
 
     # geometry -----------------------------------------------------------------
     @property
@@ -183,6 +209,19 @@ class Domain:
     def material(self) -> NDArray[np.bool_]:
         """``True`` on material cells, shape ``(ny, nx)``."""
         return np.asarray(self.region == 0)
+
+    def face_areas(self) -> tuple[FArray, FArray]:
+        """``(vertical, horizontal)`` face areas per column: ``nx + 1`` values for the
+        vertical faces, ``nx`` for the horizontal ones; ``cell`` in the plane, ``r cell``
+        per radian when axisymmetric (0 on the axis)."""
+        xf = self.origin[0] + np.arange(self.nx + 1) * self.cell
+        if not self.axisymmetric:
+            return np.full(self.nx + 1, self.cell), np.full(self.nx, self.cell)
+        return np.asarray(xf * self.cell, dtype=np.float64), np.asarray(self.x * self.cell, dtype=np.float64)
+
+    def cell_volumes(self) -> FArray:
+        """Cell volume per column (``nx``): ``cell²``, or ``r_c cell²`` per radian."""
+        return np.asarray(self.face_areas()[1] * self.cell, dtype=np.float64)
 
     @property
     def boundaries(self) -> dict[str, BoundaryKind]:
@@ -246,7 +285,7 @@ class Domain:
         """The labels and boundaries as the core's object (checked there)."""
         return _core.DomainLabels(
             region=np.ascontiguousarray(self.region), **{s: np.ascontiguousarray(self.edges[s]) for s in SIDES},
-            boundaries=list(zip(self._names, self._kinds)), cell=self.cell, origin=self.origin,
+            boundaries=list(zip(self._names, self._kinds)), cell=self.cell, origin=self.origin, frame=self.frame,
         )
 
     def flow(
@@ -260,6 +299,7 @@ class Domain:
         solver: str | _core.Solver = "auto",
         gradient: str | _core.Gradient = "limited",
         shocks: Any = "auto",
+        hoop_force: str | _core.HoopForce = "meridional",
     ) -> "Flow":
         """Runs the SFR with the stress field ``stress`` (a ``GriddedStress``, a
         ``MarchedStress``, or a pair ``(p, psi)`` of ``(ny, nx)`` arrays covering the
@@ -282,9 +322,16 @@ class Domain:
         sources = out through the sinks) is checked after the solve to the solver's
         residual, and the outflow that normalises the fields must be resolved to 1e-6
         (see docs/usage.md, "Limits and errors"). Source strengths are divided out
-        before the solve: any finite strength gives the same normalised fields."""
+        before the solve: any finite strength gives the same normalised fields.
+
+        ``hoop_force`` (:class:`sfr.HoopForce`, axisymmetric domains only): ``"meridional"``
+        (default) computes the drift exactly as in the plane from the meridional stress;
+        ``"included-active"`` / ``"included-converging"`` add the force of a ring cell's
+        azimuthal faces, ``(sigma_theta - p cos² phi)/r`` along ``r``, with ``sigma_theta``
+        the minor / major principal stress (theory §9.3). The default is meridional
+        because that term is singular on the axis (the drift turns radial there)."""
         params = _core.FlowParams(phi=phi, spot_size=spot_size, body=body, kernel=kernel, scheme=scheme, solver=solver,
-                                  gradient=gradient)  # checked once, in the core
+                                  gradient=gradient, hoop_force=hoop_force)  # checked once, in the core
         p, psi = _stress_arrays(stress, (self.ny, self.nx), self.material)
         shocks = self._shocks(shocks, stress)
         _memory.flow_check(self.nx, self.ny, params.solver, f"the flow on the domain (cell = {self.cell})")
@@ -354,6 +401,7 @@ class Domain:
         progress: bool | None | Callable[[int, int], None] = None,
         shocks: Any = "auto",
         time_scheme: str | _core.TimeScheme = "auto",
+        hoop_force: str | _core.HoopForce = "meridional",
     ) -> "TransientFlow":
         """The transient spot equation (the paper's ``spotfp``) from an empty domain
         (the sources open at ``t = 0``): ``steps`` steps of ``dt`` (units of the spot
@@ -373,10 +421,12 @@ class Domain:
         is checked first (:class:`sfr.MemoryLimitError`). The run is solved with the source
         strengths divided out and reported raw (times the strength): a raw value beyond the
         float range raises ``ValueError`` naming the step, a non-finite step ``SolverError``
-        naming it."""
+        naming it. On an axisymmetric domain ``"auto"`` steps by implicit Euler and
+        ``"adi"`` is refused (``ValueError`` naming ``time_scheme``); spot numbers are
+        ``sum rho V`` with the ring volumes per radian. ``hoop_force`` as in :meth:`flow`."""
         params = _core.TransientParams(phi=phi, spot_size=spot_size, dt=dt, steps=steps, every=every, body=body,
-                                       scheme=scheme, solver=solver, gradient=gradient,
-                                       time_scheme=time_scheme)  # checked once, in the core
+                                       scheme=scheme, solver=solver, gradient=gradient, time_scheme=time_scheme,
+                                       hoop_force=hoop_force)  # checked once, in the core
         p, psi = _stress_arrays(stress, (self.ny, self.nx), self.material)
         shocks = self._shocks(shocks, stress)
         steps, every = params.steps, params.every
@@ -481,29 +531,48 @@ class Flow(Result):
         return np.stack([self.u_x, self.u_y])
 
     @property
+    def frame(self) -> "_core.Frame":
+        """The grid's frame (:class:`sfr.Frame`): planar, or axisymmetric (``x = r``,
+        ``y = z``)."""
+        return self.core.grid.frame
+
+    @property
     def boundary_outflow(self) -> dict[str, float]:
         """Volume flux of ``u*`` out of the material through each named boundary
         (normalised: the sources' total equals their discretised length, the faces they
-        hold times the cell). All zero when ``zero_drift`` (no fluidisation force
-        anywhere: the SFR velocity is zero, theory §3)."""
+        hold times the cell; on an axisymmetric domain their area per radian). All zero
+        when ``zero_drift`` (no fluidisation force anywhere: the SFR velocity is zero,
+        theory §3)."""
         return dict(self.core.boundary_outflow)
 
     def divergence(self) -> FArray:
-        """Discrete divergence of ``u*`` per cell (round-off in the material)."""
+        """Discrete divergence of ``u*`` per cell (round-off in the material): the
+        outward volume flux over the cell volume, in the cylindrical metric when
+        axisymmetric."""
         fx, fy = self.face_ux, self.face_uy
-        return np.asarray((fx[:, 1:] - fx[:, :-1] + fy[1:, :] - fy[:-1, :]) / self.domain.cell, dtype=np.float64)
+        if not self.domain.axisymmetric:
+            return np.asarray((fx[:, 1:] - fx[:, :-1] + fy[1:, :] - fy[:-1, :]) / self.domain.cell, dtype=np.float64)
+        ax, ay = self.domain.face_areas()
+        out = fx[:, 1:] * ax[1:] - fx[:, :-1] * ax[:-1] + (fy[1:, :] - fy[:-1, :]) * ay
+        return np.asarray(out / self.domain.cell_volumes(), dtype=np.float64)
 
     def section_flux(self, field: str = "u_star") -> FArray:
-        """``∫ u_y dx`` over each cell row (material only), per row ``j``; ``field`` is
-        ``"u_star"`` (cell-centred) or ``"u"``. For ``u*`` on faces use
-        :meth:`face_section_flux`."""
+        """``∫ u_y dx`` (planar) or ``∫ u_z r dr`` per radian (axisymmetric) over each
+        cell row (material only), per row ``j``; ``field`` is ``"u_star"`` (cell-centred)
+        or ``"u"``. For ``u*`` on faces use :meth:`face_section_flux`."""
         uy = {"u_star": self.u_star_y, "u": self.u_y}[choice("field", field, ("u_star", "u"))]
-        return np.asarray((uy * self.domain.material).sum(axis=1) * self.domain.cell, dtype=np.float64)
+        if not self.domain.axisymmetric:
+            return np.asarray((uy * self.domain.material).sum(axis=1) * self.domain.cell, dtype=np.float64)
+        ay = self.domain.face_areas()[1]
+        return np.asarray((uy * self.domain.material * ay).sum(axis=1), dtype=np.float64)
 
     def face_section_flux(self) -> FArray:
-        """``∫ u*_y dx`` through each horizontal face line ``j = 0..ny`` (exact
-        conservation: equal on every line between the sources and the sinks)."""
-        return np.asarray(self.face_uy.sum(axis=1) * self.domain.cell, dtype=np.float64)
+        """``∫ u*_y dx`` (planar) or ``∫ u*_z r dr`` per radian (axisymmetric) through
+        each horizontal face line ``j = 0..ny`` (exact conservation: equal on every line
+        between the sources and the sinks)."""
+        if not self.domain.axisymmetric:
+            return np.asarray(self.face_uy.sum(axis=1) * self.domain.cell, dtype=np.float64)
+        return np.asarray((self.face_uy * self.domain.face_areas()[1]).sum(axis=1), dtype=np.float64)
 
     def speed(self) -> FArray:
         """``|u|`` per cell."""
@@ -536,7 +605,9 @@ class Flow(Result):
         extra.update({f"timing_{k}_s": float(v) for k, v in self.timings.items()})
         extra.update({f"solve_{k}": v for k, v in self.options.items()})
         preset, params = self._parameters()
-        return dataset(data, grid_coords(self.x, self.y, self.cell), preset, params, extra)
+        extra["frame"] = self.frame.value
+        ds = dataset(data, grid_coords(self.x, self.y, self.cell), preset, params, extra)
+        return _cylindrical(ds) if self.frame == _core.Frame.AXISYMMETRIC else ds
 
     def _figure(self, title: str | None = None, **options: Any) -> Any:
         no_options(options)
@@ -619,6 +690,26 @@ class TransientFlow(Result):
         extra = {"solver_method": str(self.method), "boundaries": " | ".join(d.boundaries),
                  "timing_setup_s": float(self.setup_seconds)}
         return dataset(data, coords, "transient", params, extra)
+
+
+def _cylindrical(ds: Any) -> Any:
+    """A flow Dataset of an axisymmetric domain with its coordinates named ``r``, ``z``
+    (``r_face``, ``z_face``; the vector components ``r``, ``z``), with CF attributes:
+    ``r`` the distance from the axis, ``z`` the height (``positive: up``)."""
+    ds = ds.rename({"x": "r", "y": "z", "x_face": "r_face", "y_face": "z_face"})
+    ds = ds.assign_coords(component=np.array(["r", "z"]))
+    for name, long_name, axis in (("r", "distance from the axis", "X"), ("z", "height", "Z"),
+                                  ("r_face", "distance from the axis of the vertical faces", None),
+                                  ("z_face", "height of the horizontal faces", None)):
+        attrs = {"units": "d", "long_name": long_name, "description": f"{long_name} (cylindrical coordinates)"}
+        if axis is not None:
+            attrs["axis"] = axis
+        if name == "z":
+            attrs["positive"] = "up"
+        ds[name].attrs = attrs
+    ds["component"].attrs.update({"description": "velocity component: radial r, axial z"})
+    ds.attrs["coordinates_system"] = "cylindrical (r, z), axisymmetric: fields independent of the azimuth, no swirl"
+    return ds
 
 
 def _check_labels(nx: int, ny: int, cell: float) -> None:

@@ -3,7 +3,7 @@
 //! one checked object ([`PyFlowParams`], [`TransientParams`]), the results as
 //! [`FlowSolution`] and [`TransientSolution`].
 
-use crate::enums::{Gradient, Kernel, Scheme, Solver, TimeScheme};
+use crate::enums::{Frame, Gradient, HoopForce, Kernel, Scheme, Solver, TimeScheme};
 use crate::results::{FlowFields, GridInfo, Timings};
 use crate::{positive, to_py, vec2};
 use numpy::ndarray::Array3;
@@ -123,7 +123,7 @@ pub struct DomainLabels {
 #[pymethods]
 impl DomainLabels {
     #[new]
-    #[pyo3(signature = (*, region, left, right, bottom, top, boundaries, cell, origin))]
+    #[pyo3(signature = (*, region, left, right, bottom, top, boundaries, cell, origin, frame=Frame::Planar))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         region: PyReadonlyArray2<'_, i64>,
@@ -134,10 +134,11 @@ impl DomainLabels {
         boundaries: Vec<(String, Kind)>,
         cell: f64,
         origin: (f64, f64),
+        frame: Frame,
     ) -> PyResult<Self> {
         let r = region.as_array();
         let (ny, nx) = r.dim();
-        let grid = Grid::new(nx, ny, cell, origin.0, origin.1).map_err(to_py)?;
+        let grid = grid(nx, ny, cell, origin, frame)?;
         let side = |name: &str, a: &PyReadonlyArray1<'_, i64>| labels(name, a.as_array().iter().copied());
         let (left, right, bottom, top) =
             (side("left", &left)?, side("right", &right)?, side("bottom", &bottom)?, side("top", &top)?);
@@ -160,11 +161,34 @@ impl DomainLabels {
         self.dom.grid.nx
     }
 
+    /// Planar or axisymmetric.
+    #[getter]
+    fn frame(&self) -> Frame {
+        Frame::from_core(self.dom.grid.frame)
+    }
+
     /// Cells along `y`.
     #[getter]
     fn ny(&self) -> usize {
         self.dom.grid.ny
     }
+}
+
+/// The grid of a domain, validated by the core (an axisymmetric one refuses `r0 < 0`).
+fn grid(nx: usize, ny: usize, cell: f64, origin: (f64, f64), frame: Frame) -> PyResult<Grid> {
+    match frame {
+        Frame::Planar => Grid::new(nx, ny, cell, origin.0, origin.1),
+        Frame::Axisymmetric => Grid::axisymmetric(nx, ny, cell, origin.0, origin.1),
+    }
+    .map_err(to_py)
+}
+
+/// Checks a domain's grid when the Python `Domain` is made (cells, cell size, origin and
+/// frame: the same rules as [`DomainLabels`]) and returns its frame.
+#[pyfunction]
+#[pyo3(signature = (nx, ny, cell, origin, frame=Frame::Planar))]
+pub fn check_grid(nx: usize, ny: usize, cell: f64, origin: (f64, f64), frame: Frame) -> PyResult<Frame> {
+    grid(nx, ny, cell, origin, frame).map(|g| Frame::from_core(g.frame))
 }
 
 /// `(p, psi)` of shape `(ny, nx)` on the domain's grid.
@@ -215,6 +239,7 @@ pub struct PyFlowParams {
     scheme: Scheme,
     solver: Solver,
     gradient: Gradient,
+    hoop_force: HoopForce,
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -226,6 +251,7 @@ fn flow_params(
     scheme: Scheme,
     solver: Solver,
     gradient: Gradient,
+    hoop_force: HoopForce,
 ) -> PyResult<FlowParams> {
     let phi = crate::friction(phi, "phi")?;
     let spot_size = positive(spot_size, "spot_size", "d")?;
@@ -238,13 +264,15 @@ fn flow_params(
         solver: solver.core(),
         kernel: kernel.map(Kernel::core),
         gradient: gradient.core(),
+        hoop: hoop_force.core(),
     })
 }
 
 #[pymethods]
 impl PyFlowParams {
     #[new]
-    #[pyo3(signature = (*, phi, spot_size, body, kernel=Some(Kernel::Disk), scheme=Scheme::Sg, solver=Solver::Auto, gradient=Gradient::Limited))]
+    #[pyo3(signature = (*, phi, spot_size, body, kernel=Some(Kernel::Disk), scheme=Scheme::Sg, solver=Solver::Auto, gradient=Gradient::Limited, hoop_force=HoopForce::Meridional))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         phi: &Bound<'_, PyAny>,
         spot_size: &Bound<'_, PyAny>,
@@ -253,9 +281,10 @@ impl PyFlowParams {
         scheme: Scheme,
         solver: Solver,
         gradient: Gradient,
+        hoop_force: HoopForce,
     ) -> PyResult<Self> {
-        let fp = flow_params(phi, spot_size, body, kernel, scheme, solver, gradient)?;
-        Ok(PyFlowParams { fp, kernel, scheme, solver, gradient })
+        let fp = flow_params(phi, spot_size, body, kernel, scheme, solver, gradient, hoop_force)?;
+        Ok(PyFlowParams { fp, kernel, scheme, solver, gradient, hoop_force })
     }
 
     /// Internal friction angle (degrees).
@@ -288,6 +317,11 @@ impl PyFlowParams {
     #[getter]
     fn gradient(&self) -> Gradient {
         self.gradient
+    }
+    /// The hoop term of the drift's net force (axisymmetric grids).
+    #[getter]
+    fn hoop_force(&self) -> HoopForce {
+        self.hoop_force
     }
 }
 
@@ -384,12 +418,14 @@ pub struct TransientParams {
     solver: Solver,
     #[pyo3(get)]
     gradient: Gradient,
+    #[pyo3(get)]
+    hoop_force: HoopForce,
 }
 
 #[pymethods]
 impl TransientParams {
     #[new]
-    #[pyo3(signature = (*, phi, spot_size, dt, steps, body, every=None, scheme=Scheme::Sg, solver=Solver::Auto, gradient=Gradient::Limited, time_scheme=TimeScheme::Auto))]
+    #[pyo3(signature = (*, phi, spot_size, dt, steps, body, every=None, scheme=Scheme::Sg, solver=Solver::Auto, gradient=Gradient::Limited, time_scheme=TimeScheme::Auto, hoop_force=HoopForce::Meridional))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         phi: &Bound<'_, PyAny>,
@@ -402,12 +438,13 @@ impl TransientParams {
         solver: Solver,
         gradient: Gradient,
         time_scheme: TimeScheme,
+        hoop_force: HoopForce,
     ) -> PyResult<Self> {
-        let fp = flow_params(phi, spot_size, body, None, scheme, solver, gradient)?;
+        let fp = flow_params(phi, spot_size, body, None, scheme, solver, gradient, hoop_force)?;
         let dt = positive(dt, "dt", "spot step times")?;
         let steps = count(steps, "steps")?;
         let every = every.map_or(Ok(1), |v| count(v, "every"))?;
-        Ok(TransientParams { fp, dt, steps, every, time_scheme, scheme, solver, gradient })
+        Ok(TransientParams { fp, dt, steps, every, time_scheme, scheme, solver, gradient, hoop_force })
     }
 
     /// Internal friction angle (degrees).
@@ -509,5 +546,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(flow_solve, m)?)?;
     m.add_function(wrap_pyfunction!(flow_transient, m)?)?;
     m.add_function(wrap_pyfunction!(check_boundary_kind, m)?)?;
+    m.add_function(wrap_pyfunction!(check_grid, m)?)?;
     Ok(())
 }

@@ -217,6 +217,41 @@ choice!(
 );
 
 choice!(
+    /// What a cell of a labelled domain's grid is (theory §9.1).
+    Frame, "frame", sfr_core::mesh::Frame, {
+        /// Plane strain: squares per unit depth.
+        Planar = "PLANAR", "planar" => sfr_core::mesh::Frame::Planar,
+        /// `(r, z) = (x, y)`, `x0 >= 0`: rings about the axis `x = 0`, per radian.
+        Axisymmetric = "AXISYMMETRIC", "axisymmetric" => sfr_core::mesh::Frame::Axisymmetric,
+    }
+);
+
+impl Frame {
+    /// The binding's value of a core frame.
+    pub fn from_core(f: sfr_core::mesh::Frame) -> Self {
+        match f {
+            sfr_core::mesh::Frame::Planar => Frame::Planar,
+            sfr_core::mesh::Frame::Axisymmetric => Frame::Axisymmetric,
+        }
+    }
+}
+
+choice!(
+    /// Whether the drift's net force on an axisymmetric cell carries the hoop term
+    /// `(sigma_theta - p cos² phi)/r` (theory §9.3), and with which closure.
+    HoopForce, "hoop_force", sfr_core::drift::HoopForce, {
+        /// The meridional force only, as in the plane (the default: the term is singular on the axis).
+        Meridional = "MERIDIONAL", "meridional" => sfr_core::drift::HoopForce::Meridional,
+        /// With `sigma_theta = p (1 - sin phi)` (active state).
+        IncludedActive = "INCLUDED_ACTIVE", "included-active" =>
+            sfr_core::drift::HoopForce::Included(sfr_core::stress::HoopClosure::Active),
+        /// With `sigma_theta = p (1 + sin phi)` (converging flow).
+        IncludedConverging = "INCLUDED_CONVERGING", "included-converging" =>
+            sfr_core::drift::HoopForce::Included(sfr_core::stress::HoopClosure::Converging),
+    }
+);
+
+choice!(
     /// The frame of the exact heap state's points (`core()`: whether it is the heap frame).
     HeapFrame, "frame", bool, {
         /// Surface along `+x`.
@@ -311,6 +346,8 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Normalisation>()?;
     m.add_class::<Bottom>()?;
     m.add_class::<HeapFrame>()?;
+    m.add_class::<Frame>()?;
+    m.add_class::<HoopForce>()?;
     m.add_class::<BoostLaw>()?;
     m.add_class::<Faces>()?;
     m.add_class::<ProfileKernel>()?;

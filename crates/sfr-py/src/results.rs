@@ -24,18 +24,30 @@ pub struct GridInfo {
     /// `y` of the lower-left corner (d).
     #[pyo3(get)]
     pub y0: f64,
+    /// Planar, or axisymmetric (`x = r`, `y = z`).
+    #[pyo3(get)]
+    pub frame: crate::enums::Frame,
 }
 
 impl GridInfo {
     pub fn new(py: Python<'_>, g: &sfr_core::mesh::Grid) -> PyResult<Py<GridInfo>> {
-        Py::new(py, GridInfo { nx: g.nx, ny: g.ny, h: g.h, x0: g.x0, y0: g.y0 })
+        let frame = crate::enums::Frame::from_core(g.frame);
+        Py::new(py, GridInfo { nx: g.nx, ny: g.ny, h: g.h, x0: g.x0, y0: g.y0, frame })
     }
 }
 
 #[pymethods]
 impl GridInfo {
     fn __repr__(&self) -> String {
-        format!("GridInfo(nx={}, ny={}, h={}, x0={}, y0={})", self.nx, self.ny, self.h, self.x0, self.y0)
+        format!(
+            "GridInfo(nx={}, ny={}, h={}, x0={}, y0={}, frame={})",
+            self.nx,
+            self.ny,
+            self.h,
+            self.x0,
+            self.y0,
+            self.frame.name()
+        )
     }
 }
 
