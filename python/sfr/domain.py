@@ -68,8 +68,9 @@ class Wall:
 
 @dataclass(frozen=True)
 class Source:
-    """A spot source: injected spot ``flux`` per unit length (default), or a prescribed
-    spot ``density`` on its faces. Only the shape matters (rate independence)."""
+    """A spot source: injected spot ``flux`` per unit length (per unit area on an
+    axisymmetric domain; default), or a prescribed spot ``density`` on its faces. Only
+    the shape matters (rate independence)."""
 
     flux: float | None = 1.0
     density: float | None = None

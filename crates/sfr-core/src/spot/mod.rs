@@ -2,8 +2,9 @@
 //! (the paper's eq. `rhofield`, theory §4) by conservative finite volumes.
 //!
 //! Unknowns: `rho` at cell centres. Equation of cell `k`: the sum over its four faces
-//! of the outward spot flux `J·n` (flux per unit length, times the face length `h`)
-//! equals the spot flux injected through its boundary faces. The face flux is
+//! of the outward spot flux `J·n` (flux per unit length, times the face length `h`; on an
+//! axisymmetric grid per unit area, times the face area `r_f h` or `r_c h` per radian,
+//! theory §9.1) equals the spot flux injected through its boundary faces. The face flux is
 //! Scharfetter–Gummel (exponentially fitted; the matrix is an M-matrix for every cell
 //! Péclet number, so `rho >= 0`) or central (second order, an M-matrix only while
 //! the cell Péclet number `|d| h / D` is below 2). `D = L_s/2`.

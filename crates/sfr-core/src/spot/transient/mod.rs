@@ -18,7 +18,11 @@
 //!   multigrid hierarchy is built (multigrid) once and reused by every step; multigrid
 //!   steps start from the linear extrapolation of the two previous densities.
 //!
-//! Spot balance: with `N = sum rho h²`, each step satisfies
+//! On an axisymmetric grid the mass term is the ring volume `r_c h²` per cell
+//! ([`crate::spot::multigrid::MgLevel::mg_mass`]) and [`TimeScheme::Auto`] takes implicit
+//! Euler; Peaceman–Rachford is refused there (its split is written for the planar metric).
+//!
+//! Spot balance: with `N = sum rho V` (`V = h²`, or `r_c h²`), each step satisfies
 //! `N^{n+1} - N^n = injected - exited` exactly in exact arithmetic, where the exited
 //! number is the outward flux through the sink faces over the step (implicit Euler: at
 //! `rho^{n+1}`; ADI: the trapezoidal sum over the step's stages); [`Transient::step`]
