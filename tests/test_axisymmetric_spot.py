@@ -56,6 +56,11 @@ def test_the_axis_is_named_and_refuses_a_source() -> None:
     dom.set_edge("left", "orifice", where=np.arange(16) < 3)
     with pytest.raises(ValueError, match="source.*axis"):
         dom.flow(active(dom), phi=PHI, kernel=None)
+    # a sink there would be no sink (zero area): refused too
+    dom = cylinder(16, 16, 0.5, 2)
+    dom.set_edge("left", "top")
+    with pytest.raises(ValueError, match="boundary.*axis"):
+        dom.flow(active(dom), phi=PHI, kernel=None)
 
 
 def test_point_source_moment_and_conservation() -> None:

@@ -152,9 +152,10 @@ class Domain:
     area per radian (``∫ r dr`` on the floor), so the mean exit speed through them is 1.
     When the grid starts on the axis (``origin[0] == 0``) its left faces have zero area:
     they carry no flux and need no condition. They are put on a boundary named ``"axis"``
-    (a wall, declared here), which the spot equation never sees; a source there is
-    refused (``ValueError`` naming ``source``). The Monte Carlo walk and ADI time steps
-    are planar only."""
+    (a wall, declared here), which the spot equation never sees; only a wall label is
+    accepted there (a source, free surface or outflow on the axis is refused:
+    ``ValueError`` naming ``source`` / ``boundary``). The Monte Carlo walk and ADI time
+    steps are planar only."""
 
     def __init__(
         self,

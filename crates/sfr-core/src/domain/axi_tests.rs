@@ -325,16 +325,32 @@ fn the_transient_relaxes_to_the_steady_cylinder_and_conserves_spots() {
 }
 
 #[test]
-fn a_source_on_the_axis_is_refused_and_other_labels_there_are_harmless() {
+fn the_axis_takes_a_wall_label_only_and_it_is_harmless() {
     let mut d = cylinder(16, 16, 0.5, 0.0, 0..2);
     d.left[3] = 4;
     let e = d.validate().err().unwrap();
     assert!(matches!(e, crate::error::SfrError::InvalidParameter { name: "source", .. }), "{e}");
-    // an absorbing label on the axis is no sink (zero area): the flow is that of the wall
-    let reference = flow(&cylinder(16, 16, 0.5, 0.0, 0..2), SolverChoice::Direct);
+    // a sink on the axis would be no sink (zero area): refused by name
     let mut d = cylinder(16, 16, 0.5, 0.0, 0..2);
     d.boundaries[0].kind = BoundaryKind::Absorbing;
+    let e = d.validate().err().unwrap();
+    assert!(matches!(e, crate::error::SfrError::InvalidParameter { name: "boundary", .. }), "{e}");
+    // any wall label (even a moving one) leaves the spot equation as it is
+    let reference = flow(&cylinder(16, 16, 0.5, 0.0, 0..2), SolverChoice::Direct);
+    let mut d = cylinder(16, 16, 0.5, 0.0, 0..2);
+    d.boundaries[0].kind = BoundaryKind::Wall(WallMotion::Translating { vx: 0.0, vy: -1.0 });
     let f = flow(&d, SolverChoice::Direct);
     assert_eq!(f.rho, reference.rho);
     assert_eq!(f.faces, reference.faces);
+    // at the spot problem's level an absorbing axis face is no sink and changes nothing
+    let g = d.grid;
+    let drift = vec![0.0; g.len()];
+    let up = vec![1.0; g.len()];
+    let bcs = d.spot_boundaries();
+    let p =
+        SpotProblem { grid: &g, dx: &drift, dy: &up, spot_size: LS, bcs: &bcs, scheme: Default::default(), mask: None };
+    let a = solve_spot(&p, SolverChoice::Direct).unwrap().rho;
+    let absorbing = crate::spot::Boundaries { left: vec![crate::spot::FaceBc::Dirichlet(0.0); g.ny], ..bcs.clone() };
+    let p = SpotProblem { bcs: &absorbing, ..p };
+    assert_eq!(solve_spot(&p, SolverChoice::Direct).unwrap().rho, a);
 }

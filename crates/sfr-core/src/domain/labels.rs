@@ -267,13 +267,16 @@ impl Domain {
                 ));
             }
         }
+        // the axis r = 0 is no face (zero area): only a wall label, which nothing reads
         if g.is_axisymmetric() && g.x_face_area(0) == 0.0 {
-            if let Some(b) = self.left.iter().find(|b| self.boundaries[**b as usize].kind.is_source()) {
+            if let Some(b) = self.left.iter().find(|b| !self.boundaries[**b as usize].kind.is_wall()) {
                 let bd = &self.boundaries[*b as usize];
+                let name = if bd.kind.is_source() { "source" } else { "boundary" };
                 return Err(SfrError::invalid(
-                    "source",
-                    format!("'{}' lies on the left edge, the axis r = 0", bd.name),
-                    "a source on faces with r > 0: the axis faces have zero area (no flux passes them)",
+                    name,
+                    format!("'{}' ({}) lies on the left edge, the axis r = 0", bd.name, bd.kind.describe()),
+                    "a wall label on the axis (its faces have zero area: no flux passes them, nothing leaves or \
+                     enters there); sources, free surfaces and outflows on faces with r > 0",
                 ));
             }
         }
