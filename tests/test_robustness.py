@@ -534,7 +534,8 @@ def test_stress_functions(name: str) -> None:
 
 
 CHOICE_ENUMS = ("Kernel", "Scheme", "Solver", "Top", "SourceRule", "Gradient", "TimeScheme", "Limiter", "Branch", "Base",
-                "Normalisation", "Bottom", "HeapFrame", "BoostLaw", "Faces", "ProfileKernel", "StressSource")
+                "Normalisation", "Bottom", "HeapFrame", "BoostLaw", "Faces", "ProfileKernel", "StressSource", "Frame",
+                "HoopForce")
 
 
 @SETTINGS
