@@ -18,7 +18,11 @@
 //!   multigrid hierarchy is built (multigrid) once and reused by every step; multigrid
 //!   steps start from the linear extrapolation of the two previous densities.
 //!
-//! Spot balance: with `N = sum rho h²`, each step satisfies
+//! On an axisymmetric grid the mass term is the ring volume `r_c h²` per cell
+//! ([`crate::spot::multigrid::MgLevel::mg_mass`]) and [`TimeScheme::Auto`] takes implicit
+//! Euler; Peaceman–Rachford is refused there (its split is written for the planar metric).
+//!
+//! Spot balance: with `N = sum rho V` (`V = h²`, or `r_c h²`), each step satisfies
 //! `N^{n+1} - N^n = injected - exited` exactly in exact arithmetic, where the exited
 //! number is the outward flux through the sink faces over the step (implicit Euler: at
 //! `rho^{n+1}`; ADI: the trapezoidal sum over the step's stages); [`Transient::step`]
@@ -73,7 +77,7 @@ enum Backend {
 /// One step's bookkeeping.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepReport {
-    /// Spot number `sum rho h²` after the step.
+    /// Spot number `sum rho V` after the step (cell volumes `V`).
     pub total: f64,
     /// Spots injected during the step, `Δt L_s (sum of source fluxes × face length)`.
     pub injected: f64,
@@ -111,6 +115,8 @@ impl<'a> Transient<'a> {
         let (adi, a) = match scheme {
             TimeScheme::ImplicitEuler => (None, Some(a)),
             TimeScheme::PeacemanRachford => (Some(Adi::new(&problem, a, dt)?), None),
+            // ADI splits the planar operator: an axisymmetric grid steps by implicit Euler
+            TimeScheme::Auto if g.is_axisymmetric() => (None, Some(a)),
             TimeScheme::Auto => {
                 let adi = Adi::new(&problem, a, dt)?;
                 if adi.stiff_amplification() <= ADI_MAX_STIFF_AMPLIFICATION {
@@ -167,10 +173,15 @@ impl<'a> Transient<'a> {
         self.dt
     }
 
-    /// Spot number `sum rho h²`.
+    /// Spot number `sum rho V` (`V = h²` in the plane, `r_c h²` per radian on an
+    /// axisymmetric grid).
     pub fn total(&self) -> f64 {
-        let h2 = self.problem.grid.h * self.problem.grid.h;
-        self.rho.iter().sum::<f64>() * h2
+        let g = self.problem.grid;
+        if !g.is_axisymmetric() {
+            return self.rho.iter().sum::<f64>() * g.h * g.h;
+        }
+        let vol = crate::spot::column_volumes(g);
+        self.rho.chunks(g.nx).map(|row| row.iter().zip(&vol).map(|(r, v)| r * v).sum::<f64>()).sum()
     }
 
     /// Advances one step.
@@ -216,9 +227,9 @@ impl<'a> Transient<'a> {
             .problem
             .edge_faces_drift_sides()
             .into_iter()
-            .filter(|(_, b, _, _)| matches!(b, crate::spot::FaceBc::Dirichlet(r) if *r > 0.0))
-            .map(|(k, b, dn, _)| {
-                let (d, r) = self.problem.boundary_coeffs(b, dn);
+            .filter(|(_, b, _, _, _)| matches!(b, crate::spot::FaceBc::Dirichlet(r) if *r > 0.0))
+            .map(|(k, b, dn, _, area)| {
+                let (d, r) = self.problem.boundary_coeffs(b, dn, area);
                 r - d * self.rho[k]
             })
             .sum();
