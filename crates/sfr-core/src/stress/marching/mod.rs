@@ -52,18 +52,20 @@
 //! Per cell, the largest jump of any stress component across its two faces divided by
 //! its `p` ([`MarchSolution::jump`]); cells above [`SHOCK_THRESHOLD`] are shock cells.
 
+#[cfg(test)]
+mod axi_tests;
 mod radial;
 mod scheme;
 #[cfg(test)]
 mod tests;
 
-pub use radial::{radial_hopper_field, RadialField};
+pub use radial::{cone_mass_flow_limit, radial_cone_field, radial_hopper_field, ConeLimit, RadialField};
 
 use crate::error::{finite, friction_angle, positive, Result, SfrError};
-use crate::mesh::Grid;
+use crate::mesh::{Frame, Grid};
 use crate::stress::characteristics::{boundary_psi, Branch};
 use crate::stress::tensor::{perp, plane_tractions, unit};
-use crate::stress::{MohrCoulomb, StressField};
+use crate::stress::{HoopClosure, MohrCoulomb, StressField};
 use scheme::{Ends, Problem, Rows, WallBc};
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -102,9 +104,11 @@ impl Default for MarchOptions {
     }
 }
 
-/// Vertical bin (slot) `-width/2 <= x <= width/2`, level free surface at `y = height`
-/// with principal surcharge, walls of friction angle `phi_w` (active branch, material
-/// sliding down the walls), marched to the bottom `y = 0`.
+/// Vertical bin `-width/2 <= x <= width/2`, level free surface at `y = height`
+/// with principal surcharge, walls of friction angle `phi_w` (material sliding down the
+/// walls), marched to the bottom `y = 0`. `frame`: a slot (planar) or a cylinder of
+/// diameter `width` (axisymmetric, `0 <= r <= width/2`); `closure`: the state (see
+/// [`HopperParams::closure`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BinParams {
     /// Internal friction angle (degrees, (0, 90)).
@@ -119,11 +123,16 @@ pub struct BinParams {
     pub surcharge: f64,
     /// Discretisation.
     pub opts: MarchOptions,
+    /// Planar slot or axisymmetric cylinder.
+    pub frame: Frame,
+    /// Active (filling) or converging-flow (passive) state.
+    pub closure: HoopClosure,
 }
 
-/// Wedge hopper with its apex at the origin, walls at `theta_w` from the vertical,
-/// level free surface at `y = height` (principal surcharge), walls of friction `phi_w`
-/// (active branch, material sliding toward the apex), marched down to `y = bottom`.
+/// Wedge (planar) or conical (axisymmetric, `x = r >= 0`) hopper with its apex at the
+/// origin, walls at `theta_w` from the vertical, level free surface at `y = height`
+/// (principal surcharge), walls of friction `phi_w` (material sliding toward the apex),
+/// marched down to `y = bottom`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HopperParams {
     /// Internal friction angle (degrees, (0, 90)).
@@ -141,6 +150,14 @@ pub struct HopperParams {
     pub surcharge: f64,
     /// Discretisation.
     pub opts: MarchOptions,
+    /// Wedge or cone.
+    pub frame: Frame,
+    /// The state marched: [`HoopClosure::Active`] (filling: the active branch, major stress
+    /// near the vertical, active walls, `sigma_theta` = minor in a cone) or
+    /// [`HoopClosure::Converging`] (converging flow: the passive branch, major stress near
+    /// the horizontal, `psi = 0` at a free surface without surcharge, passive walls,
+    /// `sigma_theta` = major in a cone). In the plane it selects the branch only.
+    pub closure: HoopClosure,
 }
 
 /// Inclined layer, periodic along its free surface, in the **surface frame**: `x` along
@@ -201,15 +218,21 @@ pub struct WallStress {
     pub tau_right: f64,
 }
 
-/// Forces on the marched domain per unit thickness (units of `f_g d²`), `(x, y)`
-/// components in the solution frame. Balance: `bottom = top + body_s - wall_left -
-/// wall_right`, where `body_s = -(area) (g_x, g_y)`.
+/// Forces on the marched domain per unit thickness (planar) or per radian of azimuth
+/// (axisymmetric, every term r-weighted), units of `f_g d²` (`f_g d³` per radian), `(x, y)`
+/// components in the solution frame (`(r, z)`). Balance: `bottom = top + body_s + hoop -
+/// wall_left - wall_right`, where `body_s = -(area) (g_x, g_y)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ForceBalance {
     /// `∫ (sigma_xy, sigma_yy) dx` on the top row (the surcharge load, pushing down).
     pub top: [f64; 2],
-    /// Minus the body force on the domain, `area * S` (the weight as a downward load).
+    /// Minus the body force on the domain, `area * S` (the weight as a downward load). Planar:
+    /// the exact area. Axisymmetric: the scheme's quadrature of `∫∫ r S dr dzeta` (exact for
+    /// a cylinder, `O(dzeta²)` from the volume of a cone).
     pub body_s: [f64; 2],
+    /// The hoop source `∫∫ (-sigma_theta, 0) dr dzeta` of the axisymmetric frame, integrated
+    /// with the scheme's weights (zero in the plane).
+    pub hoop: [f64; 2],
     /// Force of the left wall on the material (time-integrated with the scheme's weights).
     pub wall_left: [f64; 2],
     /// Force of the right wall on the material.
@@ -219,9 +242,11 @@ pub struct ForceBalance {
 }
 
 impl ForceBalance {
-    /// `bottom - top - body_s + wall_left + wall_right` (zero to round-off).
+    /// `bottom - top - body_s - hoop + wall_left + wall_right` (zero to round-off).
     pub fn residual(&self) -> [f64; 2] {
-        let r = |c: usize| self.bottom[c] - self.top[c] - self.body_s[c] + self.wall_left[c] + self.wall_right[c];
+        let r = |c: usize| {
+            self.bottom[c] - self.top[c] - self.body_s[c] - self.hoop[c] + self.wall_left[c] + self.wall_right[c]
+        };
         [r(0), r(1)]
     }
 }
@@ -248,7 +273,7 @@ pub struct MarchSolution {
     pub zeta: Vec<f64>,
     /// Cells per row.
     pub nx: usize,
-    /// Mapped cell centres in (-1, 1).
+    /// Mapped cell centres in (-1, 1) (axisymmetric: (0, 1)).
     pub xi: Vec<f64>,
     /// Mean stress (units of `f_g d`).
     pub p: Vec<f64>,
@@ -256,10 +281,19 @@ pub struct MarchSolution {
     pub psi: Vec<f64>,
     /// Jump indicator (dimensionless; shock cells above [`SHOCK_THRESHOLD`]).
     pub jump: Vec<f64>,
-    /// Wall stresses per row (empty without walls).
+    /// Wall stresses per row (empty without walls; axisymmetric: the left entries are 0,
+    /// the axis has no wall).
     pub wall: Vec<WallStress>,
     /// Force balance of the whole domain.
     pub forces: ForceBalance,
+    /// Planar or axisymmetric (`x = r = b xi`, `xi in (0, 1)`).
+    pub frame: Frame,
+    /// The state marched (see [`HopperParams::closure`]).
+    pub closure: HoopClosure,
+    /// Per kept row: the traction balance of the domain above it,
+    /// `∫ w U dx - top - body - hoop + walls` (`w = r` axisymmetric; every source with the
+    /// scheme's weights), zero to round-off for the conservative march.
+    pub row_balance: Vec<[f64; 2]>,
 }
 
 impl MarchSolution {
@@ -289,6 +323,17 @@ impl MarchSolution {
     /// `psi = 0`, jump 0).
     pub fn to_grid(&self, grid: &Grid) -> Result<(StressField, Vec<bool>, Vec<f64>)> {
         Grid::new(grid.nx, grid.ny, grid.h, grid.x0, grid.y0)?;
+        if grid.frame != self.frame {
+            return Err(SfrError::invalid(
+                "grid",
+                format!("{:?}", grid.frame),
+                format!("a grid of the march's frame ({:?})", self.frame),
+            ));
+        }
+        let xi_lo = match self.frame {
+            Frame::Planar => -1.0,
+            Frame::Axisymmetric => 0.0,
+        };
         let n = grid.len();
         let (mut p, mut psi, mut mask, mut jump) = (vec![0.0; n], vec![0.0; n], vec![false; n], vec![0.0; n]);
         let zmax = *self.zeta.last().ok_or_else(|| SfrError::Shape("march solution has no rows".into()))?;
@@ -305,7 +350,7 @@ impl MarchSolution {
                 let mut xi = (grid.xc(i) - self.xc) / b;
                 if self.periodic {
                     xi = (xi + 1.0).rem_euclid(2.0) - 1.0;
-                } else if !(-1.0..=1.0).contains(&xi) {
+                } else if !(xi_lo..=1.0).contains(&xi) {
                     continue;
                 }
                 let k = grid.idx(i, j);
@@ -323,7 +368,10 @@ impl MarchSolution {
     /// `((p, psi), jump)` on row `row` at mapped position `xi`.
     fn row_interp(&self, row: usize, xi: f64) -> ((f64, f64), f64) {
         let n = self.nx;
-        let f = (xi + 1.0) * 0.5 * n as f64 - 0.5;
+        let f = match self.frame {
+            Frame::Planar => (xi + 1.0) * 0.5 * n as f64 - 0.5,
+            Frame::Axisymmetric => xi * n as f64 - 0.5,
+        };
         let base = row * n;
         let get = |i: usize| (self.p[base + i], self.psi[base + i], self.jump[base + i]);
         let (i0, i1, t) = if self.periodic {
@@ -370,17 +418,73 @@ fn check_opts(o: &MarchOptions) -> Result<()> {
     Ok(())
 }
 
-/// Left and right walls with inward normals `alpha_l`, `alpha_r`, friction `phi_w`,
-/// active branch, walls dragging the material up (`tau` > 0 left, < 0 right).
-fn walls(mat: &MohrCoulomb, alpha_l: f64, alpha_r: f64, phi_w: f64) -> Result<Ends> {
-    let (psi_l, _) = boundary_psi(mat, alpha_l, phi_w, Branch::Active)?;
-    let (psi_r, _) = boundary_psi(mat, alpha_r, -phi_w, Branch::Active)?;
-    Ok(Ends::Walls { left: WallBc { alpha: alpha_l, psi: psi_l }, right: WallBc { alpha: alpha_r, psi: psi_r } })
+/// The ends of a walled march: left and right walls (planar) or the axis and the right
+/// wall (axisymmetric), friction `phi_w` on `branch`, walls dragging the material up.
+fn walls_of(mat: &MohrCoulomb, alpha_l: f64, alpha_r: f64, phi_w: f64, frame: Frame, branch: Branch) -> Result<Ends> {
+    let (psi_r, _) = boundary_psi(mat, alpha_r, -phi_w, branch)?;
+    let right = WallBc { alpha: alpha_r, psi: psi_r };
+    Ok(match frame {
+        Frame::Planar => {
+            let (psi_l, _) = boundary_psi(mat, alpha_l, phi_w, branch)?;
+            Ends::Walls { left: WallBc { alpha: alpha_l, psi: psi_l }, right }
+        }
+        Frame::Axisymmetric => Ends::AxisWall { right },
+    })
+}
+
+/// The branch and the `psi` of an unloaded free surface for a state: active (`pi/2`) or
+/// converging flow (passive, `0`).
+fn state_of(closure: HoopClosure) -> (Branch, f64) {
+    match closure {
+        HoopClosure::Active => (Branch::Active, FRAC_PI_2),
+        HoopClosure::Converging => (Branch::Passive, 0.0),
+    }
+}
+
+/// Largest wall half-angle (rad) of a converging-flow (passive) march: the passive wall
+/// state `psi_w = theta_w + (phi_w + D)/2` must keep both slip lines non-horizontal,
+/// `psi_w < eps` (the passive root holds `|psi| < eps`). Negative when even a vertical wall
+/// of this friction is beyond it.
+pub fn max_passive_hopper_angle(mat: &MohrCoulomb, phi_w: f64) -> Result<f64> {
+    let (psi0, _) = boundary_psi(mat, 0.0, phi_w, Branch::Passive)?;
+    Ok(mat.eps() - psi0)
+}
+
+/// Refuses a wall friction whose converging-flow (passive) wall state puts a slip line
+/// horizontal even on a vertical wall.
+fn check_passive_wall(mat: &MohrCoulomb, phi_w_deg: f64, phi_w: f64) -> Result<f64> {
+    let m = max_passive_hopper_angle(mat, phi_w)?;
+    if m <= 1e-9 {
+        let (mut lo, mut hi) = (0.0, mat.phi);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if max_passive_hopper_angle(mat, mid)? > 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        return Err(SfrError::invalid(
+            "phi_w",
+            phi_w_deg,
+            format!(
+                "degrees in [0, {:.6}) for a converging-flow (passive) march at phi = {}: rougher walls put a \
+                 slip line horizontal at the wall (psi_w = (phi_w + D)/2 >= 45 - phi/2)",
+                lo.to_degrees(),
+                mat.phi.to_degrees()
+            ),
+        ));
+    }
+    Ok(m)
 }
 
 fn solution(pb: &Problem, rows: Rows, top: f64, periodic: bool) -> MarchSolution {
     let area = 2.0 * pb.b0 * pb.depth + pb.db * pb.depth * pb.depth;
-    let has_walls = matches!(pb.ends, Ends::Walls { .. });
+    let has_walls = matches!(pb.ends, Ends::Walls { .. } | Ends::AxisWall { .. });
+    let body_s = match pb.frame {
+        Frame::Planar => [area * pb.src.0, area * pb.src.1],
+        Frame::Axisymmetric => rows.body_force,
+    };
     MarchSolution {
         mat: pb.mat,
         branch: pb.branch,
@@ -401,7 +505,8 @@ fn solution(pb: &Problem, rows: Rows, top: f64, periodic: bool) -> MarchSolution
         },
         forces: ForceBalance {
             top: rows.top_force,
-            body_s: [area * pb.src.0, area * pb.src.1],
+            body_s,
+            hoop: rows.hoop_force,
             wall_left: rows.wall_force[0],
             wall_right: rows.wall_force[1],
             bottom: rows.bottom_force,
@@ -410,6 +515,9 @@ fn solution(pb: &Problem, rows: Rows, top: f64, periodic: bool) -> MarchSolution
         p: rows.p,
         psi: rows.psi,
         jump: rows.jump,
+        frame: pb.frame,
+        closure: pb.hoop,
+        row_balance: rows.balance,
     }
 }
 
@@ -437,19 +545,25 @@ fn bin_problem(prm: &BinParams) -> Result<(Problem, Vec<[f64; 2]>, f64, bool)> {
     let h = positive("height", prm.height)?;
     let q = nonneg("surcharge", prm.surcharge)?;
     check_opts(&prm.opts)?;
+    let (branch, psi0) = state_of(prm.closure);
+    if branch == Branch::Passive {
+        check_passive_wall(&mat, prm.phi_w_deg, phi_w)?;
+    }
     let pb = Problem {
         mat,
-        branch: Branch::Active,
+        branch,
         n: prm.opts.nx,
         b0: 0.5 * w,
         db: 0.0,
-        ends: walls(&mat, 0.0, PI, phi_w)?,
+        ends: walls_of(&mat, 0.0, PI, phi_w, prm.frame, branch)?,
         src: (0.0, 1.0),
-        psi0: FRAC_PI_2,
+        psi0,
         cfl: prm.opts.cfl,
         limiter: prm.opts.limiter,
         depth: h,
         xc: 0.0,
+        frame: prm.frame,
+        hoop: prm.closure,
     };
     let u0 = vec![[0.0, q]; pb.n];
     Ok((pb, u0, h, false))
@@ -483,12 +597,20 @@ fn hopper_problem(prm: &HopperParams) -> Result<(Problem, Vec<[f64; 2]>, f64, bo
     let mat = MohrCoulomb::from_degrees(prm.phi_deg)?;
     let phi_w = wall_angle(prm.phi_w_deg, mat.phi)?;
     let th = friction_angle("theta_w", prm.theta_w_deg)?;
-    let th_max = max_hopper_angle(&mat, phi_w)?;
+    let (branch, psi0) = state_of(prm.closure);
+    let th_max = match branch {
+        Branch::Active => max_hopper_angle(&mat, phi_w)?,
+        Branch::Passive => check_passive_wall(&mat, prm.phi_w_deg, phi_w)?,
+    };
     if th >= th_max - 1e-9 {
         return Err(SfrError::invalid(
             "theta_w",
             prm.theta_w_deg,
-            format!("degrees in (0, {:.6}): steeper walls put a slip line horizontal at the wall", th_max.to_degrees()),
+            format!(
+                "degrees in (0, {:.6}) for {:?}: wider walls put a slip line horizontal at the wall",
+                th_max.to_degrees(),
+                prm.closure
+            ),
         ));
     }
     let h = positive("height", prm.height)?;
@@ -500,17 +622,19 @@ fn hopper_problem(prm: &HopperParams) -> Result<(Problem, Vec<[f64; 2]>, f64, bo
     let t = th.tan();
     let pb = Problem {
         mat,
-        branch: Branch::Active,
+        branch,
         n: prm.opts.nx,
         b0: h * t,
         db: -t,
-        ends: walls(&mat, th, PI - th, phi_w)?,
+        ends: walls_of(&mat, th, PI - th, phi_w, prm.frame, branch)?,
         src: (0.0, 1.0),
-        psi0: FRAC_PI_2,
+        psi0,
         cfl: prm.opts.cfl,
         limiter: prm.opts.limiter,
         depth: h - prm.bottom,
         xc: 0.0,
+        frame: prm.frame,
+        hoop: prm.closure,
     };
     let u0 = vec![[0.0, q]; pb.n];
     Ok((pb, u0, h, false))
@@ -560,6 +684,8 @@ pub fn march_layer(prm: &LayerParams) -> Result<MarchSolution> {
         limiter: prm.opts.limiter,
         depth,
         xc: 0.5 * len,
+        frame: Frame::Planar,
+        hoop: HoopClosure::Active,
     };
     let u0: Vec<[f64; 2]> = q.iter().map(|&v| [0.0, v]).collect();
     let rows = pb.march(&u0)?;
@@ -603,6 +729,8 @@ fn cauchy_problem(prm: &CauchyParams) -> Result<(Problem, Vec<[f64; 2]>, f64, bo
         limiter: prm.opts.limiter,
         depth,
         xc: 0.0,
+        frame: Frame::Planar,
+        hoop: HoopClosure::Active,
     };
     let mut u0 = Vec::with_capacity(pb.n);
     for &(p, psi) in &prm.top {

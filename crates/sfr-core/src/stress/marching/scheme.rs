@@ -1,15 +1,19 @@
 //! The finite-volume engine: one row of cells in the mapped coordinate `xi in [-1, 1]`,
 //! marched in depth `zeta` (see the module docs of [`super`] for the equations).
 //!
-//! Conserved variable `V = b U`, `U = (sigma_xy, sigma_yy)`, flux in `xi`
-//! `G = F(U) - xi b' U` with `F = (-sigma_xx, -sigma_xy)`, source `b S`. MUSCL
-//! reconstruction of `(p, psi)` (limited), Rusanov flux at interior faces, wall-state
-//! flux at walls, SSP-RK2 (Heun) in `zeta`.
+//! Conserved variable `V = b w U`, `U = (sigma_xy, sigma_yy)`, flux in `xi`
+//! `G = w (F(U) - xi b' U)` with `F = (-sigma_xx, -sigma_xy)`, source `b w S + b H`. The
+//! weight `w` is 1 in the plane; in the axisymmetric frame (`x = r = b xi`, `xi in [0, 1]`)
+//! it is `r` and `H = (-sigma_theta, 0)` is the hoop source (theory §9.2), so `G = 0` on
+//! the axis and every term is regular there. MUSCL reconstruction of `(p, psi)` (limited),
+//! Rusanov flux at interior faces, wall-state flux at walls, SSP-RK2 (Heun) in `zeta`.
 
 use super::Limiter;
 use crate::error::{Result, SfrError};
+use crate::mesh::Frame;
 use crate::stress::characteristics::{unwrap_pi, Branch};
 use crate::stress::tensor::{plane_tractions, unit};
+use crate::stress::HoopClosure;
 use crate::stress::MohrCoulomb;
 use rayon::prelude::*;
 
@@ -42,6 +46,9 @@ pub(crate) enum Ends {
     Open,
     /// Walls at `xi = -1` (left) and `xi = +1` (right).
     Walls { left: WallBc, right: WallBc },
+    /// Axisymmetric: the axis at `xi = 0` (zero flux: the face has zero area; symmetry
+    /// `S_rz = 0` is the limit of the state next to it) and a wall at `xi = 1`.
+    AxisWall { right: WallBc },
 }
 
 /// One marching problem, validated by the callers in `super`.
@@ -65,6 +72,10 @@ pub(crate) struct Problem {
     pub depth: f64,
     /// Horizontal position of the row centre, for messages: `x = xc + b xi` (d).
     pub xc: f64,
+    /// Planar or axisymmetric (`x = r`, `xc = 0`, `xi in [0, 1]`, ends [`Ends::AxisWall`]).
+    pub frame: Frame,
+    /// Hoop stress of the axisymmetric frame (unused in the plane).
+    pub hoop: HoopClosure,
 }
 
 /// Result of the march: rows of `(p, psi, jump)` and the wall/force bookkeeping.
@@ -81,6 +92,13 @@ pub(crate) struct Rows {
     /// `∫ U dx` on the first and last row.
     pub top_force: [f64; 2],
     pub bottom_force: [f64; 2],
+    /// Body source `∫∫ w S` and hoop source `∫∫ H` (axisymmetric) integrated with the
+    /// scheme's weights.
+    pub body_force: [f64; 2],
+    pub hoop_force: [f64; 2],
+    /// Per stored row: the balance of that row, `∫ w U dx - top - body - hoop + walls`
+    /// up to its depth (round-off for a conservative march).
+    pub balance: Vec<[f64; 2]>,
 }
 
 /// Output of one right-hand-side evaluation.
@@ -90,6 +108,9 @@ struct Rhs {
     g_right: [f64; 2],
     /// Largest `|dxi/dzeta|` of the characteristics (for the CFL step).
     speed: f64,
+    /// `∑ b w S dxi` and `∑ b H dxi` of this evaluation.
+    body: [f64; 2],
+    hoop: [f64; 2],
 }
 
 impl Problem {
@@ -100,12 +121,34 @@ impl Problem {
     pub fn b(&self, z: f64) -> f64 {
         self.b0 + self.db * z
     }
+    /// Mapped coordinate of the left end: `-1` (planar), `0` (the axis).
+    fn xi_lo(&self) -> f64 {
+        match self.frame {
+            Frame::Planar => -1.0,
+            Frame::Axisymmetric => 0.0,
+        }
+    }
     fn dxi(&self) -> f64 {
-        2.0 / self.n as f64
+        match self.frame {
+            Frame::Planar => 2.0 / self.n as f64,
+            Frame::Axisymmetric => 1.0 / self.n as f64,
+        }
     }
     /// Mapped centre of cell `i`.
     pub fn xi(&self, i: usize) -> f64 {
-        -1.0 + (i as f64 + 0.5) * self.dxi()
+        self.xi_lo() + (i as f64 + 0.5) * self.dxi()
+    }
+    /// Mapped position of face `f` (between cells `f - 1` and `f`).
+    fn xi_face(&self, f: usize) -> f64 {
+        self.xi_lo() + f as f64 * self.dxi()
+    }
+    /// The weight `w` at mapped position `xi` and depth `z`: 1 in the plane, `r = b xi` in
+    /// the axisymmetric frame.
+    fn weight(&self, z: f64, xi: f64) -> f64 {
+        match self.frame {
+            Frame::Planar => 1.0,
+            Frame::Axisymmetric => self.b(z) * xi,
+        }
     }
     fn x_at(&self, z: f64, xi: f64) -> f64 {
         self.xc + self.b(z) * xi
@@ -218,7 +261,8 @@ impl Problem {
     fn recover_row(&self, v: &[[f64; 2]], z: f64, first: bool) -> Result<Vec<(f64, f64)>> {
         let b = self.b(z);
         let one = |i: usize| {
-            let u = [v[i][0] / b, v[i][1] / b];
+            let bw = b * self.weight(z, self.xi(i));
+            let u = [v[i][0] / bw, v[i][1] / bw];
             self.recover(u, z, self.x_at(z, self.xi(i)), first)
         };
         let res: Vec<Result<(f64, f64)>> = if self.n >= PAR_MIN {
@@ -253,7 +297,8 @@ impl Problem {
         let (la, lb) = self.speeds(psi_w, z, x)?;
         let rel = (la - xi * self.db).abs().max((lb - xi * self.db).abs());
         let (sigma_n, tau) = plane_tractions(p_w, self.s(), psi_w, wall.alpha);
-        Ok((self.g(u, f, xi), sigma_n, tau, rel))
+        let (g, wt) = (self.g(u, f, xi), self.weight(z, xi));
+        Ok(([wt * g[0], wt * g[1]], sigma_n, tau, rel))
     }
 
     /// Wall stresses `[sigma_n_l, tau_l, sigma_n_r, tau_r]` of a recovered row.
@@ -264,6 +309,11 @@ impl Problem {
                 let (_, sl, tl, _) = self.wall_flux(&left, w[0].0, w[0].1, -1.0, z)?;
                 let (_, sr, tr, _) = self.wall_flux(&right, w[n - 1].0, w[n - 1].1, 1.0, z)?;
                 Ok([sl, tl, sr, tr])
+            }
+            Ends::AxisWall { right } => {
+                let n = self.n;
+                let (_, sr, tr, _) = self.wall_flux(&right, w[n - 1].0, w[n - 1].1, 1.0, z)?;
+                Ok([0.0, 0.0, sr, tr])
             }
             _ => Ok([0.0; 4]),
         }
@@ -279,7 +329,7 @@ impl Problem {
         // Interior face f (between cells f-1 and f), f = 1..n-1; periodic adds f = 0 (= n).
         let face = |f: usize| -> Result<([f64; 2], f64)> {
             let (il, ir) = if f == 0 { (n - 1, 0) } else { (f - 1, f) };
-            let xi = -1.0 + f as f64 * dxi;
+            let xi = self.xi_face(f);
             let x = self.x_at(z, xi);
             let (pl, ql) = (w[il].0 + 0.5 * sl[il].0, w[il].1 + 0.5 * sl[il].1);
             let (pr, qr) = (w[ir].0 - 0.5 * sl[ir].0, w[ir].1 - 0.5 * sl[ir].1);
@@ -290,8 +340,11 @@ impl Problem {
             let sh = xi * self.db;
             let a = (a1 - sh).abs().max((b1 - sh).abs()).max((a2 - sh).abs()).max((b2 - sh).abs());
             let (gl, gr) = (self.g(ul, fl, xi), self.g(ur, fr, xi));
-            let flux =
-                [0.5 * (gl[0] + gr[0]) - 0.5 * a * (ur[0] - ul[0]), 0.5 * (gl[1] + gr[1]) - 0.5 * a * (ur[1] - ul[1])];
+            let wt = self.weight(z, xi);
+            let flux = [
+                wt * (0.5 * (gl[0] + gr[0]) - 0.5 * a * (ur[0] - ul[0])),
+                wt * (0.5 * (gl[1] + gr[1]) - 0.5 * a * (ur[1] - ul[1])),
+            ];
             Ok((flux, a / b))
         };
         let res: Vec<Result<([f64; 2], f64)>> =
@@ -326,12 +379,36 @@ impl Problem {
                 gf[n] = gr;
                 speed = speed.max(al / b).max(ar / b);
             }
+            Ends::AxisWall { right } => {
+                // the axis face has zero area: gf[0] stays 0
+                let (gr, _, _, ar) = self.wall_flux(&right, w[n - 1].0, w[n - 1].1, 1.0, z)?;
+                gf[n] = gr;
+                speed = speed.max(ar / b);
+            }
         }
-        let src = [b * self.src.0, b * self.src.1];
-        let dv = (0..n)
-            .map(|i| [-(gf[i + 1][0] - gf[i][0]) / dxi + src[0], -(gf[i + 1][1] - gf[i][1]) / dxi + src[1]])
-            .collect();
-        Ok(Rhs { dv, g_left: gf[0], g_right: gf[n], speed })
+        let (mut body, mut hoop) = ([0.0; 2], [0.0; 2]);
+        let dv = match self.frame {
+            Frame::Planar => {
+                let src = [b * self.src.0, b * self.src.1];
+                body = [n as f64 * dxi * src[0], n as f64 * dxi * src[1]];
+                (0..n)
+                    .map(|i| [-(gf[i + 1][0] - gf[i][0]) / dxi + src[0], -(gf[i + 1][1] - gf[i][1]) / dxi + src[1]])
+                    .collect()
+            }
+            Frame::Axisymmetric => (0..n)
+                .map(|i| {
+                    let bw = b * self.weight(z, self.xi(i));
+                    let src = [bw * self.src.0, bw * self.src.1];
+                    // hoop source b H = (-b sigma_theta, 0), regular on the axis
+                    let h = -b * self.hoop.hoop_stress(&self.mat, w[i].0);
+                    body[0] += src[0] * dxi;
+                    body[1] += src[1] * dxi;
+                    hoop[0] += h * dxi;
+                    [-(gf[i + 1][0] - gf[i][0]) / dxi + src[0] + h, -(gf[i + 1][1] - gf[i][1]) / dxi + src[1]]
+                })
+                .collect(),
+        };
+        Ok(Rhs { dv, g_left: gf[0], g_right: gf[n], speed, body, hoop })
     }
 
     /// Per-cell jump indicator of a recovered row: the largest jump of any stress
@@ -357,10 +434,16 @@ impl Problem {
             .collect()
     }
 
-    /// Initial conserved row `V = b U` from `U` at `zeta = 0`.
+    /// Initial conserved row `V = b w U` from `U` at `zeta = 0`.
     fn initial(&self, u0: &[[f64; 2]]) -> Vec<[f64; 2]> {
         let b = self.b(0.0);
-        u0.iter().map(|u| [b * u[0], b * u[1]]).collect()
+        u0.iter()
+            .enumerate()
+            .map(|(i, u)| {
+                let bw = b * self.weight(0.0, self.xi(i));
+                [bw * u[0], bw * u[1]]
+            })
+            .collect()
     }
 
     /// Marches from `zeta = 0` (initial `U` per cell) to `zeta = depth`, keeping every
@@ -390,13 +473,18 @@ impl Problem {
             wall_force: [[0.0; 2]; 2],
             top_force: sum_row(&v, dxi),
             bottom_force: [0.0; 2],
+            body_force: [0.0; 2],
+            hoop_force: [0.0; 2],
+            balance: Vec::new(),
         };
         let w0 = self.recover_row(&v, z, true)?;
         let wr0 = self.wall_row(&w0, z)?;
-        self.store(&mut rows, &w0, wr0, z);
+        self.store(&mut rows, &w0, wr0, z, [0.0; 2]);
         // the previous row (and whether it is stored), kept until the next row says
         // whether a requested depth lies between them
-        let mut prev: (Vec<(f64, f64)>, [f64; 4], bool) = (w0, wr0, true);
+        // (recovered row, wall stresses, stored, balance)
+        type Prev = (Vec<(f64, f64)>, [f64; 4], bool, [f64; 2]);
+        let mut prev: Prev = (w0, wr0, true, [0.0; 2]);
         let wanted = |a: f64, b: f64| match keep {
             None => true,
             Some(d) => {
@@ -431,7 +519,15 @@ impl Problem {
             for c in 0..2 {
                 rows.wall_force[0][c] -= 0.5 * dz * (r1.g_left[c] + r2.g_left[c]);
                 rows.wall_force[1][c] += 0.5 * dz * (r1.g_right[c] + r2.g_right[c]);
+                rows.body_force[c] += 0.5 * dz * (r1.body[c] + r2.body[c]);
+                rows.hoop_force[c] += 0.5 * dz * (r1.hoop[c] + r2.hoop[c]);
             }
+            let now = sum_row(&v, dxi);
+            let bal: [f64; 2] = std::array::from_fn(|c| {
+                now[c] - rows.top_force[c] - rows.body_force[c] - rows.hoop_force[c]
+                    + rows.wall_force[0][c]
+                    + rows.wall_force[1][c]
+            });
             let z0 = z;
             z = z1;
             first = false;
@@ -439,19 +535,20 @@ impl Problem {
             let wr = self.wall_row(&w, z)?;
             let need = wanted(z0, z);
             if need && !prev.2 {
-                self.store(&mut rows, &prev.0, prev.1, z0);
+                self.store(&mut rows, &prev.0, prev.1, z0, prev.3);
             }
             let stored = need || last;
             if stored {
-                self.store(&mut rows, &w, wr, z);
+                self.store(&mut rows, &w, wr, z, bal);
             }
-            prev = (w, wr, stored);
+            prev = (w, wr, stored, bal);
         }
         Err(SfrError::Solver(format!("march: more than {MAX_STEPS} depth steps before zeta = {} d", self.depth)))
     }
 
-    fn store(&self, rows: &mut Rows, w: &[(f64, f64)], wr: [f64; 4], z: f64) {
+    fn store(&self, rows: &mut Rows, w: &[(f64, f64)], wr: [f64; 4], z: f64, balance: [f64; 2]) {
         rows.zeta.push(z);
+        rows.balance.push(balance);
         rows.p.extend(w.iter().map(|c| c.0));
         rows.psi.extend(w.iter().map(|c| c.1));
         rows.jump.extend(self.jump_row(w));

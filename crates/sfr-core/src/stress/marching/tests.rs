@@ -1,6 +1,8 @@
 #![allow(clippy::needless_range_loop)] // index loops over paired arrays read clearer in these tests
 
 use super::*;
+use crate::mesh::Frame;
+use crate::stress::HoopClosure;
 
 fn opts(nx: usize) -> MarchOptions {
     MarchOptions { nx, ..MarchOptions::default() }
@@ -16,6 +18,8 @@ fn smooth_bin_is_active_state() {
             height: 60.0,
             surcharge: q,
             opts: opts(40),
+            frame: Frame::Planar,
+            closure: HoopClosure::Active,
         })
         .unwrap();
         let s = sol.mat.s();
@@ -38,9 +42,17 @@ fn smooth_bin_is_active_state() {
 /// Janssen comparison for a rough bin: returns (saturation, e-fold depth, K at the wall).
 fn janssen(phi_w: f64, nx: usize) -> (f64, f64, f64, f64, MarchSolution) {
     let (w, h) = (20.0, 600.0);
-    let sol =
-        march_bin(&BinParams { phi_deg: 30.0, phi_w_deg: phi_w, width: w, height: h, surcharge: 0.0, opts: opts(nx) })
-            .unwrap();
+    let sol = march_bin(&BinParams {
+        phi_deg: 30.0,
+        phi_w_deg: phi_w,
+        width: w,
+        height: h,
+        surcharge: 0.0,
+        opts: opts(nx),
+        frame: Frame::Planar,
+        closure: HoopClosure::Active,
+    })
+    .unwrap();
     let mu_w = phi_w.to_radians().tan();
     // saturation: mean wall normal stress over the deepest half (weighted by dzeta)
     let (mut acc, mut len) = (0.0, 0.0);
@@ -202,6 +214,8 @@ fn to_grid_masks_and_interpolates() {
         height: 30.0,
         surcharge: 0.0,
         opts: opts(20),
+        frame: Frame::Planar,
+        closure: HoopClosure::Active,
     })
     .unwrap();
     let grid = Grid::new(30, 40, 1.0, -15.0, -5.0).unwrap();
@@ -385,6 +399,8 @@ fn hopper_approaches_radial_field_near_apex() {
             bottom: 1.0,
             surcharge: 0.0,
             opts: opts(nx),
+            frame: Frame::Planar,
+            closure: HoopClosure::Active,
         })
         .unwrap();
         let res = sol.forces.residual();
@@ -437,6 +453,8 @@ fn wide_hopper_marches_with_shocks() {
             bottom: 2.0,
             surcharge: 0.0,
             opts: opts(80),
+            frame: Frame::Planar,
+            closure: HoopClosure::Active,
         });
         match r {
             Ok(sol) => {
@@ -465,7 +483,16 @@ fn wide_hopper_marches_with_shocks() {
 
 #[test]
 fn parameters_are_validated_and_failures_name_the_depth() {
-    let base = BinParams { phi_deg: 30.0, phi_w_deg: 20.0, width: 20.0, height: 40.0, surcharge: 0.0, opts: opts(20) };
+    let base = BinParams {
+        phi_deg: 30.0,
+        phi_w_deg: 20.0,
+        width: 20.0,
+        height: 40.0,
+        surcharge: 0.0,
+        opts: opts(20),
+        frame: Frame::Planar,
+        closure: HoopClosure::Active,
+    };
     let bad = [
         BinParams { phi_deg: 0.0, ..base },
         BinParams { phi_deg: 90.0, ..base },
@@ -492,6 +519,8 @@ fn parameters_are_validated_and_failures_name_the_depth() {
         bottom: 1.0,
         surcharge: 0.0,
         opts: opts(20),
+        frame: Frame::Planar,
+        closure: HoopClosure::Active,
     };
     let e = march_hopper(&hp).unwrap_err();
     eprintln!("theta_w max {th_max:.4} deg: {e}");
@@ -511,6 +540,8 @@ fn parameters_are_validated_and_failures_name_the_depth() {
         limiter: Limiter::Minmod,
         depth: 1.0,
         xc: 0.0,
+        frame: Frame::Planar,
+        hoop: HoopClosure::Active,
     };
     let e = pb.recover([1.0, 1.0], 3.5, 0.25, false).unwrap_err();
     eprintln!("{e}");
@@ -554,6 +585,8 @@ fn flux_jacobian_eigenvalues_are_the_slip_line_speeds() {
         limiter: Limiter::Minmod,
         depth: 1.0,
         xc: 0.0,
+        frame: Frame::Planar,
+        hoop: HoopClosure::Active,
     };
     let mut worst = 0.0f64;
     for psi_deg in [40.0, 60.0, 90.0, 110.0, 130.0] {
@@ -601,6 +634,8 @@ fn hopper_to_grid_masks_the_wedge() {
         bottom: 4.0,
         surcharge: 1.0,
         opts: opts(40),
+        frame: Frame::Planar,
+        closure: HoopClosure::Active,
     })
     .unwrap();
     let grid = Grid::new(40, 50, 1.0, -20.0, 0.0).unwrap();
@@ -637,6 +672,8 @@ fn rough_bin_saturation_is_mesh_independent() {
             height: 100.0,
             surcharge: 0.0,
             opts: opts(nx),
+            frame: Frame::Planar,
+            closure: HoopClosure::Active,
         })
         .unwrap();
         let w = sol.wall.last().unwrap();
@@ -746,7 +783,16 @@ fn sfr_velocity_is_continuous_across_a_stress_shock() {
 /// far fewer rows; the plan bounds the rows kept and estimates the full march.
 #[test]
 fn keeping_grid_rows_gives_the_same_grid() {
-    let prm = BinParams { phi_deg: 30.0, phi_w_deg: 20.0, width: 20.0, height: 40.0, surcharge: 0.0, opts: opts(400) };
+    let prm = BinParams {
+        phi_deg: 30.0,
+        phi_w_deg: 20.0,
+        width: 20.0,
+        height: 40.0,
+        surcharge: 0.0,
+        opts: opts(400),
+        frame: Frame::Planar,
+        closure: HoopClosure::Active,
+    };
     let g = Grid::new(40, 80, 0.5, -10.0, 0.0).unwrap();
     let full = march_bin(&prm).unwrap();
     let kept = march_bin_keeping(&prm, &Keep::Grid(g)).unwrap();
@@ -773,6 +819,8 @@ fn keeping_grid_rows_gives_the_same_grid() {
         bottom: 5.0,
         surcharge: 0.0,
         opts: opts(200),
+        frame: Frame::Planar,
+        closure: HoopClosure::Active,
     };
     let hg = Grid::new(30, 60, 0.5, -7.5, 5.0).unwrap();
     let hf = march_hopper(&hp).unwrap();
