@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from . import _core
 from ._core import SingularSystemError, SolverError
-from ._core import Base, Branch, Gradient, Kernel, Limiter, Scheme, Solver, SourceRule, TimeScheme, Top
+from ._core import Base, Branch, Frame, Gradient, HoopClosure, Kernel, Limiter, Scheme, Solver, SourceRule, TimeScheme, Top
 from ._core import BoostLaw, Bottom, Faces, HeapFrame, Normalisation, ProfileKernel, StressSource
 from ._result import Result
 from ._memory import MemoryLimitError
@@ -45,6 +45,8 @@ __all__ = [
     "TimeScheme",
     "Limiter",
     "Branch",
+    "Frame",
+    "HoopClosure",
     "Base",
     "Normalisation",
     "Bottom",

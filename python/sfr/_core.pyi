@@ -114,6 +114,26 @@ class Branch:
 _Branch: TypeAlias = Branch | str
 
 @final
+class Frame:
+    PLANAR: ClassVar[Frame]
+    AXISYMMETRIC: ClassVar[Frame]
+    def __new__(cls, value: Frame | str) -> Frame: ...
+    @property
+    def value(self) -> str: ...
+
+_Frame: TypeAlias = Frame | str
+
+@final
+class HoopClosure:
+    ACTIVE: ClassVar[HoopClosure]
+    CONVERGING: ClassVar[HoopClosure]
+    def __new__(cls, value: HoopClosure | str) -> HoopClosure: ...
+    @property
+    def value(self) -> str: ...
+
+_HoopClosure: TypeAlias = HoopClosure | str
+
+@final
 class Base:
     SMOOTH: ClassVar[Base]
     ROUGH: ClassVar[Base]
@@ -462,6 +482,8 @@ class MarchForces:
     @property
     def bottom(self) -> tuple[float, float]: ...
     @property
+    def hoop(self) -> tuple[float, float]: ...
+    @property
     def residual(self) -> tuple[float, float]: ...
 
 @final
@@ -494,6 +516,12 @@ class MarchResult:
     def xc(self) -> float: ...
     @property
     def forces(self) -> MarchForces: ...
+    @property
+    def row_balance(self) -> NDArray[np.float64]: ...
+    @property
+    def frame(self) -> Frame: ...
+    @property
+    def closure(self) -> HoopClosure: ...
     @property
     def grid_p(self) -> NDArray[np.float64] | None: ...
     @property
@@ -1239,6 +1267,8 @@ def march_bin(
     nx: int | None = None,  # 80
     settings: MarchSettings | None = None,
     plan: bool = False,
+    frame: _Frame = ...,
+    closure: _HoopClosure = ...,
 ) -> Any: ...
 def march_hopper(
     phi: float,
@@ -1250,6 +1280,8 @@ def march_hopper(
     nx: int | None = None,  # 80
     settings: MarchSettings | None = None,
     plan: bool = False,
+    frame: _Frame = ...,
+    closure: _HoopClosure = ...,
 ) -> Any: ...
 def march_strip(
     phi: float,
@@ -1275,6 +1307,15 @@ def radial_hopper(
     y: NDArray[np.float64],
     branch: _Branch = ...,
 ) -> RadialHopperField: ...
+def radial_cone(
+    phi: float,
+    phi_w: float,
+    theta_w: float,
+    r: NDArray[np.float64],
+    z: NDArray[np.float64],
+    closure: _HoopClosure = ...,
+) -> RadialHopperField: ...
+def cone_mass_flow_limit(phi: float, phi_w: float, closure: _HoopClosure = ...) -> tuple[float, float | None]: ...
 
 # memory estimates (sfr_core::memory), for the guard of sfr._memory
 def memory_flow(nx: int, ny: int, solver: _Solver = ...) -> tuple[float, str]: ...

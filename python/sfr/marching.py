@@ -10,10 +10,17 @@ marching direction, equilibrium is the conservation law
 are traction continuity (the paper's stress-discontinuity relations). Finite volumes:
 MUSCL reconstruction of ``(p, psi)`` (minmod by default, ``"mc"`` sharper), Rusanov flux with
 the slip-line speeds, SSP-RK2 in depth. ``(p, psi)`` is recovered from the conserved pair on
-the active branch (minus root: vertical stress major). Walls: friction fully mobilised,
-material sliding down the walls (``tau > 0`` on the left wall). Where a slip line turns
-horizontal the march stops with ``sfr.SolverError`` naming the depth. Shock cells: jump
-indicator (largest stress jump across a face over ``p``) above 0.05.
+the active branch (minus root: vertical stress major) or, with ``closure="converging"``,
+the passive one (converging hopper flow: major stress near the horizontal). Walls: friction
+fully mobilised, material sliding down the walls (``tau > 0`` on the left wall). Where a
+slip line turns horizontal the march stops with ``sfr.SolverError`` naming the depth. Shock
+cells: jump indicator (largest stress jump across a face over ``p``) above 0.05.
+
+Axisymmetric (``frame="axisymmetric"``, theory §9.2): cylinders and cones, ``x = r >= 0``
+from the axis, every traction r-weighted, ``d/dzeta (r U) + d/dr (r F) = r S +
+(-sigma_theta, 0)`` with the Haar–von Kármán hoop stress ``sigma_theta`` (``closure``:
+``"active"`` = minor, ``"converging"`` = major). The only wall is the right one
+(``sigma_n_right``, ``tau_right``); the axis carries no flux.
 """
 
 from __future__ import annotations
@@ -29,10 +36,12 @@ from . import _core, _memory
 from ._validate import positive, real_array
 
 __all__ = ["MarchedStress", "march_bin", "march_hopper", "march_strip", "jump_partner", "shock_states", "radial_hopper",
-           "janssen_saturation", "SHOCK_THRESHOLD"]
+           "radial_cone", "cone_mass_flow_limit", "janssen_saturation", "SHOCK_THRESHOLD"]
 
 FArray = NDArray[np.float64]
 Limiter = Union[Literal["minmod", "mc"], _core.Limiter]  # sfr.Limiter or its lowercase name
+Frame = Union[Literal["planar", "axisymmetric"], _core.Frame]
+Closure = Union[Literal["active", "converging"], _core.HoopClosure]
 SHOCK_THRESHOLD = 0.05
 
 
@@ -58,7 +67,9 @@ class MarchedStress:
     """A marched stress field. Rows (march frame): ``zeta`` (depths), ``xi`` (mapped cell
     centres in (-1, 1)), ``rows_p``, ``rows_psi``, ``rows_jump`` ``(rows, nx)``; wall
     stresses per row ``sigma_n_left``, ``tau_left``, ``sigma_n_right``, ``tau_right``;
-    ``forces`` (top, body, walls, bottom, residual: weight = wall forces + bottom force).
+    ``forces`` (top, body, hoop, walls, bottom, residual: weight + hoop = wall forces +
+    bottom force); ``row_balance`` ``(rows, 2)``, the balance of the domain above each
+    kept row (round-off); ``frame`` and ``closure``.
     When built with a grid: ``p``, ``psi``, ``mask``, ``jump`` on it (``(ny, nx)``, usable
     as the stress of :meth:`sfr.Domain.flow`). ``core`` is the core's result
     (``sfr._core.MarchResult``)."""
@@ -78,16 +89,20 @@ class MarchedStress:
     tau_left = _from_core("tau_left", "Shear stress on the left wall per row.")
     sigma_n_right = _from_core("sigma_n_right", "Normal stress on the right wall per row.")
     tau_right = _from_core("tau_right", "Shear stress on the right wall per row.")
+    row_balance = _from_core("row_balance", "Traction balance of the domain above each kept row ``(rows, 2)`` "
+                             "(r-weighted in the axisymmetric frame; zero to round-off).")
+    frame = _from_core("frame", "The march's frame (``sfr.Frame``).")
+    closure = _from_core("closure", "The state marched (``sfr.HoopClosure``).")
     p = _on_grid("grid_p", "Mean stress on the grid ``(ny, nx)``.")
     psi = _on_grid("grid_psi", "Major principal stress angle on the grid ``(ny, nx)`` (rad).")
     jump = _on_grid("grid_jump", "Jump indicator on the grid ``(ny, nx)``.")
 
     @property
     def forces(self) -> dict[str, tuple[float, float]]:
-        """The force balance ``(fx, fy)`` per term: ``top``, ``body``, ``wall_left``,
-        ``wall_right``, ``bottom``, ``residual``."""
+        """The force balance ``(fx, fy)`` per term: ``top``, ``body``, ``hoop`` (axisymmetric
+        hoop source, else 0), ``wall_left``, ``wall_right``, ``bottom``, ``residual``."""
         f = self.core.forces
-        return {k: getattr(f, k) for k in ("top", "body", "wall_left", "wall_right", "bottom", "residual")}
+        return {k: getattr(f, k) for k in ("top", "body", "hoop", "wall_left", "wall_right", "bottom", "residual")}
 
     @property
     def mask(self) -> NDArray[np.bool_]:
@@ -101,9 +116,15 @@ class MarchedStress:
         return np.asarray(self.jump > positive("threshold", threshold, "1"))
 
     def force_residual(self) -> float:
-        """``|weight - wall forces - bottom force + top force|`` over the weight."""
+        """``|weight + hoop - wall forces - bottom force + top force|`` over the weight."""
         f = self.core.forces
         return float(np.hypot(*f.residual) / max(abs(f.body[1]), 1e-300))
+
+    def balance_residual(self) -> float:
+        """The largest ``|row_balance|`` component over the weight: how well every kept
+        row's traction balance closes."""
+        b = np.asarray(self.row_balance)
+        return float(np.abs(b).max(initial=0.0) / max(abs(self.core.forces.body[1]), 1e-300))
 
 
 def _grid(grid: Any, shift: tuple[float, float]) -> tuple[int, int, float, float, float] | None:
@@ -123,15 +144,22 @@ def march_bin(
     grid: Any = None,
     depths: Any = None,
     all_rows: bool = False,
+    frame: Frame = "planar",
+    closure: Closure = "active",
 ) -> MarchedStress:
     """Vertical bin ``-width/2 <= x <= width/2`` filled to ``y = height`` (d), walls of
     friction ``phi_w`` (degrees, ``0 <= phi_w <= phi``; ``phi_w = phi`` allowed), principal
     surcharge ``surcharge`` (``f_g d``), ``nx`` cells across; interpolated onto ``grid`` (a
     :class:`sfr.Domain`, same frame) when given. Rows kept (see :func:`_settings`): with a
     ``grid`` only those its interpolation needs, with ``depths`` those bracketing them,
-    else (or with ``all_rows``) every marched row; the estimated memory is checked first."""
+    else (or with ``all_rows``) every marched row; the estimated memory is checked first.
+
+    ``frame="axisymmetric"``: a cylinder of diameter ``width`` (``0 <= r <= width/2``, ``nx``
+    cells across the radius; Janssen's wall stress tends to ``width / (4 tan phi_w)``).
+    ``closure``: ``"active"`` (filling; hoop stress = minor) or ``"converging"`` (the passive
+    branch; hoop stress = major), as ``sfr.HoopClosure`` or its name."""
     args = (phi, phi_w, width, height)  # checked by the core
-    kw = dict(surcharge=surcharge, nx=nx,
+    kw = dict(surcharge=surcharge, nx=nx, frame=frame, closure=closure,
               settings=_settings(limiter, _grid(grid, (0.0, 0.0)), depths, all_rows))
     _guard(_core.march_bin, args, kw, "march_bin")
     return MarchedStress(_core.march_bin(*args, **kw))
@@ -150,14 +178,23 @@ def march_hopper(
     shift: tuple[float, float] = (0.0, 0.0),
     depths: Any = None,
     all_rows: bool = False,
+    frame: Frame = "planar",
+    closure: Closure = "active",
 ) -> MarchedStress:
     """Wedge hopper with its apex at the origin, walls at ``theta_w`` degrees from the
     vertical, free surface at ``y = height``, marched down to ``y = bottom`` (d above the
     apex). ``grid`` (a :class:`sfr.Domain`) is in a frame whose origin is at ``shift`` in
     the apex frame (``Hopper`` passes the apex height). Rows kept and memory guard as in
-    :func:`march_bin`."""
+    :func:`march_bin`.
+
+    ``frame="axisymmetric"``: a conical hopper (``x = r >= 0``). ``closure="converging"``
+    marches converging flow on the passive branch (``psi = 0`` under an unloaded surface,
+    passive walls), the state whose stress near the apex approaches Jenike's radial field
+    (:func:`radial_hopper`, :func:`radial_cone`); it needs a passive wall state with both
+    slip lines off the horizontal, ``theta_w + (phi_w + D)/2 < 45° - phi/2``
+    (``sin D = sin phi_w / sin phi``), else ``ValueError`` naming ``phi_w`` or ``theta_w``."""
     args = (phi, phi_w, theta_w, height, bottom)  # checked by the core
-    kw = dict(surcharge=surcharge, nx=nx,
+    kw = dict(surcharge=surcharge, nx=nx, frame=frame, closure=closure,
               settings=_settings(limiter, _grid(grid, (-shift[0], -shift[1])), depths, all_rows))
     _guard(_core.march_hopper, args, kw, "march_hopper")
     return MarchedStress(_core.march_hopper(*args, **kw))
@@ -244,6 +281,37 @@ def radial_hopper(
     d = _core.radial_hopper(phi, phi_w, theta_w, xa.ravel(), ya.ravel(), branch=branch)  # checked by the core
     info = {k: getattr(d, k) for k in ("theta", "q", "psi_theta", "q0")}
     return d.p.reshape(xa.shape), d.psi.reshape(xa.shape), info
+
+
+def radial_cone(
+    phi: float, phi_w: float, theta_w: float, r: Any, z: Any, closure: Closure = "converging"
+) -> tuple[FArray, FArray, dict[str, Any]]:
+    """The radial stress field of a conical hopper (Jenike's conical field for converging
+    flow): ``p = f_g rho q(theta)``, ``psi(theta)``, ``rho`` the distance from the apex and
+    ``theta`` the angle from the axis toward ``+r``, from the axisymmetric similarity ODE
+    with the hoop stress of ``closure`` (``"converging"``: major, centreline ``psi = 0``;
+    ``"active"``: minor, which has no field for the cones measured). Shot from the axis
+    (RK4, regular there) on the centreline ``q``, following the primary root (the one
+    continuous from slender cones). Beyond the conical limit (:func:`cone_mass_flow_limit`)
+    ``sfr.SolverError``. ``psi`` is in radians from ``+r``. Returns ``(p, psi, info)`` at the
+    points ``(r, z)`` (d, apex at the origin, ``r >= 0``, inside the cone), ``info`` as in
+    :func:`radial_hopper`."""
+    ra = real_array("r", r)
+    za = real_array("z", z)
+    if ra.shape != za.shape:
+        raise ValueError(f"r has shape {ra.shape} but z has {za.shape}")
+    d = _core.radial_cone(phi, phi_w, theta_w, ra.ravel(), za.ravel(), closure=closure)  # checked by the core
+    info = {k: getattr(d, k) for k in ("theta", "q", "psi_theta", "q0")}
+    return d.p.reshape(ra.shape), d.psi.reshape(ra.shape), info
+
+
+def cone_mass_flow_limit(phi: float, phi_w: float, closure: Closure = "converging") -> tuple[float, float | None]:
+    """For which cone half-angles the conical radial field exists (the conical mass-flow
+    limit, degrees): ``(theta_max, theta_second)``. ``theta_max`` is where the primary root
+    folds with a second one (continuation in ``theta_w`` and bisection on existence);
+    above ``theta_second`` (``None`` if not seen) that second root exists at small
+    centreline ``q``. The wedge's converging-flow field exists at every wall angle."""
+    return _core.cone_mass_flow_limit(phi, phi_w, closure=closure)
 
 
 def janssen_saturation(phi_w: float, width: float) -> float:

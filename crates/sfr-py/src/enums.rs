@@ -297,6 +297,27 @@ choice!(
     }
 );
 
+choice!(
+    /// The frame of a mesh or march: planar (plane strain) or axisymmetric (`x = r`).
+    Frame, "frame", sfr_core::mesh::Frame, {
+        /// Plane strain.
+        Planar = "PLANAR", "planar" => sfr_core::mesh::Frame::Planar,
+        /// Axisymmetric `(r, z)`, cells are rings per radian.
+        Axisymmetric = "AXISYMMETRIC", "axisymmetric" => sfr_core::mesh::Frame::Axisymmetric,
+    }
+);
+
+choice!(
+    /// The Haar–von Kármán closure / the state marched: active (filling; hoop stress the
+    /// minor stress) or converging flow (passive branch; hoop stress the major stress).
+    HoopClosure, "closure", sfr_core::stress::HoopClosure, {
+        /// The active (filling) state, `sigma_theta = sigma_3`.
+        Active = "ACTIVE", "active" => sfr_core::stress::HoopClosure::Active,
+        /// Converging hopper flow, `sigma_theta = sigma_1`.
+        Converging = "CONVERGING", "converging" => sfr_core::stress::HoopClosure::Converging,
+    }
+);
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Kernel>()?;
     m.add_class::<Scheme>()?;
@@ -315,5 +336,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Faces>()?;
     m.add_class::<ProfileKernel>()?;
     m.add_class::<StressSource>()?;
+    m.add_class::<Frame>()?;
+    m.add_class::<HoopClosure>()?;
     Ok(())
 }

@@ -2,7 +2,7 @@
 //! radial (Jenike) hopper field.
 
 use crate::args::{Int, Real};
-use crate::enums::{Branch, Limiter};
+use crate::enums::{Branch, Frame, HoopClosure, Limiter};
 use crate::{arr2, to_py};
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
@@ -11,8 +11,8 @@ use pyo3::IntoPyObjectExt;
 use sfr_core::mesh::Grid;
 use sfr_core::stress::marching::{
     jump_partner, march_bin_keeping, march_bin_plan, march_cauchy_keeping, march_cauchy_plan, march_hopper_keeping,
-    march_hopper_plan, radial_hopper_field, shock_states, BinParams, CauchyParams, HopperParams, Keep, MarchOptions,
-    MarchSolution,
+    march_hopper_plan, radial_cone_field, radial_hopper_field, shock_states, BinParams, CauchyParams, HopperParams,
+    Keep, MarchOptions, MarchSolution, RadialField,
 };
 
 /// `(nx, ny, cell, x0, y0)` of a grid to interpolate onto.
@@ -43,6 +43,8 @@ pub struct MarchForces {
     wall_right: Pair,
     #[pyo3(get)]
     bottom: Pair,
+    #[pyo3(get)]
+    hoop: Pair,
     #[pyo3(get)]
     residual: Pair,
 }
@@ -82,6 +84,12 @@ pub struct MarchResult {
     #[pyo3(get)]
     forces: Py<MarchForces>,
     #[pyo3(get)]
+    row_balance: Py<PyArray2<f64>>,
+    #[pyo3(get)]
+    frame: Frame,
+    #[pyo3(get)]
+    closure: HoopClosure,
+    #[pyo3(get)]
     grid_p: Option<Py<PyArray2<f64>>>,
     #[pyo3(get)]
     grid_psi: Option<Py<PyArray2<f64>>>,
@@ -114,7 +122,17 @@ fn result(py: Python<'_>, mut s: MarchSolution, grid: Option<&Grid>) -> PyResult
         wall_left: pr(fb.wall_left),
         wall_right: pr(fb.wall_right),
         bottom: pr(fb.bottom),
+        hoop: pr(fb.hoop),
         residual: pr(fb.residual()),
+    };
+    let balance: Vec<f64> = s.row_balance.iter().flat_map(|b| [b[0], b[1]]).collect();
+    let frame = match s.frame {
+        sfr_core::mesh::Frame::Planar => Frame::Planar,
+        sfr_core::mesh::Frame::Axisymmetric => Frame::Axisymmetric,
+    };
+    let closure = match s.closure {
+        sfr_core::stress::HoopClosure::Active => HoopClosure::Active,
+        sfr_core::stress::HoopClosure::Converging => HoopClosure::Converging,
     };
     Ok(MarchResult {
         zeta: PyArray1::from_vec(py, std::mem::take(&mut s.zeta)).unbind(),
@@ -131,6 +149,9 @@ fn result(py: Python<'_>, mut s: MarchSolution, grid: Option<&Grid>) -> PyResult
         sigma_n_right,
         tau_right,
         forces: Py::new(py, forces)?,
+        row_balance: arr2(py, s.row_balance.len(), 2, balance)?.unbind(),
+        frame,
+        closure,
         grid_p: gp,
         grid_psi: gpsi,
         grid_mask: gmask,
@@ -193,6 +214,16 @@ fn settings(s: Option<&Bound<'_, MarchSettings>>) -> MarchSettings {
     }
 }
 
+/// The settings' grid in the march's frame (an axisymmetric grid needs `x0 >= 0`).
+fn framed(grid: Option<Grid>, frame: Frame) -> PyResult<Option<Grid>> {
+    match (grid, frame.core()) {
+        (Some(g), sfr_core::mesh::Frame::Axisymmetric) => {
+            Grid::axisymmetric(g.nx, g.ny, g.h, g.x0, g.y0).map(Some).map_err(to_py)
+        }
+        (g, _) => Ok(g),
+    }
+}
+
 /// The rows to keep: every row (`all_rows`, or neither a grid nor depths), those
 /// bracketing `depths`, else those the grid needs.
 fn keep(grid: Option<&Grid>, depths: Option<Vec<f64>>, all_rows: bool) -> Keep {
@@ -209,11 +240,12 @@ fn plan_tuple(p: sfr_core::stress::marching::MarchPlan) -> (usize, usize) {
     (p.rows, p.nx)
 }
 
-/// Marches a vertical bin `-width/2 <= x <= width/2` filled to `height` (active,
-/// walls of friction `phi_w` dragging the material up); optionally interpolated onto
-/// the grid of `settings`.
+/// Marches a vertical bin `-width/2 <= x <= width/2` (planar) or a cylinder of diameter
+/// `width` (axisymmetric, `0 <= r <= width/2`) filled to `height` (the state `closure`,
+/// walls of friction `phi_w` dragging the material up); optionally interpolated onto the
+/// grid of `settings` (in the march's frame).
 #[pyfunction(name = "march_bin")]
-#[pyo3(signature = (phi, phi_w, width, height, surcharge=None, nx=None, settings=None, plan=false))]
+#[pyo3(signature = (phi, phi_w, width, height, surcharge=None, nx=None, settings=None, plan=false, frame=Frame::Planar, closure=HoopClosure::Active))]
 #[allow(clippy::too_many_arguments)]
 pub fn py_march_bin<'py>(
     py: Python<'py>,
@@ -225,6 +257,8 @@ pub fn py_march_bin<'py>(
     nx: Option<Int>,
     settings: Option<&Bound<'py, MarchSettings>>,
     plan: bool,
+    frame: Frame,
+    closure: HoopClosure,
 ) -> PyResult<Bound<'py, PyAny>> {
     let set = self::settings(settings);
     let p = BinParams {
@@ -234,8 +268,10 @@ pub fn py_march_bin<'py>(
         height: height.get("height")?,
         surcharge: Real::or(surcharge, "surcharge", 0.0)?,
         opts: options(cells(nx)?, set.cfl, set.limiter),
+        frame: frame.core(),
+        closure: closure.core(),
     };
-    let g = set.grid;
+    let g = framed(set.grid, frame)?;
     let k = keep(g.as_ref(), set.depths, set.all_rows);
     if plan {
         return plan_tuple(march_bin_plan(&p, &k).map_err(to_py)?).into_bound_py_any(py);
@@ -244,10 +280,11 @@ pub fn py_march_bin<'py>(
     result(py, s, g.as_ref())?.into_bound_py_any(py)
 }
 
-/// Marches a wedge hopper (apex at the origin, walls at `theta_w` from the vertical)
-/// from the free surface at `y = height` down to `y = bottom`.
+/// Marches a wedge (planar) or conical (axisymmetric) hopper (apex at the origin, walls
+/// at `theta_w` from the vertical) in the state `closure` from the free surface at
+/// `y = height` down to `y = bottom`.
 #[pyfunction(name = "march_hopper")]
-#[pyo3(signature = (phi, phi_w, theta_w, height, bottom, surcharge=None, nx=None, settings=None, plan=false))]
+#[pyo3(signature = (phi, phi_w, theta_w, height, bottom, surcharge=None, nx=None, settings=None, plan=false, frame=Frame::Planar, closure=HoopClosure::Active))]
 #[allow(clippy::too_many_arguments)]
 pub fn py_march_hopper<'py>(
     py: Python<'py>,
@@ -260,6 +297,8 @@ pub fn py_march_hopper<'py>(
     nx: Option<Int>,
     settings: Option<&Bound<'py, MarchSettings>>,
     plan: bool,
+    frame: Frame,
+    closure: HoopClosure,
 ) -> PyResult<Bound<'py, PyAny>> {
     let set = self::settings(settings);
     let p = HopperParams {
@@ -270,8 +309,10 @@ pub fn py_march_hopper<'py>(
         bottom: bottom.get("bottom")?,
         surcharge: Real::or(surcharge, "surcharge", 0.0)?,
         opts: options(cells(nx)?, set.cfl, set.limiter),
+        frame: frame.core(),
+        closure: closure.core(),
     };
-    let g = set.grid;
+    let g = framed(set.grid, frame)?;
     let k = keep(g.as_ref(), set.depths, set.all_rows);
     if plan {
         return plan_tuple(march_hopper_plan(&p, &k).map_err(to_py)?).into_bound_py_any(py);
@@ -398,9 +439,19 @@ pub fn py_radial_hopper<'py>(
     if xs.len() != ys.len() {
         return Err(PyValueError::new_err(format!("x has {} points but y has {}", xs.len(), ys.len())));
     }
+    radial_result(py, xs, ys, move || radial_hopper_field(phi, phi_w, theta_w, b))
+}
+
+/// The radial field `make` builds, evaluated at the points `(xs, ys)`.
+fn radial_result(
+    py: Python<'_>,
+    xs: Vec<f64>,
+    ys: Vec<f64>,
+    make: impl FnOnce() -> sfr_core::Result<RadialField> + Send,
+) -> PyResult<RadialHopperField> {
     let (field, pts) = py
         .detach(|| -> sfr_core::Result<_> {
-            let f = radial_hopper_field(phi, phi_w, theta_w, b)?;
+            let f = make()?;
             let pts = xs.iter().zip(&ys).map(|(a, c)| f.at(*a, *c)).collect::<sfr_core::Result<Vec<_>>>()?;
             Ok((f, pts))
         })
@@ -416,6 +467,46 @@ pub fn py_radial_hopper<'py>(
     })
 }
 
+/// The radial stress field of a conical hopper (Jenike's conical field for `closure`
+/// converging, the default), evaluated at points `(r, z)` (apex at the origin, `r >= 0`):
+/// the same result as [`py_radial_hopper`].
+#[pyfunction(name = "radial_cone")]
+#[pyo3(signature = (phi, phi_w, theta_w, r, z, closure=HoopClosure::Converging))]
+pub fn py_radial_cone<'py>(
+    py: Python<'py>,
+    phi: Real,
+    phi_w: Real,
+    theta_w: Real,
+    r: PyReadonlyArray1<'py, f64>,
+    z: PyReadonlyArray1<'py, f64>,
+    closure: HoopClosure,
+) -> PyResult<RadialHopperField> {
+    let c = closure.core();
+    let (phi, phi_w, theta_w) = (phi.get("phi")?, phi_w.get("phi_w")?, theta_w.get("theta_w")?);
+    let (rs, zs): (Vec<f64>, Vec<f64>) =
+        (r.as_array().iter().copied().collect(), z.as_array().iter().copied().collect());
+    if rs.len() != zs.len() {
+        return Err(PyValueError::new_err(format!("r has {} points but z has {}", rs.len(), zs.len())));
+    }
+    radial_result(py, rs, zs, move || radial_cone_field(phi, phi_w, theta_w, c))
+}
+
+/// The conical limit of the radial field of `closure` at `(phi, phi_w)` (degrees):
+/// `(theta_max, theta_second)` in degrees — the largest wall half-angle with the primary
+/// root, and the angle above which the second root exists (`None` if not seen).
+#[pyfunction(name = "cone_mass_flow_limit")]
+#[pyo3(signature = (phi, phi_w, closure=HoopClosure::Converging))]
+pub fn py_cone_mass_flow_limit(
+    py: Python<'_>,
+    phi: Real,
+    phi_w: Real,
+    closure: HoopClosure,
+) -> PyResult<(f64, Option<f64>)> {
+    let (phi, phi_w, c) = (phi.get("phi")?, phi_w.get("phi_w")?, closure.core());
+    let lim = crate::run_interruptible(py, || sfr_core::stress::marching::cone_mass_flow_limit(phi, phi_w, c))?;
+    Ok((lim.theta_max.to_degrees(), lim.theta_second.map(f64::to_degrees)))
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<MarchSettings>()?;
     m.add_class::<MarchForces>()?;
@@ -424,6 +515,8 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(py_march_bin, m)?)?;
     m.add_function(wrap_pyfunction!(py_march_hopper, m)?)?;
     m.add_function(wrap_pyfunction!(py_radial_hopper, m)?)?;
+    m.add_function(wrap_pyfunction!(py_radial_cone, m)?)?;
+    m.add_function(wrap_pyfunction!(py_cone_mass_flow_limit, m)?)?;
     m.add_function(wrap_pyfunction!(py_march_strip, m)?)?;
     m.add_function(wrap_pyfunction!(py_jump_partner, m)?)?;
     m.add_function(wrap_pyfunction!(py_shock_states, m)?)?;

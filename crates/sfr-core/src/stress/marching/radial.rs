@@ -272,21 +272,24 @@ fn q0_grid() -> Vec<f64> {
 type Miss<'a> = dyn Fn(f64) -> Option<f64> + 'a;
 
 /// The **primary** shooting root: the largest `q0` at which the wall mismatch crosses zero
-/// upward (`-` below, `+` above). Near the conical limit a second root appears at small
+/// upward (`-` below, `+` above) and bisection converges (a sign change across a failed,
+/// singular shot is no root). Near the conical limit a second root appears at small
 /// `q0` (the mismatch crosses downward there, from its `q0 -> 0` limit, which turns
 /// positive first); the two merge and vanish at the limit. A dip of the mismatch below
 /// zero between two scan points is found by a golden-section search around the scan's
-/// smallest value. Returns a bracket `(lo, hi)` with `miss(lo) < 0 < miss(hi)`.
-fn primary_bracket(miss: &Miss<'_>) -> Option<(f64, f64)> {
+/// smallest value. Returns the root `q0`.
+fn primary_root(miss: &Miss<'_>) -> Option<f64> {
     let grid = q0_grid();
     let vals: Vec<Option<f64>> = grid.iter().map(|&q| miss(q)).collect();
     for k in (0..grid.len() - 1).rev() {
         if let (Some(a), Some(b)) = (vals[k], vals[k + 1]) {
-            if a < 0.0 && b > 0.0 {
-                return Some((grid[k], grid[k + 1]));
+            if a == 0.0 {
+                return Some(grid[k]);
             }
-            if a == 0.0 && b > 0.0 {
-                return Some((grid[k] * (1.0 - 1e-12), grid[k + 1]));
+            if a < 0.0 && b > 0.0 {
+                if let Some(q) = bisect(miss, (grid[k], grid[k + 1])) {
+                    return Some(q);
+                }
             }
         }
     }
@@ -319,23 +322,29 @@ fn primary_bracket(miss: &Miss<'_>) -> Option<(f64, f64)> {
         }
     }
     let (lmin, fmin) = if fc < fd { (c, fc) } else { (d, fd) };
-    (fmin < 0.0 && vals[k + 1].is_some_and(|v| v > 0.0)).then(|| (lmin.exp(), grid[k + 1]))
+    if fmin < 0.0 && vals[k + 1].is_some_and(|v| v > 0.0) {
+        bisect(miss, (lmin.exp(), grid[k + 1]))
+    } else {
+        None
+    }
 }
 
-/// Bisection of a bracket `(lo, hi)` with `miss(lo) < 0 < miss(hi)` to the root.
-fn bisect(miss: &Miss<'_>, (mut lo, mut hi): (f64, f64)) -> f64 {
+/// Bisection of a bracket `(lo, hi)` with `miss(lo) < 0 < miss(hi)` to the root; `None` if
+/// a shot inside fails (the sign change straddles a singular shot) or the mismatch at the
+/// root is not below `1e-9` rad.
+fn bisect(miss: &Miss<'_>, (mut lo, mut hi): (f64, f64)) -> Option<f64> {
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
         if mid <= lo || mid >= hi {
             break;
         }
-        match miss(mid) {
-            Some(f) if f < 0.0 => lo = mid,
-            Some(_) => hi = mid,
-            None => break,
+        match miss(mid)? {
+            f if f < 0.0 => lo = mid,
+            _ => hi = mid,
         }
     }
-    0.5 * (lo + hi)
+    let q = 0.5 * (lo + hi);
+    (miss(q)?.abs() < 1e-9).then_some(q)
 }
 
 /// Centreline `psi_c` and wall `psi` of a cone (right wall, inward normal `pi - theta_w`,
@@ -369,7 +378,7 @@ pub fn radial_cone_field(phi_deg: f64, phi_w_deg: f64, theta_w_deg: f64, closure
     let s = mat.s();
     let (psi_c, psi_wall, branch) = cone_ends(&mat, phi_w, theta_w, closure)?;
     let miss = |q0: f64| shoot_meridional(s, theta_w, psi_c, q0, Some(closure)).map(|(_, p)| p[STEPS] - psi_wall);
-    let bracket = primary_bracket(&miss).ok_or_else(|| {
+    let q0 = primary_root(&miss).ok_or_else(|| {
         SfrError::Solver(format!(
             "radial cone field: no centreline q0 in [1e-6, 1e6] meets the wall psi = {:.4} deg \
              (phi = {phi_deg}, phi_w = {phi_w_deg}, theta_w = {theta_w_deg} deg, {closure:?}): \
@@ -377,7 +386,6 @@ pub fn radial_cone_field(phi_deg: f64, phi_w_deg: f64, theta_w_deg: f64, closure
             psi_wall.to_degrees()
         ))
     })?;
-    let q0 = bisect(&miss, bracket);
     let (q, psi) = shoot_meridional(s, theta_w, psi_c, q0, Some(closure))
         .ok_or_else(|| SfrError::Solver("radial cone field: final shot failed".into()))?;
     let theta = (0..=STEPS).map(|k| theta_w * k as f64 / STEPS as f64).collect();
@@ -409,9 +417,9 @@ fn root_near(mat: &MohrCoulomb, phi_w: f64, theta_w: f64, closure: HoopClosure, 
     let miss = |q0: f64| shoot_meridional(s, theta_w, psi_c, q0, Some(closure)).map(|(_, p)| p[STEPS] - psi_wall);
     let grid: Vec<f64> = (0..=40).map(|k| q_prev * 10f64.powf(-1.0 + k as f64 * 0.05)).collect();
     let vals: Vec<Option<f64>> = grid.iter().map(|&q| miss(q)).collect();
-    let k =
-        (0..grid.len() - 1).find(|&k| matches!((vals[k], vals[k + 1]), (Some(a), Some(b)) if a < 0.0 && b > 0.0))?;
-    Some(bisect(&miss, (grid[k], grid[k + 1])))
+    (0..grid.len() - 1)
+        .filter(|&k| matches!((vals[k], vals[k + 1]), (Some(a), Some(b)) if a < 0.0 && b > 0.0))
+        .find_map(|k| bisect(&miss, (grid[k], grid[k + 1])))
 }
 
 /// For which wall half-angles the conical radial field of `closure` exists at `(phi_deg,
