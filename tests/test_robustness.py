@@ -534,7 +534,8 @@ def test_stress_functions(name: str) -> None:
 
 
 CHOICE_ENUMS = ("Kernel", "Scheme", "Solver", "Top", "SourceRule", "Gradient", "TimeScheme", "Limiter", "Branch", "Base",
-                "Normalisation", "Bottom", "HeapFrame", "BoostLaw", "Faces", "ProfileKernel", "StressSource")
+                "Normalisation", "Bottom", "HeapFrame", "BoostLaw", "Faces", "ProfileKernel", "StressSource", "Frame",
+                "HoopClosure")
 
 
 @SETTINGS
@@ -600,19 +601,22 @@ def test_domain(nx: Any, ny: Any, cell: Any, kinds: list[Any], sides: list[Any],
 @SETTINGS
 @given(phi=_num(-10, 100, (30.0,)), phi_w=_num(-5, 60, (0.0, 20.0, 30.0)), a=_num(-5, 60, (10.0, 20.0)),
        b=_num(-5, 60, (5.0, 30.0)), nx=st.one_of(st.sampled_from([8, 16]), huge_int, nasty),
-       limiter=_choice("minmod", "mc"), branch=_choice("passive", "active"))
-def test_marching(phi: Any, phi_w: Any, a: Any, b: Any, nx: Any, limiter: Any, branch: Any) -> None:
+       limiter=_choice("minmod", "mc"), branch=_choice("passive", "active"),
+       frame=_choice("planar", "axisymmetric"), closure=_choice("active", "converging"))
+def test_marching(phi: Any, phi_w: Any, a: Any, b: Any, nx: Any, limiter: Any, branch: Any, frame: Any,
+                  closure: Any) -> None:
     from sfr import marching
 
     small = isinstance(nx, int) and not isinstance(nx, bool) and 0 < nx <= 64 and _small(_flt(b), 60) and _small(_flt(a), 60)
     if small:
-        check(marching.march_bin, phi, phi_w, a, b, nx=nx, limiter=limiter)
-        check(marching.march_hopper, phi, phi_w, a, b, 1.0, nx=nx, limiter=limiter)
+        check(marching.march_bin, phi, phi_w, a, b, nx=nx, limiter=limiter, frame=frame, closure=closure)
+        check(marching.march_hopper, phi, phi_w, a, b, 1.0, nx=nx, limiter=limiter, frame=frame, closure=closure)
         n = nx
         check(marching.march_strip, phi, a, b, np.full(n, 2.0), np.full(n, 1.5), limiter=limiter)
     check(marching.jump_partner, phi, 1.0, _flt(a), _flt(b))
     check(marching.shock_states, phi, 1.0, _flt(a), _flt(b))
     check(marching.radial_hopper, phi, phi_w, a, np.array([0.0, 0.5]), np.array([5.0, 5.0]), branch=branch)
+    check(marching.radial_cone, phi, phi_w, a, np.array([0.0, 0.5]), np.array([5.0, 5.0]), closure=closure)
 
 
 # ------------------------------------------- Domain builder: argument shapes (issue 15)
