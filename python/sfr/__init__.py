@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from . import _core
 from ._core import SingularSystemError, SolverError
-from ._core import Base, Branch, Gradient, Kernel, Limiter, Scheme, Solver, SourceRule, TimeScheme, Top
+from ._core import Base, Branch, Gradient, HoopClosure, Kernel, Limiter, Scheme, Solver, SourceRule, TimeScheme, Top
 from ._core import BoostLaw, Bottom, Faces, HeapFrame, Normalisation, ProfileKernel, StressSource
 from ._core import Frame, HoopForce
 from ._result import Result
@@ -48,6 +48,7 @@ __all__ = [
     "TimeScheme",
     "Limiter",
     "Branch",
+    "HoopClosure",
     "Base",
     "Normalisation",
     "Bottom",

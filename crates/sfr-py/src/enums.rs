@@ -332,6 +332,17 @@ choice!(
     }
 );
 
+choice!(
+    /// The Haar–von Kármán closure / the state marched: active (filling; hoop stress the
+    /// minor stress) or converging flow (passive branch; hoop stress the major stress).
+    HoopClosure, "closure", sfr_core::stress::HoopClosure, {
+        /// The active (filling) state, `sigma_theta = sigma_3`.
+        Active = "ACTIVE", "active" => sfr_core::stress::HoopClosure::Active,
+        /// Converging hopper flow, `sigma_theta = sigma_1`.
+        Converging = "CONVERGING", "converging" => sfr_core::stress::HoopClosure::Converging,
+    }
+);
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Kernel>()?;
     m.add_class::<Scheme>()?;
@@ -352,5 +363,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Faces>()?;
     m.add_class::<ProfileKernel>()?;
     m.add_class::<StressSource>()?;
+    m.add_class::<HoopClosure>()?;
     Ok(())
 }
