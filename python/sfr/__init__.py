@@ -31,6 +31,7 @@ from . import io
 from .sweep import sweep
 from .domain import Domain, Flow, FreeSurface, Outflow, Source, TransientFlow, Wall
 from .geometries import Hopper, RoughSilo
+from .axisymmetric import ConicalHopper, CylindricalSilo
 from .shear2d import Couette2D, PlateDrag2D
 
 __version__: str = _core.__version__
@@ -90,6 +91,8 @@ __all__ = [
     "Outflow",
     "Hopper",
     "RoughSilo",
+    "CylindricalSilo",
+    "ConicalHopper",
     "Couette2D",
     "PlateDrag2D",
 ]

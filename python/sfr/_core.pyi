@@ -165,6 +165,43 @@ class StressSource:
 _StressSource: TypeAlias = StressSource | str
 
 @final
+class CylinderParams:
+    def __new__(
+        cls,
+        *,
+        phi: float,
+        phi_w: float,
+        spot_size: float,
+        diameter: float,
+        height: float,
+        orifice: float,
+        cell: float,
+        kernel: _Kernel,
+    ) -> CylinderParams: ...
+    @property
+    def kernel(self) -> Kernel: ...
+
+@final
+class ConeParams:
+    def __new__(
+        cls,
+        *,
+        phi: float,
+        phi_w: float,
+        theta_w: float,
+        spot_size: float,
+        orifice: float,
+        height: float,
+        cell: float,
+        kernel: _Kernel,
+        closure: _HoopClosure,
+    ) -> ConeParams: ...
+    @property
+    def kernel(self) -> Kernel: ...
+    @property
+    def closure(self) -> HoopClosure: ...
+
+@final
 class RoughSiloParams:
     def __new__(
         cls,

@@ -12,6 +12,7 @@ from typing import Any
 from .shear import Couette, Heap, InclinedPlane, PlanarShear, PlateDrag
 from .silo import Silo
 from .geometries import Hopper, RoughSilo
+from .axisymmetric import ConicalHopper, CylindricalSilo
 
 __all__ = ["PRESETS", "Param", "preset_class", "preset_name", "parameters", "make"]
 
@@ -40,6 +41,8 @@ PRESETS: dict[str, type] = {
     "planar-shear": PlanarShear,
     "rough-silo": RoughSilo,
     "hopper": Hopper,
+    "cylindrical-silo": CylindricalSilo,
+    "conical-hopper": ConicalHopper,
 }
 
 _HELP: dict[str, tuple[str, str, str]] = {
@@ -98,6 +101,21 @@ _OVERRIDES: dict[str, dict[str, tuple[str, str, str]]] = {
         "stress": ("", "", "stress solver: characteristic mesh or conservative marching"),
         "nodes": ("1", "integer >= 1", "characteristic-mesh nodes on the free surface"),
     },
+    "cylindrical-silo": {
+        "phi_w": ("degrees", "[0, phi]", "wall friction angle"),
+        "diameter": ("d", "diameter/2 a multiple of cell", "silo diameter D"),
+        "height": ("d", "a multiple of cell", "fill height H"),
+        "orifice": ("d", "[2 cell, diameter]", "orifice diameter"),
+        "cell": ("d", "(0, spot_size/2]", "grid cell size h"),
+    },
+    "conical-hopper": {
+        "phi_w": ("degrees", "[0, phi]", "wall friction angle"),
+        "theta_w": ("degrees", "(0, 80)", "cone half-angle from the vertical"),
+        "orifice": ("d", ">= 2 cell", "orifice diameter"),
+        "height": ("d", "a multiple of cell", "fill height above the orifice"),
+        "cell": ("d", "(0, spot_size/2]", "grid cell size h"),
+        "closure": ("", "", "stress state: active (filling) or converging flow (Haar-von Karman hoop stress)"),
+    },
     "planar-shear": {
         "gap": ("d", "> 0", "distance between the plates"),
         "delta_tau": ("f_g d", "> 0", "wall shear-stress boost"),
@@ -116,7 +134,8 @@ def preset_name(preset: Any) -> str:
     if not isinstance(preset, str):
         raise TypeError(f"preset must be a name or a preset class, got {type(preset).__name__}")
     key = preset.strip().lower().replace("_", "-")
-    aliases = {"platedrag": "plate-drag", "inclinedplane": "inclined-plane", "planarshear": "planar-shear"}
+    aliases = {"platedrag": "plate-drag", "inclinedplane": "inclined-plane", "planarshear": "planar-shear",
+               "cylindricalsilo": "cylindrical-silo", "conicalhopper": "conical-hopper"}
     key = aliases.get(key, key)
     if key not in PRESETS:
         raise ValueError(f"invalid preset = {preset!r}: allowed one of {', '.join(PRESETS)}")

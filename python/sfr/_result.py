@@ -202,11 +202,12 @@ class Result(abc.ABC):
 
         return save_netcdf(self, path)
 
-    def to_vtk(self, path: str | os.PathLike[str]) -> Any:
-        """Writes the fields to a VTK file at ``path`` (see :func:`sfr.io.to_vtk`)."""
+    def to_vtk(self, path: str | os.PathLike[str], revolve: int | None = None) -> Any:
+        """Writes the fields to a VTK file at ``path`` (see :func:`sfr.io.to_vtk`;
+        ``revolve``: azimuthal sectors of an axisymmetric result's 3D ``.vts``)."""
         from .io import to_vtk
 
-        return to_vtk(self, path)
+        return to_vtk(self, path, revolve=revolve)
 
     # summaries -----------------------------------------------------------------------
     def summary(self) -> dict[str, Any]:

@@ -3,14 +3,15 @@
 ::
 
     sfr silo [--option value ...]          # the silo (writes silo.png unless --figure none)
-    sfr couette|plate-drag|heap|inclined-plane|planar-shear|rough-silo|hopper [--option value ...]
+    sfr couette|plate-drag|heap|inclined-plane|planar-shear|rough-silo|hopper|cylindrical-silo|conical-hopper [...]
     sfr run config.toml                    # a preset (and optionally a sweep) from a TOML file
     sfr figures [OUTDIR]                   # the paper's figures (default OUTDIR: figures)
 
 Every preset command prints a summary (text, or JSON with ``--json``), and can write a
 figure (``--figure PATH``; the silo's default is ``silo.png``, the other presets' is
 ``none``), the results as NetCDF (``--save out.nc``, see :mod:`sfr.io`) and as VTK for
-ParaView (``--vtk out.vtu``). ``sfr PRESET --help`` lists every parameter with its unit,
+ParaView (``--vtk out.vtu``; an axisymmetric vessel given ``--vtk out.vts`` is written
+revolved about its axis, 64 sectors, a 3D structured grid). ``sfr PRESET --help`` lists every parameter with its unit,
 range and default.
 
 A config file for ``sfr run``::
@@ -56,7 +57,8 @@ from .silo import Silo
 __all__ = ["main"]
 
 _FIGURE_DEFAULT = {"silo": "silo.png"}
-_VTK_SUFFIXES = (".vtu", ".vtk")
+_VTK_SUFFIXES = (".vtu", ".vtk", ".vts")
+_REVOLVE_SECTORS = 64  # azimuthal sectors of an axisymmetric result written as .vts
 # optional packages (the ``io`` extra) and what needs them
 _OPTIONAL = {"netCDF4": "save", "meshio": "vtk"}
 _IO_HINT = 'pip install "sfr[io]"'
@@ -110,6 +112,8 @@ def _parser() -> argparse.ArgumentParser:
         "planar-shear": "planar shear without gravity (paper V.F.1)",
         "rough-silo": "finite-width silo with rough walls (general 2D pipeline)",
         "hopper": "wedge hopper with rough walls (general 2D pipeline, staircase walls)",
+        "cylindrical-silo": "flat-bottomed cylindrical silo, central circular orifice (axisymmetric)",
+        "conical-hopper": "conical hopper (axisymmetric, staircase walls)",
     }
     for name, text in docs.items():
         sp = sub.add_parser(name, help=text, description=text)
@@ -258,7 +262,10 @@ def _write_outputs(res: Any, ds: Any, out: dict[str, Any], summary: dict[str, An
         io.save_netcdf(ds, out["save"])
         summary["saved"] = str(out["save"])
     if out.get("vtk") is not None:
-        io.to_vtk(ds, out["vtk"])
+        revolve = None
+        if str(out["vtk"]).lower().endswith(".vts") and ds.attrs.get("frame") == "axisymmetric":
+            revolve = _REVOLVE_SECTORS  # the vessel in 3D, as ParaView shows it
+        io.to_vtk(ds, out["vtk"], revolve=revolve)
         summary["vtk"] = str(out["vtk"])
 
 

@@ -319,7 +319,56 @@ def _write_xml_grid(path: str, ext: str, ds: Any, kind: str) -> None:
         f.write("\n".join(out))
 
 
-def to_vtk(result: Any, path: str | os.PathLike[str]) -> Any:
+def _axisymmetric_dims(ds: Any) -> tuple[str, str] | None:
+    """``(z, r)`` dimension names of an axisymmetric meridional Dataset, or ``None``."""
+    if ds.attrs.get("frame") != "axisymmetric":
+        return None
+    for dims in (("z", "r"), ("y", "x")):
+        if all(d in ds.dims for d in dims):
+            return dims
+    return None
+
+
+def _write_revolved(path: str, ds: Any, dims: tuple[str, str], n_theta: int) -> None:
+    """The meridional fields of an axisymmetric Dataset revolved about the axis: a VTK XML
+    ``StructuredGrid`` of ``n_theta x nr x nz`` hexahedra (degenerate into wedges at
+    ``r = 0``), points ``(r cos theta, r sin theta, z)``, cell data of the meridional cell
+    (scalars repeated around; a vector ``(v_r, v_z)`` becomes ``(v_r cos theta, v_r sin
+    theta, v_z)`` at the cell's mid-angle)."""
+    zd, rd = dims
+    z_face = np.asarray(ds[f"{zd}_face"].values, dtype=np.float64)
+    r_face = np.asarray(ds[f"{rd}_face"].values, dtype=np.float64)
+    nz, nr = len(z_face) - 1, len(r_face) - 1
+    theta = np.linspace(0.0, 2.0 * np.pi, n_theta + 1)
+    # point order: theta fastest, then r, then z (VTK's i, j, k)
+    Z, R, T = np.meshgrid(z_face, r_face, theta, indexing="ij")
+    pts = np.column_stack([(R * np.cos(T)).ravel(), (R * np.sin(T)).ravel(), Z.ravel()])
+    tc = 0.5 * (theta[:-1] + theta[1:])
+    cos, sin = np.cos(tc), np.sin(tc)
+    data: dict[str, np.ndarray] = {}
+    for name, v in ds.data_vars.items():
+        a = np.asarray(v.values)
+        if a.dtype.kind not in "fiub":
+            continue
+        a = a.astype(np.float64)
+        if v.dims == (zd, rd):
+            data[str(name)] = np.repeat(a[:, :, None], n_theta, axis=2).ravel()
+        elif v.dims == ("component", zd, rd):
+            vr, vz = a[0][:, :, None], a[1][:, :, None]
+            data[str(name)] = np.column_stack([(vr * cos).ravel(), (vr * sin).ravel(),
+                                               np.repeat(vz, n_theta, axis=2).ravel()])
+    ext_str = f"0 {n_theta} 0 {nr} 0 {nz}"
+    out = ['<?xml version="1.0"?>',
+           '<VTKFile type="StructuredGrid" version="1.0" byte_order="LittleEndian" header_type="UInt64">',
+           f'<StructuredGrid WholeExtent="{ext_str}">', f'<Piece Extent="{ext_str}">', "<CellData>"]
+    out += [_array_xml(k, v) for k, v in data.items()]
+    out += ["</CellData>", "<Points>", _array_xml("Points", pts), "</Points>", "</Piece>", "</StructuredGrid>",
+            "</VTKFile>", ""]
+    with open(path, "w", encoding="ascii") as f:
+        f.write("\n".join(out))
+
+
+def to_vtk(result: Any, path: str | os.PathLike[str], revolve: int | None = None) -> Any:
     """Writes the fields of a result (or of a Dataset from :func:`to_dataset`) to a VTK
     file for ParaView, the format from the extension:
 
@@ -335,9 +384,28 @@ def to_vtk(result: Any, path: str | os.PathLike[str]) -> Any:
     over snapshots one array per snapshot (``rho_0000``, ...). Face-centred fields live on
     other grids and are left out (they are in the NetCDF file). Any other extension, or
     a directory: ``ValueError`` naming the allowed ones. Returns the ``meshio.Mesh``
-    written, or the path for ``.vtr``/``.vts`` (written without meshio)."""
+    written, or the path for ``.vtr``/``.vts`` (written without meshio).
+
+    An axisymmetric result (a cylindrical silo, a conical hopper) is written as its
+    meridional ``(r, z)`` plane, or, with ``revolve = n`` (an integer >= 3, ``.vts``
+    only), revolved about the axis into ``n`` azimuthal sectors: a 3D structured grid
+    ParaView shows as the vessel, vectors in Cartesian components."""
     ds = _as_dataset(result)
-    kind = _grid_kind(ds)
+    kind = "meridional" if _axisymmetric_dims(ds) == ("z", "r") else _grid_kind(ds)
+    if revolve is not None:
+        dims = _axisymmetric_dims(ds)
+        if dims is None:
+            raise ValueError("invalid revolve: this result is not axisymmetric; allowed None (write the plane)")
+        if isinstance(revolve, bool) or not isinstance(revolve, (int, np.integer)) or not 3 <= int(revolve) <= 4096:
+            raise ValueError(f"invalid revolve = {revolve!r}: allowed an integer in [3, 4096] (azimuthal sectors)")
+        p = _path(path)
+        if os.path.splitext(p)[1].lower() != ".vts":
+            raise ValueError(f"invalid path = {p!r}: a revolved grid is written as .vts; allowed a name ending in .vts")
+        _write_revolved(p, ds, dims, int(revolve))
+        return p
+    if _axisymmetric_dims(ds) == ("z", "r"):  # the meridional plane: x = r, y = z
+        ds = ds.rename({"r": "x", "z": "y", "r_face": "x_face", "z_face": "y_face"})
+        kind = "cartesian"
     p, ext = _vtk_path(path, kind)
     if ext in (".vtr", ".vts"):
         _write_xml_grid(p, ext, ds, kind)

@@ -1,14 +1,15 @@
-//! The parameters of the walled-vessel presets (`sfr.RoughSilo`, `sfr.Hopper`), checked
-//! once, in Rust, when made (`sfr_core::presets::{RoughSiloGeometry, HopperGeometry}`):
+//! The parameters of the walled-vessel presets (`sfr.RoughSilo`, `sfr.Hopper`,
+//! `sfr.CylindricalSilo`, `sfr.ConicalHopper`), checked once, in Rust, when made
+//! (`sfr_core::presets::{RoughSiloGeometry, HopperGeometry, CylinderGeometry, ConeGeometry}`):
 //! the Python dataclasses build one in their `__post_init__` and read the normalised
 //! values (kernel, stress source, node count) back from it.
 
 use crate::args::Real;
-use crate::enums::{Kernel, StressSource};
+use crate::enums::{HoopClosure, Kernel, StressSource};
 use crate::to_py;
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use sfr_core::presets::{HopperGeometry, RoughSiloGeometry};
+use sfr_core::presets::{ConeGeometry, CylinderGeometry, HopperGeometry, RoughSiloGeometry};
 
 /// Characteristic-mesh nodes on the free surface: an integer in `[2, 65536]` (the
 /// characteristic solver's range); an integral float (the command line's numbers) is
@@ -125,8 +126,87 @@ impl HopperParams {
     }
 }
 
+/// A cylindrical silo's parameters (lengths in d, angles in degrees; axisymmetric).
+#[pyclass(frozen, module = "sfr._core")]
+pub struct CylinderParams {
+    #[pyo3(get)]
+    kernel: Kernel,
+}
+
+#[pymethods]
+impl CylinderParams {
+    #[new]
+    #[pyo3(signature = (*, phi, phi_w, spot_size, diameter, height, orifice, cell, kernel))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        phi: Real,
+        phi_w: Real,
+        spot_size: Real,
+        diameter: Real,
+        height: Real,
+        orifice: Real,
+        cell: Real,
+        kernel: Kernel,
+    ) -> PyResult<Self> {
+        CylinderGeometry {
+            phi_deg: phi.get("phi")?,
+            phi_w_deg: phi_w.get("phi_w")?,
+            spot_size: spot_size.get("spot_size")?,
+            diameter: diameter.get("diameter")?,
+            height: height.get("height")?,
+            orifice: orifice.get("orifice")?,
+            cell: cell.get("cell")?,
+        }
+        .validate()
+        .map_err(to_py)?;
+        Ok(CylinderParams { kernel })
+    }
+}
+
+/// A conical hopper's parameters (lengths in d, angles in degrees; axisymmetric).
+#[pyclass(frozen, module = "sfr._core")]
+pub struct ConeParams {
+    #[pyo3(get)]
+    kernel: Kernel,
+    #[pyo3(get)]
+    closure: HoopClosure,
+}
+
+#[pymethods]
+impl ConeParams {
+    #[new]
+    #[pyo3(signature = (*, phi, phi_w, theta_w, spot_size, orifice, height, cell, kernel, closure))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        phi: Real,
+        phi_w: Real,
+        theta_w: Real,
+        spot_size: Real,
+        orifice: Real,
+        height: Real,
+        cell: Real,
+        kernel: Kernel,
+        closure: HoopClosure,
+    ) -> PyResult<Self> {
+        ConeGeometry {
+            phi_deg: phi.get("phi")?,
+            phi_w_deg: phi_w.get("phi_w")?,
+            theta_w_deg: theta_w.get("theta_w")?,
+            spot_size: spot_size.get("spot_size")?,
+            orifice: orifice.get("orifice")?,
+            height: height.get("height")?,
+            cell: cell.get("cell")?,
+        }
+        .validate()
+        .map_err(to_py)?;
+        Ok(ConeParams { kernel, closure })
+    }
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<RoughSiloParams>()?;
     m.add_class::<HopperParams>()?;
+    m.add_class::<CylinderParams>()?;
+    m.add_class::<ConeParams>()?;
     Ok(())
 }

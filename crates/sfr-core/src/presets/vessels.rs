@@ -150,7 +150,11 @@ impl CylinderGeometry {
             return Err(SfrError::invalid(
                 "orifice",
                 fmt_f64(self.orifice),
-                format!("diameters in [2 cell, diameter] = [{}, {}] (d)", fmt_f64(2.0 * self.cell), fmt_f64(self.diameter)),
+                format!(
+                    "diameters in [2 cell, diameter] = [{}, {}] (d)",
+                    fmt_f64(2.0 * self.cell),
+                    fmt_f64(self.diameter)
+                ),
             ));
         }
         two_cells("diameter", 0.5 * self.diameter, self.cell)?;
