@@ -83,6 +83,18 @@ def test_converging_cone_centreline_exponent() -> None:
     sel = (z > 5) & (z < 20)
     k = np.polyfit(np.log(z[sel] - h.apex), np.log(v[sel]), 1)[0]
     assert -2.2 < k < -1.8, k
+    # the wedge of the same angles, the same converging-flow march, on the planar pipeline
+    from sfr.domain import wedge_domain
+    from sfr.marching import march_hopper
+
+    dom = wedge_domain(10, 6, 60, 0.5)
+    ya = h.apex
+    st = march_hopper(30, 5, 10, 60 - ya, -ya, nx=dom.nx, grid=dom, shift=(0.0, -ya), closure="converging")
+    f = dom.flow(st, phi=30, spot_size=3)
+    c = dom.nx // 2
+    vw = -0.5 * (f.u_y[:, c - 1] + f.u_y[:, c])
+    kw = np.polyfit(np.log(dom.y[sel] - ya), np.log(vw[sel]), 1)[0]
+    assert -1.2 < kw < -0.9, kw
 
 
 @settings(max_examples=6, deadline=None, suppress_health_check=[HealthCheck.too_slow])
