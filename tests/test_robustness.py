@@ -175,6 +175,16 @@ PRESET_ARGS: dict[type, dict[str, st.SearchStrategy[Any]]] = {
         "cell": _num(0.1, 2, (0.5, 1.0)), "kernel": _choice("disk", "gaussian"), "stress": _choice("moc"),
         "nodes": st.one_of(st.sampled_from([20, 40]), huge_int, nasty),
     },
+    sfr.CylindricalSilo: {
+        "phi": _num(-10, 100, (30.0,)), "phi_w": _num(-5, 60, (0.0, 15.0)), "spot_size": _num(0.5, 6, (3.0,)),
+        "diameter": _num(2, 24, (10.0, 12.0)), "height": _num(2, 24, (8.0, 10.0)), "orifice": _num(0, 8, (4.0,)),
+        "cell": _num(0.1, 2, (0.5, 1.0)), "kernel": _choice("disk", "gaussian"),
+    },
+    sfr.ConicalHopper: {
+        "phi": _num(-10, 100, (30.0,)), "phi_w": _num(-5, 60, (5.0, 20.0)), "theta_w": _num(-5, 95, (10.0,)),
+        "spot_size": _num(0.5, 6, (3.0,)), "orifice": _num(0, 8, (4.0, 6.0)), "height": _num(1, 20, (8.0, 10.0)),
+        "cell": _num(0.1, 2, (0.5, 1.0)), "kernel": _choice("disk", "gaussian"), "closure": _choice("active", "converging"),
+    },
     sfr.Couette2D: {
         "phi": _num(-10, 100, (30.0,)), "spot_size": _num(0.5, 6, (3.0,)), "r_w": _num(0, 30, (10.0,)),
         "r_outer": st.one_of(st.none(), _num(0, 40, (14.0,))), "cell": _num(0.02, 2, (0.5,)),
@@ -208,6 +218,11 @@ def _cost_ok(obj: Any) -> bool:
         return _small(obj.width / c * obj.height / c, 4000)
     if isinstance(obj, sfr.Hopper):
         top = obj.orifice + 2 * obj.height * math.tan(math.radians(min(obj.theta_w, 89.0)))
+        return _small(top / c * obj.height / c, 4000)
+    if isinstance(obj, sfr.CylindricalSilo):
+        return _small(obj.diameter / 2 / c * obj.height / c, 4000)
+    if isinstance(obj, sfr.ConicalHopper):
+        top = obj.orifice / 2 + obj.height * math.tan(math.radians(min(obj.theta_w, 89.0)))
         return _small(top / c * obj.height / c, 4000)
     if isinstance(obj, (sfr.Couette2D, sfr.PlateDrag2D)):
         ct = _flt(obj.cell_t)
@@ -259,6 +274,8 @@ test_inclined_plane = _preset_test(sfr.InclinedPlane)
 test_planar_shear = _preset_test(sfr.PlanarShear)
 test_rough_silo = _preset_test(sfr.RoughSilo)
 test_hopper = _preset_test(sfr.Hopper)
+test_cylindrical_silo = _preset_test(sfr.CylindricalSilo)
+test_conical_hopper = _preset_test(sfr.ConicalHopper)
 test_couette_2d = _preset_test(sfr.Couette2D)
 test_plate_drag_2d = _preset_test(sfr.PlateDrag2D)
 
@@ -550,7 +567,7 @@ def test_choice_enums(value: Any) -> None:
 def test_every_public_name_is_covered() -> None:
     """Each name of ``sfr.__all__`` is fuzzed above, or is listed here with the reason."""
     covered = {"Silo", "Couette", "PlateDrag", "Heap", "InclinedPlane", "PlanarShear", "SpotSimulation",
-               "RoughSilo", "Hopper", "Couette2D", "PlateDrag2D", "Domain", "Wall", "Source", "FreeSurface", "Outflow",
+               "RoughSilo", "Hopper", "CylindricalSilo", "ConicalHopper", "Couette2D", "PlateDrag2D", "Domain", "Wall", "Source", "FreeSurface", "Outflow",
                "marching",
                "heap_decay_length", "kinematic_velocity", "fit_kinematic_b", "profile_variance", "drift", "convolve",
                "io", "sweep", "stress", *CHOICE_ENUMS}
