@@ -2,11 +2,12 @@
 //! validation, spot conditions, convolution baths and outflows.
 
 use crate::error::{Result, SfrError};
-use crate::mesh::BoundaryKind;
-use crate::mesh::Grid;
+use crate::mesh::{BoundaryKind, Frame, Grid, WallMotion};
 use crate::spot::{Boundaries, FaceBc};
 use crate::velocity::FaceVelocity;
-use crate::velocity::{convolve_masked_window, DiscreteKernel, Kernel, Window};
+use crate::velocity::{
+    convolve_axisymmetric_window, convolve_masked_window, kernel_half_width, DiscreteKernel, Kernel, Window,
+};
 use rayon::prelude::*;
 
 /// A named boundary.
@@ -465,7 +466,9 @@ impl Domain {
 
     /// Convolves the cell-centred `u*` (material cells) with the wall/void rule of the
     /// module docs ([`Domain::convolution_field`]); returns the convolved components per
-    /// cell (0 outside the material).
+    /// cell (0 outside the material). On an axisymmetric grid the components are
+    /// `(u_r, u_z)` and the kernel is the 3D ball or Gaussian reduced over the azimuth
+    /// ([`crate::velocity::convolve_axisymmetric_window`], theory §9.4).
     pub fn convolve(&self, u_star: (&[f64], &[f64]), kernel: Kernel, spot_size: f64) -> Result<(Vec<f64>, Vec<f64>)> {
         self.convolve_by(u_star, kernel, spot_size, self.is_rectangle())
     }
@@ -482,8 +485,10 @@ impl Domain {
         let g = &self.grid;
         g.check_field("u* x", u_star.0)?;
         g.check_field("u* y", u_star.1)?;
-        let k = DiscreteKernel::new(kernel, spot_size, g.h)?;
-        let m = k.m;
+        if g.is_axisymmetric() {
+            self.check_axisymmetric_baths()?;
+        }
+        let m = kernel_half_width(kernel, spot_size, g.h)?;
         let (nxe, nye, chi, ex, ey) = if rect {
             self.rectangle_convolution_field(m, u_star)
         } else {
@@ -502,9 +507,22 @@ impl Domain {
             );
             (nxe, nye, chi, ex, ey)
         };
-        let mut r =
-            convolve_masked_window(nxe, nye, &[&ex, &ey], &chi, &k, Window { i0: m, j0: m, nx: g.nx, ny: g.ny })?;
-        let (mut uy, mut ux) = (r.pop().unwrap_or_default(), r.pop().unwrap_or_default());
+        let win = Window { i0: m, j0: m, nx: g.nx, ny: g.ny };
+        // the one dispatch on the frame: the planar kernel, or the 3D kernel reduced over
+        // the azimuth (x = r, y = z; padded columns at r < 0 carry no weight: the axis is
+        // not a boundary)
+        let (mut ux, mut uy) = match g.frame {
+            Frame::Planar => {
+                let k = DiscreteKernel::new(kernel, spot_size, g.h)?;
+                let mut r = convolve_masked_window(nxe, nye, &[&ex, &ey], &chi, &k, win)?;
+                let uy = r.pop().unwrap_or_default();
+                (r.pop().unwrap_or_default(), uy)
+            }
+            Frame::Axisymmetric => {
+                let x_left = g.x0 - m as f64 * g.h;
+                convolve_axisymmetric_window((nxe, nye), g.h, x_left, (&ex, &ey), &chi, kernel, spot_size, win)?
+            }
+        };
         if rect {
             return Ok((ux, uy));
         }
@@ -515,6 +533,28 @@ impl Domain {
             }
         });
         Ok((ux, uy))
+    }
+
+    /// On an axisymmetric grid a wall's bath must be a rigid motion of the revolved wall:
+    /// a translation along the axis (`vx = 0`) or rest. A radial translation or a rotation
+    /// of the meridional plane is refused, naming the boundary.
+    fn check_axisymmetric_baths(&self) -> Result<()> {
+        for bd in &self.boundaries {
+            let ok = match bd.kind {
+                BoundaryKind::Wall(WallMotion::Translating { vx, .. }) => vx == 0.0,
+                BoundaryKind::Wall(WallMotion::Rotating { omega, .. }) => omega == 0.0,
+                _ => true,
+            };
+            if !ok {
+                return Err(SfrError::invalid(
+                    "wall velocity",
+                    format!("'{}' ({})", bd.name, bd.kind.describe()),
+                    "on an axisymmetric grid a wall at rest or translating along the axis (vx = 0): a radial or \
+                     rotating motion of the meridional plane is not a rigid motion of the revolved wall",
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// Volume flux of `u*` out of the material through each boundary (edge faces and

@@ -41,16 +41,8 @@ pub struct DiscreteKernel {
 impl DiscreteKernel {
     /// Cell-averaged kernel for cells of size `h` (d).
     pub fn new(kind: Kernel, spot_size: f64, h: f64) -> Result<Self> {
-        positive("spot_size", spot_size)?;
-        positive("cell", h)?;
-        let reach = match kind {
-            Kernel::Disk => 0.5 * spot_size,
-            Kernel::Gaussian => GAUSSIAN_CUTOFF * spot_size,
-        };
-        let m = (reach / h - 0.5).ceil().max(0.0) as usize;
-        if m > 4096 {
-            return Err(SfrError::invalid("spot_size", spot_size, format!("at most 8192 cells across (cell = {h})")));
-        }
+        let m = kernel_half_width(kind, spot_size, h)?;
+        let reach = kernel_reach(kind, spot_size);
         let n = 2 * m + 1;
         let mut w = vec![0.0; n * n];
         let s = DISK_SUBSAMPLES;
@@ -85,6 +77,29 @@ impl DiscreteKernel {
         w.iter_mut().for_each(|v| *v /= total);
         Ok(DiscreteKernel { m, w })
     }
+}
+
+/// Support radius of a kernel (d): `L_s/2` for the disk (ball), the cut
+/// [`GAUSSIAN_CUTOFF`]` L_s` for the Gaussian.
+fn kernel_reach(kind: Kernel, spot_size: f64) -> f64 {
+    match kind {
+        Kernel::Disk => 0.5 * spot_size,
+        Kernel::Gaussian => GAUSSIAN_CUTOFF * spot_size,
+    }
+}
+
+/// Half-width `m` in cells of a kernel on cells of size `h`: the smallest `m` whose
+/// `(2m + 1)²` cells cover its support (the padding of an extended grid). The planar and
+/// the axisymmetric ([`crate::velocity::AxiKernel`]) convolutions share it. Errors: a
+/// spot size or cell that is not positive, more than 8192 cells across.
+pub fn kernel_half_width(kind: Kernel, spot_size: f64, h: f64) -> Result<usize> {
+    positive("spot_size", spot_size)?;
+    positive("cell", h)?;
+    let m = (kernel_reach(kind, spot_size) / h - 0.5).ceil().max(0.0);
+    if !(m <= 4096.0) {
+        return Err(SfrError::invalid("spot_size", spot_size, format!("at most 8192 cells across (cell = {h})")));
+    }
+    Ok(m as usize)
 }
 
 /// Smallest `n' >= n` whose prime factors are 2, 3, 5 and 7 (fast FFT lengths).
