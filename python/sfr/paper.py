@@ -35,6 +35,9 @@ Beyond the paper (general geometries, §II.A discontinuities; the paper computes
 - ``shock_strip.png`` — a heavy strip whose stress field carries a Lax shock (traction
   continuous), with the SFR flow draining through it: the velocity is smooth across.
 - ``hopper.png`` — wedge hopper (``theta_w = 15°``, ``phi_w = 20°``) on the marched stress.
+- ``vessels_3d.png`` — axisymmetric vessels (theory §9): a rough cylindrical silo and a
+  conical hopper (speed in the meridional plane, mirrored about the axis), the centreline
+  speeds, and the cylinder's wall normal stress against depth with Janssen's asymptote.
 """
 
 from __future__ import annotations
@@ -321,6 +324,42 @@ def hopper(out: Path) -> Path:
     return _save(fig, out / "hopper.png")
 
 
+def vessels_3d(out: Path) -> Path:
+    import matplotlib.pyplot as plt
+
+    from .axisymmetric import ConicalHopper, CylindricalSilo
+    from .marching import janssen_saturation
+
+    cyl = CylindricalSilo(phi=30, phi_w=20, diameter=20, height=40, orifice=6, cell=0.25)
+    cone = ConicalHopper(phi=30, phi_w=20, theta_w=15, orifice=6, height=30, cell=0.25)
+    fc, fh = cyl.solve(), cone.solve()
+    fig, axes = plt.subplots(2, 2, figsize=(9.5, 8.5))
+    for ax, f, name in ((axes[0, 0], fc, "cylindrical silo ($\\phi_w$ = 20°)"),
+                        (axes[0, 1], fh, "conical hopper ($\\theta_w$ = 15°, $\\phi_w$ = 20°, filling state)")):
+        d = f.domain
+        speed = np.where(d.material, np.hypot(f.u_x, f.u_y), np.nan)
+        full = np.concatenate([speed[:, ::-1], speed], axis=1)
+        r = np.concatenate([-d.x[::-1], d.x])
+        im = ax.pcolormesh(r, d.y, full, shading="nearest", cmap="viridis", vmax=np.nanpercentile(full, 99))
+        ax.set_aspect("equal")
+        ax.set(xlabel="r (d)", ylabel="z (d)", title=name)
+        fig.colorbar(im, ax=ax, label="speed / mean exit speed", shrink=0.8)
+    ax = axes[1, 0]
+    for vessel, f, label in ((cyl, fc, "cylinder"), (cone, fh, "cone")):
+        z, v = vessel.centreline(f)
+        ax.semilogy(z, v, label=label)
+    ax.set(xlabel="z (d)", ylabel="centreline downward speed", title="centreline (column next to the axis)")
+    ax.legend()
+    ax = axes[1, 1]
+    tall = CylindricalSilo(phi=30, phi_w=20, diameter=20, height=300, orifice=6, cell=0.25)
+    depth, sn, _ = tall.wall_stresses()
+    ax.plot(depth, sn, label="marched wall normal stress")
+    ax.axhline(janssen_saturation(20, 10), ls="--", color="k", label="Janssen $f_g R/(2\\tan\\phi_w)$")
+    ax.set(xlabel="depth (d)", ylabel="$\\sigma_n$ ($f_g d$)", title="rough cylinder, R = 10 d: wall load")
+    ax.legend()
+    return _save(fig, out / "vessels_3d.png")
+
+
 def paper_numbers() -> dict[str, Any]:
     """The measured values of theory §8 (default normalisation)."""
     hw = {p: Couette(phi=p, r_w=80.0).solve().half_width for p in (20.0, 25.0, 30.0, 50.0)}
@@ -359,6 +398,7 @@ def write_figures(outdir: str | Path) -> dict[str, Path]:
         "rough_silo_shocks": rough_silo_shocks(out),
         "shock_strip": shock_strip(out),
         "hopper": hopper(out),
+        "vessels_3d": vessels_3d(out),
     }
     (out / "paper_numbers.json").write_text(json.dumps(data, indent=1, default=float))
     files["numbers"] = out / "paper_numbers.json"
