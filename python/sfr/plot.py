@@ -164,8 +164,9 @@ def _outline(ax: Any, d: Any, lw: float) -> None:
 
 
 def flow_axes(flow: "Flow", ax: Any, title: str | None = None) -> Any:
-    """Speed ``|u|`` of a :class:`sfr.domain.Flow` with velocity arrows and the material
-    outline into ``ax``; returns the image."""
+    """Speed ``|u|`` of a :class:`sfr.domain.Flow` with velocity arrows (streamlines of
+    ``(u_r, u_z)`` on an axisymmetric domain) and the material outline into ``ax``; returns
+    the image."""
     d = flow.domain
     speed = np.where(d.material, flow.speed(), np.nan)
     x0, y0 = d.origin
@@ -173,13 +174,23 @@ def flow_axes(flow: "Flow", ax: Any, title: str | None = None) -> Any:
     vmax = float(np.nanpercentile(speed, 99.5)) if np.isfinite(speed).any() else 1.0
     im = ax.imshow(speed, origin="lower", extent=extent, cmap="viridis", vmin=0.0, vmax=vmax, aspect="equal")
     _outline(ax, d, 0.8)
-    step = max(1, int(round(min(d.nx, d.ny) / 18)))
-    X, Y = np.meshgrid(d.x, d.y)
-    sl = (slice(step // 2, None, step), slice(step // 2, None, step))
-    m = d.material[sl]
-    ax.quiver(X[sl][m], Y[sl][m], flow.u_x[sl][m], flow.u_y[sl][m], color="w", scale=None, width=0.003)
-    ax.set_xlabel("x (d)")
-    ax.set_ylabel("y (d)")
+    if getattr(d, "axisymmetric", False):
+        # grain paths in the meridional plane (no swirl): streamlines of (u_r, u_z)
+        ux = np.where(d.material, flow.u_x, np.nan)
+        uy = np.where(d.material, flow.u_y, np.nan)
+        ax.streamplot(d.x, d.y, ux, uy, color="w", density=0.8, linewidth=0.6, arrowsize=0.6)
+        ax.set_xlim(extent[0], extent[1])
+        ax.set_ylim(extent[2], extent[3])
+        ax.set_xlabel("r (d), axis at r = 0")
+        ax.set_ylabel("z (d)")
+    else:
+        step = max(1, int(round(min(d.nx, d.ny) / 18)))
+        X, Y = np.meshgrid(d.x, d.y)
+        sl = (slice(step // 2, None, step), slice(step // 2, None, step))
+        m = d.material[sl]
+        ax.quiver(X[sl][m], Y[sl][m], flow.u_x[sl][m], flow.u_y[sl][m], color="w", scale=None, width=0.003)
+        ax.set_xlabel("x (d)")
+        ax.set_ylabel("y (d)")
     ax.set_title(title or f"|u|, SFR ($\\phi$={flow.phi:g}°, $L_s$={flow.spot_size:g} d)", fontsize=10)
     return im
 
