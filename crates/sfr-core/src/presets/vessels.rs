@@ -50,27 +50,44 @@ pub struct RoughSiloGeometry {
 impl RoughSiloGeometry {
     /// Checks every parameter (in the order above).
     pub fn validate(&self) -> Result<()> {
-        friction_angle("phi", self.phi_deg)?;
-        wall_friction(self.phi_w_deg, self.phi_deg)?;
-        for (name, v) in [
-            ("spot_size", self.spot_size),
+        flat_bottom(
+            self.phi_deg,
+            self.phi_w_deg,
+            self.spot_size,
             ("width", self.width),
-            ("height", self.height),
-            ("orifice", self.orifice),
-            ("cell", self.cell),
-        ] {
-            positive(name, v)?;
-        }
-        if !(2.0 * self.cell <= self.orifice && self.orifice <= self.width) {
-            return Err(SfrError::invalid(
-                "orifice",
-                fmt_f64(self.orifice),
-                format!("[2 cell, width] = [{}, {}] (d)", fmt_f64(2.0 * self.cell), fmt_f64(self.width)),
-            ));
-        }
+            self.height,
+            self.orifice,
+            self.cell,
+        )?;
         two_cells("width", self.width, self.cell)?;
         two_cells("height", self.height, self.cell)
     }
+}
+
+/// The checks of a flat-bottomed vessel: the angles, positive lengths, and an orifice of at
+/// least 2 cells no wider than the vessel (`span`: its width or diameter, by name).
+fn flat_bottom(
+    phi_deg: f64,
+    phi_w_deg: f64,
+    spot_size: f64,
+    span: (&'static str, f64),
+    height: f64,
+    orifice: f64,
+    cell: f64,
+) -> Result<()> {
+    friction_angle("phi", phi_deg)?;
+    wall_friction(phi_w_deg, phi_deg)?;
+    for (name, v) in [("spot_size", spot_size), span, ("height", height), ("orifice", orifice), ("cell", cell)] {
+        positive(name, v)?;
+    }
+    if !(2.0 * cell <= orifice && orifice <= span.1) {
+        return Err(SfrError::invalid(
+            "orifice",
+            fmt_f64(orifice),
+            format!("[2 cell, {}] = [{}, {}] (d)", span.0, fmt_f64(2.0 * cell), fmt_f64(span.1)),
+        ));
+    }
+    Ok(())
 }
 
 /// A wedge hopper: walls at `theta_w` degrees from the vertical through the orifice edges
@@ -135,29 +152,15 @@ pub struct CylinderGeometry {
 impl CylinderGeometry {
     /// Checks every parameter (in the order above).
     pub fn validate(&self) -> Result<()> {
-        friction_angle("phi", self.phi_deg)?;
-        wall_friction(self.phi_w_deg, self.phi_deg)?;
-        for (name, v) in [
-            ("spot_size", self.spot_size),
-            ("diameter", self.diameter),
-            ("height", self.height),
-            ("orifice", self.orifice),
-            ("cell", self.cell),
-        ] {
-            positive(name, v)?;
-        }
-        if !(2.0 * self.cell <= self.orifice && self.orifice <= self.diameter) {
+        let span = ("diameter", self.diameter);
+        flat_bottom(self.phi_deg, self.phi_w_deg, self.spot_size, span, self.height, self.orifice, self.cell)?;
+        if self.diameter < 4.0 * self.cell {
             return Err(SfrError::invalid(
-                "orifice",
-                fmt_f64(self.orifice),
-                format!(
-                    "diameters in [2 cell, diameter] = [{}, {}] (d)",
-                    fmt_f64(2.0 * self.cell),
-                    fmt_f64(self.diameter)
-                ),
+                "diameter",
+                fmt_f64(self.diameter),
+                format!("at least 4 cells (2 across the radius) = {} (d)", fmt_f64(4.0 * self.cell)),
             ));
         }
-        two_cells("diameter", 0.5 * self.diameter, self.cell)?;
         two_cells("height", self.height, self.cell)
     }
 }
