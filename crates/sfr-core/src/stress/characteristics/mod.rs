@@ -23,6 +23,17 @@
 //!   the degenerate characteristic of the wrapping family exactly
 //!   (`p exp(∓2 mu psi)` constant).
 //!
+//! **Axisymmetric frame** ([`Moc::axisymmetric`], theory §9.2 "Method of characteristics"):
+//! `x = r >= 0`, `y = z`, and the hoop terms of the equilibrium act as a state-dependent
+//! body force, `F_eff = F - ((S_rr - S_thth)/r, S_rz/r)` with `S = p (I + s R(2 psi))` and
+//! `S_thth` from the [`HoopClosure`]; both relations above hold with `F_eff`, integrated by
+//! the same trapezoidal rule (its values at the step's two ends, the new end's from the
+//! predictor–corrector iterate; at a wall node `p` is solved exactly, `F_eff` being linear
+//! in `p`). A fan has zero length: unchanged. On the axis (`r = 0`, in practice a smooth
+//! [`Wall`] at `x = 0` with inward normal `+x`, `psi = pi/2`) the term is 0/0; a step with
+//! one end there takes the value at its other end. The planar frame is the default and
+//! computes exactly what it did before.
+//!
 //! Assemblies: [`lattice::march`] (Cauchy data on a non-characteristic curve, optional
 //! centred fans at its two ends and straight walls there: Cauchy and mixed problems),
 //! [`goursat::goursat`] (data on one α and one β line). Both return a [`CharMesh`]
@@ -35,6 +46,8 @@
 //!
 //! The presets ([`crate::presets::stress_fields`]) build the stress geometries used by the spot solver.
 
+#[cfg(test)]
+mod axi_tests;
 pub mod goursat;
 pub mod lattice;
 #[cfg(test)]
@@ -45,9 +58,9 @@ mod rough_tests;
 mod tests;
 
 use crate::error::{finite, positive, Result, SfrError};
-use crate::mesh::Grid;
+use crate::mesh::{Frame, Grid};
 use crate::stress::tensor::{det, normal_ratio, perp, ray_intersection, solve2, unit, Tensor2, Vec2};
-use crate::stress::{MohrCoulomb, StressField};
+use crate::stress::{HoopClosure, MohrCoulomb, StressField};
 use std::f64::consts::PI;
 
 /// Maximum number of predictor–corrector iterations per node.
@@ -58,6 +71,8 @@ const TOL: f64 = 1e-14;
 pub const MAX_NODES: usize = 10_000_000;
 /// Largest number of steps of one centred fan.
 pub const MAX_FAN_STEPS: usize = 1_000_000;
+/// Nodes with `|x|` at most this (d) lie on the axis in the axisymmetric frame.
+pub const AXIS_TOL: f64 = 1e-9;
 
 /// One node of the characteristic mesh: position (d) and the Sokolovskii variables
 /// (`p` in units of `f_g d`, `psi` in radians, unwrapped continuously over the mesh).
@@ -217,13 +232,18 @@ pub struct SurfaceLoad {
     pub obliquity: f64,
 }
 
-/// The solver: material, uniform body force (units of `f_g`), and derived constants.
+/// The solver: material, uniform body force (units of `f_g`), frame and derived constants.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Moc {
     /// Material.
     pub mat: MohrCoulomb,
     /// Body force `(F_x, F_y)` in units of `f_g`; gravity is `(0, -1)`.
     pub body: (f64, f64),
+    /// [`Frame::Planar`] (default) or [`Frame::Axisymmetric`] (`x = r >= 0`, `y = z`): the
+    /// latter adds the hoop terms to the body force (see [`Moc::axisymmetric`]).
+    pub frame: Frame,
+    /// The hoop stress of the axisymmetric frame (unused in the planar one).
+    pub closure: HoopClosure,
     mu: f64,
     eps: f64,
 }
@@ -249,7 +269,57 @@ impl Moc {
         }
         finite("body x", body.0)?;
         finite("body y", body.1)?;
-        Ok(Moc { mat, body, mu: mat.mu(), eps: mat.eps() })
+        Ok(Moc { mat, body, frame: Frame::Planar, closure: HoopClosure::Active, mu: mat.mu(), eps: mat.eps() })
+    }
+
+    /// The same solver in the axisymmetric frame (`x = r >= 0`, `y = z`, theory §9.2) with
+    /// the hoop stress `sigma_theta` of `closure`: both characteristic relations see the
+    /// effective body force `F - ((S_rr - S_thth)/r, S_rz/r)`, evaluated at the two ends of
+    /// each step (trapezoidal rule, inside the predictor–corrector). On the axis
+    /// (`r <= AXIS_TOL`) the term is 0/0; there it takes the value at the other end of the
+    /// step (the neighbour along the characteristic). Nodes at `x < -AXIS_TOL` are refused.
+    pub fn axisymmetric(self, closure: HoopClosure) -> Self {
+        Moc { frame: Frame::Axisymmetric, closure, ..self }
+    }
+
+    /// Hoop force per unit `p` at `(x, psi)`: `-((1 + s cos 2psi - sigma_theta/p)/r, s sin 2psi / r)`;
+    /// `None` on the axis (the 0/0 limit is taken from the step's other end).
+    fn hoop_per_p(&self, x: f64, psi: f64) -> Result<Option<Vec2>> {
+        if x < -AXIS_TOL || !x.is_finite() {
+            return Err(SfrError::invalid("x", x, "r = x >= 0 in the axisymmetric frame"));
+        }
+        if x <= AXIS_TOL {
+            return Ok(None);
+        }
+        let s = self.mat.s();
+        let (s2, c2) = (2.0 * psi).sin_cos();
+        let d = 1.0 + s * c2 - self.closure.hoop_stress(&self.mat, 1.0);
+        Ok(Some(Vec2::new(-d / x, -s * s2 / x)))
+    }
+
+    /// Hoop force at a node (`None` on the axis), axisymmetric frame only.
+    fn hoop(&self, n: &Node) -> Result<Option<Vec2>> {
+        Ok(self.hoop_per_p(n.x, n.psi)?.map(|g| g * n.p))
+    }
+
+    /// Body force plus the trapezoidal mean of the hoop forces at the two ends of a step
+    /// (one end on the axis: the other end's value).
+    fn step_force(&self, h1: Option<Vec2>, h2: Option<Vec2>) -> (f64, f64) {
+        let h = match (h1, h2) {
+            (Some(a), Some(b)) => (a + b) * 0.5,
+            (Some(a), None) | (None, Some(a)) => a,
+            (None, None) => Vec2::new(0.0, 0.0),
+        };
+        (self.body.0 + h.x, self.body.1 + h.y)
+    }
+
+    /// Right-hand side of the relation of `fam` over `(dx, dy)` under the force `f`.
+    #[inline]
+    fn rhs_with(&self, fam: Family, f: (f64, f64), dx: f64, dy: f64) -> f64 {
+        match fam {
+            Family::Alpha => f.1 * (dy - self.mu * dx) + f.0 * (dx + self.mu * dy),
+            Family::Beta => f.1 * (dy + self.mu * dx) + f.0 * (dx - self.mu * dy),
+        }
     }
 
     /// `eps = pi/4 - phi/2`.
@@ -296,6 +366,13 @@ impl Moc {
         let (mut pa, mut pb) = (a.p, b.p);
         let mut prev: Option<Node> = None;
         let mut last_change = f64::INFINITY;
+        let axi = self.frame == Frame::Axisymmetric;
+        let (ha, hb) = if axi { (self.hoop(a)?, self.hoop(b)?) } else { (None, None) };
+        // hoop force at the new node: predicted from the parents, then the current iterate's
+        let mut hc = match (ha, hb) {
+            (Some(u), Some(v)) => Some((u + v) * 0.5),
+            (u, v) => u.or(v),
+        };
         for _ in 0..MAX_ITER {
             // the alpha line from a meets the beta line from b (parallel: sin(ta - tb) ~ 0)
             let (ua, ub) = (unit(ta), unit(tb));
@@ -309,8 +386,15 @@ impl Moc {
             let (s1, s2) = (st.x, st.y);
             let c = pos_a + ua * s1;
             let (xc, yc) = (c.x, c.y);
-            let ra = self.rhs_alpha(xc - a.x, yc - a.y);
-            let rb = self.rhs_beta(xc - b.x, yc - b.y);
+            let (ra, rb) = if axi {
+                let (fa, fb) = (self.step_force(ha, hc), self.step_force(hb, hc));
+                (
+                    self.rhs_with(Family::Alpha, fa, xc - a.x, yc - a.y),
+                    self.rhs_with(Family::Beta, fb, xc - b.x, yc - b.y),
+                )
+            } else {
+                (self.rhs_alpha(xc - a.x, yc - a.y), self.rhs_beta(xc - b.x, yc - b.y))
+            };
             let (ka, kb) = (2.0 * mu * pa, 2.0 * mu * pb);
             // The predictor with (nearly) vanishing end values of p is ill-conditioned
             // in psi: use the degenerate form then; the corrector's mean p includes pC.
@@ -344,6 +428,9 @@ impl Moc {
                 last_change = (dg / (scale + f64::MIN_POSITIVE)).max(dp / pscale).max(dpsi);
             }
             prev = Some(node);
+            if axi {
+                hc = self.hoop(&node)?;
+            }
             ta = 0.5 * (a.psi + psic) - eps;
             tb = 0.5 * (bpsi + psic) + eps;
             pa = 0.5 * (a.p + pc);
@@ -417,8 +504,27 @@ impl Moc {
                             dpsi
                         )));
                     }
-                    let pw = (from.p * (1.0 + k) + r) / den;
-                    return Ok((Node { x: xw, y: yw, p: pw, psi: psiw }, t));
+                    if self.frame == Frame::Planar {
+                        let pw = (from.p * (1.0 + k) + r) / den;
+                        return Ok((Node { x: xw, y: yw, p: pw, psi: psiw }, t));
+                    }
+                    // Axisymmetric: the hoop force at the wall node is linear in pW,
+                    // pW gW; the trapezoidal relation is solved for pW exactly.
+                    let (dx, dy) = (xw - from.x, yw - from.y);
+                    let rh = |v: Vec2| self.rhs_with(fam, (v.x, v.y), dx, dy);
+                    let (hf, gw) = (self.hoop(from)?, self.hoop_per_p(xw, psiw)?);
+                    let (num, den) = match (hf, gw) {
+                        (Some(hf), Some(gw)) => (from.p * (1.0 + k) + r + 0.5 * rh(hf), den - 0.5 * rh(gw)),
+                        (Some(hf), None) => (from.p * (1.0 + k) + r + rh(hf), den),
+                        (None, Some(gw)) => (from.p * (1.0 + k) + r, den - rh(gw)),
+                        (None, None) => (from.p * (1.0 + k) + r, den),
+                    };
+                    if den <= 1e-3 {
+                        return Err(SfrError::Solver(format!(
+                            "wall node near ({xw:.6}, {yw:.6}): step too large for the hoop term (1/r)"
+                        )));
+                    }
+                    return Ok((Node { x: xw, y: yw, p: num / den, psi: psiw }, t));
                 }
             }
             prev = Some((xw, yw));
