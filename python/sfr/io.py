@@ -346,17 +346,12 @@ def _write_revolved(path: str, ds: Any, dims: tuple[str, str], n_theta: int) -> 
     tc = 0.5 * (theta[:-1] + theta[1:])
     cos, sin = np.cos(tc), np.sin(tc)
     data: dict[str, np.ndarray] = {}
-    for name, v in ds.data_vars.items():
-        a = np.asarray(v.values)
-        if a.dtype.kind not in "fiub":
-            continue
-        a = a.astype(np.float64)
-        if v.dims == (zd, rd):
-            data[str(name)] = np.repeat(a[:, :, None], n_theta, axis=2).ravel()
-        elif v.dims == ("component", zd, rd):
-            vr, vz = a[0][:, :, None], a[1][:, :, None]
-            data[str(name)] = np.column_stack([(vr * cos).ravel(), (vr * sin).ravel(),
-                                               np.repeat(vz, n_theta, axis=2).ravel()])
+    for name, a in _cell_fields(ds, dims).items():  # the meridional cells' data, z slowest
+        if a.ndim == 1:
+            data[name] = np.repeat(a.reshape(nz, nr, 1), n_theta, axis=2).ravel()
+        else:
+            vr, vz = a[:, 0].reshape(nz, nr, 1), a[:, 1].reshape(nz, nr, 1)
+            data[name] = np.column_stack([(vr * cos).ravel(), (vr * sin).ravel(), np.repeat(vz, n_theta, axis=2).ravel()])
     ext_str = f"0 {n_theta} 0 {nr} 0 {nz}"
     out = ['<?xml version="1.0"?>',
            '<VTKFile type="StructuredGrid" version="1.0" byte_order="LittleEndian" header_type="UInt64">',
