@@ -33,6 +33,8 @@ from .domain import Domain, Flow, FreeSurface, Outflow, Source, TransientFlow, W
 from .geometries import Hopper, RoughSilo
 from .axisymmetric import ConicalHopper, CylindricalSilo
 from .shear2d import Couette2D, PlateDrag2D
+from . import data
+from .data import FieldData, ProfileData
 
 __version__: str = _core.__version__
 
@@ -95,5 +97,8 @@ __all__ = [
     "ConicalHopper",
     "Couette2D",
     "PlateDrag2D",
+    "data",
+    "FieldData",
+    "ProfileData",
 ]
 

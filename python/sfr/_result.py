@@ -234,6 +234,21 @@ class Result(abc.ABC):
         text = f"{type(self).__name__}({', '.join(sizes)}; {', '.join(params)})"
         return text if len(text) < 200 else text[:195] + "...)"
 
+    # data ----------------------------------------------------------------------------
+    def sample(self, data: Any, *, shift: Any = (0.0, 0.0)) -> Any:
+        """The prediction where the data are: averaged over the bins of ``data`` (a
+        :class:`sfr.FieldData` or :class:`sfr.ProfileData`, returned as the same type:
+        :func:`sfr.data.sample`), or its values at points (an ``(n, 2)`` array of
+        ``(x, y)``, ``(n,)`` for a 1D result: :func:`sfr.data.sample_points`).
+        ``shift``: where the prediction's origin lies in the data's coordinates (d)."""
+        from . import data as _data
+
+        if isinstance(data, (_data.FieldData, _data.ProfileData)):
+            return _data.sample(self, data, shift=shift)
+        if isinstance(data, (np.ndarray, list, tuple)):
+            return _data.sample_points(self, data, shift=shift)
+        raise TypeError(f"data must be a FieldData, a ProfileData or an array of points, got {type(data).__name__}")
+
     # figures -------------------------------------------------------------------------
     def plot(self, ax: Any = None, path: str | os.PathLike[str] | None = None, **options: Any) -> Any:
         """Draws the result into the matplotlib ``Axes`` ``ax`` (returned), or makes the
