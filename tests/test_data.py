@@ -19,7 +19,7 @@ FD, PD = sfr.FieldData, sfr.ProfileData
 
 
 # ------------------------------------------------------------ tiny results with known fields
-class Grid(sfr.Result):
+class _Grid(sfr.Result):
     """A result holding a given velocity on cell centres (planar ``(y, x)`` or
     axisymmetric ``(z, r)``), optionally with a material mask."""
 
@@ -41,7 +41,7 @@ class Grid(sfr.Result):
         return ds
 
 
-class Line(sfr.Result):
+class _Line(sfr.Result):
     """A 1D result: a profile ``u`` on nodes ``s`` (a second coordinate ``r = s + 10``)."""
 
     def __init__(self, s: Any, u: Any) -> None:
@@ -57,12 +57,12 @@ def cells(lo: float, hi: float, h: float) -> np.ndarray:
 
 
 def linear_grid(a: tuple[float, float, float], b: tuple[float, float, float], axisymmetric: bool = False,
-                h: float = 0.5) -> Grid:
+                h: float = 0.5) -> _Grid:
     x = cells(0.0 if axisymmetric else -10.0, 10.0, h)
     y = cells(0.0, 20.0, h)
     X, Y = np.meshgrid(x, y)
     u = np.stack([a[0] + a[1] * X + a[2] * Y, b[0] + b[1] * X + b[2] * Y])
-    return Grid(x, y, u, axisymmetric=axisymmetric)
+    return _Grid(x, y, u, axisymmetric=axisymmetric)
 
 
 def field_on(xe: Any, ye: Any, frame: str = "planar", **kw: Any) -> sfr.FieldData:
@@ -87,7 +87,7 @@ def test_linear_field_over_unaligned_bins_equals_its_bin_centre_values() -> None
         X, Y = np.meshgrid(centres(xe), centres(ye))
         for c, (k0, kx, ky) in enumerate((a, b)):
             assert np.max(np.abs(out.u[c] - (k0 + kx * X + ky * Y))) < 1e-12
-    assert out.label == "Grid" and out.stderr is None
+    assert out.label == "_Grid" and out.stderr is None
 
 
 def test_bin_average_is_not_the_point_value() -> None:
@@ -96,7 +96,7 @@ def test_bin_average_is_not_the_point_value() -> None:
     h = 0.5
     x, y = cells(-10, 10, h), cells(0, 4, h)
     X = np.meshgrid(x, y)[0]
-    res = Grid(x, y, np.stack([0 * X, -(X**2)]))
+    res = _Grid(x, y, np.stack([0 * X, -(X**2)]))
     xe = np.array([-4.75, -2.25, 0.25, 4.25])  # on cell centres
     out = sd.sample(res, field_on(xe, [1.0, 3.0]))
     lo, hi = xe[:-1], xe[1:]
@@ -107,7 +107,7 @@ def test_bin_average_is_not_the_point_value() -> None:
 def test_linear_profile_on_non_uniform_nodes() -> None:
     # Couette-like nodes: 0, then cell centres 0.025, 0.075, ..., then the end node
     s = np.concatenate([[0.0], np.arange(0.025, 15.0, 0.05), [15.0]])
-    res = Line(s, 1.5 - 0.2 * s)
+    res = _Line(s, 1.5 - 0.2 * s)
     xe = np.array([0.0, 0.013, 0.61, 3.333, 7.9, 15.0])
     prof = PD(x_edges=xe, value=np.zeros(5), stderr=None, mask=np.ones(5, bool), axis="s")
     out = res.sample(prof)
@@ -140,14 +140,14 @@ def test_material_part_only_at_walls() -> None:
     x, y = cells(-10, 10, 0.5), cells(0, 10, 0.5)
     X = np.meshgrid(x, y)[0]
     mat = (X > 0).astype(np.int8)
-    res = Grid(x, y, np.stack([0 * X, -2.0 * mat]), material=mat)
+    res = _Grid(x, y, np.stack([0 * X, -2.0 * mat]), material=mat)
     out = sd.sample(res, field_on([-6.0, -3.0, -1.1, 2.3, 7.0], [1.0, 4.0]))
     assert out.v[0].tolist() == pytest.approx([0.0, 0.0, 2.0, 2.0], abs=1e-12)
     # a naive average (no material normalisation) would give 2 x 2.3/3.4 on the straddling bin
-    naive = sd.sample(Grid(x, y, np.stack([0 * X, -2.0 * mat])), field_on([-1.1, 2.3], [1.0, 4.0]))
+    naive = sd.sample(_Grid(x, y, np.stack([0 * X, -2.0 * mat])), field_on([-1.1, 2.3], [1.0, 4.0]))
     assert naive.v[0, 0] < 1.9
     # inside the material a linear field stays exact
-    lin = Grid(x, y, np.stack([0 * X, -(1 + 0.5 * X) * mat]), material=mat)
+    lin = _Grid(x, y, np.stack([0 * X, -(1 + 0.5 * X) * mat]), material=mat)
     assert sd.sample(lin, field_on([1.0, 2.5, 6.1], [1.0, 4.0])).v[0] == pytest.approx([1.875, 3.15], abs=1e-12)
     # a real hopper: a band across its whole top, wall bins included, is finite and positive inside
     hop = sfr.Hopper(height=8, orifice=4, cell=0.5).solve()
@@ -159,9 +159,9 @@ def test_material_part_only_at_walls() -> None:
 
 
 # ------------------------------------------------------------ Sheppard widening
-def gaussian_line(sigma: float, h: float = 0.01, half: float = 30.0) -> Line:
+def gaussian_line(sigma: float, h: float = 0.01, half: float = 30.0) -> _Line:
     s = np.arange(-half, half + h / 2, h)
-    return Line(s, np.exp(-(s**2) / (2 * sigma**2)))
+    return _Line(s, np.exp(-(s**2) / (2 * sigma**2)))
 
 
 @pytest.mark.parametrize("delta", [2.0, 4.0])

@@ -47,6 +47,15 @@ def _transient() -> Any:
     return d.transient(st, phi=30, spot_size=3, dt=0.5, steps=4, every=2, progress=False)
 
 
+def _field_data() -> Any:
+    rng = np.random.default_rng(0)
+    x, y = np.arange(-3.5, 4.0), np.arange(1.0, 8.0, 2.0)
+    mask = rng.random((4, 8)) > 0.2
+    return sfr.FieldData.from_arrays(x, y, rng.normal(size=(4, 8)), -rng.random((4, 8)), stderr_u=np.full((4, 8), 0.1),
+                                     stderr_v=np.full((4, 8), 0.1), mask=mask, y_edges=np.arange(0.0, 8.1, 2.0),
+                                     discharge=3.0, label="synthetic")
+
+
 _MC = sfr.SpotSimulation(sfr.Silo(width=8, height=8), substeps=2)
 
 RESULTS: dict[str, Callable[[], Any]] = {
@@ -67,13 +76,15 @@ RESULTS: dict[str, Callable[[], Any]] = {
     "stress-grid": lambda: sfr.stress.silo_stress(30, 20, 12, 16, n=20).to_grid(12, 16, 1.0, 0.0, 0.0),
     "characteristics": lambda: sfr.stress.silo_stress(30, 20, 12, 16, n=20),
     "plate-drag-2d": lambda: sfr.PlateDrag2D(depth=15, width=15, cell=0.5, cell_t=2.5).solve(),
+    "field-data": lambda: _field_data(),
+    "profile-data": lambda: _field_data().band(2.0, 6.0),
 }
 
 #: the grid type each result's native VTK file has (None: only unstructured .vtu)
 NATIVE = {"silo": ".vtr", "rough-silo": ".vtr", "hopper": ".vtr", "flow": ".vtr", "transient": ".vtr",
           "montecarlo": ".vtr", "domain-walk": ".vtr", "plate-drag-2d": ".vtr", "couette-2d": ".vts", "couette": ".vtr", "plate-drag": ".vtr",
           "heap": ".vtr", "inclined-plane": ".vtr", "planar-shear": ".vtr", "drain": None,
-          "stress-grid": ".vtr", "characteristics": None}
+          "stress-grid": ".vtr", "characteristics": None, "field-data": ".vtr", "profile-data": ".vtr"}
 
 _cache: dict[str, Any] = {}
 

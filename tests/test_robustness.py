@@ -381,7 +381,7 @@ def test_heap_decay_length(phi: Any, spot_size: Any) -> None:
 @pytest.fixture(scope="module")
 def small_results() -> dict[str, Any]:
     return {"silo": sfr.Silo(width=20, height=16).solve(), "couette": sfr.Couette(r_w=20, r_outer=35),
-            "plate": sfr.PlateDrag(depth=30)}
+            "plate": sfr.PlateDrag(depth=30), "couette_result": sfr.Couette(r_w=20, r_outer=35).solve()}
 
 
 @SETTINGS
@@ -570,7 +570,7 @@ def test_every_public_name_is_covered() -> None:
                "RoughSilo", "Hopper", "CylindricalSilo", "ConicalHopper", "Couette2D", "PlateDrag2D", "Domain", "Wall", "Source", "FreeSurface", "Outflow",
                "marching",
                "heap_decay_length", "kinematic_velocity", "fit_kinematic_b", "profile_variance", "drift", "convolve",
-               "io", "sweep", "stress", *CHOICE_ENUMS}
+               "io", "sweep", "stress", "data", "FieldData", "ProfileData", *CHOICE_ENUMS}
     not_callables = {"__version__", "SingularSystemError", "SolverError", "MemoryLimitError"}  # data and exception classes
     # results are outputs: built by solve()/run() (whose fields are checked finite above),
     # their methods with user arguments are fuzzed (silo, composite/excess)
@@ -634,6 +634,93 @@ def test_marching(phi: Any, phi_w: Any, a: Any, b: Any, nx: Any, limiter: Any, b
     check(marching.shock_states, phi, 1.0, _flt(a), _flt(b))
     check(marching.radial_hopper, phi, phi_w, a, np.array([0.0, 0.5]), np.array([5.0, 5.0]), branch=branch)
     check(marching.radial_cone, phi, phi_w, a, np.array([0.0, 0.5]), np.array([5.0, 5.0]), closure=closure)
+
+
+# ----------------------------------------------------------- sfr.data (issue 17)
+def _one_bad(draw: Any, good: dict[str, Any], fuzz: dict[str, st.SearchStrategy[Any]]) -> dict[str, Any]:
+    """Plausible arguments with at most one of them (drawn) replaced by a fuzzed value,
+    so that the calls after the constructor are reached too."""
+    names = list(fuzz)
+    bad = draw(st.integers(-2, len(names) - 1))
+    out = dict(good)
+    if bad >= 0:
+        out[names[bad]] = draw(fuzz[names[bad]])
+    return out
+
+
+FIELD_GOOD: dict[str, Any] = {"x": np.array([-1.5, -0.5, 0.5, 1.5]), "y": np.array([1.5, 2.5, 3.5]), "u": np.zeros((3, 4)),
+                              "v": -np.ones((3, 4)), "stderr": np.full((3, 4), 0.1), "mask": None, "d": 1.0, "scale": 1.0,
+                              "origin": (0.0, 0.0), "frame": "planar", "discharge": None, "shift": (0.0, 0.5),
+                              "band": (1.0, 3.0), "half_width": None}
+FIELD_FUZZ: dict[str, st.SearchStrategy[Any]] = {
+    "x": arrays((4,)), "y": arrays((3,)), "u": arrays((3, 4)), "v": arrays((3, 4)), "stderr": arrays((3, 4)),
+    "mask": st.one_of(arrays((3, 4)), st.just(np.eye(3, 4, dtype=bool))), "d": _num(0.1, 5), "scale": _num(0.1, 5),
+    "origin": st.one_of(st.tuples(st.floats(-3, 3), st.floats(-3, 3)), nasty), "frame": _choice("axisymmetric"),
+    "discharge": st.one_of(st.floats(-5, 5), nasty), "shift": st.one_of(st.tuples(st.floats(-3, 3), st.floats(-3, 3)), nasty),
+    "band": st.tuples(st.one_of(st.floats(-5, 10), nasty), st.one_of(st.floats(-5, 10), nasty)),
+    "half_width": _num(0, 5)}
+_DATA_CALLS = {"field_runs": 0, "field": 0, "sampled": 0, "profile_runs": 0, "profile": 0, "fitted": 0}
+
+
+@SETTINGS
+@given(data=st.data())
+def test_field_data(small_results: dict[str, Any], data: Any) -> None:
+    a = _one_bad(data.draw, FIELD_GOOD, FIELD_FUZZ)
+    _DATA_CALLS["field_runs"] += 1
+    f = check(sfr.FieldData.from_arrays, a["x"], a["y"], a["u"], a["v"], stderr_u=a["stderr"], stderr_v=a["stderr"],
+              mask=a["mask"], d=a["d"], origin=a["origin"], velocity_scale=a["scale"], discharge=a["discharge"],
+              frame=a["frame"])
+    if f is None:
+        return
+    _DATA_CALLS["field"] += 1
+    check(f.to_dataset)
+    check(f.symmetrised)
+    check(f.band, *a["band"])
+    check(f.centreline, a["half_width"])
+    out = check(sfr.data.sample, small_results["silo"], f, shift=a["shift"])
+    if out is not None:
+        _DATA_CALLS["sampled"] += 1
+        check(sfr.data.rms, out, f)
+        check(sfr.data.chi2, out, f)
+    check(small_results["silo"].sample, np.column_stack([f.x[:2], f.y[:2]]), shift=a["shift"])
+
+
+PROFILE_GOOD: dict[str, Any] = {"x": np.linspace(0.5, 5.5, 6), "value": np.exp(-np.linspace(-2.5, 2.5, 6) ** 2 / 3),
+                                "stderr": None, "d": 1.0, "scale": 1.0, "band": None, "axis": "s", "frame": "planar",
+                                "centre": 3.0, "k": 1.0, "sigma": None, "shift": 0.0, "y_min": 0.5}
+PROFILE_FUZZ: dict[str, st.SearchStrategy[Any]] = {
+    "x": arrays((6,)), "value": arrays((6,)), "stderr": arrays((6,)), "d": _num(0.1, 5), "scale": _num(0.1, 5),
+    "band": st.one_of(st.tuples(st.floats(-5, 10), st.floats(-5, 10)), nasty), "axis": st.one_of(st.sampled_from(["x", "r"]), nasty),
+    "frame": _choice("axisymmetric"), "centre": st.one_of(st.none(), nasty), "k": st.one_of(st.floats(0, 4), nasty),
+    "sigma": _num(0, 5), "shift": st.one_of(st.floats(-3, 3), nasty), "y_min": st.one_of(st.floats(-1, 6), nasty)}
+
+
+@SETTINGS
+@given(data=st.data())
+def test_profile_data(small_results: dict[str, Any], data: Any) -> None:
+    a = _one_bad(data.draw, PROFILE_GOOD, PROFILE_FUZZ)
+    _DATA_CALLS["profile_runs"] += 1
+    p = check(sfr.ProfileData.from_arrays, a["x"], a["value"], stderr=a["stderr"], d=a["d"], velocity_scale=a["scale"],
+              band=a["band"], axis=a["axis"], frame=a["frame"])
+    check(sfr.data.decay_exponent, a["x"], a["value"], y_min=a["y_min"], y_max=5.5, stderr=a["stderr"])
+    if p is None:
+        return
+    _DATA_CALLS["profile"] += 1
+    check(p.to_dataset)
+    check(p.moment_variance, a["centre"])
+    if check(p.gaussian_fit) is not None:
+        _DATA_CALLS["fitted"] += 1
+    check(p.tail_weight, a["k"], a["sigma"])
+    check(sfr.data.sample, small_results["couette_result"], p, shift=a["shift"])
+
+
+def test_data_strategies_reach_the_calls() -> None:
+    """The two tests above reach past the constructors (run after them in file order)."""
+    if not (_DATA_CALLS["field_runs"] and _DATA_CALLS["profile_runs"]):
+        pytest.skip("counts the calls of test_field_data and test_profile_data: run them first")
+    print(_DATA_CALLS)
+    assert _DATA_CALLS["field"] >= 10 and _DATA_CALLS["sampled"] >= 5, _DATA_CALLS
+    assert _DATA_CALLS["profile"] >= 10 and _DATA_CALLS["fitted"] >= 5, _DATA_CALLS
 
 
 # ------------------------------------------- Domain builder: argument shapes (issue 15)

@@ -225,13 +225,13 @@ def _edge_index(name: str, edges: Array, value: float) -> int:
 
 def _data_eq(a: Any, b: Any, names: Sequence[str]) -> bool:
     if type(a) is not type(b):
-        return NotImplemented
+        return False
     for n in names:
         x, y = getattr(a, n), getattr(b, n)
         if isinstance(x, np.ndarray) or isinstance(y, np.ndarray):
             if x is None or y is None or not np.array_equal(x, y):
                 return False
-        elif x != y:
+        elif bool(x != y):
             return False
     return True
 
@@ -814,8 +814,8 @@ class ProfileData(Result):
             raise ValueError("the Dataset has no variable 'value' (allowed a Dataset written by ProfileData.to_dataset)")
         axis = str(ds["value"].dims[0])
         kw.setdefault("axis", axis)
-        if f"{axis}_face" in ds.variables:
-            kw.setdefault("x_edges", np.asarray(ds[f"{axis}_face"].values, dtype=np.float64))
+        if "bin_edges" in ds.data_vars:
+            kw.setdefault("x_edges", np.asarray(ds["bin_edges"].values, dtype=np.float64))
         for name in ("frame", "label"):
             if name in ds.attrs:
                 kw.setdefault(name, str(ds.attrs[name]))
@@ -882,7 +882,7 @@ class ProfileData(Result):
         there are standard errors (``scipy.optimize.least_squares``). The point model
         fitted to bin averages of width ``dx`` overestimates ``sigma²`` by about
         ``dx²/12``. ``ValueError`` when fewer than 3 valid bins or no positive peak."""
-        from scipy.optimize import least_squares
+        from scipy.optimize import least_squares  # type: ignore[import-untyped, unused-ignore]
 
         m = self.mask
         x, v = self.x[m], self.value[m]
@@ -939,7 +939,7 @@ class ProfileData(Result):
     # ------------------------------------------------------------ Result interface
     def to_dataset(self) -> Any:
         """The profile as an ``xarray.Dataset``: ``value``, ``stderr``, ``mask`` on the
-        bins' centres (coordinate named by ``axis``) with edges ``<axis>_face``;
+        bins' centres (coordinate named by ``axis``), the edges ``bin_edges``;
         ``band_lo``/``band_hi`` and ``discharge`` 0-d; ``label``, ``frame``, ``axis``
         as attributes."""
         a = self.axis
@@ -954,10 +954,20 @@ class ProfileData(Result):
             data["band_hi"] = var((), self.band[1], "d", "upper height of the band")
         if self.discharge is not None:
             data["discharge"] = var((), self.discharge, "1", "measured downward flux per unit depth")
-        coords = {a: _xr_coord(a, self.x, (a,), "bin centres", "X"),
-                  f"{a}_face": _xr_coord(f"{a}_face", self.x_edges, (f"{a}_face",), "bin edges", None)}
+        data["bin_edges"] = var((f"{a}_edge",), self.x_edges, "d", f"bin edges along {a}")
+        coords = {a: _xr_coord(a, self.x, (a,), "bin centres", "X")}
         return dataset(data, coords, "profile-data", {"label": self.label, "frame": str(self.frame.value),
                                                         "axis": a})
+
+    def to_vtk(self, path: str | os.PathLike[str], revolve: int | None = None) -> Any:
+        """Writes the profile for ParaView as a 1D profile (:func:`sfr.io.to_vtk`): point
+        data ``value``, ``stderr``, ``mask`` at the bin centres along ``x``."""
+        from .io import to_vtk
+
+        ds = self.to_dataset()
+        if self.axis not in ("s", "depth"):  # sfr.io writes 1D profiles on s or depth
+            ds = ds.rename({self.axis: "s"})
+        return to_vtk(ds, path, revolve=revolve)
 
     def _draw(self, ax: Any, **options: Any) -> None:
         """The valid bins' values with their standard errors as error bars."""
@@ -1218,7 +1228,7 @@ def sample(result: Result, data: Data, *, shift: Any = (0.0, 0.0)) -> Data:
         raise ValueError(f"invalid data: a 2D data set ({what}) against a 1D result ({pred.name}, its {pred.var} on "
                          f"{pred.dim!r}); allowed a ProfileData without band")
     if not two_d and pred.ndim == 2:
-        raise ValueError(f"invalid data: a 1D profile (ProfileData without band, axis {data.axis!r}) against a 2D "
+        raise ValueError(f"invalid data: a 1D profile (ProfileData without band, axis {getattr(data, 'axis', '')!r}) against a 2D "
                          f"result ({pred.name}); give the profile the band (y_lo, y_hi) it was averaged over")
     _check_frame(data, pred)
     sx, sy = _shift(shift, pred.ndim)
@@ -1234,7 +1244,7 @@ def sample(result: Result, data: Data, *, shift: Any = (0.0, 0.0)) -> Data:
     radial = _axisym(pred.frame)
     X, Y = pred.dims[1], pred.dims[0]
     if isinstance(data, FieldData):
-        cols, rows = data.mask.any(axis=0), data.mask.any(axis=1)
+        cols, rows = np.asarray(data.mask.any(axis=0)), np.asarray(data.mask.any(axis=1))
         xlo, xhi = _inside(X, data.x_edges[:-1] - sx, data.x_edges[1:] - sx, cols, pred.xdom, sx, pred.name)
         ylo, yhi = _inside(Y, data.y_edges[:-1] - sy, data.y_edges[1:] - sy, rows, pred.ydom, sy, pred.name)
         u = _average(pred, _bin_weights(pred.yp, ylo, yhi, False), _bin_weights(pred.xp, xlo, xhi, radial))
