@@ -271,6 +271,22 @@ def test_netcdf_round_trip(tmp_path: Any, frame: str) -> None:
     assert repr(f).startswith("FieldData(") and "label='replica'" in repr(f)
 
 
+def test_from_dataset_of_a_measured_field_converts_its_units() -> None:
+    xr = pytest.importorskip("xarray")
+    x, y = np.array([-0.01, 0.0, 0.01]), np.array([0.005, 0.015])
+    vz = -np.array([[1.0, 2.0, 1.0], [0.5, 1.0, 0.5]]) * 0.1
+    ds = xr.Dataset({"vx": (("z", "x"), np.zeros((2, 3)), {"units": "m/s"}), "vz": (("z", "x"), vz, {"units": "m/s"})},
+                    coords={"x": ("x", x, {"units": "m"}), "z": ("z", y, {"units": "m"})})
+    with pytest.raises(ValueError, match=r"'x' has units 'm', the model's are grain diameters; give d"):
+        FD.from_dataset(ds, u="vx", v="vz", y="z", velocity_scale=0.1)
+    with pytest.raises(ValueError, match=r"'vx' has units 'm/s'.* give velocity_scale"):
+        FD.from_dataset(ds, u="vx", v="vz", y="z", d=0.005)
+    f = FD.from_dataset(ds, u="vx", v="vz", y="z", d=0.005, velocity_scale=0.1)
+    assert f.x.tolist() == pytest.approx([-2.0, 0.0, 2.0]) and np.allclose(f.v, [[1, 2, 1], [0.5, 1, 0.5]], rtol=1e-14)
+    ds["vx"] = ds["vx"].transpose("x", "z")  # dims in any order
+    assert FD.from_dataset(ds, u="vx", v="vz", y="z", d=0.005, velocity_scale=0.1) == f
+
+
 def test_from_arrays_units_and_defaults() -> None:
     f = FD.from_arrays([1.0, 3.0, 5.0], [2.0, 4.0], np.ones((2, 3)), -np.ones((2, 3)), d=2.0, origin=(3.0, 1.0),
                        velocity_scale=0.5)

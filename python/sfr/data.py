@@ -460,7 +460,9 @@ class FieldData(Result):
         a variable ``mask``, ``discharge`` from a variable of that name, ``frame`` and
         ``label`` from the global attributes; the coordinates ``r``/``z`` stand in for
         ``x``/``y`` when those are absent (an axisymmetric Dataset). A Dataset written by
-        :meth:`to_dataset` is read back as the same object."""
+        :meth:`to_dataset` is read back as the same object. Coordinates whose ``units``
+        attribute is a length other than ``d`` need ``d``, velocities with ``units``
+        other than ``1`` need ``velocity_scale`` (``ValueError`` otherwise)."""
         if not hasattr(ds, "data_vars"):
             raise TypeError(f"ds must be an xarray.Dataset, got {type(ds).__name__}")
         if x == "x" and "x" not in ds.variables and "r" in ds.variables:
@@ -470,6 +472,18 @@ class FieldData(Result):
         for name in (x, y, u):
             if name not in ds.variables:
                 raise ValueError(f"the Dataset has no variable {name!r} (it has {', '.join(map(str, ds.variables))})")
+
+        # units the Dataset states must be converted: a length other than d needs d, a
+        # velocity with units needs velocity_scale (both in those units)
+        for name in (x, y):
+            unit = str(ds[name].attrs.get("units", "d"))
+            if unit not in ("d", "1", "") and "d" not in kw:
+                raise ValueError(f"invalid Dataset: {name!r} has units {unit!r}, the model's are grain diameters; "
+                                 f"give d (the grain diameter in {unit})")
+        unit = str(ds[u].attrs.get("units", "1"))
+        if unit not in ("1", "") and "velocity_scale" not in kw:
+            raise ValueError(f"invalid Dataset: {u!r} has units {unit!r}, the model's velocities are scaled; "
+                             f"give velocity_scale (in {unit})")
 
         def grid(name: str, comp: int | None = None) -> Array:
             if name not in ds.variables:
@@ -486,7 +500,8 @@ class FieldData(Result):
         else:
             uu, vv = grid(u), grid(v)
         su = sv = None
-        if stderr_u is None and "component" in ds[u].dims and "stderr" in ds.data_vars and mask is None:
+        if stderr_u is None and "component" in ds[u].dims and "stderr" in ds.data_vars \
+                and "component" in ds["stderr"].dims:
             stderr_u = "stderr"
         if stderr_u is not None:
             if "component" in ds[stderr_u].dims:
@@ -1199,8 +1214,8 @@ def sample(result: Result, data: Data, *, shift: Any = (0.0, 0.0)) -> Data:
     -------
     The same type as ``data`` with its edges, mask, band, axis, frame and discharge,
     the prediction's bin averages as values, ``stderr=None`` and ``label`` the result's
-    type name. Values in invalid bins are averages too where the bin lies in the
-    domain, 0 where it lies wholly outside.
+    type name. The mask is the data's: bins without data hold 0, and only the valid
+    bins need to lie in the prediction's domain.
 
     Raises
     ------
