@@ -524,8 +524,12 @@ def test_errors() -> None:
     cyl = sfr.CylindricalSilo(diameter=10, height=8, cell=0.5).solve()
     with pytest.raises(ValueError, match="frame = 'planar' against a 'axisymmetric' prediction"):
         cyl.sample(field_on([0.0, 2.0], [1.0, 3.0]))
-    with pytest.raises(ValueError, match=r"polar grid|\(r, theta\) grid"):
-        sfr.Couette2D().solve().sample(field_on([0.0, 2.0], [1.0, 3.0]))
+    c2 = sfr.Couette2D(r_w=10, r_outer=16, cell=0.5, cell_t=1.5).solve()
+    with pytest.raises(ValueError, match=r"Shear2DResult has its velocity on a \(r, theta\) grid"):
+        c2.sample(field_on([0.0, 2.0], [1.0, 3.0]))
+    # its profile along s is sampled
+    assert np.all(np.diff(c2.sample(PD(x_edges=np.array([0.0, 1.0, 2.0, 4.0]), value=np.ones(3), stderr=None,
+                                       mask=np.ones(3, bool), axis="s")).value) < 0)
     # shapes
     with pytest.raises(ValueError, match=r"invalid v: shape \(2, 2\), allowed \(ny, nx\) = \(2, 3\)"):
         FD.from_arrays([0, 1, 2], [0, 1], np.zeros((2, 3)), np.zeros((2, 2)))

@@ -1049,13 +1049,19 @@ class _Prediction:
             raise TypeError(f"result must be an sfr.Result, got {type(result).__name__}")
         ds = result.to_dataset()
         self.name = type(result).__name__
+        self.grid_error = ""
         u = ds["u"] if "u" in ds.data_vars else None
         if u is not None and u.ndim == 3 and u.dims[0] == "component":
             Y, X = str(u.dims[1]), str(u.dims[2])
             if (Y, X) not in (("y", "x"), ("z", "r")):
-                raise ValueError(f"invalid result: {self.name} has its velocity on a ({Y}, {X}) grid; 2D data are "
-                                 "sampled on Cartesian (y, x) or axisymmetric (z, r) grids (compare a polar result's "
-                                 "profile along s with a ProfileData(axis='s') instead)")
+                self.grid_error = (f"invalid result: {self.name} has its velocity on a ({Y}, {X}) grid; 2D data are "
+                                   "sampled on Cartesian (y, x) or axisymmetric (z, r) grids (compare a polar result's "
+                                   "profile along s with a ProfileData(axis='s') instead)")
+                if "profile_u" not in ds.data_vars:
+                    raise ValueError(self.grid_error)
+                u = None  # its 1D profile below
+        if u is not None and u.ndim == 3 and u.dims[0] == "component":
+            Y, X = str(u.dims[1]), str(u.dims[2])
             self.ndim = 2
             self.frame = Frame.AXISYMMETRIC if (Y, X) == ("z", "r") or ds.attrs.get("frame") == "axisymmetric" \
                 else Frame.PLANAR
@@ -1161,9 +1167,9 @@ def _inside(what: str, lo: Array, hi: Array, valid: NDArray[np.bool_], dom: tupl
     tol = EDGE_RTOL * max(1.0, abs(dom[0]), abs(dom[1]))
     bad = valid & ((lo < dom[0] - tol) | (hi > dom[1] + tol))
     if bad.any():
+        shifted = f"; [{float(lo[bad].min()):g}, {float(hi[bad].max()):g}] after the shift {shift:g}" if shift else ""
         raise ValueError(f"invalid data: {what} bins [{float(lo[bad].min() + shift):g}, {float(hi[bad].max() + shift):g}] "
-                         f"(d; [{float(lo[bad].min()):g}, {float(hi[bad].max()):g}] after the shift {shift:g}) lie outside "
-                         f"the prediction's domain [{dom[0]:g}, {dom[1]:g}] (d) of {name}")
+                         f"(d{shifted}) lie outside the prediction's domain [{dom[0]:g}, {dom[1]:g}] (d) of {name}")
     lo2 = np.clip(lo, dom[0], dom[1])
     return lo2, np.clip(hi, lo2, dom[1])
 
@@ -1239,6 +1245,8 @@ def sample(result: Result, data: Data, *, shift: Any = (0.0, 0.0)) -> Data:
     pred = _Prediction(result)
     two_d = isinstance(data, FieldData) or data.band is not None
     if two_d and pred.ndim == 1:
+        if pred.grid_error:
+            raise ValueError(pred.grid_error)
         what = "FieldData" if isinstance(data, FieldData) else f"ProfileData with band {data.band}"
         raise ValueError(f"invalid data: a 2D data set ({what}) against a 1D result ({pred.name}, its {pred.var} on "
                          f"{pred.dim!r}); allowed a ProfileData without band")
