@@ -58,6 +58,19 @@ def _field_data() -> Any:
 
 _MC = sfr.SpotSimulation(sfr.Silo(width=8, height=8), substeps=2)
 
+def _fit() -> Any:
+    """The Kinematic Model fitted to its own field on 1 d bins (b and the virtual origin)."""
+    truth = sfr.KinematicModel(b=1.0, width=10, height=10, orifice=4).solve()
+    xe, ye = np.arange(-4.0, 4.5, 1.0), np.arange(2.0, 8.5, 1.0)
+    z = np.zeros((6, 8))
+    grid = sfr.FieldData.from_arrays(xe[:-1] + 0.5, ye[:-1] + 0.5, z, z, x_edges=xe, y_edges=ye, discharge=4.0)
+    s = sfr.data.sample(truth, grid)
+    err = 0.02 * np.hypot(s.u[0], s.u[1]) + 1e-4
+    data = sfr.FieldData.from_arrays(grid.x, grid.y, s.u[0], s.u[1], stderr_u=err, stderr_v=err, x_edges=xe,
+                                     y_edges=ye, discharge=4.0)
+    return sfr.fit(sfr.KinematicModel(b=1.5, width=10, height=10, orifice=4), data, {"b": (0.5, 3.0)})
+
+
 RESULTS: dict[str, Callable[[], Any]] = {
     "silo": lambda: sfr.Silo(width=12, height=12, cell=1.0).solve(),
     "couette": lambda: sfr.Couette(r_w=20, r_outer=30, cell=0.2).solve(),
@@ -78,13 +91,16 @@ RESULTS: dict[str, Callable[[], Any]] = {
     "plate-drag-2d": lambda: sfr.PlateDrag2D(depth=15, width=15, cell=0.5, cell_t=2.5).solve(),
     "field-data": lambda: _field_data(),
     "profile-data": lambda: _field_data().band(2.0, 6.0),
+    "kinematic": lambda: sfr.KinematicModel(b=1.0, width=10, height=10, orifice=4).solve(),
+    "fit": lambda: _fit(),
 }
 
 #: the grid type each result's native VTK file has (None: only unstructured .vtu)
 NATIVE = {"silo": ".vtr", "rough-silo": ".vtr", "hopper": ".vtr", "flow": ".vtr", "transient": ".vtr",
           "montecarlo": ".vtr", "domain-walk": ".vtr", "plate-drag-2d": ".vtr", "couette-2d": ".vts", "couette": ".vtr", "plate-drag": ".vtr",
           "heap": ".vtr", "inclined-plane": ".vtr", "planar-shear": ".vtr", "drain": None,
-          "stress-grid": ".vtr", "characteristics": None, "field-data": ".vtr", "profile-data": ".vtr"}
+          "stress-grid": ".vtr", "characteristics": None, "field-data": ".vtr", "profile-data": ".vtr",
+          "kinematic": ".vtr", "fit": ".vtr"}
 
 _cache: dict[str, Any] = {}
 

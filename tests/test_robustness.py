@@ -192,6 +192,10 @@ PRESET_ARGS: dict[type, dict[str, st.SearchStrategy[Any]]] = {
         "kernel": _choice("disk", "none"), "normalisation": _choice("ustar", "convolved"),
         "faces": _choice("exact", "cell_mean"),
     },
+    sfr.KinematicModel: {
+        "b": _num(0, 6, (1.0,)), "width": _num(0, 24, (10.0, 12.0)), "height": _num(0, 24, (8.0, 10.0)),
+        "orifice": _num(0, 8, (4.0,)), "cell": _num(0.1, 2, (0.5, 1.0)),
+    },
     sfr.PlateDrag2D: {
         "phi": _num(-10, 100, (30.0,)), "spot_size": _num(0.5, 6, (5.0,)), "q0": _num(0, 100, (10.0,)),
         "depth": _num(0, 30, (10.0,)), "width": _num(0, 30, (10.0,)), "cell": _num(0.02, 2, (0.5,)),
@@ -209,10 +213,10 @@ REQUIRED: dict[type, tuple[str, ...]] = {sfr.Silo: ("width", "height")}
 def _cost_ok(obj: Any) -> bool:
     """Small enough to solve: bounded cells and kernel footprint."""
     c = _flt(getattr(obj, "cell", math.nan))
-    ls = _flt(getattr(obj, "spot_size", math.nan))
+    ls = _flt(getattr(obj, "spot_size", 1.0 if isinstance(obj, sfr.KinematicModel) else math.nan))
     if not (_small(c, 10) and _small(ls, 10) and ls / c <= 120):
         return False
-    if isinstance(obj, sfr.Silo):
+    if isinstance(obj, (sfr.Silo, sfr.KinematicModel)):
         return _small(obj.width / c * obj.height / c, 4000)
     if isinstance(obj, sfr.RoughSilo):
         return _small(obj.width / c * obj.height / c, 4000)
@@ -278,6 +282,9 @@ test_cylindrical_silo = _preset_test(sfr.CylindricalSilo)
 test_conical_hopper = _preset_test(sfr.ConicalHopper)
 test_couette_2d = _preset_test(sfr.Couette2D)
 test_plate_drag_2d = _preset_test(sfr.PlateDrag2D)
+test_kinematic_model = _preset_test(sfr.KinematicModel)
+
+
 
 
 
@@ -334,6 +341,41 @@ def arrays(draw: Any, shape: tuple[int, ...] | None = None) -> Any:
 
 
 any_value = st.one_of(arrays(), nasty, st.floats(-5, 5))
+
+
+_FIT_DATA: list[Any] = []
+
+
+def _fit_data() -> Any:
+    """A small valid data set (the Kinematic Model's field on 1 d bins), made once."""
+    if not _FIT_DATA:
+        res = sfr.KinematicModel(b=1.0, width=12, height=12, orifice=4, cell=0.5).solve()
+        xe, ye = np.arange(-4.0, 4.5, 1.0), np.arange(2.0, 10.5, 1.0)
+        z = np.zeros((8, 8))
+        grid = sfr.FieldData.from_arrays(0.5 * (xe[1:] + xe[:-1]), 0.5 * (ye[1:] + ye[:-1]), z, z, x_edges=xe,
+                                         y_edges=ye, discharge=4.0)
+        s = sfr.data.sample(res, grid)
+        err = 0.02 * np.hypot(s.u[0], s.u[1]) + 1e-3
+        _FIT_DATA.append(sfr.FieldData.from_arrays(grid.x, grid.y, s.u[0], s.u[1], stderr_u=err, stderr_v=err,
+                                                   x_edges=xe, y_edges=ye, discharge=4.0))
+    return _FIT_DATA[0]
+
+
+@settings(SETTINGS, max_examples=_N or 30)
+@given(name=st.sampled_from(["b", "z0", "x0", "width", "spot_size", 3, None]),
+       bounds=st.one_of(st.tuples(_num(-5, 5, (0.5,)), _num(-5, 8, (3.0,))), nasty),
+       start=st.one_of(st.none(), _num(-5, 5)), target=_choice("field", "variance", "profile"),
+       amplitude=_choice("discharge", "free", "unit"), bands=st.one_of(st.none(), arrays((3,)), nasty),
+       weights=st.one_of(st.none(), arrays((128,)), nasty))
+def test_fit(name: Any, bounds: Any, start: Any, target: Any, amplitude: Any, bands: Any, weights: Any) -> None:
+    """``sfr.fit`` on nasty bounds, starts, targets, bands and weights: a fit or a clear
+    ``ValueError`` / ``TypeError`` (``NotIdentifiableError`` is one)."""
+    model = sfr.KinematicModel(b=1.5, width=12, height=12, orifice=4, cell=0.5)
+    kw: dict[str, Any] = {"target": target, "amplitude": amplitude, "bands": bands, "weights": weights,
+                          "max_evaluations": 20, "profile": False}
+    if start is not None:
+        kw["start"] = {name: start} if isinstance(name, str) else start
+    check(sfr.fit, model, _fit_data(), {name: bounds}, **kw)
 
 
 @SETTINGS
@@ -552,7 +594,7 @@ def test_stress_functions(name: str) -> None:
 
 CHOICE_ENUMS = ("Kernel", "Scheme", "Solver", "Top", "SourceRule", "Gradient", "TimeScheme", "Limiter", "Branch", "Base",
                 "Normalisation", "Bottom", "HeapFrame", "BoostLaw", "Faces", "ProfileKernel", "StressSource", "Frame",
-                "HoopForce", "HoopClosure")
+                "HoopForce", "HoopClosure", "Target", "Amplitude")
 
 
 @SETTINGS
@@ -570,11 +612,13 @@ def test_every_public_name_is_covered() -> None:
                "RoughSilo", "Hopper", "CylindricalSilo", "ConicalHopper", "Couette2D", "PlateDrag2D", "Domain", "Wall", "Source", "FreeSurface", "Outflow",
                "marching",
                "heap_decay_length", "kinematic_velocity", "fit_kinematic_b", "profile_variance", "drift", "convolve",
+               "KinematicModel", "fit",
                "io", "sweep", "stress", "data", "FieldData", "ProfileData", *CHOICE_ENUMS}
-    not_callables = {"__version__", "SingularSystemError", "SolverError", "MemoryLimitError"}  # data and exception classes
+    not_callables = {"__version__", "SingularSystemError", "SolverError", "MemoryLimitError", "NotIdentifiableError"}  # data and exception classes
     # results are outputs: built by solve()/run() (whose fields are checked finite above),
     # their methods with user arguments are fuzzed (silo, composite/excess)
-    results = {"SiloResult", "SpotEnsemble", "SpotDrain", "Flow", "TransientFlow", "Result"}
+    results = {"SiloResult", "SpotEnsemble", "SpotDrain", "Flow", "TransientFlow", "Result", "KinematicResult",
+               "FitResult"}
     missing = set(sfr.__all__) - covered - not_callables - results
     assert not missing, f"public names without a robustness test: {sorted(missing)}"
 

@@ -22,7 +22,7 @@ from ._core import Frame, HoopForce
 from ._result import Result
 from ._memory import MemoryLimitError
 from .fields import convolve, drift
-from .kinematic import fit_kinematic_b, kinematic_velocity, profile_variance
+from .kinematic import KinematicModel, KinematicResult, fit_kinematic_b, kinematic_velocity, profile_variance
 from .silo import Silo, SiloResult
 from . import marching, stress
 from .montecarlo import SpotDrain, SpotEnsemble, SpotSimulation
@@ -35,6 +35,7 @@ from .axisymmetric import ConicalHopper, CylindricalSilo
 from .shear2d import Couette2D, PlateDrag2D
 from . import data
 from .data import FieldData, ProfileData
+from .fitting import Amplitude, FitResult, NotIdentifiableError, Target, fit
 
 __version__: str = _core.__version__
 
@@ -100,5 +101,12 @@ __all__ = [
     "data",
     "FieldData",
     "ProfileData",
+    "KinematicModel",
+    "KinematicResult",
+    "fit",
+    "FitResult",
+    "Target",
+    "Amplitude",
+    "NotIdentifiableError",
 ]
 

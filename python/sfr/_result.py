@@ -45,8 +45,9 @@ COORDINATES: dict[str, tuple[str, str, str | None]] = {
 #: the unit strings used on variables. All parse with UDUNITS: ``"1"`` dimensionless
 #: (normalised quantities say their scale in ``long_name``), ``"d"`` lengths in grain
 #: diameters (UDUNITS reads the symbol as the day; ``long_name`` says grain diameters),
-#: ``"rad"`` angles, ``"1/d"`` rates per grain diameter, ``"degree"`` parameters.
-UNITS = ("1", "d", "rad", "1/d", "degree")
+#: ``"rad"`` angles, ``"1/d"`` rates per grain diameter, ``"degree"`` parameters, ``"d2"``
+#: squared lengths (profile variances).
+UNITS = ("1", "d", "rad", "1/d", "degree", "d2")
 
 
 def _xr() -> Any:
