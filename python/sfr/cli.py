@@ -6,6 +6,7 @@
     sfr couette|plate-drag|heap|inclined-plane|planar-shear|rough-silo|hopper|cylindrical-silo|conical-hopper [...]
     sfr run config.toml                    # a preset (and optionally a sweep) from a TOML file
     sfr figures [OUTDIR]                   # the paper's figures (default OUTDIR: figures)
+    sfr fit DATA.nc --model silo --free spot_size=0.5:8 [...]   # fit to measured data (sfr._cli_fit)
 
 Every preset command prints a summary (text, or JSON with ``--json``), and can write a
 figure (``--figure PATH``; the silo's default is ``silo.png``, the other presets' is
@@ -50,7 +51,7 @@ import threading
 from pathlib import Path
 from typing import Any, Iterator, Sequence
 
-from . import _presets
+from . import _cli_fit, _presets
 from ._core import SolverError
 from .silo import Silo
 
@@ -126,6 +127,7 @@ def _parser() -> argparse.ArgumentParser:
     fp = sub.add_parser("figures", help="write the paper's figures (PNG) and paper_numbers.json")
     fp.add_argument("outdir", nargs="?", default="figures", help="output directory")
     fp.add_argument("--no-progress", action="store_true", help="never show progress on stderr")
+    _cli_fit.add_parser(sub, _add_output_options)
     return ap
 
 
@@ -291,6 +293,8 @@ def _print(summary: dict[str, Any], as_json: bool) -> None:
             print(f"  {k}: {v}")
     elif summary.get("preset") == "silo" and "kinematic_b" in summary:
         print(_text(summary))
+    elif "estimate" in summary and "reduced_chi2" in summary:
+        print(_cli_fit.text(summary))
     else:
         print(_generic_text(summary))
     for k in ("figure", "saved", "vtk"):
@@ -392,7 +396,11 @@ def _main(argv: Sequence[str] | None) -> int:
             return 0
         out = {k: getattr(args, k) for k in ("figure", "save", "vtk", "json") if getattr(args, k, None) is not None}
         labels = {k: f"--{k}" for k in out}
-        if args.preset == "run":
+        if args.preset == "fit":
+            _check_outputs(out, labels)
+            res, summary = _cli_fit.run(args, progress)
+            _write_outputs(res, res.to_dataset(), out, summary)
+        elif args.preset == "run":
             cfg = load_config(args.config)
             labels = dict({k: f"[output] {k} of {Path(args.config).name}" for k in cfg["output"]}, **labels)
             out = dict(cfg["output"], **out)
