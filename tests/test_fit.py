@@ -201,6 +201,13 @@ def test_an_executor_gives_the_same_fit() -> None:
     with ThreadPoolExecutor(2) as ex:
         b = sfr.fit(sfr.Silo(width=40, height=40), data, free=free, profile=False, executor=ex)
     assert a.estimate == b.estimate
+    import multiprocessing
+
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn")) as ex:  # the model is pickled
+        c = sfr.fit(sfr.Silo(width=40, height=40), data, free=free, profile=False, executor=ex)
+    assert a.estimate == c.estimate and a.evaluations == c.evaluations
 
 
 def test_a_domain_builder_is_fitted_like_a_preset() -> None:
