@@ -245,8 +245,27 @@ def _data_hash(a: Any, names: Sequence[str]) -> int:
 
 
 # ------------------------------------------------------------------ data objects
-@dataclass(frozen=True, repr=False)
-class FieldData(Result):
+class _Bins(Result):
+    """What the two binned types share: equality and hashing by their fields' values
+    (the arrays are read-only), and the bin centres ``x`` of ``x_edges``."""
+
+    _FIELDS: tuple[str, ...] = ()
+    x_edges: Array
+
+    def __eq__(self, other: object) -> bool:
+        return _data_eq(self, other, self._FIELDS)
+
+    def __hash__(self) -> int:
+        return _data_hash(self, self._FIELDS)
+
+    @property
+    def x(self) -> Array:
+        """Bin centres along ``x`` (d)."""
+        return _centres(self.x_edges)
+
+
+@dataclass(frozen=True, repr=False, eq=False)
+class FieldData(_Bins):
     """A measured 2D velocity field on bins, in model units.
 
     Parameters
@@ -315,18 +334,7 @@ class FieldData(Result):
                             ("label", _text("label", self.label))):
             object.__setattr__(self, name, _readonly(value) if isinstance(value, np.ndarray) else value)
 
-    def __eq__(self, other: object) -> bool:
-        return _data_eq(self, other, self._FIELDS)
-
-    def __hash__(self) -> int:
-        return _data_hash(self, self._FIELDS)
-
     # ------------------------------------------------------------ properties
-    @property
-    def x(self) -> Array:
-        """Bin centres across (d)."""
-        return _centres(self.x_edges)
-
     @property
     def y(self) -> Array:
         """Bin centres in height (d)."""
@@ -674,8 +682,8 @@ class FieldData(Result):
         ax.set_title(f"data: {self.label}" if self.label else "data", fontsize=10)
 
 
-@dataclass(frozen=True, repr=False)
-class ProfileData(Result):
+@dataclass(frozen=True, repr=False, eq=False)
+class ProfileData(_Bins):
     """A measured 1D profile on bins, in model units.
 
     Parameters
@@ -756,17 +764,6 @@ class ProfileData(Result):
                         ("band", band), ("axis", axis), ("discharge", _discharge(self.discharge)),
                         ("label", _text("label", self.label))):
             object.__setattr__(self, name, _readonly(v) if isinstance(v, np.ndarray) else v)
-
-    def __eq__(self, other: object) -> bool:
-        return _data_eq(self, other, self._FIELDS)
-
-    def __hash__(self) -> int:
-        return _data_hash(self, self._FIELDS)
-
-    @property
-    def x(self) -> Array:
-        """Bin centres (d)."""
-        return _centres(self.x_edges)
 
     @property
     def height(self) -> float:
