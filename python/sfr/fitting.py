@@ -560,7 +560,7 @@ def _run(prob: _Problem, theta0: FArray, dof: int, profile: bool, max_evaluation
         return _jacobian(prob, u, r0=fun(u))
 
     sol = least_squares(fun, u0, jac=jac, bounds=(0.0, 1.0), method="trf", x_scale=1.0,
-                        xtol=1e-10, ftol=1e-12, gtol=1e-12, max_nfev=max_evaluations)
+                        xtol=1e-8, ftol=1e-9, gtol=1e-9, max_nfev=max_evaluations)
     u = np.clip(sol.x, 0.0, 1.0)
     theta = prob.theta(u)
     r = fun(u)
