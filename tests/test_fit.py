@@ -280,3 +280,27 @@ def test_the_fit_is_rate_independent_and_mirror_symmetric(scale: float, mirror: 
         assert f.stderr[n] == pytest.approx(ref.stderr[n], rel=1e-4)
     assert f.amplitude == pytest.approx(scale * ref.amplitude, rel=1e-6)
     assert f.chi2 == pytest.approx(ref.chi2, rel=1e-6)
+
+
+def test_an_axisymmetric_vessel_is_fitted_on_ring_bins() -> None:
+    """A cylindrical silo's own field on (r, z) ring bins (r-weighted averages): L_s back
+    within its errors, the amplitude from the discharge per radian (d_o²/8)."""
+    truth = sfr.CylindricalSilo(diameter=20, height=30, orifice=6, spot_size=2.5).solve()
+    re_, ze = np.arange(0.0, 9.5, 1.0), np.arange(3.0, 25.5, 1.0)
+    z = np.zeros((len(ze) - 1, len(re_) - 1))
+    grid = sfr.FieldData.from_arrays(centres(re_), centres(ze), z, z, x_edges=re_, y_edges=ze, frame="axisymmetric")
+    s = sd.sample(truth, grid)
+    speed = np.hypot(s.u[0], s.u[1])
+    mask = speed > 0.01 * speed.max()
+    err = NOISE * np.where(mask, speed, 1.0)
+    u = s.u + err * np.random.default_rng(0).standard_normal(s.u.shape)
+    data = sfr.FieldData.from_arrays(grid.x, grid.y, u[0], u[1], stderr_u=err, stderr_v=err, mask=mask, x_edges=re_,
+                                     y_edges=ze, frame="axisymmetric", discharge=6.0**2 / 8)
+    f = sfr.fit(sfr.CylindricalSilo(diameter=20, height=30, orifice=6), data, free={"spot_size": (1.5, 4.5)})
+    assert abs(f.estimate["spot_size"] - 2.5) < 3 * f.stderr["spot_size"] and f.stderr["spot_size"] < 0.02
+    assert f.amplitude == pytest.approx(1.0, rel=1e-9)
+    assert 0.7 < f.reduced_chi2 < 1.3
+    planar = sfr.FieldData.from_arrays(grid.x, grid.y, u[0], u[1], stderr_u=err, stderr_v=err, mask=mask, x_edges=re_,
+                                       y_edges=ze, discharge=4.5)
+    with pytest.raises(ValueError, match="frame"):
+        sfr.fit(sfr.CylindricalSilo(diameter=20, height=30, orifice=6), planar, free={"spot_size": (1.5, 4.5)})
