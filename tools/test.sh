@@ -21,6 +21,9 @@ cargo test --release -p sfr-core
 echo "== stubtest (python/sfr/_core.pyi against the compiled module) =="
 .venv/bin/python -m mypy.stubtest sfr._core --ignore-missing-stub
 
+echo "== doctests (the Examples sections of the installed package's docstrings) =="
+.venv/bin/python -m pytest -q -p no:cacheprovider --doctest-modules --pyargs sfr
+
 echo "== pytest =="
 set +e
 .venv/bin/python -m pytest -q tests "$@"
