@@ -201,6 +201,7 @@ def main(outdir: str, nc_path: str) -> None:
         (per_snapshot >= MIN_GRAINS_PER_SNAPSHOT)
         & (nb == nblk)
         & (y_rel[:, None] + 0.5 <= surf[None, :] - SURFACE_LAYER)
+        & np.isfinite(u_err) & np.isfinite(v_err) & (u_err > 0) & (v_err > 0)
     )
 
     # discharge per block from the cumulative counters (rows every unit of time)
@@ -213,6 +214,11 @@ def main(outdir: str, nc_path: str) -> None:
     rate_blocks = np.diff(cum, axis=0) / tblock  # grains/time, area/time
     q = rate_blocks.mean(0)
     q_err = rate_blocks.std(0, ddof=1) / np.sqrt(nblk)
+
+    # the whole record since opening (transient + steady), one row per unit of time
+    series = np.concatenate([read_discharge(out / "discharge_transient.txt"), dis])
+    _, first = np.unique(series[:, 0], return_index=True)
+    series = series[first]
 
     x = xs - 0.5 * (p["xlo"] + p["xhi"])
     x_edges = np.concatenate([x - 0.5, [x[-1] + 0.5]])
@@ -274,8 +280,19 @@ def main(outdir: str, nc_path: str) -> None:
                 rate_blocks[:, 0],
                 {"units": "1", "long_name": "grains through the orifice per unit time per block, in units of sqrt(g/d)"},
             ),
+            "discharged_grains": (
+                ("t_discharge",),
+                series[:, 1],
+                {"units": "1", "long_name": "grains through the orifice since it opened (cumulative count)"},
+            ),
+            "discharged_area": (
+                ("t_discharge",),
+                series[:, 2],
+                {"units": "1", "long_name": "grain area through the orifice since it opened (cumulative), in units of d^2"},
+            ),
         },
         coords={
+            "t_discharge": ("t_discharge", series[:, 0] * dt, {"units": "1", "long_name": "time since the orifice opened, in units of sqrt(d/g)"}),
             "x": ("x", x, {"units": "d", "long_name": "x position of the bin centres from the silo's centre line (grain diameters)", "axis": "X"}),
             "y": (
                 "y",
@@ -284,12 +301,14 @@ def main(outdir: str, nc_path: str) -> None:
                     "units": "d",
                     "long_name": "y position of the bin centres (up), height above the floor disks' centres (grain diameters)",
                     "axis": "Y",
-                    "positive": "up",
                     "origin": "y = 0 at the centres of the floor disks; their tops (the floor) at y = floor_top = 0.5",
                 },
             ),
             "x_edges": ("x_edges", x_edges, {"units": "d", "long_name": "x position of the bin edges (grain diameters)"}),
             "y_edges": ("y_edges", y_edges, {"units": "d", "long_name": "y position of the bin edges (grain diameters)"}),
+            # the same edges under the package's names (sfr.data reads <x>_face / <y>_face)
+            "x_face": ("x_face", x_edges, {"units": "d", "long_name": "x position of the vertical bin faces (= x_edges, grain diameters)"}),
+            "y_face": ("y_face", y_edges, {"units": "d", "long_name": "y position of the horizontal bin faces (= y_edges, grain diameters)"}),
             "block": ("block", np.arange(nblk), {"units": "1", "long_name": "index of the averaging block"}),
             "block_start": ("block", edges[:-1] * dt, {"units": "1", "long_name": "start of the block, time since the orifice opened in units of sqrt(d/g)"}),
             "block_end": ("block", edges[1:] * dt, {"units": "1", "long_name": "end of the block, time since the orifice opened in units of sqrt(d/g)"}),
@@ -349,6 +368,13 @@ def main(outdir: str, nc_path: str) -> None:
         f"fill height {fill_height:.2f} (blocks {fill_blocks.min() - floor_top:.2f}-{fill_blocks.max() - floor_top:.2f}); "
         f"valid bins {int(valid.sum())}"
     )
+    print("| block | t (since opening) | discharge (d^2 sqrt(gd)) | grains / time | fill height (median) | fill height (abs(x) < 5) |")
+    print("| --- | --- | --- | --- | --- | --- |")
+    for b in range(nblk):
+        print(
+            f"| {b} | {edges[b] * dt:g}-{edges[b + 1] * dt:g} | {rate_blocks[b, 1]:.3f} | {rate_blocks[b, 0]:.3f} | "
+            f"{fill_blocks[b] - floor_top:.2f} | {fill_centre_blocks[b] - floor_top:.2f} |"
+        )
 
 
 if __name__ == "__main__":

@@ -60,7 +60,14 @@ def main(nc_path: str, png_path: str) -> None:
 
     ax = axes[2]
     t_mid = 0.5 * (ds["block_start"].values + ds["block_end"].values)
-    ax.errorbar(t_mid, ds["discharge_block"].values, fmt="o-", color="C0", label="discharge (grain area / time)")
+    ts, area = ds["t_discharge"].values, ds["discharged_area"].values
+    win = 5  # running rate over 5 units of time (rows are one unit apart)
+    if ts.size > win:
+        ax.plot(0.5 * (ts[win:] + ts[:-win]), (area[win:] - area[:-win]) / (ts[win:] - ts[:-win]), color="C0", lw=0.7,
+                alpha=0.5, label="over 5 time units")
+    ax.axvline(float(ds["block_start"].values[0]), color="k", lw=0.6, ls=":")
+    ax.errorbar(t_mid, ds["discharge_block"].values, fmt="o-", color="C0", label="per block")
+    ax.legend(fontsize=8, loc="lower left")
     q, dq = ds.attrs["discharge"], ds.attrs["discharge_err"]
     ax.axhspan(q - dq, q + dq, color="C0", alpha=0.2)
     ax.set_xlabel("time since opening / sqrt(d/g)")
