@@ -356,7 +356,7 @@ def main(outdir: str, nc_path: str) -> None:
             "units_note": "lengths in mean grain diameters d (unit string 'd'), velocities in sqrt(g d), times in sqrt(d/g)",
         },
     )
-    enc = {k: {"zlib": True, "complevel": 5} for k in ds.data_vars}
+    enc: dict[Any, dict[str, Any]] = {k: {"zlib": True, "complevel": 5} for k in ds.data_vars}
     for k in ("u", "v", "u_err", "v_err", "u_fluct", "v_fluct", "solid_fraction"):
         enc[k]["dtype"] = "float32"
         enc[k]["_FillValue"] = np.float32(np.nan)
