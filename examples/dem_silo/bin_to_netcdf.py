@@ -33,6 +33,8 @@ import xarray as xr
 MIN_GRAINS_PER_SNAPSHOT = 0.3
 #: solid fraction marking the free surface of a column (half the bulk value ~0.8)
 SURFACE_SOLID_FRACTION = 0.4
+#: rows (y, d) over which the section flux sum(-v dx) is averaged for discharge_bulk
+SECTION_ROWS = (10.0, 40.0)
 #: bins closer than this below the free surface are not valid (the re-inserted grains land there)
 SURFACE_LAYER = 3.0
 
@@ -206,14 +208,26 @@ def main(outdir: str, nc_path: str) -> None:
 
     # discharge per block from the cumulative counters (rows every unit of time)
     dis = read_discharge(out / "discharge.txt")
-    t_open_steps = p["n_trans"]
-    edges = t_open_steps + p["nfreq"] * np.arange(nblk + 1)
+    # fix ave/chunk writes on multiples of Nfreq once a whole block of samples is in, so the
+    # first block ends at the first multiple of Nfreq at least Nfreq after the window opened:
+    # block b covers (steps[b] - Nfreq, steps[b]]
+    if np.any(np.diff(steps) != p["nfreq"]) or steps[0] - p["nfreq"] < p["n_trans"]:
+        raise ValueError(f"{out}/field.txt: blocks ending at steps {steps.tolist()} are not contiguous blocks of {p['nfreq']}")
+    edges = np.concatenate([[steps[0] - p["nfreq"]], steps])
     step_to_row = {int(s): k for k, s in enumerate(dis[:, 0])}
     cum = np.array([dis[step_to_row[int(s)], 1:3] for s in edges])  # (nblk+1, 2)
     tblock = p["nfreq"] * dt
     rate_blocks = np.diff(cum, axis=0) / tblock  # grains/time, area/time
     q = rate_blocks.mean(0)
     q_err = rate_blocks.std(0, ddof=1) / np.sqrt(nblk)
+
+    # bulk (velocity) flux through horizontal sections, sum over x of -v dx, mean over the rows
+    # SECTION_ROWS; per block for its standard error. A continuum velocity field normalised by a
+    # flux wants this one (= discharge / solid fraction), not the grain-area discharge.
+    rows = (y_rel >= SECTION_ROWS[0]) & (y_rel <= SECTION_ROWS[1])
+    sec_blocks = np.array([np.nansum(np.where(ncount[b] > 0, -vy[b], 0.0)[rows], axis=1).mean() for b in range(nblk)])
+    q_bulk = float(np.nansum(np.nan_to_num(-v)[rows], axis=1).mean())
+    q_bulk_err = float(sec_blocks.std(ddof=1) / np.sqrt(nblk))
 
     # the whole record since opening (transient + steady), one row per unit of time
     series = np.concatenate([read_discharge(out / "discharge_transient.txt"), dis])
@@ -332,6 +346,13 @@ def main(outdir: str, nc_path: str) -> None:
             "discharge": float(q[1]),
             "discharge_err": float(q_err[1]),
             "discharge_units": "grain area per unit time, d^2 sqrt(g d) (downward through the orifice)",
+            "discharge_bulk": q_bulk,
+            "discharge_bulk_err": q_bulk_err,
+            "discharge_bulk_note": (
+                f"bulk (velocity) flux through horizontal sections, sum over x of -v dx, mean over the rows "
+                f"{SECTION_ROWS[0]:g} <= y <= {SECTION_ROWS[1]:g} d, d sqrt(g d); ~ discharge / solid fraction; "
+                "the flux a continuum velocity field integrates to"
+            ),
             "discharge_grains": float(q[0]),
             "discharge_grains_err": float(q_err[0]),
             "steady_window": np.array([t_start, t_end]),
@@ -365,7 +386,7 @@ def main(outdir: str, nc_path: str) -> None:
     print(
         f"{nc_path}: {ny} x {nx} bins kept {len(y_rel)} rows; {nblk} blocks of {tblock:g} over t = {t_start:g}-{t_end:g}; "
         f"discharge {q[1]:.4f} +- {q_err[1]:.4f} d^2 sqrt(gd) ({q[0]:.3f} +- {q_err[0]:.3f} grains/time); "
-        f"fill height {fill_height:.2f} (blocks {fill_blocks.min() - floor_top:.2f}-{fill_blocks.max() - floor_top:.2f}); "
+        f"bulk section flux {q_bulk:.4f} +- {q_bulk_err:.4f}; fill height {fill_height:.2f} (blocks {fill_blocks.min() - floor_top:.2f}-{fill_blocks.max() - floor_top:.2f}); "
         f"valid bins {int(valid.sum())}"
     )
     print("| block | t (since opening) | discharge (d^2 sqrt(gd)) | grains / time | fill height (median) | fill height (abs(x) < 5) |")
