@@ -656,7 +656,9 @@ class FitResult(Result):
 
     Attributes
     ----------
-    estimate, stderr : ``{name: value}`` of the free parameters and their standard errors.
+    estimate, stderr : ``{name: value}`` of the free parameters and their standard errors
+        (the data's errors taken as stated; :attr:`stderr_scaled` inflates them by
+        ``sqrt(χ²/dof)`` when the fit is poor).
     interval : for one free parameter, the ``Δχ² = 1`` interval from the profile of ``χ²``.
     covariance : ``(k, k)`` covariance of the estimates (order of ``names``).
     chi2, dof, reduced_chi2 : ``χ²`` of the normalised residuals at the optimum, the degrees
@@ -703,6 +705,14 @@ class FitResult(Result):
     def reduced_chi2(self) -> float:
         """``χ² / dof``."""
         return self.chi2 / self.dof
+
+    @property
+    def stderr_scaled(self) -> dict[str, float]:
+        """The standard errors times ``sqrt(max(1, χ²/dof))``: the usual inflation when the
+        model does not describe the data within their errors (``reduced_chi2`` > 1), so the
+        misfit, not the noise, bounds the estimate. Equal to :attr:`stderr` for a good fit."""
+        k = math.sqrt(max(1.0, self.reduced_chi2)) if self.weighted else 1.0
+        return {n: e * k for n, e in self.stderr.items()}
 
     @property
     def correlation(self) -> FArray:
@@ -776,6 +786,7 @@ class FitResult(Result):
                                "amplitude_rule": self.amplitude_rule.value, "amplitude": self.amplitude,
                                "estimate": dict(self.estimate), "stderr": dict(self.stderr),
                                "chi2": self.chi2, "dof": self.dof, "reduced_chi2": self.reduced_chi2,
+                               "stderr_scaled": self.stderr_scaled,
                                "weighted": self.weighted, "evaluations": self.evaluations,
                                "at_bound": list(self.at_bound)}
         if self.interval:
