@@ -36,6 +36,8 @@ from .shear2d import Couette2D, PlateDrag2D
 from . import data
 from .data import FieldData, ProfileData
 from .fitting import Amplitude, FitResult, NotIdentifiableError, Target, fit
+from . import derived
+from .derived import DerivedFields
 
 __version__: str = _core.__version__
 
@@ -108,5 +110,7 @@ __all__ = [
     "Target",
     "Amplitude",
     "NotIdentifiableError",
+    "derived",
+    "DerivedFields",
 ]
 

@@ -591,6 +591,16 @@ class Flow(Result):
         return "flow", {"phi": self.phi, "spot_size": self.spot_size, "kernel": self.kernel, "nx": d.nx, "ny": d.ny,
                         "cell": d.cell, "origin": d.origin}
 
+    def derived(self, field: str = "u", hoop: str | None = None) -> Any:
+        """The derived fields of this flow (:func:`sfr.derived.derived`): strain rate,
+        shear rate, vorticity, the non-coaxiality angle and the plastic power ``P = -S:D``
+        from the velocity ``field`` (``"u"`` convolved, or ``"u_star"``); ``hoop``: the hoop
+        stress of an axisymmetric flow, ``"minor"`` or ``"major"`` (``None``: the preset's
+        closure); theory §11."""
+        from .derived import derived
+
+        return derived(self, field, hoop)  # type: ignore[arg-type]
+
     def to_dataset(self) -> Any:
         """This flow as an ``xarray.Dataset``: the fields of :class:`sfr.SiloResult`
         plus ``material`` and ``region`` (0 material, ``k`` beyond boundary ``k - 1``);

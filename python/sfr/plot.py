@@ -317,3 +317,33 @@ def shock_flow_figure(flow: "Flow", stress: Any, path: str | None = None, title:
     if path is not None:
         fig.savefig(path, dpi=200)
     return fig
+
+
+def derived_axes(der: Any, ax: Any, title: str | None = None) -> Any:
+    """The shear rate of a :class:`sfr.derived.DerivedFields` into ``ax`` (on the polar
+    grid drawn in ``(x, y)``), with the cells where the plastic power ``P < 0`` hatched
+    and outlined when the result has a stress; returns the mesh."""
+    g = np.where(der.defined, der.shear_rate, np.nan)
+    vmax = float(np.nanpercentile(g, 99.0)) if np.isfinite(g).any() else 1.0
+    if der.frame == "polar":
+        rf = np.concatenate([der.rows - 0.5 * der.d_row, [der.rows[-1] + 0.5 * der.d_row]])
+        tf = np.concatenate([der.cols - 0.5 * der.d_col, [der.cols[-1] + 0.5 * der.d_col]])
+        R, T = np.meshgrid(rf, tf, indexing="ij")
+        X, Y = R * np.cos(T), R * np.sin(T)
+        xlabel, ylabel = "x (d)", "y (d)"
+    else:
+        xf = np.concatenate([der.cols - 0.5 * der.d_col, [der.cols[-1] + 0.5 * der.d_col]])
+        yf = np.concatenate([der.rows - 0.5 * der.d_row, [der.rows[-1] + 0.5 * der.d_row]])
+        X, Y = np.meshgrid(xf, yf)
+        xlabel, ylabel = ("r (d)", "z (d)") if der.frame == "axisymmetric" else ("x (d)", "y (d)")
+    m = ax.pcolormesh(X, Y, g, cmap="magma", vmin=0.0, vmax=max(vmax, 1e-300), shading="flat")
+    neg = der.negative
+    if neg is not None and der.frame != "polar" and neg.any():
+        ax.contourf(der.cols, der.rows, neg.astype(float), levels=[0.5, 1.5], colors="none", hatches=["////"])
+        ax.contour(der.cols, der.rows, neg.astype(float), levels=[0.5], colors="c", linewidths=0.6)
+    ax.set_aspect("equal")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    what = "shear rate" + ("; hatched: P < 0" if neg is not None else " (no stress: P absent)")
+    ax.set_title(title or f"{der.preset}: {what}", fontsize=9)
+    return m

@@ -152,6 +152,14 @@ class Shear2DResult(Result):
             data[k] = var((), np.float64(getattr(self, k)), "1", t)
         return dataset(data, coords, preset, self.params, {"solver_method": self.method})
 
+    def derived(self, field: str = "u") -> Any:
+        """The derived fields of this flow (:func:`sfr.derived.derived`): strain rate,
+        shear rate, vorticity (no stress field here: no plastic power or angle) from the velocity ``field`` (``"u"`` convolved, or
+        ``"u_star"``); theory §11."""
+        from .derived import derived
+
+        return derived(self, field)
+
     @property
     def u_norm(self) -> Array:
         """Convolved tangential profile over its value at the moving wall."""

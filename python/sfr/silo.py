@@ -313,6 +313,14 @@ class SiloResult(Result):
             },
         }
 
+    def derived(self, field: str = "u") -> Any:
+        """The derived fields of this flow (:func:`sfr.derived.derived`): strain rate,
+        shear rate, vorticity, the non-coaxiality angle and the plastic power ``P = -S:D`` from the velocity ``field`` (``"u"`` convolved, or
+        ``"u_star"``); theory §11."""
+        from .derived import derived
+
+        return derived(self, field)
+
     def to_dataset(self) -> Any:
         """This result as an ``xarray.Dataset``: the fields on ``(y, x)`` (vectors on
         ``(component, y, x)``, face fields on ``x_face``/``y_face``), the diagnostics as

@@ -1,0 +1,509 @@
+"""Derived fields of a flow (issue 18): strain rate, shear rate, vorticity, the
+non-coaxiality angle and the plastic power, from a result's velocity on its grid
+(theory §11).
+
+One implementation for every grid: a Cartesian cell grid (the silo, every
+:class:`sfr.Flow`: rough silo, hopper, any :class:`sfr.Domain`), its axisymmetric
+reading ``(r, z)`` (cylinders and cones), the polar grid of :class:`sfr.Couette2D` and
+the ``x``-periodic grid of :class:`sfr.PlateDrag2D`.
+
+Conventions (theory §11):
+
+- ``D = sym ∇u``, positive in extension; the shear rate is the engineering one,
+  ``γ̇ = 2 sqrt(((D_11 - D_22)/2)² + D_12²)``, the difference of the two in-plane
+  principal strain rates (for a simple shear ``u = (γ y, 0)``: ``γ̇ = γ``);
+- the vorticity ``ω = ∂u_y/∂x - ∂u_x/∂y`` (in ``(r, z)``: ``∂u_z/∂r - ∂u_r/∂z``; polar:
+  ``(1/r) ∂(r u_θ)/∂r - (1/r) ∂u_r/∂θ``); a rigid rotation at rate ``Ω`` has ``ω = 2Ω``;
+- the stress ``S = p (I + sin φ R(2ψ))`` is compression positive (theory §2.1); the
+  plastic power is the paper's ``P = T:Ė`` (§II.C), ``T = -S`` the tension-positive
+  stress: ``P = -S:D``, the power dissipated per unit volume. ``P < 0`` is where the
+  deformation would produce energy, the paper's argument against the coaxial rule;
+- the non-coaxiality angle ``δ`` is the angle from the major principal stress direction
+  ``ψ`` to the principal compressive strain-rate direction, in ``(-90°, 90°]``. With
+  ``tr D = 0`` in the plane, ``P = p sin φ γ̇ cos 2δ``: ``P < 0`` exactly where
+  ``|δ| > 45°``.
+
+Derivatives are central differences (second order) where both neighbours along an axis
+are material, one-sided second-order three-point differences where one side has two
+material cells, one-sided first-order two-point differences where it has one; a cell
+with no material neighbour along an axis has no derivative there and is left out
+(``defined`` is 0). Cells beyond the material are never used.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ._result import Result, coord, dataset, grid_coords, no_options, var
+
+__all__ = ["DerivedFields", "derived", "strain_rate", "polar_strain_rate", "plastic_power",
+           "noncoaxiality", "negative_fraction"]
+
+Array = NDArray[np.float64]
+Mask = NDArray[np.bool_]
+FrameName = Literal["planar", "axisymmetric", "polar"]
+
+_RATE = "in units of the velocity scale per d"
+_POWER = "in units of f_g d times the velocity scale per d (f_g = rho g)"
+
+
+def _shifted(a: NDArray[Any], k: int, axis: int, periodic: bool, fill: Any) -> NDArray[Any]:
+    """``out[i] = a[i + k]`` along ``axis`` (``fill`` beyond the ends unless periodic)."""
+    if periodic:
+        return np.roll(a, -k, axis=axis)
+    out = np.full_like(a, fill)
+    n = a.shape[axis]
+    if abs(k) >= n:
+        return out
+    src = [slice(None)] * a.ndim
+    dst = [slice(None)] * a.ndim
+    if k > 0:
+        src[axis], dst[axis] = slice(k, None), slice(0, n - k)
+    else:
+        src[axis], dst[axis] = slice(0, n + k), slice(-k, None)
+    out[tuple(dst)] = a[tuple(src)]
+    return out
+
+
+def _gradient(f: Any, h: float, axis: int, valid: Any = None, periodic: bool = False) -> Array:
+    """The derivative of the cell field ``f`` along ``axis`` (spacing ``h``), from the
+    ``valid`` cells only: central (second order) where both neighbours are valid,
+    one-sided three-point (second order) where one side has two, two-point (first
+    order) where it has one; ``nan`` where no neighbour along ``axis`` is valid and on
+    invalid cells. ``periodic``: the axis wraps around.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> f = np.array([[0.0, 1.0, 4.0, 9.0]])          # x² at x = 0, 1, 2, 3
+    >>> _gradient(f, 1.0, axis=1).tolist()             # exact for a parabola
+    [[0.0, 2.0, 4.0, 6.0]]
+    >>> _gradient(f, 1.0, axis=1, valid=np.array([[True, True, False, True]])).tolist()
+    [[1.0, 1.0, nan, nan]]
+    """
+    f = np.asarray(f, dtype=np.float64)
+    h = float(h)
+    if not (math.isfinite(h) and h > 0):
+        raise ValueError(f"invalid h = {h}: allowed a finite spacing > 0")
+    if f.ndim < 1 or not (-f.ndim <= axis < f.ndim):
+        raise ValueError(f"invalid axis = {axis}: allowed an axis of the {f.ndim}-d field")
+    v = np.ones(f.shape, dtype=bool) if valid is None else np.asarray(valid, dtype=bool)
+    if v.shape != f.shape:
+        raise ValueError(f"invalid valid: shape {v.shape}, allowed the field's {f.shape}")
+    v = v & np.isfinite(f)
+    g = np.where(v, f, 0.0)
+    fp1, fm1 = _shifted(g, 1, axis, periodic, 0.0), _shifted(g, -1, axis, periodic, 0.0)
+    fp2, fm2 = _shifted(g, 2, axis, periodic, 0.0), _shifted(g, -2, axis, periodic, 0.0)
+    vp1, vm1 = _shifted(v, 1, axis, periodic, False), _shifted(v, -1, axis, periodic, False)
+    vp2, vm2 = _shifted(v, 2, axis, periodic, False) & vp1, _shifted(v, -2, axis, periodic, False) & vm1
+    out = np.full(f.shape, np.nan)
+    central = v & vp1 & vm1
+    fwd2 = v & vp2 & ~vm1
+    bwd2 = v & vm2 & ~vp1
+    fwd1 = v & vp1 & ~vp2 & ~vm1
+    bwd1 = v & vm1 & ~vm2 & ~vp1
+    out[central] = ((fp1 - fm1) / (2 * h))[central]
+    out[fwd2] = ((-3 * g + 4 * fp1 - fp2) / (2 * h))[fwd2]
+    out[bwd2] = ((3 * g - 4 * fm1 + fm2) / (2 * h))[bwd2]
+    out[fwd1] = ((fp1 - g) / h)[fwd1]
+    out[bwd1] = ((g - fm1) / h)[bwd1]
+    return out
+
+
+def _velocity(u: Any, name: str = "u") -> Array:
+    a = np.asarray(u, dtype=np.float64)
+    if a.ndim != 3 or a.shape[0] != 2 or min(a.shape[1:]) < 2:
+        raise ValueError(f"invalid {name}: shape {a.shape}, allowed (2, ny, nx) with ny, nx >= 2")
+    return a
+
+
+def strain_rate(u: Any, dx: float, dy: float | None = None, valid: Any = None, r: Any = None,
+                periodic_x: bool = False) -> dict[str, Array]:
+    """Strain rate and vorticity of a cell-centred velocity ``u`` ``(2, ny, nx)`` (rows
+    along ``y``, columns along ``x``; cells ``dx`` by ``dy``) from the ``valid`` cells
+    (central differences inside, one-sided at the edges: the module docstring). ``r``: the column positions ``(nx,)`` of an axisymmetric
+    grid (``x = r``, ``y = z``), which adds the hoop rate ``D_hoop = u_r / r``; ``None``
+    planar. Returns ``D_11 = ∂u_x/∂x``, ``D_12``, ``D_22 = ∂u_y/∂y``, ``D_hoop`` (0 when
+    planar), ``shear_rate`` (engineering, in-plane), ``vorticity``
+    (``∂u_y/∂x - ∂u_x/∂y``) and ``defined`` (valid cells with both derivatives).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> y, x = np.mgrid[0:4, 0:5] + 0.5
+    >>> d = strain_rate(np.stack([0.3 * y, 0 * x]), 1.0)   # simple shear u = (0.3 y, 0)
+    >>> [round(float(a), 12) for a in (d["shear_rate"].max(), d["vorticity"].min(), d["D_12"].max())]
+    [0.3, -0.3, 0.15]
+    """
+    u = _velocity(u)
+    dy = dx if dy is None else dy
+    v = np.ones(u.shape[1:], dtype=bool) if valid is None else np.asarray(valid, dtype=bool)
+    if v.shape != u.shape[1:]:
+        raise ValueError(f"invalid valid: shape {v.shape}, allowed the grid's {u.shape[1:]}")
+    ux_x = _gradient(u[0], dx, 1, v, periodic_x)
+    uy_x = _gradient(u[1], dx, 1, v, periodic_x)
+    ux_y = _gradient(u[0], float(dy), 0, v)
+    uy_y = _gradient(u[1], float(dy), 0, v)
+    hoop = np.zeros(v.shape)
+    if r is not None:
+        rr = np.asarray(r, dtype=np.float64)
+        if rr.shape != (v.shape[1],) or not np.all(np.isfinite(rr)) or np.any(rr <= 0):
+            raise ValueError(f"invalid r: allowed ({v.shape[1]},) finite radii > 0 of the cell columns")
+        hoop = u[0] / rr[None, :]
+    out = {"D_11": ux_x, "D_12": 0.5 * (ux_y + uy_x), "D_22": uy_y, "D_hoop": hoop, "vorticity": uy_x - ux_y}
+    return _finish(out, v)
+
+
+def polar_strain_rate(u_r: Any, u_t: Any, r: Any, dr: float, dtheta: float, valid: Any = None,
+                      periodic: bool = True) -> dict[str, Array]:
+    """Strain rate and vorticity in polar components on a polar cell grid: ``u_r``,
+    ``u_t`` ``(nr, ntheta)`` (rows along the radius ``r`` ``(nr,)``, spacing ``dr``;
+    columns along θ, spacing ``dtheta``, ``periodic`` around the annulus).
+    ``D_11 = D_rr = ∂u_r/∂r``, ``D_22 = D_θθ = (1/r) ∂u_θ/∂θ + u_r/r``,
+    ``D_12 = D_rθ = ½ (∂u_θ/∂r - u_θ/r + (1/r) ∂u_r/∂θ)``,
+    ``vorticity = (1/r) ∂(r u_θ)/∂r - (1/r) ∂u_r/∂θ``; the keys as :func:`strain_rate`'s
+    (``D_hoop`` 0).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> r = np.linspace(1.0, 2.0, 6)
+    >>> ut = np.repeat((0.5 * r)[:, None], 8, axis=1)     # rigid rotation, Omega = 0.5
+    >>> d = polar_strain_rate(0 * ut, ut, r, r[1] - r[0], 2 * np.pi / 8)
+    >>> float(abs(d["shear_rate"]).max()) < 1e-14, np.allclose(d["vorticity"], 1.0)
+    (True, True)
+    """
+    ur, ut = np.asarray(u_r, dtype=np.float64), np.asarray(u_t, dtype=np.float64)
+    if ur.ndim != 2 or ur.shape != ut.shape or min(ur.shape) < 2:
+        raise ValueError(f"invalid u_r, u_t: shapes {ur.shape}, {ut.shape}, allowed equal (nr, ntheta), both >= 2")
+    rr = np.asarray(r, dtype=np.float64)
+    if rr.shape != (ur.shape[0],) or not np.all(np.isfinite(rr)) or np.any(rr <= 0):
+        raise ValueError(f"invalid r: allowed ({ur.shape[0]},) finite radii > 0 of the rows")
+    v = np.ones(ur.shape, dtype=bool) if valid is None else np.asarray(valid, dtype=bool)
+    if v.shape != ur.shape:
+        raise ValueError(f"invalid valid: shape {v.shape}, allowed the grid's {ur.shape}")
+    R = rr[:, None]
+    ur_r = _gradient(ur, dr, 0, v)
+    ut_r = _gradient(ut, dr, 0, v)
+    ur_t = _gradient(ur, dtheta, 1, v, periodic)
+    ut_t = _gradient(ut, dtheta, 1, v, periodic)
+    out = {"D_11": ur_r, "D_22": ut_t / R + ur / R, "D_12": 0.5 * (ut_r - ut / R + ur_t / R),
+           "D_hoop": np.zeros(v.shape), "vorticity": ut_r + ut / R - ur_t / R}
+    return _finish(out, v)
+
+
+def _finish(out: dict[str, Array], valid: Mask) -> dict[str, Array]:
+    """Adds ``shear_rate`` and ``defined``; zeroes every field where it is undefined."""
+    defined = valid & np.isfinite(out["D_11"]) & np.isfinite(out["D_12"]) & np.isfinite(out["D_22"])
+    for k in out:
+        out[k] = np.where(defined, out[k], 0.0)
+    out["shear_rate"] = 2.0 * np.hypot(0.5 * (out["D_11"] - out["D_22"]), out["D_12"])
+    out["defined"] = defined
+    return out
+
+
+def _stress(p: Array, psi: Array, phi: float) -> tuple[Array, Array, Array]:
+    s = math.sin(math.radians(phi))
+    return p * (1 + s * np.cos(2 * psi)), p * s * np.sin(2 * psi), p * (1 - s * np.cos(2 * psi))
+
+
+def plastic_power(p: Any, psi: Any, phi: float, d11: Any, d12: Any, d22: Any, d_hoop: Any = None,
+                  hoop: Literal["minor", "major"] = "minor") -> Array:
+    """The plastic power ``P = -S:D`` (the paper's ``T:Ė``, ``T = -S`` tension positive):
+    the power dissipated per unit volume, negative where the deformation would produce
+    energy. ``S = p (I + sin φ R(2ψ))`` compression positive (theory §2.1; ``phi`` in
+    degrees, ``psi`` in radians); ``d_hoop``: the hoop rate ``u_r/r`` of an axisymmetric
+    flow, paired with the hoop stress ``p (1 - sin φ)`` (``hoop="minor"``, the active
+    state) or ``p (1 + sin φ)`` (``"major"``, converging flow).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> # vertical major stress (psi = 90°), vertical compression: dissipation, P > 0
+    >>> float(plastic_power(1.0, np.pi / 2, 30.0, 1.0, 0.0, -1.0))
+    1.0
+    >>> float(plastic_power(1.0, np.pi / 2, 30.0, -1.0, 0.0, 1.0))   # extension along it
+    -1.0
+    """
+    phi = float(phi)
+    if not (math.isfinite(phi) and 0 < phi < 90):
+        raise ValueError(f"invalid phi = {phi}: allowed (0, 90) degrees")
+    if hoop not in ("minor", "major"):
+        raise ValueError(f"invalid hoop = {hoop!r}: allowed 'minor' or 'major'")
+    sxx, sxy, syy = _stress(np.asarray(p, dtype=np.float64), np.asarray(psi, dtype=np.float64), phi)
+    out = -(sxx * np.asarray(d11, dtype=np.float64) + 2 * sxy * np.asarray(d12, dtype=np.float64)
+            + syy * np.asarray(d22, dtype=np.float64))
+    if d_hoop is not None:
+        s = math.sin(math.radians(phi))
+        out = out - np.asarray(p, dtype=np.float64) * (1 - s if hoop == "minor" else 1 + s) * np.asarray(d_hoop)
+    return np.asarray(out, dtype=np.float64)
+
+
+def noncoaxiality(psi: Any, d11: Any, d12: Any, d22: Any) -> Array:
+    """The angle (rad, in ``(-π/2, π/2]``) from the major principal stress direction
+    ``psi`` (from +x) to the principal compressive strain-rate direction of the in-plane
+    ``D`` (the eigenvector of its smaller eigenvalue): 0 for the coaxial rule with
+    compression along the major stress, ``π/2`` when the material extends along it.
+    Where the in-plane deviatoric ``D`` vanishes the angle is undefined and returned
+    as 0 (``DerivedFields.angle_defined`` marks the cells where it is defined).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> round(float(np.degrees(noncoaxiality(np.pi / 2, 1.0, 0.0, -1.0))), 12)  # compression along y
+    0.0
+    >>> round(float(np.degrees(noncoaxiality(np.pi / 2, 0.0, 1.0, 0.0))), 12)   # compression at -45°
+    45.0
+    """
+    d11, d12, d22 = (np.asarray(a, dtype=np.float64) for a in (d11, d12, d22))
+    ext = 0.5 * np.arctan2(2 * d12, d11 - d22)  # direction of the larger principal rate
+    delta = ext + 0.5 * np.pi - np.asarray(psi, dtype=np.float64)
+    delta = np.pi / 2 - np.mod(np.pi / 2 - delta, np.pi)  # into (-pi/2, pi/2]
+    return np.asarray(np.where(np.hypot(0.5 * (d11 - d22), d12) > 0, delta, 0.0), dtype=np.float64)
+
+
+def negative_fraction(power: Any, weights: Any, mask: Any = None) -> float:
+    """The fraction of the material (weighted by ``weights``: cell areas, or volumes
+    ``∝ r`` in ``(r, z)``) where ``power < 0``, over the cells of ``mask``
+    (``ValueError`` if they weigh nothing).
+
+    Examples
+    --------
+    >>> negative_fraction([-1.0, 2.0, -3.0, 4.0], [1.0, 1.0, 2.0, 4.0])
+    0.375
+    """
+    P = np.asarray(power, dtype=np.float64)
+    w = np.broadcast_to(np.asarray(weights, dtype=np.float64), P.shape)
+    m = np.ones(P.shape, dtype=bool) if mask is None else np.asarray(mask, dtype=bool)
+    if m.shape != P.shape:
+        raise ValueError(f"invalid mask: shape {m.shape}, allowed the field's {P.shape}")
+    if np.any(~np.isfinite(w)) or np.any(w < 0):
+        raise ValueError("invalid weights: allowed finite values >= 0")
+    total = float(w[m].sum())
+    if not total > 0:
+        raise ValueError("invalid mask: the cells it selects have no weight; allowed a mask with material")
+    return float(w[m & (P < 0)].sum() / total)
+
+
+@dataclass(frozen=True, repr=False)
+class DerivedFields(Result):
+    """The derived fields of a flow (:func:`derived`), ``(n_rows, n_cols)`` arrays on
+    the result's grid: ``D_11``, ``D_12``, ``D_22`` (planar ``xx, xy, yy``;
+    axisymmetric ``rr, rz, zz``; polar ``rr, rθ, θθ``), ``D_hoop`` (``u_r/r``,
+    axisymmetric only), ``shear_rate``, ``vorticity``, and where the result has a stress
+    (``p``, ``psi``) ``angle`` (non-coaxiality, rad) and ``power`` (``P = -S:D``); they
+    are ``None`` for the 2D shear results, which carry no stress field. ``defined``: the
+    material cells with a derivative; ``angle_defined``: those where the in-plane
+    deviatoric strain rate does not vanish (``angle`` is 0 elsewhere); ``weights``: their areas (volumes per radian in
+    ``(r, z)``, ``r dr dθ`` on the polar grid). ``rows``/``cols``: the cell-centre
+    coordinates, ``frame``: ``"planar"``, ``"axisymmetric"`` or ``"polar"``;
+    ``field``: the velocity used (``"u"`` or ``"u_star"``)."""
+
+    frame: str
+    field: str
+    preset: str
+    params: Any
+    rows: Array
+    cols: Array
+    d_row: float
+    d_col: float
+    D_11: Array
+    D_12: Array
+    D_22: Array
+    D_hoop: Array | None
+    shear_rate: Array
+    vorticity: Array
+    angle: Array | None
+    power: Array | None
+    defined: Mask
+    weights: Array
+    angle_defined: Mask | None = None
+    hoop: str | None = None
+
+    @property
+    def negative(self) -> Mask | None:
+        """Where ``P < 0`` on the defined cells (``None`` without a stress)."""
+        return None if self.power is None else self.defined & (self.power < 0)
+
+    def negative_fraction(self) -> float | None:
+        """The fraction of the defined material (area, or volume in ``(r, z)``) where
+        ``P < 0`` (``None`` without a stress)."""
+        if self.power is None:
+            return None
+        if not float((self.weights * self.defined).sum()) > 0:
+            return float("nan")
+        return negative_fraction(self.power, self.weights, self.defined)
+
+    def negative_share(self) -> float | None:
+        """``∫_{P<0} |P| / ∫ |P|`` over the defined material: the share of the plastic
+        power's magnitude that is produced rather than dissipated (insensitive to the
+        sign noise of the near-stagnant cells)."""
+        if self.power is None:
+            return None
+        a = np.abs(self.power) * self.weights * self.defined
+        tot = float(a.sum())
+        return float("nan") if tot == 0 else float(a[self.power < 0].sum() / tot)
+
+    def _names(self) -> tuple[str, str, str, str]:
+        return {"planar": ("D_xx", "D_xy", "D_yy", ""), "axisymmetric": ("D_rr", "D_rz", "D_zz", "D_thth"),
+                "polar": ("D_rr", "D_rtheta", "D_thth", "")}[self.frame]
+
+    def _mean(self, a: Array) -> float:
+        w = self.weights * self.defined
+        tot = float(w.sum())
+        return float("nan") if tot == 0 else float((a * w).sum() / tot)
+
+    def summary(self) -> dict[str, Any]:
+        """A JSON-ready summary: material means (area/volume weighted) and maxima of the
+        shear rate and ``|ω|``; with a stress the mean ``P``, the fraction of the material
+        where ``P < 0``, its share of ``|P|`` and the mean ``|δ|`` (degrees)."""
+        d = self.defined
+        out: dict[str, Any] = {
+            "preset": self.preset, "frame": self.frame, "field": self.field, "cells": int(d.sum()),
+            "shear_rate_mean": self._mean(self.shear_rate),
+            "shear_rate_max": float(self.shear_rate[d].max()) if d.any() else float("nan"),
+            "vorticity_abs_mean": self._mean(np.abs(self.vorticity)),
+            "units": "rates in velocity scale per d; P in f_g d x velocity scale per d",
+        }
+        if self.power is not None and self.angle is not None:
+            ok = d if self.angle_defined is None else d & self.angle_defined
+            out.update({
+                "plastic_power_mean": self._mean(self.power),
+                "negative_power_fraction": self.negative_fraction(),
+                "negative_power_share": self.negative_share(),
+                "noncoaxiality_abs_mean_deg": float(np.degrees(np.abs(self.angle[ok])).mean()) if ok.any() else float("nan"),
+            })
+            if self.hoop is not None:
+                out["hoop_stress"] = self.hoop
+        else:
+            out["plastic_power"] = "absent: the result has no stress field (p, psi)"
+        return {k: (round(v, 8) if isinstance(v, float) and math.isfinite(v) else v) for k, v in out.items()}
+
+    def data_variables(self) -> dict[str, Any]:
+        """The Dataset variables (CF attributes) on the result's grid dims."""
+        dims = ("r", "theta") if self.frame == "polar" else ("y", "x")
+        n11, n12, n22, nh = self._names()
+        how = f" from {self.field}, {_RATE}"
+        data = {
+            n11: var(dims, self.D_11, "1/d", f"strain rate {n11[2:]} component, sym grad u{how}"),
+            n12: var(dims, self.D_12, "1/d", f"strain rate {n12[2:]} component, sym grad u{how}"),
+            n22: var(dims, self.D_22, "1/d", f"strain rate {n22[2:]} component, sym grad u{how}"),
+            "shear_rate": var(dims, self.shear_rate, "1/d",
+                              f"shear rate 2 sqrt(((D_11 - D_22)/2)^2 + D_12^2), the difference of the principal rates{how}"),
+            "vorticity": var(dims, self.vorticity, "1/d", f"vorticity (2 Omega in a rigid rotation){how}"),
+            "derived_defined": var(dims, self.defined, "1", "1 on the material cells with derived fields"),
+        }
+        if nh and self.D_hoop is not None:
+            data[nh] = var(dims, self.D_hoop, "1/d", f"hoop strain rate u_r / r{how}")
+        if self.angle is not None and self.power is not None:
+            data["noncoaxiality"] = var(dims, self.angle, "rad",
+                                        "angle from the major principal stress to the principal compressive strain "
+                                        "rate, in (-pi/2, pi/2] (0 where undefined)")
+            data["plastic_power"] = var(dims, self.power * self.defined, "1",
+                                        f"plastic power P = -S:D (dissipated per unit volume), {_POWER}")
+            data["negative_power"] = var(dims, self.negative, "1", "1 where the plastic power P < 0")
+            data["negative_power_fraction"] = var((), np.float64(self.negative_fraction()), "1",
+                                                  "fraction of the material (area or volume) where P < 0")
+        return data
+
+    def to_dataset(self) -> Any:
+        """The derived fields as an ``xarray.Dataset`` on the result's grid (``(y, x)``,
+        renamed ``(z, r)`` when axisymmetric; ``(r, theta)`` on the polar grid)."""
+        if self.frame == "polar":
+            coords = {"r": coord("r", self.rows, description="radius of the cell centres"),
+                      "theta": coord("theta", self.cols)}
+        else:
+            coords = grid_coords(self.cols, self.rows, self.d_col, self.d_row)
+            del coords["component"]
+        ds = dataset(self.data_variables(), coords, self.preset, self.params,
+                     {"frame": self.frame, "velocity_field": self.field})
+        if self.frame == "axisymmetric":
+            from .domain import _cylindrical
+
+            ds = ds.assign_coords(component=coord("component", np.array(["r", "z"])))
+            ds = _cylindrical(ds)
+        return ds
+
+    def _draw(self, ax: Any, **options: Any) -> None:
+        """The shear rate map, ``P < 0`` hatched (when there is a stress)."""
+        no_options(options)
+        from .plot import derived_axes
+
+        derived_axes(self, ax)
+
+
+def derived(result: Any, field: str = "u", hoop: Literal["minor", "major"] | None = None) -> DerivedFields:
+    """The derived fields (:class:`DerivedFields`) of a flow result: a
+    :class:`sfr.SiloResult`, a :class:`sfr.Flow` (rough silo, hopper, any domain,
+    axisymmetric vessels) or a 2D shear result (:class:`sfr.Couette2D`,
+    :class:`sfr.PlateDrag2D`: no stress field, so no ``P`` or angle). ``field``: the
+    convolved velocity ``"u"`` or the unconvolved ``"u_star"``. ``hoop``: the hoop stress
+    of an axisymmetric flow, ``"minor"`` (active) or ``"major"`` (converging); ``None``
+    takes the preset's ``closure`` (``"converging"`` is major), else minor.
+
+    Examples
+    --------
+    >>> import sfr
+    >>> d = sfr.Silo(width=12, height=12, cell=1.0).solve().derived()
+    >>> d.frame, d.shear_rate.shape, 0.0 <= d.negative_fraction() <= 1.0
+    ('planar', (12, 12), True)
+    """
+    from .domain import Flow
+    from .shear2d import Shear2DResult
+    from .silo import SiloResult
+
+    if field not in ("u", "u_star"):
+        raise ValueError(f"invalid field = {field!r}: allowed 'u' or 'u_star'")
+    if hoop not in (None, "minor", "major"):
+        raise ValueError(f"invalid hoop = {hoop!r}: allowed 'minor', 'major' or None")
+    if isinstance(result, Shear2DResult):
+        return _shear2d(result, field)
+    if isinstance(result, SiloResult):
+        u, h, valid = result._field(field), result.cell, np.ones(result.u.shape[1:], dtype=bool)
+        x, y, preset, params, phi, axi = result.x, result.y, "silo", result.silo, result.silo.phi, False
+    elif isinstance(result, Flow):
+        u = result.u if field == "u" else result.u_star
+        h, valid, x, y = result.cell, result.material, result.x, result.y
+        preset, params = result._parameters()
+        phi, axi = result.phi, bool(result.domain.axisymmetric)
+    else:
+        raise TypeError(f"result must be a SiloResult, a Flow or a 2D shear result, got {type(result).__name__}")
+    d = strain_rate(u, h, h, valid, r=x if axi else None)
+    defined = d["defined"]
+    if axi and hoop is None:
+        hoop = "major" if getattr(result.params, "closure", "active") == "converging" else "minor"
+    p, psi = np.asarray(result.p), np.asarray(result.psi)
+    power = plastic_power(p, psi, phi, d["D_11"], d["D_12"], d["D_22"], d["D_hoop"] if axi else None,
+                          hoop or "minor") * defined
+    angle_defined = defined & (d["shear_rate"] > 0)
+    angle = np.where(angle_defined, noncoaxiality(psi, d["D_11"], d["D_12"], d["D_22"]), 0.0)
+    w = np.broadcast_to(h * h * (x[None, :] if axi else 1.0), defined.shape).astype(np.float64)
+    return DerivedFields(frame="axisymmetric" if axi else "planar", field=field, preset=preset, params=params,
+                         rows=np.asarray(y, dtype=np.float64), cols=np.asarray(x, dtype=np.float64), d_row=h, d_col=h,
+                         D_11=d["D_11"], D_12=d["D_12"], D_22=d["D_22"], D_hoop=d["D_hoop"] if axi else None,
+                         shear_rate=d["shear_rate"], vorticity=d["vorticity"], angle=angle, power=power,
+                         defined=defined, weights=w, angle_defined=angle_defined, hoop=hoop if axi else None)
+
+
+def _shear2d(res: Any, field: str) -> DerivedFields:
+    ns, nt = res.ns, res.nt
+    ds_, dt_ = (res.s_hi - res.s_lo) / ns, (res.t_hi - res.t_lo) / nt
+    sc = res.s_lo + (np.arange(ns) + 0.5) * ds_
+    tc = res.t_lo + (np.arange(nt) + 0.5) * dt_
+    preset = "couette-2d" if res._polar else "plate-drag-2d"
+    us, ut = getattr(res, f"{field}_s"), getattr(res, f"{field}_t")
+    if res._polar:
+        d = polar_strain_rate(us, ut, sc, ds_, dt_, periodic=bool(abs(res.t_hi - res.t_lo - 2 * np.pi) < 1e-9))
+        frame, w = "polar", np.broadcast_to(sc[:, None] * ds_ * dt_, (ns, nt)).astype(np.float64)
+    else:
+        d = strain_rate(np.stack([ut, us]), dt_, ds_, periodic_x=True)
+        frame, w = "planar", np.full((ns, nt), ds_ * dt_)
+    return DerivedFields(frame=frame, field=field, preset=preset, params=res.params, rows=sc, cols=tc, d_row=ds_,
+                         d_col=dt_, D_11=d["D_11"], D_12=d["D_12"], D_22=d["D_22"], D_hoop=None,
+                         shear_rate=d["shear_rate"], vorticity=d["vorticity"], angle=None, power=None,
+                         defined=d["defined"], weights=w)
