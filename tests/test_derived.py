@@ -317,3 +317,31 @@ def test_mirror_of_a_preset_flow() -> None:
     assert d.power is not None
     assert np.abs(d.power - d.power[:, ::-1]).max() < 1e-6 * np.abs(d.power).max()
 
+
+
+# ------------------------------------------------------------------------- CLI
+def test_cli_derived(tmp_path: Any, capsys: pytest.CaptureFixture[str]) -> None:
+    """--derived adds the derived summary to the printed one and the fields to --save."""
+    import json
+
+    from sfr.cli import main
+
+    pytest.importorskip("netCDF4")
+    out = tmp_path / "h.nc"
+    assert main(["hopper", "--height", "12", "--cell", "1", "--nodes", "20", "--derived", "--json", "--save", str(out),
+                 "--no-progress"]) == 0
+    s = json.loads(capsys.readouterr().out)
+    ds = xr.open_dataset(out)
+    try:
+        assert {"shear_rate", "plastic_power", "negative_power", "D_xy"} <= set(ds.data_vars)
+        assert s["derived"]["negative_power_fraction"] == pytest.approx(float(ds["negative_power_fraction"]), abs=1e-8)
+    finally:
+        ds.close()
+    assert main(["cylindrical-silo", "--diameter", "10", "--height", "12", "--orifice", "4", "--derived",
+                 "--no-progress"]) == 0
+    text = capsys.readouterr().out
+    assert "negative_power_fraction" in text and "hoop_stress" in text
+    assert main(["silo", "--width", "12", "--height", "12", "--cell", "1", "--figure", "none", "--no-progress"]) == 0
+    assert "derived fields" not in capsys.readouterr().out
+    with pytest.raises(SystemExit):
+        main(["couette", "--derived"])  # no 2D flow

@@ -93,6 +93,8 @@ RESULTS: dict[str, Callable[[], Any]] = {
     "profile-data": lambda: _field_data().band(2.0, 6.0),
     "kinematic": lambda: sfr.KinematicModel(b=1.0, width=10, height=10, orifice=4).solve(),
     "fit": lambda: _fit(),
+    "derived": lambda: sfr.RoughSilo(width=12, height=16, orifice=4, cell=1.0, nodes=20).solve().derived(),
+    "derived-polar": lambda: sfr.Couette2D(r_w=10, r_outer=16, cell=0.5, cell_t=1.5).solve().derived(),
 }
 
 #: the grid type each result's native VTK file has (None: only unstructured .vtu)
@@ -100,7 +102,8 @@ NATIVE = {"silo": ".vtr", "rough-silo": ".vtr", "hopper": ".vtr", "flow": ".vtr"
           "montecarlo": ".vtr", "domain-walk": ".vtr", "plate-drag-2d": ".vtr", "couette-2d": ".vts", "couette": ".vtr", "plate-drag": ".vtr",
           "heap": ".vtr", "inclined-plane": ".vtr", "planar-shear": ".vtr", "drain": None,
           "stress-grid": ".vtr", "characteristics": None, "field-data": ".vtr", "profile-data": ".vtr",
-          "kinematic": ".vtr", "fit": ".vtr"}
+          "kinematic": ".vtr", "fit": ".vtr", "derived": ".vtr",
+          "derived-polar": ".vts"}
 
 _cache: dict[str, Any] = {}
 

@@ -426,6 +426,29 @@ def small_results() -> dict[str, Any]:
             "plate": sfr.PlateDrag(depth=30), "couette_result": sfr.Couette(r_w=20, r_outer=35).solve()}
 
 
+_ARRAYS = st.one_of(nasty, st.sampled_from([np.zeros((2, 4, 5)), np.ones((2, 1, 5)), np.full((2, 3, 3), np.nan),
+                                             np.zeros((4, 5)), np.ones((3, 3)), np.zeros(0), [[1.0, 2.0], [3.0, 4.0]]]))
+
+
+@SETTINGS
+@given(field=_choice("u", "u_star"), hoop=st.one_of(st.none(), _choice("minor", "major")),
+       target=st.sampled_from(["silo", "couette_result", "none"]), u=_ARRAYS, h=_num(-1, 2, (0.5,)),
+       valid=st.one_of(st.none(), nasty, st.sampled_from([np.ones((4, 5), dtype=bool), np.zeros((3, 3), dtype=bool)])),
+       r=st.one_of(st.none(), nasty, st.sampled_from([np.arange(1.0, 6.0), np.zeros(5), np.arange(3.0)])),
+       p=st.one_of(_num(-2, 5), _ARRAYS), psi=_num(-4, 4), phi=_num(-10, 100, (30.0,)),
+       weights=st.one_of(_num(-1, 2), _ARRAYS))
+def test_derived(small_results: dict[str, Any], field: Any, hoop: Any, target: str, u: Any, h: Any, valid: Any,
+                 r: Any, p: Any, psi: Any, phi: Any, weights: Any) -> None:
+    """sfr.derived: the result method and the module's functions on any arguments."""
+    res = {"silo": small_results["silo"], "couette_result": small_results["couette_result"], "none": u}[target]
+    check(sfr.derived.derived, res, field, hoop)
+    check(sfr.derived.strain_rate, u, h, None, valid, r)
+    check(sfr.derived.polar_strain_rate, u, u, r, h, h, valid)
+    check(sfr.derived.plastic_power, p, psi, phi, u, 0.0, u, None if r is None else u, hoop)
+    check(sfr.derived.noncoaxiality, psi, u, u, 0.0)
+    check(sfr.derived.negative_fraction, p, weights, valid)
+
+
 @SETTINGS
 @given(h=st.one_of(st.floats(-5, 30), nasty), hs=st.lists(st.one_of(st.floats(-5, 30), nasty), max_size=3),
        field=_choice("u", "u_star"))
@@ -612,13 +635,13 @@ def test_every_public_name_is_covered() -> None:
                "RoughSilo", "Hopper", "CylindricalSilo", "ConicalHopper", "Couette2D", "PlateDrag2D", "Domain", "Wall", "Source", "FreeSurface", "Outflow",
                "marching",
                "heap_decay_length", "kinematic_velocity", "fit_kinematic_b", "profile_variance", "drift", "convolve",
-               "KinematicModel", "fit",
+               "KinematicModel", "fit", "derived",
                "io", "sweep", "stress", "data", "FieldData", "ProfileData", *CHOICE_ENUMS}
     not_callables = {"__version__", "SingularSystemError", "SolverError", "MemoryLimitError", "NotIdentifiableError"}  # data and exception classes
     # results are outputs: built by solve()/run() (whose fields are checked finite above),
     # their methods with user arguments are fuzzed (silo, composite/excess)
     results = {"SiloResult", "SpotEnsemble", "SpotDrain", "Flow", "TransientFlow", "Result", "KinematicResult",
-               "FitResult"}
+               "FitResult", "DerivedFields"}
     missing = set(sfr.__all__) - covered - not_callables - results
     assert not missing, f"public names without a robustness test: {sorted(missing)}"
 

@@ -58,6 +58,8 @@ from .silo import Silo
 __all__ = ["main"]
 
 _FIGURE_DEFAULT = {"silo": "silo.png"}
+#: the presets with a 2D flow and a stress field, which take --derived
+_DERIVED = ("silo", "rough-silo", "hopper", "cylindrical-silo", "conical-hopper")
 _VTK_SUFFIXES = (".vtu", ".vtk", ".vts")
 _REVOLVE_SECTORS = 64  # azimuthal sectors of an axisymmetric result written as .vts
 # optional packages (the ``io`` extra) and what needs them
@@ -89,6 +91,10 @@ def _add_preset_options(sp: argparse.ArgumentParser, name: str) -> None:
         else:
             g.add_argument(flag, dest=p.name, type=float, default=p.default, metavar="X", help=_help(p))
     _add_output_options(sp, figure=_FIGURE_DEFAULT.get(name, "none"))
+    if name in _DERIVED:
+        sp.add_argument("--derived", action="store_true",
+                        help="add the derived fields (strain rate, shear rate, vorticity, non-coaxiality, plastic "
+                             "power P = -S:D, where P < 0; theory 11) to the summary and to --save")
 
 
 def _add_output_options(sp: argparse.ArgumentParser, figure: str | None) -> None:
@@ -271,7 +277,8 @@ def _write_outputs(res: Any, ds: Any, out: dict[str, Any], summary: dict[str, An
         summary["vtk"] = str(out["vtk"])
 
 
-def _run_preset(name: str, params: dict[str, Any], out: dict[str, Any], progress: bool) -> dict[str, Any]:
+def _run_preset(name: str, params: dict[str, Any], out: dict[str, Any], progress: bool,
+                derived: bool = False) -> dict[str, Any]:
     from . import io
 
     obj = _presets.make(name, params)
@@ -279,6 +286,10 @@ def _run_preset(name: str, params: dict[str, Any], out: dict[str, Any], progress
         res = obj.solve()
     ds = io.to_dataset(res)
     summary = res.summary() if isinstance(obj, Silo) else io.summary(ds)
+    if derived:
+        der = res.derived()
+        ds = ds.assign(der.to_dataset().data_vars)
+        summary["derived"] = der.summary()
     _write_outputs(res, ds, out, summary)
     return summary
 
@@ -297,6 +308,12 @@ def _print(summary: dict[str, Any], as_json: bool) -> None:
         print(_cli_fit.text(summary))
     else:
         print(_generic_text(summary))
+    if "derived" in summary:
+        print("derived fields (theory 11; P = -S:D, the dissipated power):")
+        for k, v in summary["derived"].items():
+            if k not in ("preset", "units"):
+                print(f"  {k:<28} {v:.6g}" if isinstance(v, float) else f"  {k:<28} {v}")
+        print(f"  [{summary['derived']['units']}]")
     for k in ("figure", "saved", "vtk"):
         if k in summary:
             print(f"{'netcdf' if k == 'saved' else k}: {summary[k]}")
@@ -421,7 +438,7 @@ def _main(argv: Sequence[str] | None) -> int:
             name = args.preset
             params = {p.name: getattr(args, p.name) for p in _presets.parameters(name)}
             _check_outputs(out, labels)
-            summary = _run_preset(name, params, out, progress)
+            summary = _run_preset(name, params, out, progress, bool(getattr(args, "derived", False)))
     except (ValueError, TypeError) as e:  # MemoryLimitError (a ValueError) too
         print(f"sfr: error: {_one_line(e, type(e).__name__)}", file=sys.stderr)
         return 2

@@ -115,6 +115,17 @@ def _gradient(f: Any, h: float, axis: int, valid: Any = None, periodic: bool = F
     return out
 
 
+def _finite(name: str, a: Any) -> Array:
+    """``a`` as a float array; ``ValueError`` naming it if any value is not finite."""
+    try:
+        out = np.asarray(a, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be real numbers or an array of them, got {type(a).__name__}") from None
+    if not np.all(np.isfinite(out)):
+        raise ValueError(f"invalid {name}: non-finite values; allowed finite numbers")
+    return out
+
+
 def _velocity(u: Any, name: str = "u") -> Array:
     a = np.asarray(u, dtype=np.float64)
     if a.ndim != 3 or a.shape[0] != 2 or min(a.shape[1:]) < 2:
@@ -123,7 +134,7 @@ def _velocity(u: Any, name: str = "u") -> Array:
 
 
 def strain_rate(u: Any, dx: float, dy: float | None = None, valid: Any = None, r: Any = None,
-                periodic_x: bool = False) -> dict[str, Array]:
+                periodic_x: bool = False) -> dict[str, NDArray[Any]]:
     """Strain rate and vorticity of a cell-centred velocity ``u`` ``(2, ny, nx)`` (rows
     along ``y``, columns along ``x``; cells ``dx`` by ``dy``) from the ``valid`` cells
     (central differences inside, one-sided at the edges: the module docstring). ``r``: the column positions ``(nx,)`` of an axisymmetric
@@ -155,12 +166,12 @@ def strain_rate(u: Any, dx: float, dy: float | None = None, valid: Any = None, r
         if rr.shape != (v.shape[1],) or not np.all(np.isfinite(rr)) or np.any(rr <= 0):
             raise ValueError(f"invalid r: allowed ({v.shape[1]},) finite radii > 0 of the cell columns")
         hoop = u[0] / rr[None, :]
-    out = {"D_11": ux_x, "D_12": 0.5 * (ux_y + uy_x), "D_22": uy_y, "D_hoop": hoop, "vorticity": uy_x - ux_y}
+    out: dict[str, NDArray[Any]] = {"D_11": ux_x, "D_12": 0.5 * (ux_y + uy_x), "D_22": uy_y, "D_hoop": hoop, "vorticity": uy_x - ux_y}
     return _finish(out, v)
 
 
 def polar_strain_rate(u_r: Any, u_t: Any, r: Any, dr: float, dtheta: float, valid: Any = None,
-                      periodic: bool = True) -> dict[str, Array]:
+                      periodic: bool = True) -> dict[str, NDArray[Any]]:
     """Strain rate and vorticity in polar components on a polar cell grid: ``u_r``,
     ``u_t`` ``(nr, ntheta)`` (rows along the radius ``r`` ``(nr,)``, spacing ``dr``;
     columns along θ, spacing ``dtheta``, ``periodic`` around the annulus).
@@ -192,12 +203,12 @@ def polar_strain_rate(u_r: Any, u_t: Any, r: Any, dr: float, dtheta: float, vali
     ut_r = _gradient(ut, dr, 0, v)
     ur_t = _gradient(ur, dtheta, 1, v, periodic)
     ut_t = _gradient(ut, dtheta, 1, v, periodic)
-    out = {"D_11": ur_r, "D_22": ut_t / R + ur / R, "D_12": 0.5 * (ut_r - ut / R + ur_t / R),
+    out: dict[str, NDArray[Any]] = {"D_11": ur_r, "D_22": ut_t / R + ur / R, "D_12": 0.5 * (ut_r - ut / R + ur_t / R),
            "D_hoop": np.zeros(v.shape), "vorticity": ut_r + ut / R - ur_t / R}
     return _finish(out, v)
 
 
-def _finish(out: dict[str, Array], valid: Mask) -> dict[str, Array]:
+def _finish(out: dict[str, NDArray[Any]], valid: Mask) -> dict[str, NDArray[Any]]:
     """Adds ``shear_rate`` and ``defined``; zeroes every field where it is undefined."""
     defined = valid & np.isfinite(out["D_11"]) & np.isfinite(out["D_12"]) & np.isfinite(out["D_22"])
     for k in out:
@@ -235,12 +246,18 @@ def plastic_power(p: Any, psi: Any, phi: float, d11: Any, d12: Any, d22: Any, d_
         raise ValueError(f"invalid phi = {phi}: allowed (0, 90) degrees")
     if hoop not in ("minor", "major"):
         raise ValueError(f"invalid hoop = {hoop!r}: allowed 'minor' or 'major'")
-    sxx, sxy, syy = _stress(np.asarray(p, dtype=np.float64), np.asarray(psi, dtype=np.float64), phi)
-    out = -(sxx * np.asarray(d11, dtype=np.float64) + 2 * sxy * np.asarray(d12, dtype=np.float64)
-            + syy * np.asarray(d22, dtype=np.float64))
-    if d_hoop is not None:
-        s = math.sin(math.radians(phi))
-        out = out - np.asarray(p, dtype=np.float64) * (1 - s if hoop == "minor" else 1 + s) * np.asarray(d_hoop)
+    pa, psia = _finite("p", p), _finite("psi", psi)
+    a11, a12, a22 = _finite("d11", d11), _finite("d12", d12), _finite("d22", d22)
+    try:
+        sxx, sxy, syy = _stress(pa, psia, phi)
+        out = -(sxx * a11 + 2 * sxy * a12 + syy * a22)
+        if d_hoop is not None:
+            s = math.sin(math.radians(phi))
+            out = out - pa * (1 - s if hoop == "minor" else 1 + s) * _finite("d_hoop", d_hoop)
+    except ValueError as e:  # shapes that do not broadcast
+        raise ValueError(f"invalid p, psi, d11, d12, d22, d_hoop: {e}; allowed shapes that broadcast") from None
+    if not np.all(np.isfinite(out)):
+        raise ValueError("invalid p or strain rate: the power overflows; allowed magnitudes below 1e150")
     return np.asarray(out, dtype=np.float64)
 
 
@@ -260,9 +277,13 @@ def noncoaxiality(psi: Any, d11: Any, d12: Any, d22: Any) -> Array:
     >>> round(float(np.degrees(noncoaxiality(np.pi / 2, 0.0, 1.0, 0.0))), 12)   # compression at -45°
     45.0
     """
-    d11, d12, d22 = (np.asarray(a, dtype=np.float64) for a in (d11, d12, d22))
-    ext = 0.5 * np.arctan2(2 * d12, d11 - d22)  # direction of the larger principal rate
-    delta = ext + 0.5 * np.pi - np.asarray(psi, dtype=np.float64)
+    d11, d12, d22 = _finite("d11", d11), _finite("d12", d12), _finite("d22", d22)
+    psia = _finite("psi", psi)
+    try:
+        ext = 0.5 * np.arctan2(2 * d12, d11 - d22)  # direction of the larger principal rate
+        delta = ext + 0.5 * np.pi - psia
+    except ValueError as e:
+        raise ValueError(f"invalid psi, d11, d12, d22: {e}; allowed shapes that broadcast") from None
     delta = np.pi / 2 - np.mod(np.pi / 2 - delta, np.pi)  # into (-pi/2, pi/2]
     return np.asarray(np.where(np.hypot(0.5 * (d11 - d22), d12) > 0, delta, 0.0), dtype=np.float64)
 
@@ -277,8 +298,13 @@ def negative_fraction(power: Any, weights: Any, mask: Any = None) -> float:
     >>> negative_fraction([-1.0, 2.0, -3.0, 4.0], [1.0, 1.0, 2.0, 4.0])
     0.375
     """
-    P = np.asarray(power, dtype=np.float64)
-    w = np.broadcast_to(np.asarray(weights, dtype=np.float64), P.shape)
+    P = _finite("power", power)
+    try:
+        w = np.broadcast_to(_finite("weights", weights), P.shape)
+    except ValueError as e:
+        if "weights" in str(e):
+            raise
+        raise ValueError(f"invalid weights: shape {np.shape(weights)}, allowed one broadcasting to {P.shape}") from None
     m = np.ones(P.shape, dtype=bool) if mask is None else np.asarray(mask, dtype=bool)
     if m.shape != P.shape:
         raise ValueError(f"invalid mask: shape {m.shape}, allowed the field's {P.shape}")
@@ -415,8 +441,14 @@ class DerivedFields(Result):
         """The derived fields as an ``xarray.Dataset`` on the result's grid (``(y, x)``,
         renamed ``(z, r)`` when axisymmetric; ``(r, theta)`` on the polar grid)."""
         if self.frame == "polar":
+            grid = ("r", "theta")
+            R, T = np.meshgrid(self.rows, self.cols, indexing="ij")
+            rf = self.rows[0] - 0.5 * self.d_row + np.arange(len(self.rows) + 1) * self.d_row
+            tf = self.cols[0] - 0.5 * self.d_col + np.arange(len(self.cols) + 1) * self.d_col
             coords = {"r": coord("r", self.rows, description="radius of the cell centres"),
-                      "theta": coord("theta", self.cols)}
+                      "theta": coord("theta", self.cols), "r_face": coord("r_face", rf),
+                      "theta_face": coord("theta_face", tf),
+                      "x": coord("x", R * np.cos(T), grid), "y": coord("y", R * np.sin(T), grid)}
         else:
             coords = grid_coords(self.cols, self.rows, self.d_col, self.d_row)
             del coords["component"]

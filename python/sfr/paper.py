@@ -324,6 +324,25 @@ def hopper(out: Path) -> Path:
     return _save(fig, out / "hopper.png")
 
 
+def derived_fields(out: Path) -> Path:
+    """Shear rate and the zones of negative plastic power (P = -S:D < 0, hatched) of the
+    rough silo and the wedge hopper on the marched stress (theory §11)."""
+    plt = _plt()
+    from .geometries import Hopper, RoughSilo
+    from .plot import derived_axes
+
+    cases = ((RoughSilo(phi=30, phi_w=20, width=20, height=40, orifice=6, cell=0.25, stress="march"),
+              "rough silo ($\\phi_w$ = 20°)"),
+             (Hopper(phi=30, phi_w=20, theta_w=15, orifice=6, height=30, cell=0.25, stress="march"),
+              "wedge hopper ($\\theta_w$ = 15°, $\\phi_w$ = 20°)"))
+    fig, axes = plt.subplots(1, 2, figsize=(9.5, 6.2))
+    for ax, (preset, name) in zip(axes, cases):
+        d = preset.solve().derived()
+        m = derived_axes(d, ax, title=f"{name}\nshear rate; hatched: P < 0 ({100 * d.negative_fraction():.0f} % of the area)")
+        fig.colorbar(m, ax=ax, shrink=0.8).set_label("shear rate (mean exit speed / d)")
+    return _save(fig, out / "derived_fields.png")
+
+
 def vessels_3d(out: Path) -> Path:
     import matplotlib.pyplot as plt
 
@@ -399,6 +418,7 @@ def write_figures(outdir: str | Path) -> dict[str, Path]:
         "shock_strip": shock_strip(out),
         "hopper": hopper(out),
         "vessels_3d": vessels_3d(out),
+        "derived_fields": derived_fields(out),
     }
     (out / "paper_numbers.json").write_text(json.dumps(data, indent=1, default=float))
     files["numbers"] = out / "paper_numbers.json"
