@@ -224,7 +224,7 @@ def test_smooth_cylinder_dissipates_nothing_in_total() -> None:
     assert abs((d.power * w).sum()) / (np.abs(d.power) * w).sum() < 5e-3
 
 
-PRESETS = {
+PRESETS: dict[str, Any] = {
     "silo": lambda: sfr.Silo().solve(),
     "rough-silo": lambda: sfr.RoughSilo().solve(),
     "hopper": lambda: sfr.Hopper(stress="march").solve(),

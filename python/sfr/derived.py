@@ -46,7 +46,6 @@ __all__ = ["DerivedFields", "derived", "strain_rate", "polar_strain_rate", "plas
 
 Array = NDArray[np.float64]
 Mask = NDArray[np.bool_]
-FrameName = Literal["planar", "axisymmetric", "polar"]
 
 _RATE = "in units of the velocity scale per d"
 _POWER = "in units of f_g d times the velocity scale per d (f_g = rho g)"
