@@ -30,6 +30,8 @@ COORDINATES: dict[str, tuple[str, str, str | None]] = {
     "depth": ("d", "depth below the free surface or the plate", "Z"),
     "r": ("d", "radius", "X"),
     "r_face": ("d", "radius of the cell faces", "X"),
+    "z": ("d", "height above the floor on the axis of symmetry (up)", "Z"),
+    "z_face": ("d", "height of the horizontal cell faces (axisymmetric)", "Z"),
     "theta": ("rad", "polar angle of the cell centres", "Y"),
     "theta_face": ("rad", "polar angle of the cell faces", "Y"),
     "time": ("1", "time in spot step times", "T"),

@@ -706,16 +706,16 @@ class TransientFlow(Result):
 
 def _cylindrical(ds: Any) -> Any:
     """A flow Dataset of an axisymmetric domain with its coordinates named ``r``, ``z``
-    (``r_face``, ``z_face``; the vector components ``r``, ``z``), with CF attributes:
-    ``r`` the distance from the axis, ``z`` the height (``positive: up``)."""
+    (``r_face``, ``z_face``; the vector components ``r``, ``z``), with the CF attributes of
+    :data:`sfr._result.COORDINATES` (``z`` also ``positive: up``)."""
     ds = ds.rename({"x": "r", "y": "z", "x_face": "r_face", "y_face": "z_face"})
     ds = ds.assign_coords(component=np.array(["r", "z"]))
-    for name, long_name, axis in (("r", "distance from the axis", "X"), ("z", "height", "Z"),
-                                  ("r_face", "distance from the axis of the vertical faces", None),
-                                  ("z_face", "height of the horizontal faces", None)):
-        attrs = {"units": "d", "long_name": long_name, "description": f"{long_name} (cylindrical coordinates)"}
-        if axis is not None:
-            attrs["axis"] = axis
+    from ._result import COORDINATES
+
+    for name in ("r", "z", "r_face", "z_face"):  # the package's names and attributes (COORDINATES)
+        units, long_name, axis = COORDINATES[name]
+        attrs = {"units": units, "long_name": long_name, "description": f"{long_name} (cylindrical coordinates)",
+                 "axis": axis}
         if name == "z":
             attrs["positive"] = "up"
         ds[name].attrs = attrs
