@@ -53,7 +53,8 @@ def coverage(fits: list[sfr.FitResult], truth: dict[str, float]) -> dict[str, fl
 
 def check_replicas(fits: list[sfr.FitResult], truth: dict[str, float], within: tuple[str, ...] | None = None) -> None:
     """Every replica within 1 % of the truth (the parameters ``within``, default all), the
-    truth inside ±2 standard errors in ≥ 90 % of them, and the median χ²/dof near 1."""
+    truth inside ±2 standard errors in ≥ 90 % of them, the replicas' scatter within 30 % of
+    the mean standard error, and the median χ²/dof near 1."""
     for n, t in truth.items():
         if within is not None and n not in within:
             continue
@@ -62,6 +63,10 @@ def check_replicas(fits: list[sfr.FitResult], truth: dict[str, float], within: t
         assert np.max(np.abs(est - t)) <= 0.01 * scale, (n, est.min(), est.max())
     cov = coverage(fits, truth)
     assert all(c >= 0.9 for c in cov.values()), cov
+    for n, t in truth.items():  # two-sided: errors neither too small nor too large
+        est = np.array([f.estimate[n] for f in fits])
+        ratio = est.std() / np.mean([f.stderr[n] for f in fits])
+        assert 0.7 < ratio < 1.3, (n, ratio)
     chi = np.array([f.reduced_chi2 for f in fits])
     assert 0.8 < np.median(chi) < 1.2, np.median(chi)  # the stated errors are the data's
 
@@ -304,3 +309,37 @@ def test_an_axisymmetric_vessel_is_fitted_on_ring_bins() -> None:
                                        y_edges=ze, discharge=4.5)
     with pytest.raises(ValueError, match="frame"):
         sfr.fit(sfr.CylindricalSilo(diameter=20, height=30, orifice=6), planar, free={"spot_size": (1.5, 4.5)})
+
+
+def test_errors_at_a_bound_and_with_relative_weights() -> None:
+    """A parameter within a finite-difference step of its bound keeps its standard error
+    (the central pair is cut at the bound and divided by the step taken); user weights are
+    relative: scaling them does not change the errors; zero weights leave values out of
+    the degrees of freedom."""
+    data = noisy_field(SMOOTH.solve(), field_grid(XE, YE), 3, shift=(0.0, 4.0), discharge=4.0)
+    model = sfr.Silo(width=40, height=40)
+    far = sfr.fit(model, data, free={"spot_size": (1.5, 4.5), "z0": (2.0, 5.0)}, start={"z0": 3.0}, profile=False)
+    t = far.estimate["spot_size"]
+    near = sfr.fit(model, data, free={"spot_size": (1.5, t + 4e-4), "z0": (2.0, 5.0)}, start={"z0": 3.0,
+                   "spot_size": 2.0}, profile=False)
+    assert near.stderr["spot_size"] == pytest.approx(far.stderr["spot_size"], rel=0.05)
+    n = far.observed.size
+    w1 = sfr.fit(model, data, free={"spot_size": (1.5, 4.5)}, weights=np.ones(n), profile=False)
+    w100 = sfr.fit(model, data, free={"spot_size": (1.5, 4.5)}, weights=100 * np.ones(n), profile=False)
+    assert w1.estimate["spot_size"] == pytest.approx(w100.estimate["spot_size"], rel=1e-9)
+    assert w1.stderr["spot_size"] == pytest.approx(w100.stderr["spot_size"], rel=1e-6)
+    assert w1.dof == n - 1 and not w1.weighted
+    half = np.ones(n)
+    half[: n // 2] = 0.0
+    wh = sfr.fit(model, data, free={"spot_size": (1.5, 4.5)}, weights=half, profile=False)
+    assert wh.dof == n - n // 2 - 1
+    assert float(wh.residuals @ wh.residuals) == pytest.approx(wh.rss, rel=1e-12)
+
+
+def test_an_open_chi2_interval_is_noted() -> None:
+    """The chi2 + 1 interval of one parameter reaching its bound is reported open, with the
+    parameter on the bound noted."""
+    data = noisy_field(SMOOTH.solve(), field_grid(XE, YE), 3, shift=(0.0, 4.0), discharge=4.0)
+    f = sfr.fit(sfr.Silo(width=40, height=40), data, free={"z0": (2.0, 3.0)}, start={"z0": 2.5})
+    assert f.at_bound == ["z0"] and f.interval["z0"][1] == pytest.approx(3.0)
+    assert any("open" in s for s in f.notes) and any("bound" in s for s in f.notes)

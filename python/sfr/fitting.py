@@ -376,8 +376,9 @@ def fit(
     amplitude : :class:`Amplitude` (default ``DISCHARGE``: the data's discharge over the
         model's; the variance target ignores it).
     bands : band edges in height (d) for ``Target.VARIANCE``: bands ``[e_k, e_{k+1}]``.
-    weights : per-value weights replacing ``1/stderr²`` (an array of the compared
-        values' length), or ``None``.
+    weights : relative per-value weights replacing ``1/stderr²`` (an array of the compared
+        values' length; 0 leaves a value out, and out of the degrees of freedom), or
+        ``None``. With weights the covariance is scaled by ``χ²/dof``, as without errors.
     executor : a ``concurrent.futures.Executor`` running the solves of each Jacobian at
         once (a ``ThreadPoolExecutor``, a process pool, a dask ``Client.get_executor()``;
         the model must then be picklable). Default: in this thread.
@@ -473,16 +474,19 @@ def fit(
             raise ValueError(f"invalid weights: allowed {y.size} finite values >= 0 (one per compared value)")
         prob.weights = w
     extra = 1 if (amplitude is Amplitude.FREE and target is not Target.VARIANCE) else 0
-    dof = y.size - len(names) - extra
+    used = int(np.count_nonzero(prob.weights)) if prob.weights is not None else y.size  # zero weight: not compared
+    dof = used - len(names) - extra
     if dof < 1:
-        raise ValueError(f"{y.size} compared values cannot determine {len(names) + extra} parameters")
+        raise ValueError(f"{used} compared values cannot determine {len(names) + extra} parameters")
 
     if progress_enabled(progress):
         from tqdm.auto import tqdm  # type: ignore[import-untyped]
 
         prob.bar = tqdm(desc=f"sfr fit {m.name}", unit="solve", file=sys.stderr, leave=False)
     try:
-        return _run(prob, theta0, dof, profile, max_evaluations, err is not None or weights is not None)
+        # the data's errors are absolute (taken as stated) unless the user's weights replace them:
+        # weights are relative, and the covariance is scaled by the residual variance
+        return _run(prob, theta0, dof, profile, max_evaluations, err is not None and weights is None)
     finally:
         if prob.bar is not None:
             prob.bar.close()
@@ -493,28 +497,32 @@ _STEP = 1e-3  # finite-difference step in the unit box of the bounds
 
 def _jacobian(prob: _Problem, u: FArray, r0: FArray | None = None, central: bool = False) -> FArray:
     """Finite-difference Jacobian of the residuals in the unit box (the solves of all its
-    columns go to the executor at once)."""
+    columns go to the executor at once). Every step stays inside the box: forward steps
+    turn backward at the upper bound, and a central pair is cut at a bound to the side
+    that fits, the quotient taken over the points actually evaluated (a pair clipped at a
+    bound but divided by the full 2h halved the column there)."""
     k = len(u)
-    pts = []
+    pairs: list[tuple[FArray, FArray]] = []
     for j in range(k):
-        e = np.zeros(k)
-        h = _STEP if u[j] + _STEP <= 1.0 else -_STEP
-        e[j] = h
-        pts.append(u + e)
+        up, dn = u.copy(), u.copy()
         if central:
-            pts.append(u - e)
+            up[j], dn[j] = min(u[j] + _STEP, 1.0), max(u[j] - _STEP, 0.0)
+        else:
+            up[j] = u[j] + _STEP if u[j] + _STEP <= 1.0 else u[j] - _STEP
+        pairs.append((up, dn))
+    pts = [p for pair in pairs for p in (pair if central else pair[:1])]
     if r0 is None and not central:
         pts.append(u.copy())
     res = prob.residuals([prob.theta(p) for p in pts])
     if not central and r0 is None:
         r0 = res[-1]
     J = np.empty((res[0].size, k))
-    for j in range(k):
+    for j, (up, dn) in enumerate(pairs):
         if central:
-            J[:, j] = (res[2 * j] - res[2 * j + 1]) / (pts[2 * j][j] - pts[2 * j + 1][j])
+            J[:, j] = (res[2 * j] - res[2 * j + 1]) / (up[j] - dn[j])
         else:
             assert r0 is not None
-            J[:, j] = (res[j] - r0) / (pts[j][j] - u[j])
+            J[:, j] = (res[j] - r0) / (up[j] - u[j])
     return J
 
 
@@ -565,8 +573,9 @@ def _run(prob: _Problem, theta0: FArray, dof: int, profile: bool, max_evaluation
     theta = prob.theta(u)
     r = fun(u)
     chi2 = float(r @ r)
-    J = _jacobian(prob, u, central=True) / span  # d r / d theta
-    _identifiable(prob, J)
+    Ju = _jacobian(prob, u, central=True)
+    _identifiable(prob, Ju)  # in the unit box, where its thresholds are stated
+    J = Ju / span  # d r / d theta
     s2 = 1.0 if absolute else chi2 / dof
     try:
         cov = np.linalg.inv(J.T @ J) * s2
@@ -579,9 +588,11 @@ def _run(prob: _Problem, theta0: FArray, dof: int, profile: bool, max_evaluation
 
     prof = None
     interval: dict[str, tuple[float, float]] = {}
+    notes = [f"{n} ended on a bound: its error means little" for n in at_bound]
     if profile and len(prob.names) == 1:
         prof = _profile(prob, theta[0], se[0], chi2, s2)
         interval[prob.names[0]] = prof[2]
+        notes += prof[3]
 
     pred, shift = prob.predictions([theta])[0]
     y, err = prob.observed()
@@ -613,27 +624,50 @@ def _run(prob: _Problem, theta0: FArray, dof: int, profile: bool, max_evaluation
         fitted_values=a * m,
         observed=y,
         observed_stderr=err,
+        row_weights=w,
         shift=shift,
         bands=prob.bands,
         success=bool(sol.success),
         message=str(sol.message),
+        notes=notes,
     )
 
 
 def _profile(prob: _Problem, t0: float, se: float, chi2: float, s2: float
-             ) -> tuple[FArray, FArray, tuple[float, float]]:
-    """``χ²`` of one parameter on ``t0 ± 3 se`` (clipped to the bounds) and the interval
-    where it is within 1 of its minimum (linear interpolation between the samples)."""
+             ) -> tuple[FArray, FArray, tuple[float, float], list[str]]:
+    """``χ²`` of one parameter around the optimum ``t0`` (13 solves on ``± 3 se``, clipped
+    to the bounds; a side that has not crossed ``Δχ² = 1`` is extended once, to ``± 10
+    se``) and the interval where it is within 1 of its minimum (linear interpolation
+    between samples). Notes say where an end stayed open (the bound or the grid's end is
+    returned) and whether a sample fell below the optimum (a local minimum)."""
     lo, hi = float(prob.lo[0]), float(prob.hi[0])
     half = 3.0 * se if se > 0 else 0.01 * (hi - lo)
-    ts = np.unique(np.clip(t0 + np.linspace(-half, half, 13), lo, hi))
-    res = prob.residuals([np.array([t]) for t in ts])
-    c = np.array([float(r @ r) / s2 for r in res])
     c0 = chi2 / s2
+
+    def chi(ts: FArray) -> FArray:
+        res = prob.residuals([np.array([t]) for t in ts])
+        return np.array([float(r @ r) / s2 for r in res])
+
+    ts = np.unique(np.clip(np.r_[t0 + np.linspace(-half, half, 13), t0], lo, hi))
+    c = chi(ts)
+    ext = []
+    if ts[0] > lo and c[0] <= c0 + 1.0:
+        ext.append(np.linspace(max(t0 - 10.0 * half / 3.0, lo), ts[0], 5)[:-1])
+    if ts[-1] < hi and c[-1] <= c0 + 1.0:
+        ext.append(np.linspace(ts[-1], min(t0 + 10.0 * half / 3.0, hi), 5)[1:])
+    if ext:
+        more = np.concatenate(ext)
+        ts, c = np.r_[ts, more], np.r_[c, chi(more)]
+        order = np.argsort(ts)
+        ts, c = ts[order], c[order]
+    notes: list[str] = []
+    name = prob.names[0]
+    if c.min() < c0 - 1e-9 * max(1.0, c0):
+        notes.append(f"the chi2 profile of {name} is lower at {ts[int(np.argmin(c))]:.6g} than at the optimum "
+                     f"{t0:.6g} (by {c0 - c.min():.3g}): a local minimum, or a rippled chi2")
     inside = c <= c0 + 1.0
 
     def cross(i: int, j: int) -> float:
-        # between samples i (inside) and j (outside): where chi2 = c0 + 1
         ci, cj = c[i], c[j]
         return float(ts[i] + (c0 + 1.0 - ci) * (ts[j] - ts[i]) / (cj - ci)) if cj != ci else float(ts[i])
 
@@ -641,12 +675,16 @@ def _profile(prob: _Problem, t0: float, se: float, chi2: float, s2: float
     i = k
     while i > 0 and inside[i - 1]:
         i -= 1
-    left = cross(i, i - 1) if i > 0 else float(ts[0])
     j = k
     while j < len(ts) - 1 and inside[j + 1]:
         j += 1
+    left = cross(i, i - 1) if i > 0 else float(ts[0])
     right = cross(j, j + 1) if j < len(ts) - 1 else float(ts[-1])
-    return ts, c, (left, right)
+    for end, value, bound in (("lower", left, lo), ("upper", right, hi)):
+        if (end == "lower" and i == 0) or (end == "upper" and j == len(ts) - 1):
+            where = "the bound" if value == bound else "the end of the profile"
+            notes.append(f"the {end} end of the chi2 + 1 interval of {name} is open: {where} {value:.6g}")
+    return ts, c, (left, right), notes
 
 
 # the result -----------------------------------------------------------------------------
@@ -670,6 +708,8 @@ class FitResult(Result):
         ProfileData in the model's normalised units; ``amplitude`` times it is compared),
         or, for the variance target, a list of the bands' sampled profiles.
     at_bound : parameters that ended on a bound (their errors mean little).
+    notes : what the fit noticed: parameters on a bound, an open end of the ``χ² + 1``
+        interval, a ``χ²`` profile lower than the optimum (a local minimum).
     evaluations : solves made.
     """
 
@@ -696,10 +736,12 @@ class FitResult(Result):
     fitted_values: FArray
     observed: FArray
     observed_stderr: FArray | None
+    row_weights: FArray
     shift: tuple[float, float]
     bands: list[Any]
     success: bool
     message: str
+    notes: list[str] = field(default_factory=list)
 
     @property
     def reduced_chi2(self) -> float:
@@ -722,10 +764,10 @@ class FitResult(Result):
 
     @property
     def residuals(self) -> FArray:
-        """Normalised residuals ``(fit − data)/stderr`` of the compared values (or
-        ``fit − data`` without standard errors)."""
-        d = self.fitted_values - self.observed
-        return d / self.observed_stderr if self.observed_stderr is not None else d
+        """The residuals the fit minimised, ``sqrt(w) (fit − data)``: ``(fit −
+        data)/stderr`` with the data's errors, ``fit − data`` without, and the user's
+        weights where given (their squares sum to :attr:`rss`)."""
+        return np.asarray(np.sqrt(self.row_weights) * (self.fitted_values - self.observed), dtype=np.float64)
 
     def residual_field(self) -> FArray:
         """For the field target: the normalised residual of the downward speed on the
@@ -788,7 +830,7 @@ class FitResult(Result):
                                "chi2": self.chi2, "dof": self.dof, "reduced_chi2": self.reduced_chi2,
                                "stderr_scaled": self.stderr_scaled,
                                "weighted": self.weighted, "evaluations": self.evaluations,
-                               "at_bound": list(self.at_bound)}
+                               "at_bound": list(self.at_bound), "notes": list(self.notes)}
         if self.interval:
             out["interval"] = {k: list(v) for k, v in self.interval.items()}
         return out
