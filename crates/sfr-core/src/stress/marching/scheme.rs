@@ -218,9 +218,12 @@ impl Problem {
     /// by the wall friction, `p_w` from the Riemann invariant of the family that reaches
     /// the wall from the interior (`ln p - 2 mu psi` along alpha, `ln p + 2 mu psi`
     /// along beta). `side = -1` left wall, `+1` right wall; `wall_speed` = `dx/dzeta`
-    /// of the wall.
-    fn wall_state(&self, wall: &WallBc, p: f64, psi: f64, side: f64, z: f64, x: f64) -> Result<(f64, f64)> {
-        let wall_speed = -side * self.db;
+    /// of the wall: the wall sits at `x = xc + side b(zeta)`, so it is `side b'` (a
+    /// hopper's right wall, `b' = -tan theta_w`, moves to `-x` with depth). A family
+    /// reaches the wall from the interior when its speed relative to the wall points out
+    /// through it, `side (lambda - wall_speed) > 0`.
+    pub(crate) fn wall_state(&self, wall: &WallBc, p: f64, psi: f64, side: f64, z: f64, x: f64) -> Result<(f64, f64)> {
+        let wall_speed = side * self.db;
         let (la, lb) = self.speeds(psi, z, x)?;
         let (ra, rb) = (side * (la - wall_speed), side * (lb - wall_speed));
         let (family_alpha, rel) = if ra >= rb { (true, ra) } else { (false, rb) };

@@ -832,3 +832,44 @@ fn keeping_grid_rows_gives_the_same_grid() {
     let kd = march_bin_keeping(&prm, &Keep::Depths(vec![3.3, 17.0])).unwrap();
     assert!(kd.zeta.len() <= 6);
 }
+
+#[test]
+fn wall_state_check_uses_the_walls_own_speed() {
+    // A hopper's right wall sits at x = b(zeta) with b' = -tan(theta_w): it moves to -x with
+    // depth at dx/dzeta = b'. At psi = 50 deg (phi = 30 deg) both slip lines run to -x,
+    // speeds -cot(20 deg) and -cot(80 deg) = -0.176, so the faster family still reaches a
+    // wall receding at -tan(20 deg) = -0.364 (relative speed +0.188) but not a vertical wall
+    // (relative speed -0.176). The mirrored state (psi = 130 deg) on the left wall likewise.
+    let mat = MohrCoulomb::from_degrees(30.0).unwrap();
+    let pb = |db: f64| scheme::Problem {
+        mat,
+        branch: Branch::Active,
+        n: 4,
+        b0: 5.0,
+        db,
+        ends: scheme::Ends::Open,
+        src: (0.0, 1.0),
+        psi0: FRAC_PI_2,
+        cfl: 0.4,
+        limiter: Limiter::Minmod,
+        depth: 1.0,
+        xc: 0.0,
+        frame: Frame::Planar,
+        hoop: HoopClosure::Active,
+    };
+    let (right, left) = (50f64.to_radians(), 130f64.to_radians());
+    let wall_r = scheme::WallBc { alpha: PI, psi: right };
+    let wall_l = scheme::WallBc { alpha: 0.0, psi: left };
+    let hopper = pb(-20f64.to_radians().tan());
+    let (p_w, psi_w) = hopper.wall_state(&wall_r, 2.0, right, 1.0, 1.0, 4.0).unwrap();
+    assert!((p_w - 2.0).abs() < 1e-15 && (psi_w - right).abs() < 1e-15);
+    hopper.wall_state(&wall_l, 2.0, left, -1.0, 1.0, -4.0).unwrap();
+    let bin = pb(0.0);
+    for (w, psi, side) in [(wall_r, right, 1.0), (wall_l, left, -1.0)] {
+        let e = bin.wall_state(&w, 2.0, psi, side, 1.0, 4.0 * side).unwrap_err();
+        assert!(matches!(&e, SfrError::Solver(m) if m.contains("no slip line reaches the wall")), "{e}");
+    }
+    // A wall opening with depth (b' = +tan 20 deg) runs away from both families.
+    let e = pb(20f64.to_radians().tan()).wall_state(&wall_r, 2.0, right, 1.0, 1.0, 6.0).unwrap_err();
+    assert!(matches!(&e, SfrError::Solver(_)));
+}
