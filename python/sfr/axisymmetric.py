@@ -96,10 +96,11 @@ class _Vessel(_Preset):
     def wall_stresses(self) -> tuple[FArray, FArray, FArray]:
         """``(depth, sigma_n, tau)``: the normal and shear stress (``f_g d``) on the wall
         per marched row, against depth below the free surface (d); in a rough cylinder
-        ``sigma_n`` saturates at Janssen's ``f_g R/(2 tan phi_w)``."""
-        m = self._march(None)
-        return (np.asarray(m.zeta, dtype=np.float64), np.asarray(m.sigma_n_right, dtype=np.float64),
-                np.asarray(m.tau_right, dtype=np.float64))
+        ``sigma_n`` saturates at Janssen's ``f_g R/(2 tan phi_w)``. ``tau`` in the march's
+        sign (``t·S·n``, ``t`` the inward normal turned by +90°: negative when the wall holds
+        the material up); :meth:`wall_loads` has the full set, with ``tau`` positive then."""
+        w = self.wall_loads()
+        return w.depth, w.sigma_n[0], -w.tau[0]
 
 
 @dataclass(frozen=True)

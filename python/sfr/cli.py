@@ -95,6 +95,9 @@ def _add_preset_options(sp: argparse.ArgumentParser, name: str) -> None:
         sp.add_argument("--derived", action="store_true",
                         help="add the derived fields (strain rate, shear rate, vorticity, non-coaxiality, plastic "
                              "power P = -S:D, where P < 0; theory 11) to the summary and to --save")
+        sp.add_argument("--wall-loads", action="store_true",
+                        help="add the wall loads (normal and shear traction on every wall against depth, their "
+                             "resultants, the floor load, Janssen's curve; theory 12) to the summary and to --save")
 
 
 def _add_output_options(sp: argparse.ArgumentParser, figure: str | None) -> None:
@@ -278,7 +281,7 @@ def _write_outputs(res: Any, ds: Any, out: dict[str, Any], summary: dict[str, An
 
 
 def _run_preset(name: str, params: dict[str, Any], out: dict[str, Any], progress: bool,
-                derived: bool = False) -> dict[str, Any]:
+                derived: bool = False, wall_loads: bool = False) -> dict[str, Any]:
     from . import io
 
     obj = _presets.make(name, params)
@@ -290,6 +293,11 @@ def _run_preset(name: str, params: dict[str, Any], out: dict[str, Any], progress
         der = res.derived()
         ds = ds.assign(der.to_dataset().data_vars)
         summary["derived"] = der.summary()
+    if wall_loads:
+        with _busy(f"sfr {name} wall loads", progress):
+            wl = obj.wall_loads()
+        ds = ds.assign_coords(depth=wl.to_dataset()["depth"]).assign(wl.to_dataset().data_vars)
+        summary["wall_loads"] = wl.summary()
     _write_outputs(res, ds, out, summary)
     return summary
 
@@ -314,9 +322,28 @@ def _print(summary: dict[str, Any], as_json: bool) -> None:
             if k not in ("preset", "units"):
                 print(f"  {k:<28} {v:.6g}" if isinstance(v, float) else f"  {k:<28} {v}")
         print(f"  [{summary['derived']['units']}]")
+    if "wall_loads" in summary:
+        print(_walls_text(summary["wall_loads"]))
     for k in ("figure", "saved", "vtk"):
         if k in summary:
             print(f"{'netcdf' if k == 'saved' else k}: {summary[k]}")
+
+
+def _walls_text(w: dict[str, Any]) -> str:
+    """The wall-load table of ``sfr PRESET --wall-loads``: depth, sigma_n and tau of each
+    wall, Janssen's sigma_n; then K, the resultants, the floor load and the balance."""
+    walls = w["walls"]
+    head = f"{'depth':>9}" + "".join(f"{'sigma_n ' + n:>16}{'tau ' + n:>14}" for n in walls) + f"{'Janssen':>11}"
+    lines = [f"wall loads (theory 12; stress source {w['source']}; sigma_n compression positive, tau > 0 holding "
+             f"the material up; f_g d):", head]
+    for r in w["table"]:
+        lines.append(f"{r['depth']:9.3f}" + "".join(f"{r['sigma_n_' + n]:16.6g}{r['tau_' + n]:14.6g}" for n in walls)
+                     + f"{r['janssen']:11.6g}")
+    lines.append(f"  Janssen K {w['k']}, saturation {w['janssen_saturation']}, e-fold depth {w['efold_depth']} d")
+    for n in walls:
+        lines.append(f"  {n}: vertical force {w['force_vertical_' + n]}, horizontal {w['force_horizontal_' + n]}")
+    lines.append(f"  floor load {w['floor_load']}, weight {w['weight']}, balance {w['balance']}  [{w['units']}]")
+    return "\n".join(lines)
 
 
 _CONFIG_KEYS = {"preset", "parameters", "sweep", "output"}
@@ -438,7 +465,8 @@ def _main(argv: Sequence[str] | None) -> int:
             name = args.preset
             params = {p.name: getattr(args, p.name) for p in _presets.parameters(name)}
             _check_outputs(out, labels)
-            summary = _run_preset(name, params, out, progress, bool(getattr(args, "derived", False)))
+            summary = _run_preset(name, params, out, progress, bool(getattr(args, "derived", False)),
+                                  bool(getattr(args, "wall_loads", False)))
     except (ValueError, TypeError) as e:  # MemoryLimitError (a ValueError) too
         print(f"sfr: error: {_one_line(e, type(e).__name__)}", file=sys.stderr)
         return 2

@@ -601,6 +601,14 @@ class Flow(Result):
 
         return derived(self, field, hoop)  # type: ignore[arg-type]
 
+    def wall_loads(self) -> Any:
+        """The wall loads of the preset this flow was solved from (:func:`sfr.walls.wall_loads`): normal and shear
+        traction on every wall against depth, their resultants, the floor load and
+        Janssen's curve; theory §12."""
+        from .walls import wall_loads
+
+        return wall_loads(self)
+
     def to_dataset(self) -> Any:
         """This flow as an ``xarray.Dataset``: the fields of :class:`sfr.SiloResult`
         plus ``material`` and ``region`` (0 material, ``k`` beyond boundary ``k - 1``);

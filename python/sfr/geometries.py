@@ -96,6 +96,14 @@ class _Preset:
         _memory.flow_check(nx, ny, solver, f"invalid cell = {self.cell}: {type(self).__name__} (stress "  # type: ignore[attr-defined]
                            f"{getattr(self, 'stress', 'moc')!r}) on the grid", extra=est - flow)
 
+    def wall_loads(self) -> Any:
+        """The wall loads of this vessel (:func:`sfr.walls.wall_loads`): normal and shear
+        traction on every wall against depth, their resultants, the floor load and
+        Janssen's curve; theory §12."""
+        from .walls import wall_loads
+
+        return wall_loads(self)
+
     def solve(self, **kw: Any) -> Flow:
         """Stress → drift → spot equation → ``u*`` → convolution; keyword arguments go to
         :meth:`Domain.flow` (``solver``, ``gradient``, ``scheme``). A request whose memory

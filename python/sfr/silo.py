@@ -144,6 +144,14 @@ class Silo:
         """Grid shape ``(ny, nx)``."""
         return (round(self.height / self.cell), round(self.width / self.cell))
 
+    def wall_loads(self) -> Any:
+        """The wall loads of this vessel (:func:`sfr.walls.wall_loads`): normal and shear
+        traction on every wall against depth, their resultants, the floor load and
+        Janssen's curve; theory §12."""
+        from .walls import wall_loads
+
+        return wall_loads(self)
+
     def solve(self) -> "SiloResult":
         """Runs stress → drift → spot equation → ``u*`` → convolution. A grid whose memory
         estimate (``sfr_core::memory``) exceeds the memory available is refused first
@@ -320,6 +328,14 @@ class SiloResult(Result):
         from .derived import derived
 
         return derived(self, field)
+
+    def wall_loads(self) -> Any:
+        """The wall loads of this vessel (:func:`sfr.walls.wall_loads`): normal and shear
+        traction on every wall against depth, their resultants, the floor load and
+        Janssen's curve; theory §12."""
+        from .walls import wall_loads
+
+        return wall_loads(self)
 
     def to_dataset(self) -> Any:
         """This result as an ``xarray.Dataset``: the fields on ``(y, x)`` (vectors on
