@@ -450,6 +450,23 @@ def test_derived(small_results: dict[str, Any], field: Any, hoop: Any, target: s
 
 
 @SETTINGS
+@given(target=st.sampled_from(["silo", "couette_result", "nasty"]), other=nasty, depth=_ARRAYS,
+       half_width=_num(-1, 30, (10.0,)), phi_w=_num(-10, 100, (20.0,)), k=_num(-1, 2, (0.4,)),
+       theta_w=_num(-10, 100, (0.0, 15.0)), axi=st.booleans(), phi=_num(-10, 100, (30.0,)), efolds=_ARRAYS)
+def test_walls(small_results: dict[str, Any], target: str, other: Any, depth: Any, half_width: Any, phi_w: Any,
+               k: Any, theta_w: Any, axi: bool, phi: Any, efolds: Any) -> None:
+    """sfr.walls: wall_loads on any object, the Janssen curve and the tractions on any
+    arguments, the result's methods."""
+    res = {"silo": small_results["silo"], "couette_result": small_results["couette_result"], "nasty": other}[target]
+    w = check(sfr.walls.wall_loads, res)
+    if w is not None:
+        check(w.saturated, efolds)
+        check(w.table, 3)
+    check(sfr.walls.janssen, depth, half_width, phi_w, k, theta_w, axi)
+    check(sfr.walls.tractions, depth, 1.0, phi, theta_w)
+
+
+@SETTINGS
 @given(h=st.one_of(st.floats(-5, 30), nasty), hs=st.lists(st.one_of(st.floats(-5, 30), nasty), max_size=3),
        field=_choice("u", "u_star"))
 def test_silo_result_methods(small_results: dict[str, Any], h: Any, hs: list[Any], field: Any) -> None:
@@ -635,13 +652,13 @@ def test_every_public_name_is_covered() -> None:
                "RoughSilo", "Hopper", "CylindricalSilo", "ConicalHopper", "Couette2D", "PlateDrag2D", "Domain", "Wall", "Source", "FreeSurface", "Outflow",
                "marching",
                "heap_decay_length", "kinematic_velocity", "fit_kinematic_b", "profile_variance", "drift", "convolve",
-               "KinematicModel", "fit", "derived",
+               "KinematicModel", "fit", "derived", "walls",
                "io", "sweep", "stress", "data", "FieldData", "ProfileData", *CHOICE_ENUMS}
     not_callables = {"__version__", "SingularSystemError", "SolverError", "MemoryLimitError", "NotIdentifiableError"}  # data and exception classes
     # results are outputs: built by solve()/run() (whose fields are checked finite above),
     # their methods with user arguments are fuzzed (silo, composite/excess)
     results = {"SiloResult", "SpotEnsemble", "SpotDrain", "Flow", "TransientFlow", "Result", "KinematicResult",
-               "FitResult", "DerivedFields"}
+               "FitResult", "DerivedFields", "WallLoads"}
     missing = set(sfr.__all__) - covered - not_callables - results
     assert not missing, f"public names without a robustness test: {sorted(missing)}"
 

@@ -254,7 +254,8 @@ def test_cli_wall_loads(argv: list[str], tmp_path: Any, capsys: pytest.CaptureFi
     assert "wall loads (theory 12" in text and "Janssen" in text and "sigma_n" in text
     ds = xr.open_dataset(out)
     try:
-        assert "wall_janssen" in ds and "wall_floor_load" in ds
+        assert "wall_janssen" in ds and "wall_weight" in ds
+        assert ("wall_floor_load" in ds) == (ds.attrs["wall_loads_source"] != "moc")  # the mesh gives no floor load
         assert any(k.startswith("wall_sigma_n_") for k in ds.data_vars)
     finally:
         ds.close()

@@ -296,7 +296,10 @@ def _run_preset(name: str, params: dict[str, Any], out: dict[str, Any], progress
     if wall_loads:
         with _busy(f"sfr {name} wall loads", progress):
             wl = obj.wall_loads()
-        ds = ds.assign_coords(depth=wl.to_dataset()["depth"]).assign(wl.to_dataset().data_vars)
+        wds = wl.to_dataset()
+        ds = ds.assign_coords(depth=wds["depth"]).assign(wds.data_vars)
+        ds = ds.assign_attrs(wall_loads_source=wl.source, wall_loads_janssen_k=wl.k,
+                             wall_loads_sign_convention=wds.attrs["sign_convention"])
         summary["wall_loads"] = wl.summary()
     _write_outputs(res, ds, out, summary)
     return summary

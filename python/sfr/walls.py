@@ -65,6 +65,10 @@ def tractions(p: Any, psi: Any, phi: float, alpha: Any) -> tuple[FArray, FArray]
     p, psi, alpha = (np.asarray(a, dtype=np.float64) for a in (p, psi, alpha))
     if not (np.isfinite(p).all() and np.isfinite(psi).all() and np.isfinite(alpha).all()):
         raise ValueError("invalid p, psi or alpha: allowed finite numbers")
+    try:
+        np.broadcast_shapes(p.shape, psi.shape, alpha.shape)
+    except ValueError:
+        raise ValueError(f"invalid p, psi, alpha: shapes {p.shape}, {psi.shape}, {alpha.shape} do not broadcast") from None
     s = math.sin(math.radians(phi))
     d = 2.0 * (psi - alpha)
     return p * (1.0 + s * np.cos(d)), p * s * np.sin(d)
@@ -78,8 +82,9 @@ def janssen(depth: Any, half_width: float, phi_w: float, k: float, theta_w: floa
     tan(theta_w)`` (a hopper; ``theta_w = 0``: a bin), walls of friction ``phi_w``
     (degrees, ``[0, 90)``), lateral stress ratio ``k`` (``sigma_n`` over the slice's mean
     vertical stress, > 0). Closed form: with ``n = m k (t + mu)/t``, ``t = tan theta_w``,
-    ``b^m sigma_v = b^n (b0^(m-n+1) - b^(m-n+1)) / (t (m-n+1))`` (the logarithm at
-    ``n = m + 1``); the exponential in a bin; ``sigma_n = k z`` for a smooth bin.
+    ``e = m + 1 - n``, ``b^m sigma_v = b^n (b0^e - b^e) / (t e)``, evaluated as
+    ``sigma_v = b expm1(e ln(b0/b)) / (t e)`` (the logarithm at ``e = 0``); the exponential
+    in a bin; ``sigma_n = k z`` for a smooth bin.
 
     Examples
     --------
@@ -99,22 +104,20 @@ def janssen(depth: Any, half_width: float, phi_w: float, k: float, theta_w: floa
     if not (math.isfinite(th) and 0.0 <= th < 90.0):
         raise ValueError(f"invalid theta_w = {theta_w}: allowed degrees in [0, 90)")
     t, mu, m = math.tan(math.radians(th)), math.tan(math.radians(pw)), 2.0 if axisymmetric else 1.0
-    b = b0 - z * t
-    if not (np.isfinite(z).all() and (z >= 0).all() and (b > 0).all()):
+    if not (np.isfinite(z).all() and (z >= 0).all() and (b0 - z * t > 0).all()):
         raise ValueError(f"invalid depth: allowed finite depths in [0, {b0 / t if t > 0 else math.inf}) (d), "
                          "inside the vessel")
+    b = b0 - z * t
     if t < 1e-12:
         if mu == 0.0:
             return k * z
         c = m * k * mu / b0
         return b0 / (m * mu) * -np.expm1(-c * z)
-    n = m * k * (t + mu) / t
-    e = m - n + 1.0
-    if abs(e) < 1e-9:
-        q = b ** n * np.log(b0 / b) / t
-    else:
-        q = b ** n * (b0 ** e - b ** e) / (t * e)
-    return k * q / b ** m
+    e = m + 1.0 - m * k * (t + mu) / t
+    el = e * np.log(b0 / b)  # sigma_v = b^(n-m) (b0^e - b^e)/(t e) = b expm1(e ln(b0/b))/(t e)
+    if abs(e) < 1e-12:
+        return k * b * np.log(b0 / b) / t
+    return k * b * np.expm1(el) / (t * e)
 
 
 @dataclass(frozen=True, repr=False)
@@ -125,8 +128,9 @@ class WallLoads(Result):
     positive, ``tau > 0`` holding the material up), the wall position ``x_wall`` (d, ``r``
     axisymmetric) and ``s`` along it, the loads per unit depth ``q_v`` (down) and ``q_h``
     (outward), the resultants ``force_v``, ``force_h`` ``(n_walls,)``, the floor (bin) or
-    orifice-level (hopper) load ``floor`` and the ``weight`` of the material (per unit
-    thickness, or per radian; ``nan`` where the source does not give them), ``janssen``
+    orifice-level (hopper) load ``floor`` (``nan`` from a characteristic mesh, which gives
+    none) and the ``weight`` of the material (per unit thickness, or per radian),
+    ``janssen``
     (Janssen's ``sigma_n`` with ``k``), ``k`` and ``k_wall`` (the wall state's
     ``sigma_xx/sigma_yy``), ``source`` (``"exact"``, ``"moc"``, ``"march"``)."""
 
@@ -251,8 +255,9 @@ class WallLoads(Result):
                                                         f"outward resultant on the {name} wall {per}, in units of {fu}")
         data["wall_janssen"] = var(("depth",), self.janssen, "1",
                                    f"Janssen's wall normal stress (slice balance, K = {self.k:.6g}), {_STRESS}")
-        data["wall_floor_load"] = var((), np.float64(self.floor), "1",
-                                      f"vertical load on the floor (orifice level in a hopper) {per}, in units of {fu}")
+        if math.isfinite(self.floor):  # the characteristic mesh gives none
+            data["wall_floor_load"] = var((), np.float64(self.floor), "1", f"vertical load on the floor (orifice "
+                                          f"level in a hopper) {per}, in units of {fu}")
         data["wall_weight"] = var((), np.float64(self.weight), "1", f"weight of the material {per}, in units of {fu}")
         return data
 
@@ -351,7 +356,8 @@ def _from_mesh(mesh: Any, phi: float, phi_w: float, theta_w: float, top: float, 
     qv, qh = _loads(sn, tau, t, None)
     return dict(walls=("left", "right"), depth=zl, x_wall=xw, s=np.stack([zl, zl]) / math.cos(th), sigma_n=sn,
                 tau=tau, q_v=qv, q_h=qh, force_v=np.array([_trapz(q, zl) for q in qv]),
-                force_h=np.array([_trapz(q, zl) for q in qh]), floor=math.nan, weight=math.nan,
+                force_h=np.array([_trapz(q, zl) for q in qh]), floor=math.nan,
+                weight=(2 * b0 - height * t) * height,
                 k=_k_wall(phi, phi_w) if phi_w > 0 else (1 - math.sin(math.radians(phi))) / (1 + math.sin(math.radians(phi))),
                 source="moc")
 
