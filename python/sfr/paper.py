@@ -379,6 +379,27 @@ def vessels_3d(out: Path) -> Path:
     return _save(fig, out / "vessels_3d.png")
 
 
+def wall_loads(out: Path) -> Path:
+    """Wall loads (theory §12): the rough silo's and the rough cylinder's wall normal
+    stress against depth with Janssen's curve (K of the marched state) and its
+    saturation, and a wedge hopper's sigma_n and tau on both walls."""
+    plt = _plt()
+    from .axisymmetric import CylindricalSilo
+    from .geometries import Hopper, RoughSilo
+
+    cases = ((RoughSilo(phi=30, phi_w=20, width=20, height=400, stress="march"), "rough silo, W = 20 d"),
+             (CylindricalSilo(phi=30, phi_w=20, diameter=20, height=200), "rough cylinder, R = 10 d"),
+             (Hopper(phi=30, phi_w=20, theta_w=15, orifice=6, height=30, stress="march"),
+              "wedge hopper, $\\theta_w$ = 15°"))
+    fig, axes = plt.subplots(1, 3, figsize=(12, 4.6))
+    for ax, (preset, name) in zip(axes, cases):
+        w = preset.wall_loads()
+        w.plot(ax=ax)
+        ax.set_title(f"{name}, $\\phi_w$ = 20° ({w.source})\nfloor + walls - weight: {w.balance():.1e} of the weight",
+                     fontsize=9)
+    return _save(fig, out / "wall_loads.png")
+
+
 def paper_numbers() -> dict[str, Any]:
     """The measured values of theory §8 (default normalisation)."""
     hw = {p: Couette(phi=p, r_w=80.0).solve().half_width for p in (20.0, 25.0, 30.0, 50.0)}
@@ -419,6 +440,7 @@ def write_figures(outdir: str | Path) -> dict[str, Path]:
         "hopper": hopper(out),
         "vessels_3d": vessels_3d(out),
         "derived_fields": derived_fields(out),
+        "wall_loads": wall_loads(out),
     }
     (out / "paper_numbers.json").write_text(json.dumps(data, indent=1, default=float))
     files["numbers"] = out / "paper_numbers.json"

@@ -276,8 +276,8 @@ class WallLoads(Result):
             ax.plot(self.sigma_n[w], self.depth, label=f"sigma_n {name}")
             ax.plot(self.tau[w], self.depth, ":", label=f"tau {name}")
         ax.plot(self.janssen, self.depth, "k--", lw=1, label=f"Janssen (K = {self.k:.3f})")
-        if math.isfinite(self.saturation):
-            ax.axvline(self.saturation, color="0.6", lw=0.8)
+        if math.isfinite(self.saturation) and self.theta_w == 0:  # a bin's saturation
+            ax.axvline(self.saturation, color="0.6", lw=0.8, label="b/(m tan phi_w)")
         ax.invert_yaxis()
         ax.set_xlabel("wall traction (f_g d)")
         ax.set_ylabel("depth below the free surface (d)")
