@@ -527,22 +527,7 @@ fn parameters_are_validated_and_failures_name_the_depth() {
     assert!(matches!(e, SfrError::InvalidParameter { name: "theta_w", .. }));
     assert!(march_hopper(&HopperParams { bottom: 50.0, ..hp }).is_err());
     // Recovery outside the cone and a horizontal slip line: Solver errors naming zeta and x.
-    let pb = scheme::Problem {
-        mat,
-        branch: Branch::Active,
-        n: 4,
-        b0: 1.0,
-        db: 0.0,
-        ends: scheme::Ends::Open,
-        src: (0.0, 1.0),
-        psi0: FRAC_PI_2,
-        cfl: 0.4,
-        limiter: Limiter::Minmod,
-        depth: 1.0,
-        xc: 0.0,
-        frame: Frame::Planar,
-        hoop: HoopClosure::Active,
-    };
+    let pb = open_problem(mat, 1.0, 0.0);
     let e = pb.recover([1.0, 1.0], 3.5, 0.25, false).unwrap_err();
     eprintln!("{e}");
     assert!(matches!(&e, SfrError::Solver(m) if m.contains("zeta = 3.5") && m.contains("x = 0.25")));
@@ -572,22 +557,7 @@ fn parameters_are_validated_and_failures_name_the_depth() {
 fn flux_jacobian_eigenvalues_are_the_slip_line_speeds() {
     // Independent check of the wave speeds: eigenvalues of dF/dU by finite differences.
     let mat = MohrCoulomb::from_degrees(30.0).unwrap();
-    let pb = scheme::Problem {
-        mat,
-        branch: Branch::Active,
-        n: 4,
-        b0: 1.0,
-        db: 0.0,
-        ends: scheme::Ends::Open,
-        src: (0.0, 1.0),
-        psi0: FRAC_PI_2,
-        cfl: 0.4,
-        limiter: Limiter::Minmod,
-        depth: 1.0,
-        xc: 0.0,
-        frame: Frame::Planar,
-        hoop: HoopClosure::Active,
-    };
+    let pb = open_problem(mat, 1.0, 0.0);
     let mut worst = 0.0f64;
     for psi_deg in [40.0, 60.0, 90.0, 110.0, 130.0] {
         let (p, psi) = (2.0, f64::to_radians(psi_deg));
@@ -841,22 +811,7 @@ fn wall_state_check_uses_the_walls_own_speed() {
     // wall receding at -tan(20 deg) = -0.364 (relative speed +0.188) but not a vertical wall
     // (relative speed -0.176). The mirrored state (psi = 130 deg) on the left wall likewise.
     let mat = MohrCoulomb::from_degrees(30.0).unwrap();
-    let pb = |db: f64| scheme::Problem {
-        mat,
-        branch: Branch::Active,
-        n: 4,
-        b0: 5.0,
-        db,
-        ends: scheme::Ends::Open,
-        src: (0.0, 1.0),
-        psi0: FRAC_PI_2,
-        cfl: 0.4,
-        limiter: Limiter::Minmod,
-        depth: 1.0,
-        xc: 0.0,
-        frame: Frame::Planar,
-        hoop: HoopClosure::Active,
-    };
+    let pb = |db: f64| open_problem(mat, 5.0, db);
     let (right, left) = (50f64.to_radians(), 130f64.to_radians());
     let wall_r = scheme::WallBc { alpha: PI, psi: right };
     let wall_l = scheme::WallBc { alpha: 0.0, psi: left };
@@ -872,4 +827,25 @@ fn wall_state_check_uses_the_walls_own_speed() {
     // A wall opening with depth (b' = +tan 20 deg) runs away from both families.
     let e = pb(20f64.to_radians().tan()).wall_state(&wall_r, 2.0, right, 1.0, 1.0, 6.0).unwrap_err();
     assert!(matches!(&e, SfrError::Solver(_)));
+}
+
+/// A four-cell active planar problem with open ends, unit depth and a level source: the
+/// setting of the recovery, wave-speed and wall-state unit tests (half-width `b0`, slope `db`).
+fn open_problem(mat: MohrCoulomb, b0: f64, db: f64) -> scheme::Problem {
+    scheme::Problem {
+        mat,
+        branch: Branch::Active,
+        n: 4,
+        b0,
+        db,
+        ends: scheme::Ends::Open,
+        src: (0.0, 1.0),
+        psi0: FRAC_PI_2,
+        cfl: 0.4,
+        limiter: Limiter::Minmod,
+        depth: 1.0,
+        xc: 0.0,
+        frame: Frame::Planar,
+        hoop: HoopClosure::Active,
+    }
 }
