@@ -38,6 +38,8 @@ from .data import FieldData, ProfileData
 from .fitting import Amplitude, FitResult, NotIdentifiableError, Target, fit
 from . import derived
 from .derived import DerivedFields
+from . import residence
+from .residence import ResidenceTimes
 
 __version__: str = _core.__version__
 
@@ -112,5 +114,7 @@ __all__ = [
     "NotIdentifiableError",
     "derived",
     "DerivedFields",
+    "residence",
+    "ResidenceTimes",
 ]
 

@@ -601,6 +601,14 @@ class Flow(Result):
 
         return derived(self, field, hoop)  # type: ignore[arg-type]
 
+    def residence_times(self, streamlines: int = 200, field: str = "u_star", **kw: Any) -> Any:
+        """Streamlines from the free surface to the orifice, their travel times and the
+        residence-time distribution (:func:`sfr.residence.residence_times`; in ``(r, z)``
+        r-weighted; theory §13)."""
+        from .residence import residence_times
+
+        return residence_times(self, streamlines, field, **kw)
+
     def to_dataset(self) -> Any:
         """This flow as an ``xarray.Dataset``: the fields of :class:`sfr.SiloResult`
         plus ``material`` and ``region`` (0 material, ``k`` beyond boundary ``k - 1``);

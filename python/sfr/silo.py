@@ -321,6 +321,13 @@ class SiloResult(Result):
 
         return derived(self, field)
 
+    def residence_times(self, streamlines: int = 200, field: str = "u_star", **kw: Any) -> Any:
+        """Streamlines from the free surface to the orifice, their travel times and the
+        residence-time distribution (:func:`sfr.residence.residence_times`; theory §13)."""
+        from .residence import residence_times
+
+        return residence_times(self, streamlines, field, **kw)
+
     def to_dataset(self) -> Any:
         """This result as an ``xarray.Dataset``: the fields on ``(y, x)`` (vectors on
         ``(component, y, x)``, face fields on ``x_face``/``y_face``), the diagnostics as

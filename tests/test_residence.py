@@ -1,0 +1,192 @@
+"""Residence times (issue 18, theory §13): streamlines, travel times, the RTD."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pytest
+
+import sfr
+from sfr.residence import pollock, residence_times, travel_times
+
+
+@dataclass
+class _Field:
+    """A face field on a grid (the minimal flow residence_times accepts)."""
+
+    face_ux: Any
+    face_uy: Any
+    x: Any
+    y: Any
+    cell: float
+    axisymmetric: bool = False
+
+
+@pytest.fixture(scope="module")
+def silo() -> sfr.SiloResult:
+    return sfr.Silo(width=30, height=30, orifice=4, cell=0.5).solve()
+
+
+def test_uniform_plug_time_is_height_over_speed() -> None:
+    """A full-width orifice makes the silo a plug: u* = (0, -1) to 1e-14, T = H/1."""
+    res = sfr.Silo(width=10, height=20, orifice=10, cell=0.5).solve()
+    rt = res.residence_times(37)
+    assert not rt.stalled.any()
+    np.testing.assert_allclose(rt.time, 20.0, rtol=1e-12, atol=0)
+    np.testing.assert_allclose(rt.exit_y, 0.0, atol=1e-12)
+    assert rt.ordering() == "first-in-first-out"
+    # a plug of speed 0.37 on a non-square grid: T = H / 0.37 to round-off, any start
+    ny, nx, h = 23, 7, 0.3
+    f = _Field(np.zeros((ny, nx + 1)), np.full((ny + 1, nx), -0.37), (np.arange(nx) + 0.5) * h - 1.0,
+               (np.arange(ny) + 0.5) * h, h)
+    rt = residence_times(f, 11)
+    np.testing.assert_allclose(rt.time, ny * h / 0.37, rtol=1e-13)
+    t = pollock(f.face_ux, f.face_uy, h, (-1.0, 0.0), [0.0, 0.7], [5.0, 1.234])["time"]
+    np.testing.assert_allclose(t, [5.0 / 0.37, 1.234 / 0.37], rtol=1e-13)
+
+
+def test_pollock_is_exact_for_a_linear_field() -> None:
+    """A stagnation-point flow u = (a x, -a y) is linear, so Pollock is exact:
+    from (x0, y0) to y1 the time is ln(y0/y1)/a and x grows as y0/y."""
+    a, h, n = 0.2, 0.25, 40
+    xf = 0.5 + np.arange(n + 1) * h
+    yf = 0.5 + np.arange(n + 1) * h
+    fx = np.repeat((a * xf)[None, :], n, axis=0)
+    fy = np.repeat((-a * yf)[:, None], n, axis=1)
+    out = pollock(fx, fy, h, (0.5, 0.5), [1.0], [8.0])
+    y_exit, x_exit = out["exit_y"][0], out["exit_x"][0]
+    if math.isclose(y_exit, 0.5):  # left through the bottom
+        assert out["time"][0] == pytest.approx(math.log(8.0 / 0.5) / a, rel=1e-12)
+        assert x_exit == pytest.approx(1.0 * 8.0 / 0.5, rel=1e-12)
+    else:  # through the right side x = 10.5
+        assert x_exit == pytest.approx(10.5, rel=1e-12)
+        assert out["time"][0] == pytest.approx(math.log(10.5 / 1.0) / a, rel=1e-12)
+        assert y_exit == pytest.approx(8.0 / 10.5, rel=1e-12)
+
+
+def test_rtd_integrates_to_one_and_the_mean_is_volume_over_discharge(silo: sfr.SiloResult) -> None:
+    rt = silo.residence_times(800)
+    assert not rt.stalled.any()
+    assert float(np.sum(rt.E * np.diff(rt.bin_edges))) == pytest.approx(1.0, abs=1e-12)
+    assert rt.F[-1] == pytest.approx(1.0, abs=1e-12)
+    assert float(rt.cdf(np.inf)) == pytest.approx(1.0, abs=1e-12)
+    assert np.all(np.diff(rt.F) >= 0)
+    assert rt.discharge == pytest.approx(4.0, rel=1e-9)  # the orifice's normalisation
+    # the equal-flux quadrature of the stream tubes: measured 0.979 at 800 lines; the
+    # missing part is the slow tail from the corners (0.927 / 0.964 / 0.984 at 100 / 400 /
+    # 1600 lines on a 40 d silo)
+    ratio = rt.mean_time / rt.volume_over_discharge
+    assert 0.96 < ratio <= 1.0, ratio
+    assert rt.ordering() == "core flow" and rt.rank_correlation > 0.99
+
+
+def test_mean_converges_to_volume_over_discharge_in_a_hopper() -> None:
+    """A hopper has no dead corners: the mean is V/Q to 0.3 % (measured 0.9985)."""
+    rt = sfr.Hopper(theta_w=20, stress="march").solve().residence_times(400)
+    assert not rt.stalled.any()
+    assert rt.mean_time / rt.volume_over_discharge == pytest.approx(1.0, abs=3e-3)
+
+
+def test_mirror_symmetry(silo: sfr.SiloResult) -> None:
+    rt = silo.residence_times(60)
+    np.testing.assert_allclose(rt.seed_x, -rt.seed_x[::-1], atol=1e-12)
+    np.testing.assert_allclose(rt.time, rt.time[::-1], rtol=1e-9)
+    ru = silo.residence_times(60, field="u")
+    np.testing.assert_allclose(ru.time, ru.time[::-1], rtol=1e-9)
+    assert abs(ru.mean_time / rt.mean_time - 1) < 0.05  # u and u* streamlines agree to a few %
+
+
+def test_stalled_streamlines_are_reported(silo: sfr.SiloResult) -> None:
+    rt = silo.residence_times(200, t_max=400.0)
+    assert rt.stalled.any() and not rt.stalled.all()
+    assert rt.stalled_fraction == pytest.approx(rt.stalled.sum() / 200)
+    assert rt.F[-1] == pytest.approx(1 - rt.stalled_fraction)
+    ds = rt.to_dataset()
+    assert int(ds["stalled"].sum()) == int(rt.stalled.sum())
+    assert np.isnan(ds["travel_time"].values[rt.stalled]).all()
+    # the corners stall: the outermost seeds
+    assert rt.stalled[0] and rt.stalled[-1] and not rt.stalled[100]
+
+
+def test_axisymmetric_plug_is_height_over_speed() -> None:
+    res = sfr.CylindricalSilo(diameter=10, height=20, orifice=10, cell=0.5, phi_w=0).solve()
+    rt = res.residence_times(25)
+    np.testing.assert_allclose(rt.time, 20.0, rtol=1e-12)
+    # equal flux per seed in (r, z): seeds at r = R sqrt((k + 1/2)/n)
+    np.testing.assert_allclose(rt.seed_x, 5.0 * np.sqrt((np.arange(25) + 0.5) / 25), rtol=1e-12)
+    assert rt.mean_time == pytest.approx(rt.volume_over_discharge, rel=1e-12)
+
+
+def test_axisymmetric_rtd_is_r_weighted() -> None:
+    """Columns of speed u_i (a divergence-free field in (r, z)): T_i = H/u_i, and the
+    share of streamlines with T_i is the column's flux per radian u_i r_i h / Q, not its
+    planar share; the mean is exactly V/Q = H R²/2 / Q."""
+    nr, nz, h, H = 8, 10, 0.5, 5.0
+    r = (np.arange(nr) + 0.5) * h
+    speed = 1.0 + 0.5 * np.arange(nr)  # faster outwards
+    f = _Field(np.zeros((nz, nr + 1)), np.repeat(-speed[None, :], nz + 1, axis=0), r, (np.arange(nz) + 0.5) * h, h,
+               axisymmetric=True)
+    n = 4000
+    rt = residence_times(f, n)
+    np.testing.assert_allclose(np.sort(np.unique(rt.time.round(9))), np.sort(H / speed), rtol=1e-9)
+    share = speed * r * h / np.sum(speed * r * h)
+    got = np.array([np.sum(rt.weight[np.isclose(rt.time, H / s, rtol=1e-9)]) for s in speed])
+    np.testing.assert_allclose(got, share, atol=1.0 / n)
+    planar = speed / speed.sum()
+    assert np.abs(got - planar).max() > 20.0 / n  # the r-weighting matters here
+    assert rt.mean_time == pytest.approx(H * (nr * h) ** 2 / 2 / rt.discharge, rel=1.0 / n)
+    assert rt.rank_correlation < -0.95  # the outside first (measured -0.974: tied ranks within a column)
+
+
+def test_dataset_cf_and_summary(silo: sfr.SiloResult) -> None:
+    rt = silo.residence_times(50)
+    ds = rt.to_dataset()
+    for name in ("travel_time", "E", "F", "weight", "mean_residence_time", "volume_over_discharge"):
+        assert ds[name].attrs["units"] in sfr._result.UNITS and ds[name].attrs["long_name"]
+    assert "velocity unit" in ds["travel_time"].attrs["long_name"]
+    assert "time_scale" in ds.attrs and ds.attrs["ordering"] == "core flow"
+    s = rt.summary()
+    assert s["streamlines"] == 50 and s["mean_residence_time"] == pytest.approx(rt.mean_time)
+    assert repr(rt).startswith("ResidenceTimes(")
+
+
+def test_bad_arguments(silo: sfr.SiloResult) -> None:
+    with pytest.raises(ValueError, match="streamlines"):
+        silo.residence_times(0)
+    with pytest.raises(ValueError, match="field"):
+        silo.residence_times(10, field="v")
+    with pytest.raises(ValueError, match="t_max"):
+        silo.residence_times(10, t_max=-1.0)
+    with pytest.raises(ValueError, match="bins"):
+        silo.residence_times(10, bins=[3.0, 1.0])
+    with pytest.raises(TypeError, match="flow"):
+        residence_times(object())
+    with pytest.raises(ValueError, match="face_uy"):
+        residence_times(_Field(np.zeros((3, 4)), np.full((4, 3), np.nan), np.arange(3.0), np.arange(3.0), 1.0))
+    with pytest.raises(ValueError, match="inflow"):
+        residence_times(_Field(np.zeros((3, 4)), np.zeros((4, 3)), np.arange(3.0), np.arange(3.0), 1.0))
+    with pytest.raises(ValueError, match="x, y"):
+        travel_times(silo, [0.0, 1.0], [1.0])
+
+
+def test_monte_carlo_tracers_agree_with_the_continuum() -> None:
+    """The Spot Model's tracers (64 on the surface at the continuum's flux-weighted seeds,
+    12 drains, V_s = 0.05 d², 8 substeps) against the continuum u from the same crossing
+    points, between y = 12 d (the spots have filled the silo by then) and y = 2 d (above
+    the orifice's void zone, where the tracers' mean velocity is not the convolved u:
+    tests/test_montecarlo.py). Measured: mean difference 0.23 +- 0.16 dt of 39.4 dt;
+    octile z-scores within 1.05 (chi2 3.07 on 8 bins). The time unit is the spot step:
+    the same times scaled by 1.1 are refused (the test has power)."""
+    from sfr.paper import mc_arrival_comparison
+
+    out = mc_arrival_comparison()
+    assert out["tracers"] > 600
+    assert abs(out["mean_difference"]) < 3 * out["stderr"], out
+    assert np.abs(out["z"]).max() < 3.0, out["z"]
+    # power: a time scale off by 10 % is detected
+    scaled = np.concatenate(out["continuum"]) * 1.1
+    mean_c = float(np.mean(np.concatenate(out["mc"])))
+    assert abs(mean_c - scaled.mean()) > 10 * out["stderr"]
