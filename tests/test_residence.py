@@ -106,7 +106,8 @@ def test_stalled_streamlines_are_reported(silo: sfr.SiloResult) -> None:
     assert rt.F[-1] == pytest.approx(1 - rt.stalled_fraction)
     ds = rt.to_dataset()
     assert int(ds["stalled"].sum()) == int(rt.stalled.sum())
-    assert np.isnan(ds["travel_time"].values[rt.stalled]).all()
+    assert np.all(ds["travel_time"].values[rt.stalled] <= 400.0)  # the time travelled when stalled
+    assert np.all(rt.time[~rt.stalled] <= 400.0)
     # the corners stall: the outermost seeds
     assert rt.stalled[0] and rt.stalled[-1] and not rt.stalled[100]
 
@@ -190,3 +191,34 @@ def test_monte_carlo_tracers_agree_with_the_continuum() -> None:
     scaled = np.concatenate(out["continuum"]) * 1.1
     mean_c = float(np.mean(np.concatenate(out["mc"])))
     assert abs(mean_c - scaled.mean()) > 10 * out["stderr"]
+
+
+def test_cli_residence(tmp_path: Any, capsys: pytest.CaptureFixture[str]) -> None:
+    """--residence adds the residence summary to the printed one and the RTD to --save."""
+    import json
+
+    import xarray as xr
+
+    from sfr.cli import main
+
+    pytest.importorskip("netCDF4")
+    out = tmp_path / "h.nc"
+    assert main(["hopper", "--height", "12", "--cell", "1", "--nodes", "20", "--residence", "--json", "--save",
+                 str(out), "--no-progress"]) == 0
+    s = json.loads(capsys.readouterr().out)
+    ds = xr.open_dataset(out)
+    try:
+        assert {"residence_travel_time", "residence_E", "residence_F", "residence_path_xy"} <= set(ds.data_vars)
+        assert s["residence"]["mean_residence_time"] == pytest.approx(float(ds["residence_mean_residence_time"]))
+        assert s["residence"]["streamlines"] == ds.sizes["streamline"] == 200
+    finally:
+        ds.close()
+    assert main(["cylindrical-silo", "--diameter", "10", "--height", "12", "--orifice", "4", "--residence",
+                 "--no-progress"]) == 0
+    text = capsys.readouterr().out
+    assert "residence times" in text and "mean_residence_time" in text
+    assert main(["silo", "--width", "12", "--height", "12", "--cell", "1", "--figure", "none", "--residence",
+                 "--no-progress"]) == 0
+    assert "ordering" in capsys.readouterr().out
+    with pytest.raises(SystemExit):
+        main(["couette", "--residence"])  # no 2D flow

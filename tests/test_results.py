@@ -95,6 +95,9 @@ RESULTS: dict[str, Callable[[], Any]] = {
     "fit": lambda: _fit(),
     "derived": lambda: sfr.RoughSilo(width=12, height=16, orifice=4, cell=1.0, nodes=20).solve().derived(),
     "derived-polar": lambda: sfr.Couette2D(r_w=10, r_outer=16, cell=0.5, cell_t=1.5).solve().derived(),
+    "residence": lambda: sfr.Hopper(height=12, cell=1.0, nodes=20).solve().residence_times(30),
+    "residence-axisymmetric": lambda: sfr.CylindricalSilo(diameter=10, height=12, orifice=4, cell=1.0).solve()
+    .residence_times(20),
 }
 
 #: the grid type each result's native VTK file has (None: only unstructured .vtu)
@@ -103,7 +106,7 @@ NATIVE = {"silo": ".vtr", "rough-silo": ".vtr", "hopper": ".vtr", "flow": ".vtr"
           "heap": ".vtr", "inclined-plane": ".vtr", "planar-shear": ".vtr", "drain": None,
           "stress-grid": ".vtr", "characteristics": None, "field-data": ".vtr", "profile-data": ".vtr",
           "kinematic": ".vtr", "fit": ".vtr", "derived": ".vtr",
-          "derived-polar": ".vts"}
+          "derived-polar": ".vts", "residence": None, "residence-axisymmetric": None}
 
 _cache: dict[str, Any] = {}
 

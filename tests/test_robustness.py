@@ -635,13 +635,13 @@ def test_every_public_name_is_covered() -> None:
                "RoughSilo", "Hopper", "CylindricalSilo", "ConicalHopper", "Couette2D", "PlateDrag2D", "Domain", "Wall", "Source", "FreeSurface", "Outflow",
                "marching",
                "heap_decay_length", "kinematic_velocity", "fit_kinematic_b", "profile_variance", "drift", "convolve",
-               "KinematicModel", "fit", "derived",
+               "KinematicModel", "fit", "derived", "residence",
                "io", "sweep", "stress", "data", "FieldData", "ProfileData", *CHOICE_ENUMS}
     not_callables = {"__version__", "SingularSystemError", "SolverError", "MemoryLimitError", "NotIdentifiableError"}  # data and exception classes
     # results are outputs: built by solve()/run() (whose fields are checked finite above),
     # their methods with user arguments are fuzzed (silo, composite/excess)
     results = {"SiloResult", "SpotEnsemble", "SpotDrain", "Flow", "TransientFlow", "Result", "KinematicResult",
-               "FitResult", "DerivedFields"}
+               "FitResult", "DerivedFields", "ResidenceTimes"}
     missing = set(sfr.__all__) - covered - not_callables - results
     assert not missing, f"public names without a robustness test: {sorted(missing)}"
 
@@ -1099,3 +1099,21 @@ def test_cli_missing_optional_package(package: str, tmp_path: Any, capsys: pytes
     lines = err.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("sfr: error:") and package in lines[0], err
     assert 'pip install "sfr[io]"' in lines[0]
+
+
+@SETTINGS
+@given(target=st.sampled_from(["silo", "none", "shear"]), streamlines=st.one_of(st.integers(-2, 40), huge_int, nasty),
+       field=_choice("u_star", "u"), t_max=st.one_of(st.none(), _num(-1, 500)),
+       bins=st.one_of(st.integers(-1, 50), nasty, st.sampled_from([[0.0, 1.0, 2.0], [2.0, 1.0], [np.nan, 1.0]])),
+       step=_num(-1, 2, (0.25,)), x=_ARRAYS, y=st.one_of(_num(-5, 30), _ARRAYS), until=st.one_of(st.none(), _num(-5, 20)))
+def test_residence(small_results: dict[str, Any], target: str, streamlines: Any, field: Any, t_max: Any, bins: Any,
+                   step: Any, x: Any, y: Any, until: Any) -> None:
+    """sfr.residence: the result method and the module's functions on any arguments."""
+    res = {"silo": small_results["silo"], "none": x, "shear": small_results["couette_result"]}[target]
+    check(sfr.residence.residence_times, res, streamlines, field, t_max, bins, step)
+    if target == "silo":
+        check(res.residence_times, streamlines, field, t_max=t_max, bins=bins)
+    check(sfr.residence.travel_times, res, x, y, field, t_max, step, until)
+    check(sfr.residence.pollock, x, x, step, (0.0, 0.0), y, y, None, False, t_max if t_max is not None else 1.0)
+    check(sfr.residence.drain_crossings, x, y)
+    check(sfr.residence.compare_drains, res, [x, x], y, until, streamlines)

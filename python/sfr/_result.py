@@ -40,6 +40,8 @@ COORDINATES: dict[str, tuple[str, str, str | None]] = {
     "tracer": ("1", "tracer index", None),
     "spot": ("1", "spot index (ragged: spot_count per time)", None),
     "node": ("1", "node index of a characteristic mesh", None),
+    "streamline": ("1", "streamline index", None),
+    "time_bin": ("1", "centre of a residence-time bin, in d per velocity unit", "T"),
     "x_node": ("d", "x position of the mesh nodes", None),
     "y_node": ("d", "y position of the mesh nodes (up)", None),
 }
@@ -77,7 +79,7 @@ def coord(name: str, value: Any, dims: tuple[str, ...] | None = None, descriptio
     if name == "depth" and dims == (name,):
         attrs["positive"] = "down"
     arr = np.asarray(value)
-    if arr.dtype.kind in "iuf" and name not in ("tracer", "spot", "node"):
+    if arr.dtype.kind in "iuf" and name not in ("tracer", "spot", "node", "streamline"):
         arr = arr.astype(np.float64)
     return _xr().Variable(dims, arr, attrs=attrs)
 

@@ -58,7 +58,7 @@ from .silo import Silo
 __all__ = ["main"]
 
 _FIGURE_DEFAULT = {"silo": "silo.png"}
-#: the presets with a 2D flow and a stress field, which take --derived
+#: the presets with a 2D flow and a stress field, which take --derived and --residence
 _DERIVED = ("silo", "rough-silo", "hopper", "cylindrical-silo", "conical-hopper")
 _VTK_SUFFIXES = (".vtu", ".vtk", ".vts")
 _REVOLVE_SECTORS = 64  # azimuthal sectors of an axisymmetric result written as .vts
@@ -95,6 +95,10 @@ def _add_preset_options(sp: argparse.ArgumentParser, name: str) -> None:
         sp.add_argument("--derived", action="store_true",
                         help="add the derived fields (strain rate, shear rate, vorticity, non-coaxiality, plastic "
                              "power P = -S:D, where P < 0; theory 11) to the summary and to --save")
+        sp.add_argument("--residence", action="store_true",
+                        help="add the residence times (200 flux-weighted streamlines from the free surface to the "
+                             "orifice through u*, their travel times, the RTD, FIFO or core flow; theory 13) to the "
+                             "summary and to --save")
 
 
 def _add_output_options(sp: argparse.ArgumentParser, figure: str | None) -> None:
@@ -278,7 +282,7 @@ def _write_outputs(res: Any, ds: Any, out: dict[str, Any], summary: dict[str, An
 
 
 def _run_preset(name: str, params: dict[str, Any], out: dict[str, Any], progress: bool,
-                derived: bool = False) -> dict[str, Any]:
+                derived: bool = False, residence: bool = False) -> dict[str, Any]:
     from . import io
 
     obj = _presets.make(name, params)
@@ -290,6 +294,11 @@ def _run_preset(name: str, params: dict[str, Any], out: dict[str, Any], progress
         der = res.derived()
         ds = ds.assign(der.to_dataset().data_vars)
         summary["derived"] = der.summary()
+    if residence:
+        rt = res.residence_times()
+        rds = rt.to_dataset()
+        ds = ds.assign({f"residence_{k}": v for k, v in rds.data_vars.items()})
+        summary["residence"] = rt.summary()
     _write_outputs(res, ds, out, summary)
     return summary
 
@@ -314,6 +323,12 @@ def _print(summary: dict[str, Any], as_json: bool) -> None:
             if k not in ("preset", "units"):
                 print(f"  {k:<28} {v:.6g}" if isinstance(v, float) else f"  {k:<28} {v}")
         print(f"  [{summary['derived']['units']}]")
+    if "residence" in summary:
+        print("residence times (theory 13; streamlines from the free surface through u*):")
+        for k, v in summary["residence"].items():
+            if k not in ("preset", "units"):
+                print(f"  {k:<28} {v:.6g}" if isinstance(v, float) else f"  {k:<28} {v}")
+        print(f"  [{summary['residence']['units']}]")
     for k in ("figure", "saved", "vtk"):
         if k in summary:
             print(f"{'netcdf' if k == 'saved' else k}: {summary[k]}")
@@ -438,7 +453,8 @@ def _main(argv: Sequence[str] | None) -> int:
             name = args.preset
             params = {p.name: getattr(args, p.name) for p in _presets.parameters(name)}
             _check_outputs(out, labels)
-            summary = _run_preset(name, params, out, progress, bool(getattr(args, "derived", False)))
+            summary = _run_preset(name, params, out, progress, bool(getattr(args, "derived", False)),
+                                  bool(getattr(args, "residence", False)))
     except (ValueError, TypeError) as e:  # MemoryLimitError (a ValueError) too
         print(f"sfr: error: {_one_line(e, type(e).__name__)}", file=sys.stderr)
         return 2

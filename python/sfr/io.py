@@ -183,13 +183,15 @@ def _grid_kind(ds: Any) -> str:
         return "tracks"
     if "node" in ds.dims and "triangles" in ds.data_vars:
         return "mesh"
+    if "path_xy" in ds.data_vars:
+        return "streamlines"
     if "s" in ds.dims or "depth" in ds.dims:
         return "profile"
     raise TypeError("the Dataset has neither (y, x) nor (r, theta) fields, tracers, nor a 1D profile coordinate (s or depth)")
 
 
 _EXTENSIONS = {"cartesian": (".vtr", ".vts") + _MESHIO, "polar": (".vts",) + _MESHIO, "profile": (".vtr",) + _MESHIO,
-               "tracks": _MESHIO, "mesh": _MESHIO}
+               "tracks": _MESHIO, "mesh": _MESHIO, "streamlines": _MESHIO}
 
 
 def _vtk_path(path: Any, kind: str) -> tuple[str, str]:
@@ -257,6 +259,17 @@ def _meshio_mesh(meshio: Any, ds: Any, kind: str) -> Any:
         pdata = {"time": np.repeat(np.asarray(ds["time"].values, dtype=np.float64), nt),
                  "tracer": np.tile(np.arange(nt, dtype=np.float64), nf)}
         cells = [("line", lines)] if len(lines) else [("vertex", np.arange(nt, dtype=np.int64)[:, None])]
+        return meshio.Mesh(pts, cells, point_data=pdata)
+    if kind == "streamlines":  # residence times: one polyline per streamline (ragged path_xy)
+        xy = np.asarray(ds["path_xy"].values, dtype=np.float64).reshape(-1, 2)
+        counts = np.asarray(ds["path_count"].values, dtype=np.int64)
+        start = np.concatenate([[0], np.cumsum(counts)[:-1]])
+        pts = np.column_stack([xy, np.zeros(len(xy))])
+        segs = [np.column_stack([np.arange(a, a + c - 1), np.arange(a + 1, a + c)]) for a, c in zip(start, counts) if c > 1]
+        lines = np.concatenate(segs).astype(np.int64) if segs else np.zeros((0, 2), dtype=np.int64)
+        line = np.repeat(np.arange(len(counts), dtype=np.float64), counts)
+        pdata = {"streamline": line, "travel_time": np.repeat(np.asarray(ds["travel_time"].values, dtype=np.float64), counts)}
+        cells = [("line", lines)] if len(lines) else [("vertex", np.arange(len(xy), dtype=np.int64)[:, None])]
         return meshio.Mesh(pts, cells, point_data=pdata)
     if kind == "mesh":
         pts = np.column_stack([ds["x_node"].values, ds["y_node"].values, np.zeros(ds.sizes["node"])]).astype(np.float64)
@@ -373,7 +386,8 @@ def to_vtk(result: Any, path: str | os.PathLike[str], revolve: int | None = None
       corners at ``(r cos theta, r sin theta)``);
     - ``.vtu`` / ``.vtk`` (unstructured, XML / legacy, through ``meshio``): every result;
       grids as quad cells with cell data, 1D profiles as a polyline along ``x`` with
-      point data, Monte Carlo tracers as trajectories (point data ``time``, ``tracer``).
+      point data, Monte Carlo tracers as trajectories (point data ``time``, ``tracer``),
+      residence-time streamlines as polylines (point data ``streamline``, ``travel_time``).
 
     Vector fields ``(component, ...)`` become 3-component arrays (``z = 0``); fields
     over snapshots one array per snapshot (``rho_0000``, ...). Face-centred fields live on

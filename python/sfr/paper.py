@@ -399,6 +399,76 @@ def paper_numbers() -> dict[str, Any]:
     }
 
 
+def mc_arrival_comparison(runs: int = 12, spot_volume: float = 0.05, substeps: int = 8, y_from: float = 12.0,
+                          y_to: float = 2.0, seed: int = 0) -> dict[str, Any]:
+    """The Monte Carlo drain's tracers against the continuum (theory §13.4) on a 16 x 16 d
+    silo (orifice 4 d, L_s = 3 d): 64 tracers on the surface at the continuum's
+    flux-weighted seeds, ``runs`` independent drains (``spot_volume``, ``substeps``);
+    :func:`sfr.residence.compare_drains` between ``y_from`` (below which the spots have
+    filled the silo when the tracers arrive) and ``y_to`` (above the orifice's void
+    zone). Returns its dict plus the continuum ``flow``."""
+    from .montecarlo import SpotSimulation
+    from .residence import compare_drains
+
+    s = Silo(width=16, height=16, orifice=4, spot_size=3, cell=0.5)
+    res = s.solve()
+    rt = res.residence_times(64, field="u")
+    sim = SpotSimulation(s, substeps=substeps)
+    tracers = np.stack([rt.seed_x, np.full(64, s.height - 1e-6)], axis=1)
+    drains = [sim.drain(1500, tracers=tracers, spot_volume=spot_volume, record_every=2, seed=seed + k)
+              for k in range(runs)]
+    out = compare_drains(res, drains, y_from, y_to)
+    out["flow"] = res
+    return out
+
+
+def residence(out: Path) -> Path:
+    """Streamlines coloured by travel time and the RTDs of a silo and a wedge hopper,
+    and the Monte Carlo tracers' arrival times against the continuum (theory §13)."""
+    from .geometries import Hopper
+    from .silo import Silo
+
+    plt = _plt()
+    fig, axes = plt.subplots(2, 2, figsize=(10.5, 8.6))
+    silo = Silo(width=40, height=40, orifice=4, cell=0.5).solve().residence_times(120)
+    hop = Hopper(theta_w=20, orifice=6, height=30, cell=0.5, stress="march").solve().residence_times(120)
+    silo.plot(axes[0, 0])
+    hop.plot(axes[0, 1])
+    axes[0, 0].set_title(f"silo 40 x 40 d, orifice 4 d: {silo.ordering()}, mean T / (V/Q) = "
+                         f"{silo.mean_time / silo.volume_over_discharge:.3f}", fontsize=8)
+    axes[0, 1].set_title(f"hopper 20°: {hop.ordering()}, mean T / (V/Q) = "
+                         f"{hop.mean_time / hop.volume_over_discharge:.3f}", fontsize=8)
+    ax = axes[1, 0]
+    for rt, name, c in ((silo, "silo", "C0"), (hop, "hopper", "C1")):
+        tq = rt.time[~rt.stalled] / rt.volume_over_discharge
+        ts = np.sort(tq)
+        ax.step(ts, np.arange(1, len(ts) + 1) / len(rt.time), where="post", color=c, label=f"{name}: F(t)")
+    ax.set_xscale("log")
+    from matplotlib.ticker import NullFormatter, ScalarFormatter
+
+    ax.xaxis.set_major_formatter(ScalarFormatter())
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.set_xlabel("residence time / (V/Q)")
+    ax.set_ylabel("F: share of the discharge out")
+    ax.axvline(1.0, color="k", ls=":", lw=0.8)
+    ax.legend(fontsize=8)
+    ax.set_title("cumulative RTD (equal-flux streamlines through u*)", fontsize=8)
+    mc = mc_arrival_comparison()
+    ax = axes[1, 1]
+    m, c = np.concatenate(mc["mc"]), np.concatenate(mc["continuum"])
+    edges = np.linspace(0.0, float(np.quantile(c, 0.97)) * 1.1, 30)
+    ax.hist(m, bins=edges, density=True, histtype="step", color="C3", label=f"Monte Carlo tracers ({len(m)})")
+    ax.hist(c, bins=edges, density=True, histtype="step", color="k", label="continuum (u, same start points)")
+    ax.set_xlabel("travel time from y = 12 d to y = 2 d (spot steps dt)")
+    ax.set_ylabel("density")
+    ax.legend(fontsize=8)
+    ax.set_title(f"16 x 16 d silo, {mc['runs']} drains: MC - continuum = {mc['mean_difference']:.2f} +- "
+                 f"{mc['stderr']:.2f} dt of {c.mean():.1f}; binwise max |z| = {np.abs(mc['z']).max():.2f}", fontsize=8)
+    fig.suptitle("Residence times: streamlines from the free surface, RTD, and the Spot Model's tracers", fontsize=10)
+    fig.tight_layout()
+    return _save(fig, out / "residence.png")
+
+
 def write_figures(outdir: str | Path) -> dict[str, Path]:
     """Writes every figure (PNG, dpi 120) and ``paper_numbers.json`` into ``outdir``."""
     out = Path(outdir)
@@ -419,6 +489,7 @@ def write_figures(outdir: str | Path) -> dict[str, Path]:
         "hopper": hopper(out),
         "vessels_3d": vessels_3d(out),
         "derived_fields": derived_fields(out),
+        "residence": residence(out),
     }
     (out / "paper_numbers.json").write_text(json.dumps(data, indent=1, default=float))
     files["numbers"] = out / "paper_numbers.json"

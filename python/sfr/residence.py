@@ -194,9 +194,10 @@ def pollock(face_ux: Any, face_uy: Any, cell: float, origin: tuple[float, float]
     divergence-free interpolation of the cylindrical metric), so the exit time and point
     are closed-form: ``t = ln(v_exit / v_p) / b``.
 
-    Returns ``time`` (travel time; ``inf`` if stalled), ``exit_x``, ``exit_y``,
-    ``stalled`` (not out by ``t_max`` or ``max_crossings`` (default ``20 (nx + ny)``)
-    cell crossings, or at a stagnation point), ``crossings`` per point, and ``paths``:
+    Returns ``time`` (travel time; for a stalled point the time it had travelled),
+    ``exit_x``, ``exit_y`` (where it left, or stalled), ``stalled`` (not out by ``t_max``
+    or ``max_crossings`` (default ``20 (nx + ny)``) cell crossings, or at a stagnation
+    point), ``crossings`` per point, and ``paths``:
     per point the ``(k, 2)`` array of its cell-crossing points.
 
     Examples
@@ -234,6 +235,8 @@ def pollock(face_ux: Any, face_uy: Any, cell: float, origin: tuple[float, float]
         raise ValueError(f"invalid max_crossings = {max_crossings}: allowed an integer >= 1")
     xf = ox + np.arange(nx + 1) * h
     yf = oy + np.arange(ny + 1) * h
+    if np.any((px < xf[0]) | (px > xf[-1]) | (py < yf[0]) | (py > yf[-1])):
+        raise ValueError(f"invalid x, y: allowed points on the grid, x in [{xf[0]}, {xf[-1]}], y in [{yf[0]}, {yf[-1]}] (d)")
     if axisymmetric:  # Pollock in s = r² with the 'velocity' ds/dt = 2 r u_r
         Xf, VX = xf**2, 2.0 * xf[None, :] * fx
         PX = px**2
@@ -328,9 +331,8 @@ def pollock(face_ux: Any, face_uy: Any, cell: float, origin: tuple[float, float]
         stalled[k[inside & over]] = True
         active[k[inside & over]] = False
     ex = np.sqrt(np.maximum(X, 0.0)) if axisymmetric else X
-    time = np.where(stalled, np.inf, time)
-    return {"time": time, "exit_x": np.where(stalled, np.nan, ex), "exit_y": np.where(stalled, np.nan, Y),
-            "stalled": stalled, "crossings": crossings, "paths": [np.array(p) for p in paths]}
+    return {"time": time, "exit_x": ex, "exit_y": Y, "stalled": stalled, "crossings": crossings,
+            "paths": [np.array(p) for p in paths]}
 
 
 def _rk4(g: _Grid, x: Array, y: Array, t_max: float, step: float, until_y: float = -math.inf) -> dict[str, Any]:
@@ -369,7 +371,13 @@ def _rk4(g: _Grid, x: Array, y: Array, t_max: float, step: float, until_y: float
     stalled = ~inside(px, py)
     active = ~stalled
     paths: list[list[tuple[float, float]]] = [[(float(x[k]), float(y[k]))] for k in range(n)]
+    max_steps = int(20 * (nx + ny) / step)  # a path of 20 (nx + ny) cells: stalled beyond
+    steps = 0
     while active.any():
+        steps += 1
+        if steps > max_steps:
+            stalled |= active
+            break
         k = np.nonzero(active)[0]
         x0_, y0_ = px[k], py[k]
         vx, vy = vel(x0_, y0_)
@@ -403,9 +411,7 @@ def _rk4(g: _Grid, x: Array, y: Array, t_max: float, step: float, until_y: float
         for kk, a, c in zip(k.tolist(), px[k].tolist(), py[k].tolist()):
             paths[kk].append((a, c))
         active[k[out]] = False
-    time = np.where(stalled, np.inf, time)
-    return {"time": time, "exit_x": np.where(stalled, np.nan, px), "exit_y": np.where(stalled, np.nan, py),
-            "stalled": stalled, "paths": [np.array(p) for p in paths]}
+    return {"time": time, "exit_x": px, "exit_y": py, "stalled": stalled, "paths": [np.array(p) for p in paths]}
 
 
 def _spearman(a: Array, b: Array) -> float:
@@ -439,10 +445,11 @@ class ResidenceTimes(Result):
     Attributes
     ----------
     seed_x, seed_y : seed positions on the surface (d; ``x = r`` in ``(r, z)``).
-    time : travel time per streamline (``inf`` if stalled), in d per velocity unit.
+    time : travel time per streamline, in d per velocity unit (stalled: the time it had
+        travelled when it stalled).
     weight : each streamline's share of the discharge (all ``1/n``: flux-weighted seeds).
     stalled : streamlines that did not reach the orifice by ``t_max``.
-    exit_x, exit_y : where each left the material (d; ``nan`` if stalled).
+    exit_x, exit_y : where each left the material (d; stalled: where it stalled).
     paths : per streamline its ``(k, 2)`` polyline (cell crossings; RK4 steps for ``u``).
     bin_edges : the RTD's time bins. E : the RTD density on them (``∫ E dt = 1`` over the
         streamlines that arrived). F : the cumulative distribution at the right edges
@@ -525,8 +532,9 @@ class ResidenceTimes(Result):
         """The exact cumulative distribution of the streamlines' travel times at ``t``:
         the share of the discharge that has left by ``t`` (stalled streamlines never)."""
         tt = np.asarray(t, dtype=np.float64)
-        order = np.argsort(self.time)
-        ts, cw = self.time[order], np.cumsum(self.weight[order])
+        t_ok, w_ok = self.time[~self.stalled], self.weight[~self.stalled]
+        order = np.argsort(t_ok)
+        ts, cw = t_ok[order], np.cumsum(w_ok[order])
         k = np.searchsorted(ts, tt, side="right")
         return np.where(k > 0, cw[np.maximum(k - 1, 0)], 0.0)
 
@@ -536,25 +544,31 @@ class ResidenceTimes(Result):
         the RTD on ``time_bin`` (``E``, ``F``; the bin edges ``rtd_bin_edges`` on ``time_bin_edge``), the
         scalars as 0-d variables; times in units ``"1"`` (d per velocity unit, stated in
         ``long_name`` and the ``time_scale`` attribute)."""
-        import xarray as xr
-
         n = len(self.time)
         centres = 0.5 * (self.bin_edges[1:] + self.bin_edges[:-1])
         x_name = "r" if self.axisymmetric else "x"
         coords = {
-            "streamline": xr.Variable(("streamline",), np.arange(n, dtype=np.int64),
-                                      {"units": "1", "long_name": "streamline index (seeds in order along the surface)"}),
-            "time_bin": xr.Variable(("time_bin",), centres,
-                                    {"units": "1", "long_name": f"centre of the RTD time bin, {_TIME}", "axis": "T"}),
+            "streamline": coord("streamline", np.arange(n, dtype=np.int64),
+                                description="streamline index (seeds in order along the surface)"),
+            "time_bin": coord("time_bin", centres, description=f"centre of the RTD time bin, {_TIME}"),
+            "component": coord("component", np.array(["r", "z"] if self.axisymmetric else ["x", "y"])),
         }
+        counts = np.array([len(p) for p in self.paths], dtype=np.int64)
+        flat = np.concatenate([np.asarray(p, dtype=np.float64).reshape(-1, 2) for p in self.paths]) if self.paths \
+            else np.zeros((0, 2))
+        count = var(("streamline",), counts, "1", "points on each streamline's polyline (ragged: path_xy)")
+        count.attrs["sample_dimension"] = "path_point"
         data = {
             f"seed_{x_name}": var(("streamline",), self.seed_x, "d", f"seed position {x_name} on the free surface"),
             "seed_z" if self.axisymmetric else "seed_y": var(("streamline",), self.seed_y, "d", "seed height"),
-            "travel_time": var(("streamline",), np.where(self.stalled, np.nan, self.time), "1",
-                               f"travel time from the surface to the orifice, {_TIME} (nan: stalled)"),
+            "travel_time": var(("streamline",), self.time, "1",
+                               f"travel time from the surface to the orifice, {_TIME} (stalled: the time travelled)"),
             "weight": var(("streamline",), self.weight, "1", "share of the discharge carried by the streamline"),
             "stalled": var(("streamline",), self.stalled, "1", "1 if the streamline did not reach the orifice by t_max"),
-            f"exit_{x_name}": var(("streamline",), self.exit_x, "d", "where the streamline left the material"),
+            f"exit_{x_name}": var(("streamline",), self.exit_x, "d", "where the streamline left the material (or stalled)"),
+            "path_count": count,
+            "path_xy": var(("path_point", "component"), flat, "d",
+                           "streamline polylines, one after the other (ragged: path_count)"),
             "rtd_bin_edges": var(("time_bin_edge",), self.bin_edges, "1", f"RTD bin edges, {_TIME}"),
             "E": var(("time_bin",), self.E, "1", f"residence-time density of the discharge, per time unit ({_TIME}); "
                      "integrates to 1 over the arrived streamlines"),
@@ -681,7 +695,7 @@ def residence_times(flow: Any, streamlines: int = 200, field: str = "u_star", t_
         ``50 V/Q``), in d per velocity unit.
     bins : the RTD's bins: a number of equal bins over the arrival times, or edges.
     step : the RK4 step as a fraction of a cell at the local speed (``field="u"``; in
-        ``(0, 1]``).
+        ``[0.01, 1]``).
 
     Returns
     -------
@@ -705,8 +719,8 @@ def residence_times(flow: Any, streamlines: int = 200, field: str = "u_star", t_
     if field == "u" and g.axisymmetric:
         raise ValueError("invalid field = 'u' on an axisymmetric flow: allowed 'u_star' (the RK4 tracer is planar)")
     step = float(step)
-    if not (0 < step <= 1):
-        raise ValueError(f"invalid step = {step}: allowed (0, 1]")
+    if not (0.01 <= step <= 1):
+        raise ValueError(f"invalid step = {step}: allowed [0.01, 1] (cells per RK4 step)")
     n = int(streamlines)
     xs, ys, q = _seeds(g, n)
     volume = g.volume()
@@ -731,8 +745,8 @@ def travel_times(flow: Any, x: Any, y: Any, field: str = "u_star", t_max: float 
                  step: float = 0.25, until_y: float | None = None) -> dict[str, Any]:
     """Travel times from the points ``(x, y)`` (d) downstream to where the flow leaves
     the material, through ``field`` (``"u_star"``: Pollock on the faces; ``"u"``: RK4),
-    with the keys of :func:`pollock` (``time`` ``inf`` where stalled by ``t_max``,
-    default ``50 V/Q``). ``until_y`` (``field="u"`` only): stop where the path falls
+    with the keys of :func:`pollock` (``stalled`` where not out by ``t_max``, default
+    ``50 V/Q``). ``until_y`` (``field="u"`` only): stop where the path falls
     below this height instead (d). The comparison of the Monte Carlo tracers with the
     continuum runs between two heights (theory §13.4).
 
@@ -749,8 +763,8 @@ def travel_times(flow: Any, x: Any, y: Any, field: str = "u_star", t_max: float 
     if field == "u" and g.axisymmetric:
         raise ValueError("invalid field = 'u' on an axisymmetric flow: allowed 'u_star' (the RK4 tracer is planar)")
     step = float(step)
-    if not (0 < step <= 1):
-        raise ValueError(f"invalid step = {step}: allowed (0, 1]")
+    if not (0.01 <= step <= 1):
+        raise ValueError(f"invalid step = {step}: allowed [0.01, 1] (cells per RK4 step)")
     px = np.atleast_1d(np.asarray(x, dtype=np.float64))
     py = np.atleast_1d(np.asarray(y, dtype=np.float64))
     if px.shape != py.shape or px.ndim != 1 or not (np.all(np.isfinite(px)) and np.all(np.isfinite(py))):
@@ -770,6 +784,9 @@ def travel_times(flow: Any, x: Any, y: Any, field: str = "u_star", t_max: float 
             raise ValueError(f"invalid until_y = {until_y}: allowed a finite height (d)")
     if field == "u_star":
         return pollock(g.face_ux, g.face_uy, g.cell, (g.x0, g.y0), px, py, g.material, g.axisymmetric, t_max)
+    x1, y1 = g.x0 + g.nx * g.cell, g.y0 + g.ny * g.cell
+    if np.any((px < g.x0) | (px > x1) | (py < g.y0) | (py > y1)):
+        raise ValueError(f"invalid x, y: allowed points on the grid, x in [{g.x0}, {x1}], y in [{g.y0}, {y1}] (d)")
     return _rk4(g, px, py + 1e-9 * g.cell, t_max, step, stop)
 
 
@@ -780,7 +797,13 @@ def drain_crossings(drain: Any, level: float) -> tuple[NDArray[np.bool_], Array,
     level = float(level)
     if not math.isfinite(level):
         raise ValueError(f"invalid level = {level}: allowed a finite height (d)")
+    from .montecarlo import SpotDrain
+
+    if not isinstance(drain, SpotDrain):
+        raise TypeError(f"drain must be an sfr.SpotDrain, got {type(drain).__name__}")
     P, t = np.asarray(drain.positions, dtype=np.float64), np.asarray(drain.times, dtype=np.float64)
+    if len(t) < 2:
+        raise ValueError(f"invalid drain: {len(t)} recorded frame(s), allowed at least 2")
     below = P[:, :, 1] < level
     a = np.argmax(below, axis=0)
     ok = below.any(axis=0) & (a > 0)
@@ -815,14 +838,17 @@ def compare_drains(flow: Any, drains: Any, y_from: float, y_to: float, bins: int
     if not (math.isfinite(y_from) and math.isfinite(y_to) and y_from > y_to):
         raise ValueError(f"invalid y_from = {y_from}, y_to = {y_to}: allowed finite heights with y_from > y_to")
     mc, cont = [], []
+    stalled = False
     for d in runs:
         o1, t1, x1 = drain_crossings(d, y_from)
         o2, t2, _ = drain_crossings(d, y_to)
         ok = o1 & o2
         mc.append(t2[ok] - t1[ok])
-        cont.append(travel_times(flow, x1[ok], np.full(int(ok.sum()), y_from), "u", until_y=y_to)["time"])
+        tt = travel_times(flow, x1[ok], np.full(int(ok.sum()), y_from), "u", until_y=y_to)
+        stalled |= bool(np.any(tt["stalled"]))
+        cont.append(tt["time"])
     allc = np.concatenate(cont)
-    if not np.all(np.isfinite(allc)) or len(allc) < bins:
+    if stalled or len(allc) < bins:
         raise ValueError("the continuum paths from the tracers' crossings did not all reach y_to, or too few tracers")
     diff = np.array([np.mean(m - c) for m, c in zip(mc, cont)])
     edges = np.quantile(allc, np.linspace(0.0, 1.0, bins + 1))
