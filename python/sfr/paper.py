@@ -439,10 +439,10 @@ def residence(out: Path) -> Path:
     axes[0, 1].set_title(f"hopper 20°: {hop.ordering()}, mean T / (V/Q) = "
                          f"{hop.mean_time / hop.volume_over_discharge:.3f}", fontsize=8)
     ax = axes[1, 0]
-    for rt, name, c in ((silo, "silo", "C0"), (hop, "hopper", "C1")):
+    for rt, name, colour in ((silo, "silo", "C0"), (hop, "hopper", "C1")):
         tq = rt.time[~rt.stalled] / rt.volume_over_discharge
         ts = np.sort(tq)
-        ax.step(ts, np.arange(1, len(ts) + 1) / len(rt.time), where="post", color=c, label=f"{name}: F(t)")
+        ax.step(ts, np.arange(1, len(ts) + 1) / len(rt.time), where="post", color=colour, label=f"{name}: F(t)")
     ax.set_xscale("log")
     from matplotlib.ticker import NullFormatter, ScalarFormatter
 
@@ -462,8 +462,9 @@ def residence(out: Path) -> Path:
     ax.set_xlabel("travel time from y = 12 d to y = 2 d (spot steps dt)")
     ax.set_ylabel("density")
     ax.legend(fontsize=8)
-    ax.set_title(f"16 x 16 d silo, {mc['runs']} drains: MC - continuum = {mc['mean_difference']:.2f} +- "
-                 f"{mc['stderr']:.2f} dt of {c.mean():.1f}; binwise max |z| = {np.abs(mc['z']).max():.2f}", fontsize=8)
+    ax.set_title(f"16 x 16 d silo, {mc['runs']} drains: MC - continuum = {mc['mean_difference']:.2f} ± "
+                 f"{mc['stderr']:.2f} dt of {c.mean():.1f}\noctiles of the continuum: max |z| = "
+                 f"{np.abs(mc['z']).max():.2f}", fontsize=8)
     fig.suptitle("Residence times: streamlines from the free surface, RTD, and the Spot Model's tracers", fontsize=10)
     fig.tight_layout()
     return _save(fig, out / "residence.png")

@@ -106,6 +106,8 @@ def _grid(flow: Any) -> _Grid:
     from .domain import Flow
     from .silo import SiloResult
 
+    params: Any
+    material: Any
     if isinstance(flow, SiloResult):
         preset, params, axi = "silo", flow.silo, False
         material = np.ones(flow.rho.shape, dtype=bool)
@@ -206,7 +208,7 @@ def pollock(face_ux: Any, face_uy: Any, cell: float, origin: tuple[float, float]
     >>> fx, fy = np.zeros((4, 3)), np.full((5, 2), -0.5)       # uniform u = (0, -0.5)
     >>> out = pollock(fx, fy, 1.0, (0.0, 0.0), [0.5, 1.2], [4.0, 4.0])
     >>> out["time"].tolist(), out["exit_y"].tolist()            # height / speed
-    [8.0, 8.0] [0.0, 0.0]
+    ([8.0, 8.0], [0.0, 0.0])
     """
     fx = np.asarray(face_ux, dtype=np.float64)
     fy = np.asarray(face_uy, dtype=np.float64)
@@ -386,7 +388,9 @@ def _rk4(g: _Grid, x: Array, y: Array, t_max: float, step: float, until_y: float
         dead = (sp < 1e-14) | (time[k] + dt > t_max)
         stalled[k[dead]] = True
         active[k[dead]] = False
-        k, dt, x0_, y0_, vx, vy = (a[~dead] for a in (k, dt, x0_, y0_, vx, vy))
+        live = ~dead
+        k = k[live]
+        dt, x0_, y0_, vx, vy = dt[live], x0_[live], y0_[live], vx[live], vy[live]
         if not len(k):
             break
         k2 = vel(x0_ + 0.5 * dt * vx, y0_ + 0.5 * dt * vy)
