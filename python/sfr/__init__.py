@@ -40,6 +40,8 @@ from . import derived
 from .derived import DerivedFields
 from . import walls
 from .walls import WallLoads
+from . import residence
+from .residence import ResidenceTimes
 
 __version__: str = _core.__version__
 
@@ -116,5 +118,7 @@ __all__ = [
     "DerivedFields",
     "walls",
     "WallLoads",
+    "residence",
+    "ResidenceTimes",
 ]
 
