@@ -329,22 +329,26 @@ def _print(summary: dict[str, Any], as_json: bool) -> None:
     else:
         print(_generic_text(summary))
     if "derived" in summary:
-        print("derived fields (theory 11; P = -S:D, the dissipated power):")
-        for k, v in summary["derived"].items():
-            if k not in ("preset", "units"):
-                print(f"  {k:<28} {v:.6g}" if isinstance(v, float) else f"  {k:<28} {v}")
-        print(f"  [{summary['derived']['units']}]")
+        print(_section("derived fields (theory 11; P = -S:D, the dissipated power):", summary["derived"]))
     if "wall_loads" in summary:
         print(_walls_text(summary["wall_loads"]))
     if "residence" in summary:
-        print("residence times (theory 13; streamlines from the free surface through u*):")
-        for k, v in summary["residence"].items():
-            if k not in ("preset", "units"):
-                print(f"  {k:<28} {v:.6g}" if isinstance(v, float) else f"  {k:<28} {v}")
-        print(f"  [{summary['residence']['units']}]")
+        print(_section("residence times (theory 13; streamlines from the free surface through u*):",
+                       summary["residence"]))
     for k in ("figure", "saved", "vtk"):
         if k in summary:
             print(f"{'netcdf' if k == 'saved' else k}: {summary[k]}")
+
+
+def _section(title: str, part: dict[str, Any]) -> str:
+    """An optional output's summary (``--derived``, ``--residence``): its title, one line
+    per value, its units."""
+    lines = [title]
+    for k, v in part.items():
+        if k not in ("preset", "units"):
+            lines.append(f"  {k:<28} {v:.6g}" if isinstance(v, float) else f"  {k:<28} {v}")
+    lines.append(f"  [{part['units']}]")
+    return "\n".join(lines)
 
 
 def _walls_text(w: dict[str, Any]) -> str:

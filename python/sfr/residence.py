@@ -680,6 +680,20 @@ def _rtd(time: Array, weight: Array, stalled: NDArray[np.bool_], bins: Any) -> t
     return edges, E, F
 
 
+def _checked(flow: Any, field: str, step: Any) -> tuple[Any, float]:
+    """The flow's grid, with ``field`` and the RK4 ``step`` checked (one place for both
+    tracers' entry points)."""
+    g = _grid(flow)
+    if field not in ("u_star", "u"):
+        raise ValueError(f"invalid field = {field!r}: allowed 'u_star' or 'u'")
+    if field == "u" and g.axisymmetric:
+        raise ValueError("invalid field = 'u' on an axisymmetric flow: allowed 'u_star' (the RK4 tracer is planar)")
+    step = float(step)
+    if not (0.01 <= step <= 1):
+        raise ValueError(f"invalid step = {step}: allowed [0.01, 1] (cells per RK4 step)")
+    return g, step
+
+
 def residence_times(flow: Any, streamlines: int = 200, field: str = "u_star", t_max: float | None = None,
                     bins: Any = 40, step: float = 0.25) -> ResidenceTimes:
     """Streamlines of a steady flow from the free surface to the orifice, their travel
@@ -715,16 +729,9 @@ def residence_times(flow: Any, streamlines: int = 200, field: str = "u_star", t_
     >>> rt.ordering(), round(rt.mean_time / rt.volume_over_discharge, 9)
     ('first-in-first-out', 1.0)
     """
-    g = _grid(flow)
     if isinstance(streamlines, bool) or not isinstance(streamlines, (int, np.integer)) or not 1 <= streamlines <= 100_000:
         raise ValueError(f"invalid streamlines = {streamlines!r}: allowed an integer in [1, 100000]")
-    if field not in ("u_star", "u"):
-        raise ValueError(f"invalid field = {field!r}: allowed 'u_star' or 'u'")
-    if field == "u" and g.axisymmetric:
-        raise ValueError("invalid field = 'u' on an axisymmetric flow: allowed 'u_star' (the RK4 tracer is planar)")
-    step = float(step)
-    if not (0.01 <= step <= 1):
-        raise ValueError(f"invalid step = {step}: allowed [0.01, 1] (cells per RK4 step)")
+    g, step = _checked(flow, field, step)
     n = int(streamlines)
     xs, ys, q = _seeds(g, n)
     volume = g.volume()
@@ -761,14 +768,7 @@ def travel_times(flow: Any, x: Any, y: Any, field: str = "u_star", t_max: float 
     >>> travel_times(res, [0.0, 2.0], [5.0, 7.5])["time"].round(9).tolist()
     [5.0, 7.5]
     """
-    g = _grid(flow)
-    if field not in ("u_star", "u"):
-        raise ValueError(f"invalid field = {field!r}: allowed 'u_star' or 'u'")
-    if field == "u" and g.axisymmetric:
-        raise ValueError("invalid field = 'u' on an axisymmetric flow: allowed 'u_star' (the RK4 tracer is planar)")
-    step = float(step)
-    if not (0.01 <= step <= 1):
-        raise ValueError(f"invalid step = {step}: allowed [0.01, 1] (cells per RK4 step)")
+    g, step = _checked(flow, field, step)
     px = np.atleast_1d(np.asarray(x, dtype=np.float64))
     py = np.atleast_1d(np.asarray(y, dtype=np.float64))
     if px.shape != py.shape or px.ndim != 1 or not (np.all(np.isfinite(px)) and np.all(np.isfinite(py))):
