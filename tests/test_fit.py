@@ -200,6 +200,7 @@ def test_variance_target_fits_sigma2_of_the_bands() -> None:
 
 
 def test_an_executor_gives_the_same_fit() -> None:
+    """Threads, a spawn process pool and a dask cluster give the fit of the serial run."""
     data = noisy_field(SMOOTH.solve(), field_grid(XE, YE), 11, shift=(0.0, 4.0), discharge=4.0)
     free = {"spot_size": (1.5, 4.5), "z0": (2.0, 5.0)}
     a = sfr.fit(sfr.Silo(width=40, height=40), data, free=free, profile=False)
@@ -213,6 +214,11 @@ def test_an_executor_gives_the_same_fit() -> None:
     with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn")) as ex:  # the model is pickled
         c = sfr.fit(sfr.Silo(width=40, height=40), data, free=free, profile=False, executor=ex)
     assert a.estimate == c.estimate and a.evaluations == c.evaluations
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, distributed.Client(cluster) as client:
+        d = sfr.fit(sfr.Silo(width=40, height=40), data, free=free, profile=False, executor=client.get_executor())
+    assert a.estimate == d.estimate and a.evaluations == d.evaluations
 
 
 def test_a_domain_builder_is_fitted_like_a_preset() -> None:
