@@ -166,7 +166,7 @@ def model_discharge(result: Any) -> float:
                      "use Amplitude.FREE or Amplitude.UNIT")
 
 
-class _Prediction:
+class _Solved:
     """What one solve gives the fit: the Dataset (sampled by :mod:`sfr.data`) and the
     model discharge. Built in the worker (picklable: an ``xarray.Dataset`` and a float)."""
 
@@ -186,10 +186,10 @@ class _DatasetResult(Result):
         return self._ds
 
 
-def _solve(model: _Model, params: dict[str, float], need_discharge: bool) -> _Prediction:
+def _solve(model: _Model, params: dict[str, float], need_discharge: bool) -> _Solved:
     """One solve (top level: picklable for process pools)."""
     res = model.solve(params)
-    return _Prediction(res.to_dataset(), model_discharge(res) if need_discharge else None)
+    return _Solved(res.to_dataset(), model_discharge(res) if need_discharge else None)
 
 
 # the problem ----------------------------------------------------------------------------
@@ -206,9 +206,10 @@ class _Problem:
     bands: list[Any]
     weights: FArray | None
     executor: Executor | None
-    cache: dict[tuple[float, ...], _Prediction] = field(default_factory=dict)
+    cache: dict[tuple[float, ...], _Solved] = field(default_factory=dict)
     evaluations: int = 0
     bar: Any = None
+    obs: tuple[FArray, FArray | None] | None = None
 
     # parameters in the unit box u = (theta - lo) / (hi - lo) keep the steps comparable
     def theta(self, u: FArray) -> FArray:
@@ -223,7 +224,7 @@ class _Problem:
     def _key(self, model_params: dict[str, float]) -> tuple[float, ...]:
         return tuple(model_params[k] for k in sorted(model_params))
 
-    def predictions(self, thetas: Sequence[FArray]) -> list[tuple[_Prediction, tuple[float, float]]]:
+    def predictions(self, thetas: Sequence[FArray]) -> list[tuple[_Solved, tuple[float, float]]]:
         """The solves for several parameter vectors (the distinct missing ones through the
         executor at once), each with its placement."""
         split = [self.split(t) for t in thetas]
@@ -264,15 +265,18 @@ class _Problem:
     # residuals -------------------------------------------------------------------------
     def observed(self) -> tuple[FArray, FArray | None]:
         """The data vector compared and its standard errors (``None`` if the data have
-        none)."""
-        if self.target is Target.VARIANCE:
-            vals = [b.moment_variance() for b in self.bands]
-            y = np.array([v for v, _ in vals], dtype=np.float64)
-            errs = [e for _, e in vals]
-            return y, (None if any(e is None for e in errs) else np.array(errs, dtype=np.float64))
-        return _values(self.data), _errors(self.data)
+        none); the data do not change during a fit, so it is computed once."""
+        if self.obs is None:
+            if self.target is Target.VARIANCE:
+                vals = [b.moment_variance() for b in self.bands]
+                errs = [e for _, e in vals]
+                self.obs = (np.array([v for v, _ in vals], dtype=np.float64),
+                            None if any(e is None for e in errs) else np.array(errs, dtype=np.float64))
+            else:
+                self.obs = (_values(self.data), _errors(self.data))
+        return self.obs
 
-    def predicted(self, pred: _Prediction, shift: tuple[float, float]) -> tuple[FArray, Any]:
+    def predicted(self, pred: _Solved, shift: tuple[float, float]) -> tuple[FArray, Any]:
         """The model vector (unscaled) and the sampled prediction object."""
         from . import data as _data
 
@@ -283,7 +287,7 @@ class _Problem:
         sampled = _data.sample(res, self.data, shift=shift)
         return _values(sampled), sampled
 
-    def scale(self, pred: _Prediction, m: FArray, y: FArray, w: FArray) -> float:
+    def scale(self, pred: _Solved, m: FArray, y: FArray, w: FArray) -> float:
         if self.target is Target.VARIANCE or self.amplitude is Amplitude.UNIT:
             return 1.0
         if self.amplitude is Amplitude.DISCHARGE:
