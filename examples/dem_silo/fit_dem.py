@@ -98,18 +98,16 @@ def run(path: Path, figure: Path | None, progress: bool = False) -> dict[str, An
                          "sigma2_stderr": None if fa.observed_stderr is None else fa.observed_stderr.tolist(),
                          "fails_at": [h for h, x in zip(heights, r) if abs(x) > 3.0]}
     # the local growth rate of the data's sigma^2 against the fitted SFR's, over 6 d windows
+    # (weighted straight-line fits; np.polyfit's w multiplies the residuals, so w = 1/stderr)
+    h_all = np.array(heights)
+    e_all = fa.observed_stderr if fa.observed_stderr is not None else np.ones(len(heights))
     slope = []
     for lo in np.arange(10.0, 35.0, 2.0):
-        sel = [(h, y, e) for h, y, e in zip(heights, fa.observed, fa.observed_stderr if fa.observed_stderr is not None
-                                            else np.ones(len(heights))) if lo <= h <= lo + 6.0]
-        if len(sel) >= 3:
-            h_, y_, e_ = (np.array(t) for t in zip(*sel))
-            w = 1.0 / e_**2
-            A = np.vstack([np.ones_like(h_), h_]).T
-            cov = np.linalg.inv(A.T @ (A * w[:, None]))
-            coef = cov @ (A.T @ (w * y_))
-            fit_slope = np.polyfit(h_, [fa.fitted_values[heights.index(h)] for h in h_], 1)[0]
-            slope.append({"z": float(lo + 3.0), "data": float(coef[1]), "stderr": float(math.sqrt(cov[1, 1])),
+        sel = (h_all >= lo) & (h_all <= lo + 6.0)
+        if sel.sum() >= 3:
+            coef, cov = np.polyfit(h_all[sel], fa.observed[sel], 1, w=1.0 / e_all[sel], cov="unscaled")
+            fit_slope = np.polyfit(h_all[sel], fa.fitted_values[sel], 1)[0]
+            slope.append({"z": float(lo + 3.0), "data": float(coef[0]), "stderr": float(math.sqrt(cov[0, 0])),
                           "sfr": float(fit_slope)})
     out["a_variance"]["local_slope"] = slope
 
