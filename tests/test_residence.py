@@ -173,30 +173,55 @@ def test_bad_arguments(silo: sfr.SiloResult) -> None:
         travel_times(silo, [0.0, 1.0], [1.0])
 
 
-def test_monte_carlo_tracers_agree_with_the_continuum_rtd_on_the_mean() -> None:
+def test_monte_carlo_tracers_arrival_distribution_agrees_with_the_continuum_rtd() -> None:
     """The Spot Model's tracers against the continuum RTD from the free surface to the
-    orifice: 64 tracers on the surface at the seeds of the continuum RTD through u (the
-    tracers' mean velocity; equal-flux streamlines), 12 seeded drains (V_s = 0.05 d², 8
-    substeps) whose tracers are released at step 12, once the spots fill the silo (the
-    spot count is steady from about 10 dt). What holds for any seed: the mean arrival time
-    agrees within its error over runs (-0.33 +- 0.39 dt of 62.0 here; -0.31 +- 0.19 over
-    96 runs). The distribution does not (theory §13.4): the tracers diffuse across the
-    streamlines that the advective RTD follows, and 96 runs resolve the difference in the
-    octile shares (chi2 63.7); 12 runs do not, for some seeds only, so no share test is
-    asserted. The time unit is the spot step: the same times scaled by 1.1 are refused."""
+    orifice (theory §13.4): 16 drains of the 16 x 16 d silo (V_s = 0.0125 d², 32
+    substeps), 256 tracers each at random shares of the surface inflow, 0.5 d below it,
+    released at step 12 once the spots fill the silo. The arrival times' quartile shares
+    agree with those of the continuum times through u from the same points (Hotelling's
+    T² over runs, exact F test; measured p = 0.24, z within 1.9; p 0.22-0.32 for seeds 100,
+    200, 300), and the mean within 1 % (restricted to the 88 dt observed: -0.15 +- 0.08 dt
+    of 56; over four seeds -0.19, the walk's O(1/substeps) bias: -0.77 at 8 substeps). The
+    test has power: the continuum times off by 2 % are rejected, and so are 8 substeps
+    (benches/mc_rtd_convergence.py)."""
     from sfr.paper import mc_arrival_comparison
+    from sfr.residence import _share_test
 
     out = mc_arrival_comparison()
-    assert out["tracers"] > 700 and out["lost"] < 60, (out["tracers"], out["lost"])
-    assert abs(out["mean_difference"]) < 3 * out["stderr"], out["mean_difference"]
-    # the continuum side is the RTD itself: the times of the RTD's streamlines from those seeds
-    rt = out["rtd"]
-    kept = np.concatenate(out["continuum"])
-    assert np.all(np.abs(kept[:, None] - rt.time[None, :]).min(axis=1) < 1e-5 * kept)  # from 1e-6 d below it
-    # power: a time scale off by 10 % is detected
-    scaled = kept * 1.1
-    mean_mc = float(np.mean(np.concatenate(out["mc"])))
-    assert abs(mean_mc - scaled.mean()) > 10 * out["stderr"]
+    assert out["runs"] == 16 and out["tracers"] == 16 * 256 and out["lost"] == 0, (out["tracers"], out["lost"])
+    assert 0 < out["censored"] < 0.25 * out["tracers"]  # the slowest tracers are in the last bin, still inside
+    assert out["p_value"] > 0.01, (out["p_value"], out["z"])
+    # the mean (of min(T, 88 dt)) within 1 %: the walk's time step leaves -0.2 dt (theory §13.4)
+    mean_c = float(np.mean(np.minimum(np.concatenate(out["continuum"]), out["horizon"])))
+    assert abs(out["mean_difference"]) < 0.01 * mean_c, (out["mean_difference"], mean_c)
+    assert np.all(out["edges"][1:-1] == np.round(out["edges"][1:-1]))  # whole steps: exits timed k + 1/2
+    # power: a time scale off by 2 % is detected
+    scaled = _share_test(out["mc"], [c * 1.02 for c in out["continuum"]], 4, out["horizon"], True)
+    assert scaled["p_value"] < 1e-3, scaled["p_value"]
+
+
+def test_share_test_is_calibrated_under_the_null() -> None:
+    """Hotelling's T² of the share differences over runs is calibrated when the MC times
+    have the continuum's distribution, with a per-run common shift of both (the tracers
+    of one run are alike) and the MC rounded to whole steps + 1/2: over 400 synthetic
+    comparisons of 16 runs, 5 % of the p-values fall below 0.05 (within 3 binomial
+    standard deviations), 1 % below 0.01."""
+    from sfr.residence import _share_test
+
+    rng = np.random.default_rng(7)
+    ps = []
+    for _ in range(400):
+        mc, cont = [], []
+        for _ in range(16):
+            shift = rng.normal(0.0, 2.0)  # a run's law, the same on both sides
+            c = 40.0 + shift + rng.gamma(2.0, 10.0, 256)
+            t = 40.0 + shift + rng.gamma(2.0, 10.0, 256)
+            mc.append(np.floor(t) + 0.5)
+            cont.append(c)
+        ps.append(_share_test(mc, cont, 4, 1e9, True)["p_value"])
+    ps = np.array(ps)
+    assert abs(np.mean(ps < 0.05) - 0.05) < 3 * math.sqrt(0.05 * 0.95 / 400), np.mean(ps < 0.05)
+    assert np.mean(ps < 0.01) < 0.01 + 3 * math.sqrt(0.01 * 0.99 / 400)
 
 
 def test_drain_release_holds_the_tracers_and_not_the_spots() -> None:

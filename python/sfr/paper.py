@@ -665,29 +665,36 @@ def paper_numbers() -> dict[str, Any]:
     }
 
 
-def mc_arrival_comparison(runs: int = 12, spot_volume: float = 0.05, substeps: int = 8, y_from: float | None = None,
+def mc_arrival_comparison(runs: int = 16, spot_volume: float = 0.0125, substeps: int = 32, y_from: float | None = None,
                           y_to: float | None = None, seed: int = 0, release: int = 12, field: str = "u",
-                          steps: int = 1500) -> dict[str, Any]:
+                          steps: int = 100, tracers: int = 256, depth: float = 0.5, bins: int = 4) -> dict[str, Any]:
     """The Monte Carlo drain's tracers against the continuum RTD (theory §13.4) on a
-    16 x 16 d silo (orifice 4 d, L_s = 3 d): 64 tracers on the free surface at the seeds
-    of the continuum RTD (``residence_times(64, field)``: equal-flux streamlines; the
-    convolved ``u`` by default, the tracers' mean velocity),
+    16 x 16 d silo (orifice 4 d, L_s = 3 d).
+
+    Per run, ``tracers`` tracers at random shares of the inflow across the free surface
+    (the RTD's weighting: equal-flux streamlines of ``residence_times(4000, field)``,
+    the convolved ``u`` by default, the tracers' mean velocity), ``depth`` d below it;
     ``runs`` independent drains (``spot_volume``, ``substeps``, ``steps``) whose tracers
     are released at step ``release`` (the spots have filled the silo by then: a warm-up),
-    compared by :func:`sfr.residence.compare_drains` from ``y_from`` to ``y_to`` (``None``:
-    from the release on the surface, to the orifice). Returns its dict plus the continuum
-    ``flow`` and ``rtd``."""
+    compared by :func:`sfr.residence.compare_drains` from ``y_from`` to ``y_to``
+    (``None``: from the release, to the orifice) on ``bins`` bins. Returns its dict plus
+    the continuum ``flow`` and ``rtd``."""
     from .montecarlo import SpotSimulation
     from .residence import compare_drains
 
     s = Silo(width=16, height=16, orifice=4, spot_size=3, cell=0.5)
     res = s.solve()
-    rt = res.residence_times(64, field=field)
+    rt = res.residence_times(4000, field=field)
+    order = np.argsort(rt.seed_x)
+    xs, cum = rt.seed_x[order], np.cumsum(rt.weight[order]) - 0.5 * rt.weight[order]
     sim = SpotSimulation(s, substeps=substeps)
-    tracers = np.stack([rt.seed_x, np.full(64, s.height - 1e-6)], axis=1)
-    drains = [sim.drain(steps, tracers=tracers, spot_volume=spot_volume, record_every=2, seed=seed + k,
-                        release=release) for k in range(runs)]
-    out = compare_drains(res, drains, y_from, y_to, field=field)
+    drains = []
+    for k in range(runs):
+        share = np.random.default_rng([seed, k]).uniform(cum[0], cum[-1], tracers)
+        points = np.stack([np.interp(share, cum, xs), np.full(tracers, s.height - depth)], axis=1)
+        drains.append(sim.drain(steps, tracers=points, spot_volume=spot_volume, record_every=2, seed=seed + k,
+                                release=release))
+    out = compare_drains(res, drains, y_from, y_to, bins=bins, field=field)
     out["flow"] = res
     out["rtd"] = rt
     return out
@@ -726,17 +733,22 @@ def residence(out: Path) -> Path:
     ax.set_title("cumulative RTD (equal-flux streamlines through u*)", fontsize=8)
     mc = mc_arrival_comparison()
     ax = axes[1, 1]
-    m, c = np.concatenate(mc["mc"]), np.concatenate(mc["continuum"])
-    edges = np.linspace(0.0, float(np.quantile(c, 0.97)) * 1.1, 30)
-    ax.hist(m, bins=edges, density=True, histtype="step", color="C3",
-            label=f"Monte Carlo tracers ({len(m)}; {mc['lost']} lost through the surface)")
-    ax.hist(c, bins=edges, density=True, histtype="step", color="k", label="continuum RTD (u, the same seeds)")
-    ax.set_xlabel("arrival at the orifice after release on the surface (dt)")
-    ax.set_ylabel("density")
-    ax.legend(fontsize=7)
-    ax.set_title(f"16 x 16 d silo, {mc['runs']} drains, tracers released after a 12 dt warm-up\nMC - continuum = "
-                 f"{mc['mean_difference']:.2f} ± {mc['stderr']:.2f} dt of {c.mean():.1f} (the mean agrees;\n"
-                 "the spread does not: the tracers diffuse across the streamlines, theory 13.4)", fontsize=8)
+    m, c = np.sort(np.concatenate(mc["mc"])), np.sort(np.concatenate(mc["continuum"]))
+    h = mc["horizon"]
+    keep = m < h
+    ax.step(m[keep], (np.arange(len(m)) + 1)[keep] / len(m), where="post", color="C3",
+            label=f"Monte Carlo tracers ({len(m)}; {mc['censored']} still inside at {h:.0f} dt)")
+    ax.step(c, np.arange(1, len(c) + 1) / len(c), where="post", color="k", ls="--",
+            label="continuum (u, from the same points)")
+    for e in mc["edges"][1:-1]:
+        ax.axvline(e, color="0.6", lw=0.6, ls=":")
+    ax.set_xlim(float(c[0]) - 5, float(h))
+    ax.set_xlabel("arrival at the orifice after release 0.5 d below the surface (dt)")
+    ax.set_ylabel("cumulative share of the tracers")
+    ax.legend(fontsize=7, loc="lower right")
+    ax.set_title(f"16 x 16 d silo: {mc['runs']} drains, V_s = 0.0125 d², 32 substeps, 12 dt warm-up\n"
+                 f"quartiles (dotted): Hotelling p = {mc['p_value']:.2f}; MC - continuum = "
+                 f"{mc['mean_difference']:.2f} ± {mc['stderr']:.2f} dt", fontsize=8)
     fig.suptitle("Residence times: streamlines from the free surface, RTD, and the Spot Model's tracers", fontsize=10)
     fig.tight_layout()
     return _save(fig, out / "residence.png")

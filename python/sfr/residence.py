@@ -1086,7 +1086,7 @@ def drain_crossings(drain: Any, level: float) -> tuple[NDArray[np.bool_], Array,
     return ok, t[a - 1] + f * (t[a] - t[a - 1]), P[a - 1, k, 0] + f * (P[a, k, 0] - P[a - 1, k, 0])
 
 
-def compare_drains(flow: Any, drains: Any, y_from: float | None, y_to: float | None, bins: int = 8,
+def compare_drains(flow: Any, drains: Any, y_from: float | None, y_to: float | None, bins: int = 4,
                    field: str = "u") -> dict[str, Any]:
     """The Monte Carlo tracers' travel times against the continuum.
 
@@ -1095,29 +1095,37 @@ def compare_drains(flow: Any, drains: Any, y_from: float | None, y_to: float | N
     continuum's travel time through ``field`` from the same crossing point to ``y_to``.
     Times in spot steps: the continuum's velocity unit (the mean exit speed) is d per
     ``dt`` in the drain. The statistics are over runs (tracers of one run are
-    correlated: the same spots move neighbours alike): the mean difference and its
-    standard error, and on ``bins`` bins at the continuum times' quantiles the
-    difference of the shares per run, its mean over runs and the ``z`` = mean / (its
-    standard error), with ``chi2`` = sum of ``z²`` and its ``p_value`` on ``bins - 1``
-    degrees of freedom (the shares' differences sum to 0).
+    correlated: the same spots move neighbours alike):
+
+    - the mean difference and its standard error (restricted to the ``horizon`` when
+      tracers are still in the silo at the end: the mean of ``min(T, horizon)``);
+    - the distribution: ``bins`` bins at the quantiles of the continuum times (whole
+      steps when ``y_to=None``: an exit recorded in step ``k`` is timed ``k + 1/2``, so a
+      bin ``[a, b)`` of whole steps holds exactly the tracers that left within it, with
+      no rounding error), per run the share of its tracers in each bin minus the share of
+      their continuum times, and Hotelling's ``T²`` of the mean of the first ``bins - 1``
+      of these differences over runs (they sum to 0) with its exact ``F`` test on
+      ``(bins - 1, runs - bins + 1)`` degrees of freedom (``p_value``); ``z`` per bin for
+      reading which one differs.
 
     Tracers pushed out through the free surface (a spot moving down displaces them up) are
-    left out and counted (``lost``).
+    left out and counted (``lost``); tracers still in the silo at the end are in the last
+    bin (``censored``), which must start before the end.
 
     Parameters
     ----------
     flow : sfr.SiloResult
         The continuum flow of the drains' silo.
     drains : iterable of sfr.SpotDrain
-        At least 2 independent drains.
+        At least ``bins`` independent drains.
     y_from : float or None
         The starting height (d); ``None``: from the drain's release
         (``SpotDrain.release``, the tracers' initial positions: released into the steady
         drain after the warm-up).
     y_to : float or None
         The final height (d), below ``y_from``; ``None``: to the orifice (the tracer's
-        exit step, its midpoint ``exit_step + 0.5``; every tracer must have left).
-    bins : int, default 8
+        exit step, its midpoint ``exit_step + 0.5``).
+    bins : int, default 4
         Number of bins (>= 2) of the shares.
     field : {"u", "u_star"}, default "u"
         The continuum velocity the travel times are integrated through.
@@ -1125,16 +1133,18 @@ def compare_drains(flow: Any, drains: Any, y_from: float | None, y_to: float | N
     Returns
     -------
     dict
-        ``mc``, ``continuum`` (per run the travel times), ``mean_difference``,
-        ``stderr``, ``edges``, ``z``, ``chi2``, ``p_value``, ``runs``, ``tracers``,
-        ``lost``.
+        ``mc`` (per run the tracers' travel times; ``inf`` where censored), ``continuum``
+        (per run the continuum's from the same points),
+        ``mean_difference``, ``stderr``, ``horizon``, ``edges``, ``share`` (per run and
+        bin, MC minus continuum), ``z``, ``t2``, ``f``, ``p_value``, ``runs``,
+        ``tracers``, ``lost``, ``censored``.
 
     Raises
     ------
     ValueError
-        If there are fewer than 2 drains, ``bins``, ``field`` or the heights are out of
-        range, or the continuum paths did not all reach ``y_to`` (or too few tracers
-        crossed, or a tracer had not left by the end with ``y_to=None``).
+        If there are fewer than ``bins`` drains (at least 2), ``bins``, ``field`` or the
+        heights are out of range, or the continuum paths did not all reach ``y_to`` (or too
+        few tracers crossed, or the drains ended before the last bin's start).
 
     Examples
     --------
@@ -1144,14 +1154,15 @@ def compare_drains(flow: Any, drains: Any, y_from: float | None, y_to: float | N
     >>> tracers = np.stack([np.linspace(-3, 3, 8), np.full(8, 8.0)], axis=1)
     >>> drains = [sim.drain(300, tracers=tracers, spot_volume=0.2, record_every=2, seed=k) for k in range(3)]
     >>> out = sfr.residence.compare_drains(silo.solve(), drains, 6.0, 2.0, bins=2)
-    >>> out["runs"], out["z"].shape, len(out["mc"])
-    (3, (2,), 3)
+    >>> out["runs"], out["z"].shape, len(out["mc"]), 0.0 <= out["p_value"] <= 1.0
+    (3, (2,), 3, True)
     """
     runs = list(drains)
-    if len(runs) < 2:
-        raise ValueError(f"invalid drains: {len(runs)} runs, allowed at least 2 (the errors are over runs)")
     if isinstance(bins, bool) or not isinstance(bins, (int, np.integer)) or bins < 2:
         raise ValueError(f"invalid bins = {bins!r}: allowed an integer >= 2")
+    if len(runs) < max(2, int(bins)):
+        raise ValueError(f"invalid drains: {len(runs)} runs, allowed at least {max(2, int(bins))} (the errors are "
+                         f"over runs; Hotelling's T² of {bins} bins needs at least {bins} runs)")
     if field not in ("u", "u_star"):
         raise ValueError(f"invalid field = {field!r}: allowed 'u' or 'u_star'")
     lo = None if y_from is None else float(y_from)
@@ -1162,7 +1173,7 @@ def compare_drains(flow: Any, drains: Any, y_from: float | None, y_to: float | N
                          f"(or None: the release, the orifice)")
     from .montecarlo import SpotDrain
 
-    mc, cont = [], []
+    mc, cont, t_end = [], [], []
     stalled = False
     lost = 0
     for d in runs:
@@ -1179,32 +1190,52 @@ def compare_drains(flow: Any, drains: Any, y_from: float | None, y_to: float | N
         # is lost: it never reaches the orifice; counted, left out
         top = (ex >= 0) & (np.asarray(d.positions)[-1, :, 1] >= d.simulation.silo.height)
         lost += int(top.sum())
+        last = float(np.asarray(d.times)[-1])  # exits are known up to the last frame
         if hi is None:
-            if np.any(ex < 0):
-                raise ValueError(f"invalid drains: {int(np.sum(ex < 0))} tracer(s) had not left through the orifice "
-                                 f"by the end; allowed more steps")
-            o2, t2 = (ex >= d.release) & ~top, ex + 0.5
+            o2, t2 = ~top, np.where((ex >= d.release) & (ex + 0.5 < last), ex + 0.5, np.inf)
         else:
             o2, t2, _ = drain_crossings(d, hi)
-            o2 &= ~top
+            t2 = np.where(o2, t2, np.inf)
+            o2 = ~top
         ok = o1 & o2
         mc.append(t2[ok] - t1[ok])
+        t_end.append(float(np.min(last - t1[ok])) if ok.any() else 0.0)
         tt = travel_times(flow, x1[ok], y1[ok], field, until_y=hi)
         stalled |= bool(np.any(tt["stalled"]))
         cont.append(tt["time"])
     allc = np.concatenate(cont)
     if stalled or len(allc) < bins:
         raise ValueError("the continuum paths from the tracers' crossings did not all reach y_to, or too few tracers")
-    diff = np.array([np.mean(m - c) for m, c in zip(mc, cont)])
-    edges = np.quantile(allc, np.linspace(0.0, 1.0, bins + 1))
-    edges[0], edges[-1] = -np.inf, np.inf
-    share = np.array([(np.histogram(m, edges)[0] - np.histogram(c, edges)[0]) / max(len(m), 1) for m, c in zip(mc, cont)])
-    se = share.std(axis=0, ddof=1) / math.sqrt(len(runs))
-    z = share.mean(axis=0) / np.where(se > 0, se, np.inf)
-    chi2 = float(np.sum(z**2))
-    from scipy.stats import chi2 as chi2_dist
+    out = _share_test(mc, cont, bins, min(t_end), whole_steps=hi is None)
+    out.update({"mc": mc, "continuum": cont, "lost": lost})
+    return out
 
-    return {"mc": mc, "continuum": cont, "mean_difference": float(diff.mean()),
-            "stderr": float(diff.std(ddof=1) / math.sqrt(len(runs))), "edges": edges, "z": z,
-            "chi2": chi2, "p_value": float(chi2_dist.sf(chi2, bins - 1)), "runs": len(runs),
-            "tracers": int(sum(len(m) for m in mc)), "lost": lost}
+
+def _share_test(mc: list[Array], cont: list[Array], bins: int, horizon: float, whole_steps: bool) -> dict[str, Any]:
+    """The statistics of :func:`compare_drains` from the per-run MC and continuum times
+    (``inf`` where an MC tracer was still in the silo at the end; ``horizon`` the
+    shortest time observed). Raises ``ValueError`` if the drains end before the last
+    bin's start."""
+    allc = np.concatenate(cont)
+    inner = np.quantile(allc, np.linspace(0.0, 1.0, bins + 1)[1:-1])
+    if whole_steps:
+        inner = np.unique(np.round(inner))  # exits timed k + 1/2: no rounding error (compare_drains)
+    if len(inner) == 0 or not inner[-1] < horizon:
+        raise ValueError(f"invalid drains: they end {horizon:.6g} dt after the start, before the last bin's start "
+                         f"({inner[-1] if len(inner) else float('nan'):.6g} dt); allowed more steps")
+    edges = np.concatenate([[-np.inf], inner, [np.inf]])
+    censored = int(sum(np.sum(m >= horizon) for m in mc))
+    diff = np.array([np.mean(np.minimum(m, horizon) - np.minimum(c, horizon)) for m, c in zip(mc, cont)])
+    share = np.array([(np.histogram(m, edges)[0] - np.histogram(c, edges)[0]) / max(len(m), 1) for m, c in zip(mc, cont)])
+    n_runs, k = share.shape[0], share.shape[1] - 1
+    se = share.std(axis=0, ddof=1) / math.sqrt(n_runs)
+    z = share.mean(axis=0) / np.where(se > 0, se, np.inf)
+    m = share[:, :k].mean(axis=0)
+    t2 = float(n_runs * m @ np.linalg.pinv(np.atleast_2d(np.cov(share[:, :k].T))) @ m)
+    from scipy.stats import f as f_dist
+
+    f = (n_runs - k) / (k * (n_runs - 1)) * t2  # n_runs >= bins > k (compare_drains checks)
+    return {"mean_difference": float(diff.mean()), "stderr": float(diff.std(ddof=1) / math.sqrt(n_runs)),
+            "horizon": horizon if censored else math.inf, "edges": edges, "share": share, "z": z, "t2": t2,
+            "f": float(f), "p_value": float(f_dist.sf(f, k, n_runs - k)), "runs": n_runs,
+            "tracers": int(sum(len(m) for m in mc)), "censored": censored}
