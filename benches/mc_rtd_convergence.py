@@ -37,8 +37,8 @@ def main() -> None:
             t = time.perf_counter()
             out = mc_arrival_comparison(runs=a.runs, spot_volume=vs, substeps=n, seed=seed)
             dt = time.perf_counter() - t
-            print(f"{vs:7.4f} {n:8d} {seed:5d} {out['p_value']:13.3g} {np.max(np.abs(out['z'])):7.2f} "
-                  f"{out['mean_difference']:+10.3f} ± {out['stderr']:.3f} {out['lost']:5d} {dt:6.1f}", flush=True)
+            print(f"{vs:7.4f} {n:8d} {seed:5d} {out.p_value:13.3g} {np.max(np.abs(out.z)):7.2f} "
+                  f"{out.mean_difference:+10.3f} ± {out.stderr:.3f} {out.lost:5d} {dt:6.1f}", flush=True)
 
 
 if __name__ == "__main__":

@@ -188,15 +188,17 @@ def test_monte_carlo_tracers_arrival_distribution_agrees_with_the_continuum_rtd(
     from sfr.residence import _share_test
 
     out = mc_arrival_comparison()
-    assert out["runs"] == 16 and out["tracers"] == 16 * 256 and out["lost"] == 0, (out["tracers"], out["lost"])
-    assert 0 < out["censored"] < 0.25 * out["tracers"]  # the slowest tracers are in the last bin, still inside
-    assert out["p_value"] > 0.01, (out["p_value"], out["z"])
+    assert isinstance(out, sfr.residence.DrainComparison)
+    assert out.runs == 16 and out.tracers == 16 * 256 and out.lost == 0, (out.tracers, out.lost)
+    assert 0 < out.censored < 0.25 * out.tracers  # the slowest tracers are in the last bin, still inside
+    assert out.p_value > 0.01 and out.summary()["agrees"], (out.p_value, out.z)
     # the mean (of min(T, 88 dt)) within 1 %: the walk's time step leaves -0.2 dt (theory §13.4)
-    mean_c = float(np.mean(np.minimum(np.concatenate(out["continuum"]), out["horizon"])))
-    assert abs(out["mean_difference"]) < 0.01 * mean_c, (out["mean_difference"], mean_c)
-    assert np.all(out["edges"][1:-1] == np.round(out["edges"][1:-1]))  # whole steps: exits timed k + 1/2
+    mean_c = float(np.mean(np.minimum(out.continuum_time, out.horizon)))
+    assert abs(out.mean_difference) < 0.01 * mean_c, (out.mean_difference, mean_c)
+    assert np.all(out.edges[1:-1] == np.round(out.edges[1:-1]))  # whole steps: exits timed k + 1/2
     # power: a time scale off by 2 % is detected
-    scaled = _share_test(out["mc"], [c * 1.02 for c in out["continuum"]], 4, out["horizon"], True)
+    runs = out.per_run()
+    scaled = _share_test([m for m, _ in runs], [c * 1.02 for _, c in runs], 4, out.horizon, True)
     assert scaled["p_value"] < 1e-3, scaled["p_value"]
 
 
@@ -272,3 +274,18 @@ def test_cli_residence(tmp_path: Any, capsys: pytest.CaptureFixture[str]) -> Non
     assert "ordering" in capsys.readouterr().out
     with pytest.raises(SystemExit):
         main(["couette", "--residence"])  # no 2D flow
+    # sfr montecarlo --rtd: the Python API's comparison, printed and saved
+    args = ["montecarlo", "--width", "10", "--height", "10", "--rtd", "4", "--tracers", "16", "--steps", "60",
+            "--spot-volume", "0.2", "--substeps", "2", "--no-progress"]
+    assert main([*args, "--json", "--save", str(tmp_path / "c.nc")]) == 0
+    s = json.loads(capsys.readouterr().out)
+    ref = sfr.residence.monte_carlo_rtd(sfr.Silo(width=10, height=10), runs=4, tracers=16, steps=60, spot_volume=0.2,
+                                        substeps=2)
+    assert s["values"]["p_value"] == pytest.approx(ref.p_value, rel=1e-12) and s["tracers"] == ref.tracers == 64
+    ds = xr.open_dataset(tmp_path / "c.nc")
+    try:
+        assert float(ds["p_value"]) == pytest.approx(ref.p_value, rel=1e-12)
+        np.testing.assert_allclose(ds["continuum_time"].values, ref.continuum_time)
+    finally:
+        ds.close()
+    assert main(args) == 0 and "Hotelling p" in capsys.readouterr().out

@@ -79,6 +79,15 @@ def _fit() -> Any:
     return sfr.fit(sfr.KinematicModel(b=1.5, width=10, height=10, orifice=4), data, {"b": (0.5, 3.0)})
 
 
+def _drain_comparison() -> Any:
+    """Monte Carlo tracers against the continuum: 3 small drains, 2 bins."""
+    silo = sfr.Silo(width=10, height=10, cell=0.5)
+    sim = sfr.SpotSimulation(silo, substeps=2)
+    tracers = np.stack([np.linspace(-3, 3, 8), np.full(8, 8.0)], axis=1)
+    drains = [sim.drain(60, tracers=tracers, spot_volume=0.2, record_every=2, seed=k, release=4) for k in range(3)]
+    return sfr.residence.compare_drains(silo.solve(), drains, None, None, bins=2)
+
+
 RESULTS: dict[str, Callable[[], Any]] = {
     "silo": lambda: sfr.Silo(width=12, height=12, cell=1.0).solve(),
     "couette": lambda: sfr.Couette(r_w=20, r_outer=30, cell=0.2).solve(),
@@ -116,6 +125,7 @@ RESULTS: dict[str, Callable[[], Any]] = {
     "residence": lambda: sfr.Hopper(height=12, cell=1.0, nodes=20).solve().residence_times(30),
     "residence-axisymmetric": lambda: sfr.CylindricalSilo(diameter=10, height=12, orifice=4, cell=1.0).solve()
     .residence_times(20),
+    "drain-comparison": lambda: _drain_comparison(),
     "flow-pattern": lambda: sfr.Silo(width=12, height=12, cell=1.0).solve().flow_pattern(),
     "flow-pattern-axisymmetric": lambda: sfr.CylindricalSilo(diameter=10, height=12, orifice=4, cell=1.0).solve()
     .flow_pattern(),
@@ -135,6 +145,7 @@ NATIVE = {"silo": ".vtr", "rough-silo": ".vtr", "hopper": ".vtr", "flow": ".vtr"
           "stress-grid": ".vtr", "characteristics": None, "field-data": ".vtr", "profile-data": ".vtr",
           "kinematic": ".vtr", "fit": ".vtr", "derived": ".vtr",
           "derived-polar": ".vts", "wall-loads": ".vtr", "residence": None, "residence-axisymmetric": None,
+          "drain-comparison": None,
           "silo-channels": ".vtr", "radial-velocity": ".vtr", "admissibility": ".vtr",
           "flow-pattern": ".vtr", "flow-pattern-axisymmetric": ".vtr",
           "velocity-correlation": ".vtr",

@@ -700,7 +700,8 @@ def test_every_public_name_is_covered() -> None:
     # results are outputs: built by solve()/run() (whose fields are checked finite above),
     # their methods with user arguments are fuzzed (silo, composite/excess)
     results = {"SiloResult", "SpotEnsemble", "SpotDrain", "Flow", "TransientFlow", "Result", "KinematicResult",
-               "FitResult", "DerivedFields", "WallLoads", "ResidenceTimes", "FlowPattern", "VelocityCorrelation", "MassFlowChart"}
+               "FitResult", "DerivedFields", "WallLoads", "ResidenceTimes", "DrainComparison", "FlowPattern",
+               "VelocityCorrelation", "MassFlowChart"}
     missing = set(sfr.__all__) - covered - not_callables - results
     assert not missing, f"public names without a robustness test: {sorted(missing)}"
 
@@ -1191,6 +1192,9 @@ def test_residence(small_results: dict[str, Any], target: str, streamlines: Any,
     check(sfr.residence.pollock, x, x, step, (0.0, 0.0), y, y, None, False, t_max if t_max is not None else 1.0)
     check(sfr.residence.drain_crossings, x, y)
     check(sfr.residence.compare_drains, res, [x, x], y, until, streamlines)
+    # the Monte Carlo RTD: a wrong silo, or a bad size or depth, is refused before any drain runs
+    silo = sfr.Silo(width=10, height=10) if target == "silo" else res
+    check(sfr.residence.monte_carlo_rtd, silo, 1 if target == "silo" else streamlines, streamlines, y)
 
 
 @SETTINGS

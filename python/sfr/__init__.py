@@ -45,7 +45,7 @@ from .derived import DerivedFields
 from . import walls
 from .walls import WallLoads
 from . import residence
-from .residence import ResidenceTimes
+from .residence import DrainComparison, ResidenceTimes
 from . import flow_rules
 from . import admissibility
 from .flow_rules import FlowRule
@@ -139,6 +139,7 @@ __all__ = [
     "admissibility",
     "FlowRule",
     "ResidenceTimes",
+    "DrainComparison",
     "pattern",
     "FlowPattern",
     "FlowRegime",

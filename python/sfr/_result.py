@@ -48,6 +48,7 @@ COORDINATES: dict[str, tuple[str, str, str | None]] = {
     "time_snapshot": ("1", "time of the snapshots in spot step times", None),
     "component": ("1", "vector component", None),
     "tracer": ("1", "tracer index", None),
+    "run": ("1", "index of an independent Monte Carlo run", None),
     "separation": ("d", "distance between two tracers", "X"),
     "spot": ("1", "spot index (ragged: spot_count per time)", None),
     "node": ("1", "node index of a characteristic mesh", None),
@@ -134,7 +135,7 @@ def coord(name: str, value: Any, dims: tuple[str, ...] | None = None, descriptio
     if name.endswith("_face") and dims == (name,):  # the MAC layout, as xgcm reads it (n + 1 faces: "outer")
         attrs["c_grid_axis_shift"] = -0.5
     arr = np.asarray(value)
-    if arr.dtype.kind in "iuf" and name not in ("tracer", "spot", "node", "streamline"):
+    if arr.dtype.kind in "iuf" and name not in ("tracer", "spot", "node", "streamline", "run"):
         arr = arr.astype(np.float64)
     return _xr().Variable(dims, arr, attrs=attrs)
 

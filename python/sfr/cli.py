@@ -360,6 +360,12 @@ def _print(summary: dict[str, Any], as_json: bool) -> None:
         print(_cli_fit.text(summary))
     else:
         print(_generic_text(summary))
+    if "agrees" in summary:  # sfr montecarlo --rtd (theory 13.4)
+        verdict = "agree within their statistical error" if summary["agrees"] else "differ"
+        print(f"{summary['runs']} runs, {summary['tracers']} tracers ({summary['censored']} still inside at the end): "
+              f"the arrival-time shares in the bins split at {summary['bin_edges']} {verdict} "
+              f"(Hotelling p = {summary['values']['p_value']:.3g}; z = "
+              + ", ".join(f"{z:.2f}" for z in summary["z"]) + ")")
     if "derived" in summary:
         print(_section("derived fields (theory 11; P = -S:D, the dissipated power):", summary["derived"]))
     if "wall_loads" in summary:

@@ -351,13 +351,16 @@ _MESHIO = (".vtu", ".vtk")
 
 def _grid_kind(ds: Any) -> str:
     """What the Dataset lies on: ``"cartesian"`` (y, x), ``"polar"`` (r, theta),
-    ``"tracks"`` (tracer trajectories) or ``"profile"`` (1D: s, depth or theta)."""
+    ``"tracks"`` (tracer trajectories), ``"points"`` (tracers' starting points, a
+    comparison of the drains), or ``"profile"`` (1D: s, depth or theta)."""
     if "y" in ds.dims and "x" in ds.dims:
         return "cartesian"
     if "r" in ds.dims and "theta" in ds.dims:
         return "polar"
-    if "tracer" in ds.dims:
+    if "tracer" in ds.dims and "positions" in ds.data_vars:
         return "tracks"
+    if "tracer" in ds.dims and "start_xy" in ds.data_vars:
+        return "points"
     if "node" in ds.dims and "triangles" in ds.data_vars:
         return "mesh"
     if "path_xy" in ds.data_vars:
@@ -373,7 +376,8 @@ _PROFILE_DIMS = ("s", "depth", "theta", "separation")
 
 
 _EXTENSIONS = {"cartesian": (".vti", ".vtr", ".vts", ".pvd") + _MESHIO, "polar": (".vts", ".pvd") + _MESHIO,
-               "profile": (".vtr",) + _MESHIO, "tracks": _MESHIO, "mesh": _MESHIO, "streamlines": _MESHIO}
+               "profile": (".vtr",) + _MESHIO, "tracks": _MESHIO, "points": _MESHIO, "mesh": _MESHIO,
+               "streamlines": _MESHIO}
 
 
 def _vtk_path(path: Any, kind: str) -> tuple[str, str]:
@@ -442,6 +446,11 @@ def _meshio_mesh(meshio: Any, ds: Any, kind: str) -> Any:
                  "tracer": np.tile(np.arange(nt, dtype=np.float64), nf)}
         cells = [("line", lines)] if len(lines) else [("vertex", np.arange(nt, dtype=np.int64)[:, None])]
         return meshio.Mesh(pts, cells, point_data=pdata)
+    if kind == "points":  # one vertex per tracer at its start, its per-tracer variables as point data
+        xy = np.asarray(ds["start_xy"].values, dtype=np.float64)
+        pts = np.column_stack([xy, np.zeros(len(xy))])
+        pdata = {str(k): np.asarray(v.values, dtype=np.float64) for k, v in ds.data_vars.items() if v.dims == ("tracer",)}
+        return meshio.Mesh(pts, [("vertex", np.arange(len(xy), dtype=np.int64)[:, None])], point_data=pdata)
     if kind == "streamlines":  # residence times: one polyline per streamline (ragged path_xy)
         xy = np.asarray(ds["path_xy"].values, dtype=np.float64).reshape(-1, 2)
         counts = np.asarray(ds["path_count"].values, dtype=np.int64)

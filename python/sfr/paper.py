@@ -665,39 +665,17 @@ def paper_numbers() -> dict[str, Any]:
     }
 
 
-def mc_arrival_comparison(runs: int = 16, spot_volume: float = 0.0125, substeps: int = 32, y_from: float | None = None,
-                          y_to: float | None = None, seed: int = 0, release: int = 12, field: str = "u",
-                          steps: int = 100, tracers: int = 256, depth: float = 0.5, bins: int = 4) -> dict[str, Any]:
+def mc_arrival_comparison(runs: int = 16, spot_volume: float = 0.0125, substeps: int = 32, seed: int = 0,
+                          release: int = 12, field: str = "u", steps: int = 100, tracers: int = 256,
+                          depth: float = 0.5, bins: int = 4) -> Any:
     """The Monte Carlo drain's tracers against the continuum RTD (theory §13.4) on a
-    16 x 16 d silo (orifice 4 d, L_s = 3 d).
+    16 x 16 d silo (orifice 4 d, L_s = 3 d), by :func:`sfr.residence.monte_carlo_rtd`
+    (which documents the parameters). Returns its :class:`sfr.residence.DrainComparison`."""
+    from .residence import monte_carlo_rtd
 
-    Per run, ``tracers`` tracers at random shares of the inflow across the free surface
-    (the RTD's weighting: equal-flux streamlines of ``residence_times(4000, field)``,
-    the convolved ``u`` by default, the tracers' mean velocity), ``depth`` d below it;
-    ``runs`` independent drains (``spot_volume``, ``substeps``, ``steps``) whose tracers
-    are released at step ``release`` (the spots have filled the silo by then: a warm-up),
-    compared by :func:`sfr.residence.compare_drains` from ``y_from`` to ``y_to``
-    (``None``: from the release, to the orifice) on ``bins`` bins. Returns its dict plus
-    the continuum ``flow`` and ``rtd``."""
-    from .montecarlo import SpotSimulation
-    from .residence import compare_drains
-
-    s = Silo(width=16, height=16, orifice=4, spot_size=3, cell=0.5)
-    res = s.solve()
-    rt = res.residence_times(4000, field=field)
-    order = np.argsort(rt.seed_x)
-    xs, cum = rt.seed_x[order], np.cumsum(rt.weight[order]) - 0.5 * rt.weight[order]
-    sim = SpotSimulation(s, substeps=substeps)
-    drains = []
-    for k in range(runs):
-        share = np.random.default_rng([seed, k]).uniform(cum[0], cum[-1], tracers)
-        points = np.stack([np.interp(share, cum, xs), np.full(tracers, s.height - depth)], axis=1)
-        drains.append(sim.drain(steps, tracers=points, spot_volume=spot_volume, record_every=2, seed=seed + k,
-                                release=release))
-    out = compare_drains(res, drains, y_from, y_to, bins=bins, field=field)
-    out["flow"] = res
-    out["rtd"] = rt
-    return out
+    return monte_carlo_rtd(Silo(width=16, height=16, orifice=4, spot_size=3, cell=0.5), runs=runs, tracers=tracers,
+                           depth=depth, spot_volume=spot_volume, substeps=substeps, steps=steps, release=release,
+                           bins=bins, field=field, seed=seed)
 
 
 def residence(out: Path) -> Path:
@@ -733,22 +711,11 @@ def residence(out: Path) -> Path:
     ax.set_title("cumulative RTD (equal-flux streamlines through u*)", fontsize=8)
     mc = mc_arrival_comparison()
     ax = axes[1, 1]
-    m, c = np.sort(np.concatenate(mc["mc"])), np.sort(np.concatenate(mc["continuum"]))
-    h = mc["horizon"]
-    keep = m < h
-    ax.step(m[keep], (np.arange(len(m)) + 1)[keep] / len(m), where="post", color="C3",
-            label=f"Monte Carlo tracers ({len(m)}; {mc['censored']} still inside at {h:.0f} dt)")
-    ax.step(c, np.arange(1, len(c) + 1) / len(c), where="post", color="k", ls="--",
-            label="continuum (u, from the same points)")
-    for e in mc["edges"][1:-1]:
-        ax.axvline(e, color="0.6", lw=0.6, ls=":")
-    ax.set_xlim(float(c[0]) - 5, float(h))
+    mc.plot(ax=ax)
     ax.set_xlabel("arrival at the orifice after release 0.5 d below the surface (dt)")
-    ax.set_ylabel("cumulative share of the tracers")
-    ax.legend(fontsize=7, loc="lower right")
-    ax.set_title(f"16 x 16 d silo: {mc['runs']} drains, V_s = 0.0125 d², 32 substeps, 12 dt warm-up\n"
-                 f"quartiles (dotted): Hotelling p = {mc['p_value']:.2f}; MC - continuum = "
-                 f"{mc['mean_difference']:.2f} ± {mc['stderr']:.2f} dt", fontsize=8)
+    ax.set_title(f"16 x 16 d silo: {mc.runs} drains, V_s = 0.0125 d², 32 substeps, 12 dt warm-up\n"
+                 f"quartiles (dotted): Hotelling p = {mc.p_value:.2f}; MC - continuum = "
+                 f"{mc.mean_difference:.2f} ± {mc.stderr:.2f} dt", fontsize=8)
     fig.suptitle("Residence times: streamlines from the free surface, RTD, and the Spot Model's tracers", fontsize=10)
     fig.tight_layout()
     return _save(fig, out / "residence.png")

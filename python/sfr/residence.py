@@ -47,7 +47,8 @@ from ._result import Result, coord, dataset, no_options, var
 if TYPE_CHECKING:
     import xarray as xr
 
-__all__ = ["ResidenceTimes", "residence_times", "travel_times", "pollock", "drain_crossings", "compare_drains"]
+__all__ = ["ResidenceTimes", "DrainComparison", "residence_times", "travel_times", "pollock", "drain_crossings",
+           "compare_drains", "monte_carlo_rtd"]
 
 Array = NDArray[np.float64]
 
@@ -1086,8 +1087,266 @@ def drain_crossings(drain: Any, level: float) -> tuple[NDArray[np.bool_], Array,
     return ok, t[a - 1] + f * (t[a] - t[a - 1]), P[a - 1, k, 0] + f * (P[a, k, 0] - P[a - 1, k, 0])
 
 
+@dataclass(repr=False)
+class DrainComparison(Result):
+    """Monte Carlo tracers' travel times against the continuum's (theory §13.4).
+
+    Made by :func:`compare_drains`; each parameter is kept as the attribute of the same
+    name. Times in spot steps (the continuum's d per velocity unit).
+
+    Parameters
+    ----------
+    mc_time : numpy.ndarray
+        Per tracer (all runs, in run order) its Monte Carlo travel time; ``inf`` where it
+        was still in the silo at the end (censored).
+    continuum_time : numpy.ndarray
+        Per tracer the continuum's travel time from the same starting point.
+    run : numpy.ndarray of int64
+        Per tracer the index of its run.
+    start_x, start_y : numpy.ndarray
+        Per tracer where its compared path starts (d): its release point, or where it
+        crossed ``y_from``.
+    edges : numpy.ndarray
+        The bin edges (``-inf`` and ``inf`` at the ends).
+    share : numpy.ndarray, shape (runs, bins)
+        Per run and bin the share of its tracers minus the share of their continuum times.
+    z : numpy.ndarray
+        Per bin the mean of ``share`` over runs over its standard error.
+    t2, f, p_value : float
+        Hotelling's ``T²`` of the first ``bins - 1`` share differences, its ``F``
+        statistic and the exact ``F(bins - 1, runs - bins + 1)`` p-value.
+    mean_difference, stderr : float
+        Mean over runs of the mean MC minus continuum time (of ``min(T, horizon)``) and
+        its standard error.
+    horizon : float
+        The shortest time observed: a tracer still inside then is censored.
+    lost : int
+        Tracers pushed out through the free surface (left out).
+    field : str
+        The continuum velocity the travel times are integrated through.
+    y_from, y_to : float or None
+        The heights compared (``None``: the release, the orifice).
+
+    See Also
+    --------
+    compare_drains : Makes it.
+    monte_carlo_rtd : Runs the drains of a silo and compares them.
+
+    Examples
+    --------
+    >>> import sfr
+    >>> c = sfr.residence.monte_carlo_rtd(sfr.Silo(width=10, height=10), runs=3, tracers=16, spot_volume=0.2,
+    ...                                   substeps=2, steps=60, release=4, bins=2)
+    >>> c.share.shape, float(c.edges[0]), float(c.edges[-1])
+    ((3, 2), -inf, inf)
+    """
+
+    mc_time: Array
+    continuum_time: Array
+    run: NDArray[np.int64]
+    start_x: Array
+    start_y: Array
+    edges: Array
+    share: Array
+    z: Array
+    t2: float
+    f: float
+    p_value: float
+    mean_difference: float
+    stderr: float
+    horizon: float
+    lost: int
+    field: str = "u"
+    y_from: float | None = None
+    y_to: float | None = None
+
+    @property
+    def runs(self) -> int:
+        """Number of independent runs.
+
+        Returns
+        -------
+        int
+            The rows of ``share``.
+
+        Examples
+        --------
+        >>> import sfr
+        >>> c = sfr.residence.monte_carlo_rtd(sfr.Silo(width=10, height=10), runs=3, tracers=16, spot_volume=0.2,
+        ...                                   substeps=2, steps=60, release=4, bins=2)
+        >>> c.runs
+        3
+        """
+        return int(self.share.shape[0])
+
+    @property
+    def tracers(self) -> int:
+        """Number of tracers compared (all runs).
+
+        Returns
+        -------
+        int
+            The length of ``mc_time``.
+
+        Examples
+        --------
+        >>> import sfr
+        >>> c = sfr.residence.monte_carlo_rtd(sfr.Silo(width=10, height=10), runs=3, tracers=16, spot_volume=0.2,
+        ...                                   substeps=2, steps=60, release=4, bins=2)
+        >>> c.tracers
+        48
+        """
+        return int(len(self.mc_time))
+
+    @property
+    def censored(self) -> int:
+        """Number of tracers still in the silo at the end (in the last bin).
+
+        Returns
+        -------
+        int
+            The tracers with ``mc_time >= horizon``.
+
+        Examples
+        --------
+        >>> import sfr
+        >>> c = sfr.residence.monte_carlo_rtd(sfr.Silo(width=10, height=10), runs=3, tracers=16, spot_volume=0.2,
+        ...                                   substeps=2, steps=60, release=4, bins=2)
+        >>> 0 <= c.censored <= c.tracers
+        True
+        """
+        return int(np.sum(self.mc_time >= self.horizon))
+
+    def per_run(self) -> list[tuple[Array, Array]]:
+        """The MC and the continuum travel times of each run.
+
+        Returns
+        -------
+        list of tuple of numpy.ndarray
+            ``(mc_time, continuum_time)`` of run 0, 1, ...
+
+        Examples
+        --------
+        >>> import numpy as np, sfr
+        >>> silo = sfr.Silo(width=10, height=10, cell=0.5)
+        >>> sim = sfr.SpotSimulation(silo, substeps=2)
+        >>> tracers = np.stack([np.linspace(-3, 3, 8), np.full(8, 8.0)], axis=1)
+        >>> drains = [sim.drain(300, tracers=tracers, spot_volume=0.2, record_every=2, seed=k) for k in range(3)]
+        >>> c = sfr.residence.compare_drains(silo.solve(), drains, 6.0, 2.0, bins=2)
+        >>> [len(m) for m, _ in c.per_run()] == [int(np.sum(c.run == k)) for k in range(3)]
+        True
+        """
+        return [(self.mc_time[self.run == k], self.continuum_time[self.run == k]) for k in range(self.runs)]
+
+    def to_dataset(self) -> xr.Dataset:
+        """The comparison as a Dataset.
+
+        Returns
+        -------
+        xarray.Dataset
+            Per tracer (``tracer``) the two travel times, its run and whether it was
+            censored (its time then the horizon); per run and bin (``run``, ``bin``) the
+            share differences; per bin ``z``; the edges between the bins
+            (``inner_edge``); the statistics as 0-d variables; times in units ``"1"``
+            (spot steps).
+
+        Examples
+        --------
+        >>> import numpy as np, sfr
+        >>> silo = sfr.Silo(width=10, height=10, cell=0.5)
+        >>> sim = sfr.SpotSimulation(silo, substeps=2)
+        >>> tracers = np.stack([np.linspace(-3, 3, 8), np.full(8, 8.0)], axis=1)
+        >>> drains = [sim.drain(300, tracers=tracers, spot_volume=0.2, record_every=2, seed=k) for k in range(3)]
+        >>> ds = sfr.residence.compare_drains(silo.solve(), drains, 6.0, 2.0, bins=2).to_dataset()
+        >>> ds.sizes["run"], ds.sizes["bin"], float(ds["p_value"]) <= 1.0
+        (3, 2, True)
+        """
+        t = "in spot step times"
+        n = self.tracers
+        coords = {
+            "tracer": coord("tracer", np.arange(n, dtype=np.int64), description="tracer index (all runs, in run order)"),
+            "run": coord("run", np.arange(self.runs, dtype=np.int64)),
+            "component": coord("component", np.array(["x", "y"])),
+        }
+        data = {
+            "mc_time": var(("tracer",), np.minimum(self.mc_time, self.horizon), "1",
+                           f"Monte Carlo travel time, {t} (censored: the horizon, the time is longer)"),
+            "continuum_time": var(("tracer",), self.continuum_time, "1",
+                                  f"continuum travel time through {self.field} from the same point, {t}"),
+            "tracer_run": var(("tracer",), self.run, "1", "run index of the tracer"),
+            "start_xy": var(("tracer", "component"), np.stack([self.start_x, self.start_y], axis=1), "d",
+                            "where the compared path starts (the release point, or the crossing of y_from)"),
+            "censored": var(("tracer",), self.mc_time >= self.horizon, "1",
+                            "1 if the tracer was still in the silo at the end"),
+            "bin_edge": var(("inner_edge",), self.edges[1:-1], "1",
+                            f"edges between the share bins, {t} (the first bin is below the first, the last above "
+                            f"the last)"),
+            "share_difference": var(("run", "bin"), self.share, "1",
+                                    "share of the run's tracers in the bin minus that of their continuum times"),
+            "z": var(("bin",), self.z, "1", "mean share difference over runs / its standard error"),
+            "hotelling_t2": var((), self.t2, "1", "Hotelling T2 of the first bins - 1 share differences over runs"),
+            "f_statistic": var((), self.f, "1", "the F statistic of T2, on (bins - 1, runs - bins + 1) dof"),
+            "p_value": var((), self.p_value, "1", "p-value of the exact F test"),
+            "mean_difference": var((), self.mean_difference, "1",
+                                   f"mean over runs of the mean MC minus continuum time (restricted to the horizon), {t}"),
+            "mean_difference_stderr": var((), self.stderr, "1", "standard error of mean_difference over runs"),
+            "horizon": var((), self.horizon, "1", f"shortest time observed, {t}"),
+            "lost": var((), self.lost, "1", "tracers pushed out through the free surface (left out)"),
+        }
+        params = {"field": self.field, "y_from": "release" if self.y_from is None else self.y_from,
+                  "y_to": "orifice" if self.y_to is None else self.y_to, "bins": len(self.edges) - 1}
+        return dataset(data, coords, "drain-comparison", params)
+
+    def summary(self) -> dict[str, Any]:
+        """A JSON-ready summary of the comparison.
+
+        Returns
+        -------
+        dict
+            That of every result (``preset``, ``parameters``, ``sizes``, the
+            statistics in ``values`` with their ``units``) plus ``runs``, ``tracers``,
+            ``censored``, ``bin_edges``, ``z`` and ``agrees``: whether ``p_value >= 0.01``.
+
+        Examples
+        --------
+        >>> import numpy as np, sfr
+        >>> silo = sfr.Silo(width=10, height=10, cell=0.5)
+        >>> sim = sfr.SpotSimulation(silo, substeps=2)
+        >>> tracers = np.stack([np.linspace(-3, 3, 8), np.full(8, 8.0)], axis=1)
+        >>> drains = [sim.drain(300, tracers=tracers, spot_volume=0.2, record_every=2, seed=k) for k in range(3)]
+        >>> s = sfr.residence.compare_drains(silo.solve(), drains, 6.0, 2.0, bins=2).summary()
+        >>> s["preset"], s["runs"], s["tracers"], sorted(s["values"])[:3]
+        ('drain-comparison', 3, 24, ['f_statistic', 'horizon', 'hotelling_t2'])
+        """
+        out = super().summary()
+        out.update({"runs": self.runs, "tracers": self.tracers, "censored": self.censored,
+                    "bin_edges": [float(e) for e in self.edges[1:-1]], "z": [float(v) for v in self.z],
+                    "agrees": bool(self.p_value >= 0.01)})
+        return out
+
+    def _draw(self, ax: Any, **options: Any) -> None:
+        """The two cumulative distributions (MC to the horizon), the bin edges dotted."""
+        no_options(options)
+        m, c = np.sort(self.mc_time), np.sort(self.continuum_time)
+        keep = m < self.horizon
+        n = len(m)
+        ax.step(m[keep], (np.arange(n) + 1)[keep] / n, where="post", color="C3",
+                label=f"Monte Carlo tracers ({n}; {self.censored} still inside at the end)")
+        ax.step(c, np.arange(1, n + 1) / n, where="post", color="k", ls="--",
+                label=f"continuum ({self.field}, from the same points)")
+        for e in self.edges[1:-1]:
+            ax.axvline(e, color="0.6", lw=0.6, ls=":")
+        if n:
+            ax.set_xlim(float(c[0]) - 5, float(min(self.horizon, c[-1])))
+        ax.set_xlabel("travel time (spot steps)")
+        ax.set_ylabel("cumulative share of the tracers")
+        ax.legend(fontsize=7, loc="lower right")
+        ax.set_title(f"{self.runs} runs: Hotelling p = {self.p_value:.2f}; MC - continuum = "
+                     f"{self.mean_difference:.2f} ± {self.stderr:.2f}", fontsize=8)
+
+
 def compare_drains(flow: Any, drains: Any, y_from: float | None, y_to: float | None, bins: int = 4,
-                   field: str = "u") -> dict[str, Any]:
+                   field: str = "u") -> DrainComparison:
     """The Monte Carlo tracers' travel times against the continuum.
 
     Theory §13.4: per tracer of each independent drain (same silo as ``flow``), the
@@ -1132,12 +1391,9 @@ def compare_drains(flow: Any, drains: Any, y_from: float | None, y_to: float | N
 
     Returns
     -------
-    dict
-        ``mc`` (per run the tracers' travel times; ``inf`` where censored), ``continuum``
-        (per run the continuum's from the same points),
-        ``mean_difference``, ``stderr``, ``horizon``, ``edges``, ``share`` (per run and
-        bin, MC minus continuum), ``z``, ``t2``, ``f``, ``p_value``, ``runs``,
-        ``tracers``, ``lost``, ``censored``.
+    DrainComparison
+        The travel times per tracer, the share differences per run and bin, the
+        statistics.
 
     Raises
     ------
@@ -1154,8 +1410,8 @@ def compare_drains(flow: Any, drains: Any, y_from: float | None, y_to: float | N
     >>> tracers = np.stack([np.linspace(-3, 3, 8), np.full(8, 8.0)], axis=1)
     >>> drains = [sim.drain(300, tracers=tracers, spot_volume=0.2, record_every=2, seed=k) for k in range(3)]
     >>> out = sfr.residence.compare_drains(silo.solve(), drains, 6.0, 2.0, bins=2)
-    >>> out["runs"], out["z"].shape, len(out["mc"]), 0.0 <= out["p_value"] <= 1.0
-    (3, (2,), 3, True)
+    >>> out.runs, out.z.shape, 0.0 <= out.p_value <= 1.0
+    (3, (2,), True)
     """
     runs = list(drains)
     if isinstance(bins, bool) or not isinstance(bins, (int, np.integer)) or bins < 2:
@@ -1173,7 +1429,7 @@ def compare_drains(flow: Any, drains: Any, y_from: float | None, y_to: float | N
                          f"(or None: the release, the orifice)")
     from .montecarlo import SpotDrain
 
-    mc, cont, t_end = [], [], []
+    mc, cont, t_end, start = [], [], [], []
     stalled = False
     lost = 0
     for d in runs:
@@ -1200,22 +1456,119 @@ def compare_drains(flow: Any, drains: Any, y_from: float | None, y_to: float | N
         ok = o1 & o2
         mc.append(t2[ok] - t1[ok])
         t_end.append(float(np.min(last - t1[ok])) if ok.any() else 0.0)
+        start.append(np.stack([x1[ok], y1[ok]], axis=1))
         tt = travel_times(flow, x1[ok], y1[ok], field, until_y=hi)
         stalled |= bool(np.any(tt["stalled"]))
         cont.append(tt["time"])
     allc = np.concatenate(cont)
     if stalled or len(allc) < bins:
         raise ValueError("the continuum paths from the tracers' crossings did not all reach y_to, or too few tracers")
-    out = _share_test(mc, cont, bins, min(t_end), whole_steps=hi is None)
-    out.update({"mc": mc, "continuum": cont, "lost": lost})
-    return out
+    st = _share_test(mc, cont, bins, min(t_end), whole_steps=hi is None)
+    return DrainComparison(
+        mc_time=np.concatenate(mc), continuum_time=allc,
+        run=np.concatenate([np.full(len(m), k, dtype=np.int64) for k, m in enumerate(mc)]),
+        start_x=np.concatenate(start)[:, 0], start_y=np.concatenate(start)[:, 1], edges=st["edges"],
+        share=st["share"], z=st["z"], t2=st["t2"], f=st["f"], p_value=st["p_value"],
+        mean_difference=st["mean_difference"], stderr=st["stderr"], horizon=st["horizon"], lost=lost, field=field,
+        y_from=lo, y_to=hi)
+
+
+def monte_carlo_rtd(silo: Any, runs: int = 16, tracers: int = 256, depth: float = 0.5, spot_volume: float = 0.0125,
+                    substeps: int = 32, steps: int = 100, release: int = 12, bins: int = 4, field: str = "u",
+                    seed: int = 0, progress: Any = None) -> DrainComparison:
+    """The Spot Model's residence times against the continuum RTD of a silo.
+
+    Theory §13.4: ``runs`` independent drains of ``silo`` (``spot_volume``,
+    ``substeps``, ``steps``), each with ``tracers`` tracers at random shares of the
+    inflow across the free surface (uniform in the cumulative flux of 4000 equal-flux
+    streamlines of :func:`residence_times` through ``field``: the RTD's own weighting),
+    ``depth`` d below it, released at step ``release`` once the spots fill the silo;
+    their arrivals at the orifice against the continuum travel times from the same
+    points, by :func:`compare_drains` on ``bins`` bins.
+
+    Parameters
+    ----------
+    silo : sfr.Silo
+        The silo (its continuum flow is solved here).
+    runs : int, default 16
+        Independent drains, at least ``bins``.
+    tracers : int, default 256
+        Tracers per drain, >= 1.
+    depth : float, default 0.5
+        Depth of the tracers below the free surface (d), in ``(0, height)``: a tracer on
+        the surface is pushed out of the material by a spot moving down beneath it.
+    spot_volume : float, default 0.0125
+        Spot volume ``V_s`` (d²); the continuum limit is ``V_s -> 0``.
+    substeps : int, default 32
+        Substeps per spot step; the walk's time-step bias is ``O(1/substeps)``.
+    steps : int, default 100
+        Steps of each drain (the slowest tracers still inside are censored into the last
+        bin, which must start before the end).
+    release : int, default 12
+        Step at which the tracers are released (the warm-up).
+    bins : int, default 4
+        Bins at the continuum times' quantiles.
+    field : {"u", "u_star"}, default "u"
+        The continuum velocity (the tracers' mean velocity is ``u``).
+    seed : int, default 0
+        Seed: run ``k`` uses ``seed + k`` for the spots and ``[seed, k]`` for the
+        tracers' positions.
+    progress : bool or callable, optional
+        Progress of the drains, as :meth:`sfr.SpotSimulation.drain`.
+
+    Returns
+    -------
+    DrainComparison
+        The comparison.
+
+    Raises
+    ------
+    TypeError
+        If ``silo`` is not an :class:`sfr.Silo`.
+    ValueError
+        If a parameter is out of range (named), as :func:`compare_drains` and
+        :meth:`sfr.SpotSimulation.drain` raise.
+
+    Examples
+    --------
+    >>> import sfr
+    >>> silo = sfr.Silo(width=10, height=10, cell=0.5)
+    >>> c = sfr.residence.monte_carlo_rtd(silo, runs=3, tracers=16, spot_volume=0.2, substeps=2, steps=60,
+    ...                                   release=4, bins=2)
+    >>> c.runs, c.tracers, c.lost
+    (3, 48, 0)
+    """
+    from .montecarlo import SpotSimulation
+    from .silo import Silo
+
+    if not isinstance(silo, Silo):
+        raise TypeError(f"silo must be an sfr.Silo, got {type(silo).__name__}")
+    for name, v, lo in (("runs", runs, 2), ("tracers", tracers, 1)):
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < lo:
+            raise ValueError(f"invalid {name} = {v!r}: allowed an integer >= {lo}")
+    h = float(silo.height)
+    dep = float(depth)
+    if not (0.0 < dep < h):
+        raise ValueError(f"invalid depth = {depth!r}: allowed a depth below the free surface in (0, {h:g}) d")
+    res = silo.solve()
+    rt = res.residence_times(4000, field=field)
+    order = np.argsort(rt.seed_x)
+    xs, cum = rt.seed_x[order], np.cumsum(rt.weight[order]) - 0.5 * rt.weight[order]
+    sim = SpotSimulation(silo, substeps=substeps)
+    drains = []
+    for k in range(int(runs)):
+        share = np.random.default_rng([int(seed), k]).uniform(cum[0], cum[-1], int(tracers))
+        points = np.stack([np.interp(share, cum, xs), np.full(int(tracers), h - dep)], axis=1)
+        drains.append(sim.drain(steps, tracers=points, spot_volume=spot_volume, record_every=2, seed=int(seed) + k,
+                                release=release, progress=progress))
+    return compare_drains(res, drains, None, None, bins=bins, field=field)
 
 
 def _share_test(mc: list[Array], cont: list[Array], bins: int, horizon: float, whole_steps: bool) -> dict[str, Any]:
-    """The statistics of :func:`compare_drains` from the per-run MC and continuum times
-    (``inf`` where an MC tracer was still in the silo at the end; ``horizon`` the
-    shortest time observed). Raises ``ValueError`` if the drains end before the last
-    bin's start."""
+    """The statistics of :func:`compare_drains` (the fields of :class:`DrainComparison`)
+    from the per-run MC and continuum times (``inf`` where an MC tracer was still in the
+    silo at the end; ``horizon`` the shortest time observed). Raises ``ValueError`` if
+    the drains end before the last bin's start."""
     allc = np.concatenate(cont)
     inner = np.quantile(allc, np.linspace(0.0, 1.0, bins + 1)[1:-1])
     if whole_steps:
@@ -1224,7 +1577,6 @@ def _share_test(mc: list[Array], cont: list[Array], bins: int, horizon: float, w
         raise ValueError(f"invalid drains: they end {horizon:.6g} dt after the start, before the last bin's start "
                          f"({inner[-1] if len(inner) else float('nan'):.6g} dt); allowed more steps")
     edges = np.concatenate([[-np.inf], inner, [np.inf]])
-    censored = int(sum(np.sum(m >= horizon) for m in mc))
     diff = np.array([np.mean(np.minimum(m, horizon) - np.minimum(c, horizon)) for m, c in zip(mc, cont)])
     share = np.array([(np.histogram(m, edges)[0] - np.histogram(c, edges)[0]) / max(len(m), 1) for m, c in zip(mc, cont)])
     n_runs, k = share.shape[0], share.shape[1] - 1
@@ -1236,6 +1588,5 @@ def _share_test(mc: list[Array], cont: list[Array], bins: int, horizon: float, w
 
     f = (n_runs - k) / (k * (n_runs - 1)) * t2  # n_runs >= bins > k (compare_drains checks)
     return {"mean_difference": float(diff.mean()), "stderr": float(diff.std(ddof=1) / math.sqrt(n_runs)),
-            "horizon": horizon if censored else math.inf, "edges": edges, "share": share, "z": z, "t2": t2,
-            "f": float(f), "p_value": float(f_dist.sf(f, k, n_runs - k)), "runs": n_runs,
-            "tracers": int(sum(len(m) for m in mc)), "censored": censored}
+            "horizon": horizon, "edges": edges, "share": share, "z": z, "t2": t2,
+            "f": float(f), "p_value": float(f_dist.sf(f, k, n_runs - k))}
