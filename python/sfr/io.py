@@ -489,10 +489,9 @@ def _write_xml_grid(path: str, ext: str, ds: Any, kind: str, fields: dict[str, n
         pts, n0, n1 = _corner_points(ds, kind)
         ext_str = f"0 {n1} 0 {n0} 0 0"
         data = _cell_fields(ds, dims) if fields is None else fields
-        coords = (np.zeros(1), np.zeros(1), np.zeros(1))  # a polar grid is structured: points, no coordinates
-        if kind == "cartesian":
-            coords = (np.asarray(ds["x_face"].values, dtype=np.float64), np.asarray(ds["y_face"].values, dtype=np.float64),
-                      np.zeros(1))
+        # a polar grid is structured: points, no coordinates
+        coords = (np.asarray(ds["x_face"].values, dtype=np.float64), np.asarray(ds["y_face"].values, dtype=np.float64),
+                  np.zeros(1)) if kind == "cartesian" else (np.zeros(1), np.zeros(1), np.zeros(1))
         section = "CellData"
     grid = "RectilinearGrid" if ext == ".vtr" else "StructuredGrid"
     sections: dict[str, dict[str, np.ndarray]] = {section: dict(data)}

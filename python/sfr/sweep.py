@@ -255,7 +255,7 @@ def sweep(
     except BaseException as e:
         interrupted = isinstance(e, KeyboardInterrupt)
         token.cancel()
-        if interrupted and own:
+        if interrupted and own and not threads:
             _terminate(executor)  # its manager fails the pending futures (BrokenProcessPool)
         else:
             for f in futures:
