@@ -178,12 +178,14 @@ def test_monte_carlo_tracers_arrival_distribution_agrees_with_the_continuum_rtd(
     orifice (theory §13.4): 16 drains of the 16 x 16 d silo (V_s = 0.0125 d², 32
     substeps), 256 tracers each at random shares of the surface inflow, 0.5 d below it,
     released at step 12 once the spots fill the silo. The arrival times' quartile shares
-    agree with those of the continuum times through u from the same points (Hotelling's
-    T² over runs, exact F test; measured p = 0.24, z within 1.9; p 0.22-0.32 for seeds 100,
-    200, 300), and the mean within 1 % (restricted to the 88 dt observed: -0.15 +- 0.08 dt
-    of 56; over four seeds -0.19, the walk's O(1/substeps) bias: -0.77 at 8 substeps). The
-    test has power: the continuum times off by 2 % are rejected, and so are 8 substeps
-    (benches/mc_rtd_convergence.py)."""
+    agree with those of the continuum times through u from the same points within the
+    error of 16 runs (Hotelling's T² over runs, exact F test; measured p = 0.24, z within
+    1.9; p = 0.02, 0.93, 0.13 for seeds 1-3), and the mean within 1 % (restricted to the 88
+    dt observed: -0.15 +- 0.08 dt of 56; -0.21 +- 0.05 over four seeds: the walk's
+    O(1/substeps) time-step bias, -0.78 at 8 substeps). The test has power: continuum
+    times off by 2 % are rejected, and so are 8 substeps (benches/mc_rtd_convergence.py).
+    Finer comparisons resolve the front's spread (4 % of the tracers ahead of the fastest
+    continuum path), which shrinks with the substeps and the spot volume."""
     from sfr.paper import mc_arrival_comparison
     from sfr.residence import _share_test
 
@@ -204,26 +206,52 @@ def test_monte_carlo_tracers_arrival_distribution_agrees_with_the_continuum_rtd(
 
 def test_share_test_is_calibrated_under_the_null() -> None:
     """Hotelling's T² of the share differences over runs is calibrated when the MC times
-    have the continuum's distribution, with a per-run common shift of both (the tracers
-    of one run are alike) and the MC rounded to whole steps + 1/2: over 400 synthetic
-    comparisons of 16 runs, 5 % of the p-values fall below 0.05 (within 3 binomial
-    standard deviations), 1 % below 0.01."""
+    have the continuum's law: 400 synthetic comparisons of 16 runs x 256 tracers whose two
+    times are paired (a Gaussian copula, correlation 0.98, as a tracer's MC and continuum
+    times are), share a per-run shift (the tracers of one run are alike), start at a
+    sharp front (40.25) and have a long tail; the MC times are rounded to whole steps + 1/2
+    and censored at 88 as a drain's are. The rejection rates at 5 % and 1 % are within
+    three binomial errors of their nominal values."""
+    from scipy.stats import gamma, norm
+
     from sfr.residence import _share_test
 
     rng = np.random.default_rng(7)
+    rho = 0.98
     ps = []
     for _ in range(400):
         mc, cont = [], []
         for _ in range(16):
-            shift = rng.normal(0.0, 2.0)  # a run's law, the same on both sides
-            c = 40.0 + shift + rng.gamma(2.0, 10.0, 256)
-            t = 40.0 + shift + rng.gamma(2.0, 10.0, 256)
-            mc.append(np.floor(t) + 0.5)
+            z = rng.standard_normal(256)
+            zm = rho * z + math.sqrt(1.0 - rho**2) * rng.standard_normal(256)
+            shift = rng.normal(0.0, 0.3)
+            c = 40.25 + shift + gamma.ppf(norm.cdf(z), 1.2, scale=20.0)
+            t = 40.25 + shift + gamma.ppf(norm.cdf(zm), 1.2, scale=20.0)
+            mc.append(np.where(t < 88.0, np.floor(t) + 0.5, np.inf))
             cont.append(c)
-        ps.append(_share_test(mc, cont, 4, 1e9, True)["p_value"])
+        ps.append(_share_test(mc, cont, 4, 88.0, True)["p_value"])
     ps = np.array(ps)
     assert abs(np.mean(ps < 0.05) - 0.05) < 3 * math.sqrt(0.05 * 0.95 / 400), np.mean(ps < 0.05)
     assert np.mean(ps < 0.01) < 0.01 + 3 * math.sqrt(0.01 * 0.99 / 400)
+
+
+def test_compare_drains_refuses_identical_runs_and_merged_bins() -> None:
+    """The same drain five times has no error estimate (before: p = 1 for any offset); a
+    y_from above every tracer, and bin edges on one whole step, are named."""
+    from sfr.montecarlo import SpotSimulation
+
+    silo = sfr.Silo(width=10, height=10, cell=0.5)
+    flow = silo.solve()
+    tr = np.stack([np.linspace(-3, 3, 8), np.full(8, 8.0)], axis=1)
+    d = SpotSimulation(silo, substeps=2).drain(60, tracers=tr, spot_volume=0.2, record_every=2, seed=1, release=4)
+    with pytest.raises(ValueError, match="identical"):
+        sfr.residence.compare_drains(flow, [d] * 5, None, None, bins=2)
+    with pytest.raises(ValueError, match="no tracer crossed y_from"):
+        sfr.residence.compare_drains(flow, [d] * 3, 9.5, None, bins=2)
+    from sfr.residence import _share_test
+
+    with pytest.raises(ValueError, match="same whole step"):
+        _share_test([np.full(8, 3.5)] * 4, [np.linspace(3.0, 3.4, 8)] * 4, 4, 88.0, True)
 
 
 def test_drain_release_holds_the_tracers_and_not_the_spots() -> None:

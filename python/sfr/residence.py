@@ -1119,7 +1119,9 @@ class DrainComparison(Result):
         Mean over runs of the mean MC minus continuum time (of ``min(T, horizon)``) and
         its standard error.
     horizon : float
-        The shortest time observed: a tracer still inside then is censored.
+        The shortest observation window of any tracer (from its start to the last
+        recorded frame): a tracer whose time is not known below it (still inside, or
+        observed beyond it) is censored into the last bin.
     lost : int
         Tracers pushed out through the free surface (left out).
     field : str
@@ -1399,8 +1401,10 @@ def compare_drains(flow: Any, drains: Any, y_from: float | None, y_to: float | N
     ------
     ValueError
         If there are fewer than ``bins`` drains (at least 2), ``bins``, ``field`` or the
-        heights are out of range, or the continuum paths did not all reach ``y_to`` (or too
-        few tracers crossed, or the drains ended before the last bin's start).
+        heights are out of range, a run has no tracer to compare, the continuum paths did
+        not all reach ``y_to``, the drains ended before the last bin's start, two bin
+        edges fall on the same whole step, or the runs' share differences do not vary
+        independently (the same drain twice: no estimate of the error).
 
     Examples
     --------
@@ -1432,7 +1436,7 @@ def compare_drains(flow: Any, drains: Any, y_from: float | None, y_to: float | N
     mc, cont, t_end, start = [], [], [], []
     stalled = False
     lost = 0
-    for d in runs:
+    for k, d in enumerate(runs):
         if not isinstance(d, SpotDrain):
             raise TypeError(f"drains must be sfr.SpotDrain runs, got {type(d).__name__}")
         if lo is None:
@@ -1454,8 +1458,12 @@ def compare_drains(flow: Any, drains: Any, y_from: float | None, y_to: float | N
             t2 = np.where(o2, t2, np.inf)
             o2 = ~top
         ok = o1 & o2
+        if not ok.any():
+            why = f"no tracer crossed y_from = {lo:g}" if lo is not None and not o1.any() else "every tracer was lost"
+            raise ValueError(f"invalid drains: run {k} has no tracer to compare ({why}); allowed runs whose tracers "
+                             f"start above y_from and stay in the material")
         mc.append(t2[ok] - t1[ok])
-        t_end.append(float(np.min(last - t1[ok])) if ok.any() else 0.0)
+        t_end.append(float(np.min(last - t1[ok])))
         start.append(np.stack([x1[ok], y1[ok]], axis=1))
         tt = travel_times(flow, x1[ok], y1[ok], field, until_y=hi)
         stalled |= bool(np.any(tt["stalled"]))
@@ -1463,7 +1471,8 @@ def compare_drains(flow: Any, drains: Any, y_from: float | None, y_to: float | N
     allc = np.concatenate(cont)
     if stalled or len(allc) < bins:
         raise ValueError("the continuum paths from the tracers' crossings did not all reach y_to, or too few tracers")
-    st = _share_test(mc, cont, bins, min(t_end), whole_steps=hi is None)
+    # exits are timed k + 1/2 and releases are whole steps; a crossing of y_from is not
+    st = _share_test(mc, cont, bins, min(t_end), whole_steps=lo is None and hi is None)
     return DrainComparison(
         mc_time=np.concatenate(mc), continuum_time=allc,
         run=np.concatenate([np.full(len(m), k, dtype=np.int64) for k, m in enumerate(mc)]),
@@ -1511,8 +1520,8 @@ def monte_carlo_rtd(silo: Any, runs: int = 16, tracers: int = 256, depth: float 
     field : {"u", "u_star"}, default "u"
         The continuum velocity (the tracers' mean velocity is ``u``).
     seed : int, default 0
-        Seed: run ``k`` uses ``seed + k`` for the spots and ``[seed, k]`` for the
-        tracers' positions.
+        Seed: run ``k`` uses ``seed * runs + k`` for the spots (so seeds give disjoint
+        runs) and ``[seed, k]`` for the tracers' positions.
     progress : bool or callable, optional
         Progress of the drains, as :meth:`sfr.SpotSimulation.drain`.
 
@@ -1559,7 +1568,8 @@ def monte_carlo_rtd(silo: Any, runs: int = 16, tracers: int = 256, depth: float 
     for k in range(int(runs)):
         share = np.random.default_rng([int(seed), k]).uniform(cum[0], cum[-1], int(tracers))
         points = np.stack([np.interp(share, cum, xs), np.full(int(tracers), h - dep)], axis=1)
-        drains.append(sim.drain(steps, tracers=points, spot_volume=spot_volume, record_every=2, seed=int(seed) + k,
+        drains.append(sim.drain(steps, tracers=points, spot_volume=spot_volume, record_every=2,
+                                seed=int(seed) * int(runs) + k,
                                 release=release, progress=progress))
     return compare_drains(res, drains, None, None, bins=bins, field=field)
 
@@ -1572,7 +1582,10 @@ def _share_test(mc: list[Array], cont: list[Array], bins: int, horizon: float, w
     allc = np.concatenate(cont)
     inner = np.quantile(allc, np.linspace(0.0, 1.0, bins + 1)[1:-1])
     if whole_steps:
-        inner = np.unique(np.round(inner))  # exits timed k + 1/2: no rounding error (compare_drains)
+        inner = np.round(inner)  # exits timed k + 1/2: no rounding error (compare_drains)
+    if len(np.unique(inner)) < len(inner):
+        raise ValueError(f"invalid bins = {bins}: the quantiles of the continuum times fall on the same whole step "
+                         f"({inner.tolist()}); allowed fewer bins (or longer paths)")
     if len(inner) == 0 or not inner[-1] < horizon:
         raise ValueError(f"invalid drains: they end {horizon:.6g} dt after the start, before the last bin's start "
                          f"({inner[-1] if len(inner) else float('nan'):.6g} dt); allowed more steps")
@@ -1583,7 +1596,12 @@ def _share_test(mc: list[Array], cont: list[Array], bins: int, horizon: float, w
     se = share.std(axis=0, ddof=1) / math.sqrt(n_runs)
     z = share.mean(axis=0) / np.where(se > 0, se, np.inf)
     m = share[:, :k].mean(axis=0)
-    t2 = float(n_runs * m @ np.linalg.pinv(np.atleast_2d(np.cov(share[:, :k].T))) @ m)
+    cov = np.atleast_2d(np.cov(share[:, :k].T))
+    if np.linalg.matrix_rank(cov) < k:  # e.g. the same drain twice: no estimate of the error
+        raise ValueError(f"invalid drains: the share differences of the {n_runs} runs do not vary independently "
+                         f"(their covariance has rank {np.linalg.matrix_rank(cov)} < {k}): identical or too few "
+                         f"distinct runs; allowed independent drains (different seeds)")
+    t2 = float(n_runs * m @ np.linalg.solve(cov, m))
     from scipy.stats import f as f_dist
 
     f = (n_runs - k) / (k * (n_runs - 1)) * t2  # n_runs >= bins > k (compare_drains checks)
