@@ -236,19 +236,27 @@ def test_share_test_is_calibrated_under_the_null() -> None:
 
 
 def test_compare_drains_refuses_identical_runs_and_merged_bins() -> None:
-    """The same drain five times has no error estimate (before: p = 1 for any offset); a
-    y_from above every tracer, and bin edges on one whole step, are named."""
+    """The same drain five times has no error estimate (before: p = 1 for any offset) and
+    is refused, and so are runs whose shares do not vary (no error estimate); a y_from
+    above every tracer, and bin edges on one whole step, are named."""
     from sfr.montecarlo import SpotSimulation
 
     silo = sfr.Silo(width=10, height=10, cell=0.5)
     flow = silo.solve()
     tr = np.stack([np.linspace(-3, 3, 8), np.full(8, 8.0)], axis=1)
     d = SpotSimulation(silo, substeps=2).drain(60, tracers=tr, spot_volume=0.2, record_every=2, seed=1, release=4)
-    with pytest.raises(ValueError, match="identical"):
+    with pytest.raises(ValueError, match="runs 0 and 1 are the same drain"):
         sfr.residence.compare_drains(flow, [d] * 5, None, None, bins=2)
+    e = SpotSimulation(silo, substeps=2).drain(60, tracers=tr, spot_volume=0.2, record_every=2, seed=2, release=4)
     with pytest.raises(ValueError, match="no tracer crossed y_from"):
-        sfr.residence.compare_drains(flow, [d] * 3, 9.5, None, bins=2)
+        sfr.residence.compare_drains(flow, [d, e], 9.5, None, bins=2)
     from sfr.residence import _share_test
+
+    # runs without spread (before: p = 1 for an offset of 30): no error estimate, refused
+    c = [np.linspace(40.0, 80.0, 64)] * 5
+    for mc in ([x + 30.0 for x in c], c):
+        with pytest.raises(ValueError, match="do not vary"):
+            _share_test(mc, c, 2, 200.0, False)
 
     with pytest.raises(ValueError, match="same whole step"):
         _share_test([np.full(8, 3.5)] * 4, [np.linspace(3.0, 3.4, 8)] * 4, 4, 88.0, True)

@@ -80,12 +80,10 @@ def _fit() -> Any:
 
 
 def _drain_comparison() -> Any:
-    """Monte Carlo tracers against the continuum: 3 small drains, 2 bins."""
+    """Monte Carlo tracers against the continuum: 4 small drains, 2 bins."""
     silo = sfr.Silo(width=10, height=10, cell=0.5)
-    sim = sfr.SpotSimulation(silo, substeps=2)
-    tracers = np.stack([np.linspace(-3, 3, 8), np.full(8, 8.0)], axis=1)
-    drains = [sim.drain(60, tracers=tracers, spot_volume=0.2, record_every=2, seed=k, release=4) for k in range(3)]
-    return sfr.residence.compare_drains(silo.solve(), drains, None, None, bins=2)
+    return sfr.residence.monte_carlo_rtd(silo, runs=4, tracers=32, spot_volume=0.2, substeps=2, steps=60, release=4,
+                                         bins=2)
 
 
 RESULTS: dict[str, Callable[[], Any]] = {

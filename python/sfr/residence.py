@@ -1403,8 +1403,8 @@ def compare_drains(flow: Any, drains: Any, y_from: float | None, y_to: float | N
         If there are fewer than ``bins`` drains (at least 2), ``bins``, ``field`` or the
         heights are out of range, a run has no tracer to compare, the continuum paths did
         not all reach ``y_to``, the drains ended before the last bin's start, two bin
-        edges fall on the same whole step, or the runs' share differences do not vary
-        independently (the same drain twice: no estimate of the error).
+        edges fall on the same whole step, two runs are the same drain, or the runs'
+        share differences do not vary in every bin (no estimate of the error).
 
     Examples
     --------
@@ -1433,12 +1433,18 @@ def compare_drains(flow: Any, drains: Any, y_from: float | None, y_to: float | N
                          f"(or None: the release, the orifice)")
     from .montecarlo import SpotDrain
 
+    for k, d in enumerate(runs):
+        if not isinstance(d, SpotDrain):
+            raise TypeError(f"drains must be sfr.SpotDrain runs, got {type(d).__name__}")
+        for j in range(k):  # the same drain twice would fake the error estimate
+            e = runs[j]
+            if e is d or (np.array_equal(e.exit_step, d.exit_step) and np.array_equal(e.positions, d.positions)):
+                raise ValueError(f"invalid drains: runs {j} and {k} are the same drain; allowed independent drains "
+                                 f"(different seeds)")
     mc, cont, t_end, start = [], [], [], []
     stalled = False
     lost = 0
     for k, d in enumerate(runs):
-        if not isinstance(d, SpotDrain):
-            raise TypeError(f"drains must be sfr.SpotDrain runs, got {type(d).__name__}")
         if lo is None:
             P0 = np.asarray(d.positions, dtype=np.float64)[0]
             o1, t1, x1, y1 = np.ones(len(P0), dtype=bool), np.full(len(P0), float(d.release)), P0[:, 0], P0[:, 1]
@@ -1597,14 +1603,15 @@ def _share_test(mc: list[Array], cont: list[Array], bins: int, horizon: float, w
     z = share.mean(axis=0) / np.where(se > 0, se, np.inf)
     m = share[:, :k].mean(axis=0)
     cov = np.atleast_2d(np.cov(share[:, :k].T))
-    if np.linalg.matrix_rank(cov) < k:  # e.g. the same drain twice: no estimate of the error
-        raise ValueError(f"invalid drains: the share differences of the {n_runs} runs do not vary independently "
-                         f"(their covariance has rank {np.linalg.matrix_rank(cov)} < {k}): identical or too few "
-                         f"distinct runs; allowed independent drains (different seeds)")
-    t2 = float(n_runs * m @ np.linalg.solve(cov, m))
     from scipy.stats import f as f_dist
 
+    rank = int(np.linalg.matrix_rank(cov))
+    if rank < k:  # no spread over runs in some direction: the error cannot be estimated
+        raise ValueError(f"invalid drains: the share differences of the {n_runs} runs do not vary in every bin "
+                         f"(their covariance has rank {rank} < {k}), so their error cannot be estimated; allowed more "
+                         f"tracers per run, more runs, or fewer bins")
+    t2 = float(n_runs * m @ np.linalg.solve(cov, m))
     f = (n_runs - k) / (k * (n_runs - 1)) * t2  # n_runs >= bins > k (compare_drains checks)
+    p = float(f_dist.sf(f, k, n_runs - k))
     return {"mean_difference": float(diff.mean()), "stderr": float(diff.std(ddof=1) / math.sqrt(n_runs)),
-            "horizon": horizon, "edges": edges, "share": share, "z": z, "t2": t2,
-            "f": float(f), "p_value": float(f_dist.sf(f, k, n_runs - k))}
+            "horizon": horizon, "edges": edges, "share": share, "z": z, "t2": t2, "f": float(f), "p_value": p}
