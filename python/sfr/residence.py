@@ -1202,7 +1202,8 @@ class DrainComparison(Result):
 
     @property
     def censored(self) -> int:
-        """Number of tracers still in the silo at the end (in the last bin).
+        """Number of censored tracers: their time is not known below the horizon (still
+        in the silo at the end, or observed only beyond it); they are in the last bin.
 
         Returns
         -------
