@@ -5,7 +5,7 @@ use crate::cancel;
 use crate::drift::{drift_field_masked, DriftField, GradientRule, HoopForce};
 use crate::error::{finite, positive, Result, SfrError};
 use crate::mesh::Grid;
-use crate::spot::{solve_spot_normalised, FluxScheme, SolverChoice, SpotProblem};
+use crate::spot::{solve_spot_normalised_tol, FluxScheme, SolverChoice, SpotProblem, Tolerance};
 use crate::stress::{MohrCoulomb, StressField};
 use crate::velocity::FaceVelocity;
 use crate::velocity::Kernel;
@@ -25,6 +25,9 @@ pub struct FlowParams {
     pub scheme: FluxScheme,
     /// Linear solver.
     pub solver: SolverChoice,
+    /// When the multigrid solve stops (a residual tolerance, or the discretisation
+    /// error: theory §4.7).
+    pub tol: Tolerance,
     /// Convolution kernel (`None`: `u = u*`).
     pub kernel: Option<Kernel>,
     /// Differencing of `grad p` for the drift.
@@ -41,6 +44,7 @@ impl Default for FlowParams {
             body: (0.0, -1.0),
             scheme: FluxScheme::ScharfetterGummel,
             solver: SolverChoice::Auto,
+            tol: Tolerance::Residual(crate::spot::ITERATIVE_TOL),
             kernel: Some(Kernel::Disk),
             gradient: GradientRule::Limited,
             hoop: HoopForce::Meridional,
@@ -52,6 +56,7 @@ impl FlowParams {
     pub(super) fn validate(&self, g: &Grid) -> Result<MohrCoulomb> {
         let mat = MohrCoulomb::from_degrees(self.phi_deg)?;
         positive("spot_size", self.spot_size)?;
+        self.tol.validate()?;
         finite("body force", self.body.0)?;
         finite("body force", self.body.1)?;
         if g.h > 0.5 * self.spot_size * (1.0 + 1e-12) {
@@ -103,6 +108,9 @@ pub struct FlowSolution {
     pub method: &'static str,
     /// Multigrid iterations (0 for direct).
     pub iterations: usize,
+    /// Work units of the multigrid solve (one: a fine residual evaluation); NaN for
+    /// the direct solver and without a solve.
+    pub work_units: f64,
     /// Scale applied to the raw solution.
     pub scale: f64,
     /// Volume flux of `u*` out through each boundary (after scaling), per boundary.
@@ -171,6 +179,7 @@ pub fn solve_flow(
             residual: 0.0,
             method: "none",
             iterations: 0,
+            work_units: f64::NAN,
             scale: 0.0,
             boundary_outflow: vec![0.0; domain.boundaries.len()],
             zero_drift: true,
@@ -189,7 +198,7 @@ pub fn solve_flow(
     };
     // solved with the source values divided by `strength` (rate independence, see
     // crate::spot): the normalised fields are the same for every strength
-    let (solved, strength) = solve_spot_normalised(&prob, params.solver)?;
+    let (solved, strength) = solve_spot_normalised_tol(&prob, params.solver, params.tol)?;
     t.assembly = solved.assembly_seconds;
     t.factor = solved.setup_seconds;
     t.solve = solved.solve_seconds;
@@ -237,6 +246,7 @@ pub fn solve_flow(
         residual: solved.residual,
         method: solved.method,
         iterations: solved.iterations,
+        work_units: solved.work_units,
         scale,
         boundary_outflow,
         zero_drift: false,

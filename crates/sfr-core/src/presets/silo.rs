@@ -34,7 +34,7 @@ use crate::domain::{
 use crate::drift::{DriftField, GradientRule};
 use crate::error::{finite, positive, Result, SfrError};
 use crate::mesh::Grid;
-use crate::spot::{Boundaries, FluxScheme, SolverChoice, SparseSystem, SpotProblem};
+use crate::spot::{Boundaries, FluxScheme, SolverChoice, SparseSystem, SpotProblem, Tolerance};
 use crate::stress::{active_silo, MohrCoulomb, StressField};
 use crate::velocity::Kernel;
 use std::time::Instant;
@@ -68,6 +68,8 @@ pub struct SiloParams {
     pub source: BoundaryKind,
     /// Linear solver of the spot equation.
     pub solver: SolverChoice,
+    /// When its multigrid solve stops (theory §4.7).
+    pub tol: Tolerance,
 }
 
 impl Default for SiloParams {
@@ -84,6 +86,7 @@ impl Default for SiloParams {
             top: BoundaryKind::Absorbing,
             source: BoundaryKind::SourceFlux(1.0),
             solver: SolverChoice::Auto,
+            tol: Tolerance::Residual(crate::spot::ITERATIVE_TOL),
         }
     }
 }
@@ -107,6 +110,7 @@ impl SiloParams {
         MohrCoulomb::from_degrees(self.phi_deg)?;
         positive("spot_size", self.spot_size)?;
         positive("cell", self.cell)?;
+        self.tol.validate()?;
         if self.cell > 0.5 * self.spot_size {
             return Err(SfrError::invalid(
                 "cell",
@@ -210,6 +214,7 @@ impl SiloParams {
             body: (0.0, -1.0),
             scheme: self.scheme,
             solver: self.solver,
+            tol: self.tol,
             kernel: Some(self.kernel),
             gradient: GradientRule::Central,
             hoop: crate::drift::HoopForce::Meridional,

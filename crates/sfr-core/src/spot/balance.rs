@@ -6,6 +6,10 @@ use super::*;
 /// module docs): the outflow that normalises the fields must be known to 1e-6 relative.
 pub const BALANCE_TOL: f64 = 1e-6;
 
+/// Factor on the achieved relative residual in the balance check's tolerance of a solve
+/// stopped at the discretisation error ([`SpotBalance::check_with`]).
+pub const BALANCE_RESIDUAL_FACTOR: f64 = 100.0;
+
 /// Spot balance of a steady solution, of the problem as solved (for
 /// [`solve_spot_normalised`]: with the normalised source values). Fluxes are spot
 /// fluxes times the face area (the length `h` in the plane, per radian on an
@@ -35,14 +39,24 @@ impl SpotBalance {
     /// Enforces the rule of the module docs: finite, `|injected - exited| <= bound` and
     /// `bound <= BALANCE_TOL * exited`.
     pub fn check(&self) -> Result<()> {
+        self.check_with(BALANCE_TOL)
+    }
+
+    /// [`SpotBalance::check`] with `bound <= tol * exited` (`tol` in `[BALANCE_TOL,
+    /// 0.1]`): a solve stopped at a looser residual than round-off (the discretisation
+    /// tolerance, theory §4.7) has a `bound` of its residual's size, and the flux that
+    /// normalises the fields is then known to about that residual; a flow whose sink is
+    /// not reached still has `bound / exited >= 1` and is refused.
+    pub fn check_with(&self, tol: f64) -> Result<()> {
+        let tol = tol.clamp(BALANCE_TOL, 0.1);
         let SpotBalance { injected, exited, gross, bound } = *self;
         if ![injected, exited, gross, bound].iter().all(|v| v.is_finite()) {
             return Err(SfrError::Solver(format!(
                 "the spot balance is not finite (injected {injected:e}, out through the sinks {exited:e})"
             )));
         }
-        if !(bound <= BALANCE_TOL * exited) {
-            let cause = if injected.abs() <= bound / BALANCE_TOL {
+        if !(bound <= tol * exited) {
+            let cause = if injected.abs() <= bound / tol {
                 "no net spot flux through the sources"
             } else {
                 "no sink is reached"

@@ -22,6 +22,41 @@ pub const AUTO_MULTIGRID_CELLS: usize = 16_384;
 /// Relative residual the iterative solver is run to.
 pub const ITERATIVE_TOL: f64 = 1e-10;
 
+/// When the iterative (multigrid) solve of the spot equation stops; the direct solver
+/// reaches round-off, which meets either.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Tolerance {
+    /// Relative residual `||b - A rho|| / ||b||` at most this, in `(0, 1)` (default
+    /// [`ITERATIVE_TOL`]): V-cycles, then BiCGStab.
+    Residual(f64),
+    /// Full multigrid stopped once the estimated algebraic error is a small fraction of
+    /// the estimated discretisation error (theory §4.7,
+    /// [`crate::spot::multigrid::Hierarchy::fmg`]); the residual is then larger (about
+    /// 1e-5 to 1e-3) and reported.
+    Discretisation,
+}
+
+impl Default for Tolerance {
+    fn default() -> Self {
+        Tolerance::Residual(ITERATIVE_TOL)
+    }
+}
+
+impl Tolerance {
+    /// The allowed values, as error messages name them.
+    pub const ALLOWED: &'static str = "a float in the open interval (0, 1) (relative residual) or 'discretisation'";
+
+    /// Checks a residual tolerance is in `(0, 1)`.
+    pub fn validate(&self) -> Result<()> {
+        match *self {
+            Tolerance::Residual(t) if !(t > 0.0 && t < 1.0) => {
+                Err(SfrError::invalid("tol", crate::error::fmt_f64(t), Self::ALLOWED))
+            }
+            _ => Ok(()),
+        }
+    }
+}
+
 /// A solved spot equation.
 #[derive(Debug, Clone)]
 pub struct SpotSolve {
@@ -31,8 +66,12 @@ pub struct SpotSolve {
     pub residual: f64,
     /// `"direct"` or `"multigrid"`.
     pub method: &'static str,
-    /// Multigrid iterations (0 for the direct solver).
+    /// Multigrid iterations (0 for the direct solver; fine-level cycles for full
+    /// multigrid).
     pub iterations: usize,
+    /// Work units of the multigrid solve (one: a fine-level residual evaluation,
+    /// [`crate::spot::multigrid::Hierarchy::work_units`]); NaN for the direct solver.
+    pub work_units: f64,
     /// Seconds: assembly of the fine operator.
     pub assembly_seconds: f64,
     /// Seconds: factorisation (direct) or hierarchy setup (multigrid).
@@ -49,7 +88,12 @@ pub struct SpotSolve {
 /// check, internal scaling, balance check) and scales back: a raw density beyond the
 /// float range is an [`SfrError::InvalidParameter`] naming the source strength.
 pub fn solve_spot(problem: &SpotProblem<'_>, choice: SolverChoice) -> Result<SpotSolve> {
-    let (mut s, strength) = solve_spot_normalised(problem, choice)?;
+    solve_spot_tol(problem, choice, Tolerance::default())
+}
+
+/// [`solve_spot`] with the multigrid solve stopped by `tol`.
+pub fn solve_spot_tol(problem: &SpotProblem<'_>, choice: SolverChoice, tol: Tolerance) -> Result<SpotSolve> {
+    let (mut s, strength) = solve_spot_normalised_tol(problem, choice, tol)?;
     if strength != 1.0 {
         s.rho.par_iter_mut().for_each(|r| *r *= strength);
         if let Err(e) = crate::error::all_finite("rho", &s.rho) {
@@ -74,6 +118,17 @@ pub fn solve_spot(problem: &SpotProblem<'_>, choice: SolverChoice) -> Result<Spo
 /// ([`SpotProblem::check_sink_reached`]) and checks the spot balance of the solution
 /// ([`SpotBalance::check`], returned in [`SpotSolve::balance`]).
 pub fn solve_spot_normalised(problem: &SpotProblem<'_>, choice: SolverChoice) -> Result<(SpotSolve, f64)> {
+    solve_spot_normalised_tol(problem, choice, Tolerance::default())
+}
+
+/// [`solve_spot_normalised`] with the multigrid solve stopped by `tol` (validated: a
+/// residual tolerance must be in `(0, 1)`).
+pub fn solve_spot_normalised_tol(
+    problem: &SpotProblem<'_>,
+    choice: SolverChoice,
+    tol: Tolerance,
+) -> Result<(SpotSolve, f64)> {
+    tol.validate()?;
     problem.validate()?;
     problem.check_sink_reached()?;
     let strength = problem.source_strength();
@@ -87,7 +142,7 @@ pub fn solve_spot_normalised(problem: &SpotProblem<'_>, choice: SolverChoice) ->
         scaled = problem.scaled_boundaries(strength);
         SpotProblem { bcs: &scaled, ..problem.clone() }
     };
-    let s = solve_spot_raw(&normalised, choice).map_err(|e| match e {
+    let s = solve_spot_raw(&normalised, choice, tol).map_err(|e| match e {
         SfrError::Solver(m) => SfrError::Solver(format!(
             "{m} (if no sink is effectively reached, e.g. an outflow the drift barely points out of, add a sink the \
              spots reach: a free surface, an absorbing opening or an outflow the drift points out of)"
@@ -98,9 +153,13 @@ pub fn solve_spot_normalised(problem: &SpotProblem<'_>, choice: SolverChoice) ->
 }
 
 /// The solve of [`solve_spot_normalised`] on the problem as given, with its balance check.
-fn solve_spot_raw(problem: &SpotProblem<'_>, choice: SolverChoice) -> Result<SpotSolve> {
+fn solve_spot_raw(problem: &SpotProblem<'_>, choice: SolverChoice, tol: Tolerance) -> Result<SpotSolve> {
     let g = problem.grid;
-    let mg_ok = crate::spot::multigrid::plan_levels(g.nx, g.ny, crate::spot::multigrid::COARSEST_MAX).is_some();
+    let coarsest = match tol {
+        Tolerance::Residual(_) => crate::spot::multigrid::COARSEST_MAX,
+        Tolerance::Discretisation => crate::spot::multigrid::FMG_COARSEST_MAX,
+    };
+    let mg_ok = crate::spot::multigrid::plan_levels(g.nx, g.ny, coarsest).is_some();
     let use_mg = match choice {
         SolverChoice::Direct => false,
         SolverChoice::Multigrid => {
@@ -116,23 +175,36 @@ fn solve_spot_raw(problem: &SpotProblem<'_>, choice: SolverChoice) -> Result<Spo
             }
             true
         }
-        SolverChoice::Auto => mg_ok && g.len() > AUTO_MULTIGRID_CELLS,
+        // the discretisation tolerance is a multigrid stopping rule: wherever multigrid
+        // applies it is used, on small grids too
+        SolverChoice::Auto => mg_ok && (g.len() > AUTO_MULTIGRID_CELLS || tol == Tolerance::Discretisation),
     };
     if use_mg {
+        use crate::spot::multigrid::{Hierarchy, FMG_COARSEST_MAX, FMG_MAX_CYCLES};
         let t0 = std::time::Instant::now();
-        let mut h = crate::spot::multigrid::Hierarchy::new(problem)?;
+        let mut h = match tol {
+            Tolerance::Residual(_) => Hierarchy::new(problem)?,
+            Tolerance::Discretisation => Hierarchy::with_coarsest(problem, FMG_COARSEST_MAX)?,
+        };
         let assembly = t0.elapsed().as_secs_f64();
         let b = h.operator().rhs.clone();
         let mut x = vec![0.0; g.len()];
-        let st = h.solve(&b, &mut x, ITERATIVE_TOL, 500)?;
+        let st = match tol {
+            Tolerance::Residual(t) => h.solve(&b, &mut x, t, 500)?,
+            Tolerance::Discretisation => h.fmg(&b, &mut x, FMG_MAX_CYCLES, ITERATIVE_TOL)?,
+        };
         let balance = problem.balance(h.operator(), &x)?;
-        balance.check()?;
+        // a solve stopped above round-off leaves a residual of its own size in the
+        // balance: the outflow that normalises the fields is known to about the relative
+        // residual, so the check's tolerance scales with it (never below BALANCE_TOL)
+        balance.check_with(BALANCE_TOL.max(BALANCE_RESIDUAL_FACTOR * st.residual))?;
         Ok(SpotSolve {
             balance,
             rho: x,
             residual: st.residual,
             method: "multigrid",
             iterations: st.iterations,
+            work_units: st.work_units,
             assembly_seconds: assembly - st.setup_seconds.min(assembly),
             setup_seconds: st.setup_seconds,
             solve_seconds: st.solve_seconds,
@@ -151,6 +223,7 @@ fn solve_spot_raw(problem: &SpotProblem<'_>, choice: SolverChoice) -> Result<Spo
             residual: s.residual,
             method: "direct",
             iterations: 0,
+            work_units: f64::NAN,
             assembly_seconds: assembly,
             setup_seconds: s.factor_seconds,
             solve_seconds: s.solve_seconds,

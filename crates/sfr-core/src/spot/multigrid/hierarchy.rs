@@ -21,28 +21,47 @@ pub struct MgStats {
     pub setup_seconds: f64,
     /// Seconds in the iterations.
     pub solve_seconds: f64,
+    /// Work of the solve in work units (one unit: one fine-level residual evaluation;
+    /// the costs are listed at [`Hierarchy::work_units`], theory §4.7).
+    pub work_units: f64,
+    /// Full multigrid ([`Hierarchy::fmg`]): the estimated discretisation error, RMS norm
+    /// relative to the RMS of `x` (NaN for a residual-tolerance solve).
+    pub discretisation_estimate: f64,
+    /// Full multigrid: the estimated algebraic error after the last cycle, same norm (NaN
+    /// for a residual-tolerance solve).
+    pub algebraic_estimate: f64,
 }
 
 /// A multigrid hierarchy for one spot problem.
 pub struct Hierarchy {
     /// The fine operator in `f64` (outer residuals).
-    fine: Stencil5,
+    pub(super) fine: Stencil5,
     /// Preconditioner levels, fine first.
-    levels: Vec<Stencil32>,
+    pub(super) levels: Vec<Stencil32>,
     /// Per level: the pinned (fine) or zero-correction (coarse) cell, if any.
-    pins: Vec<Option<usize>>,
+    pub(super) pins: Vec<Option<usize>>,
     /// The pinned cell and its row before pinning (`diag, w, e, s, n, rhs`).
     pinned_row: Option<(usize, [f64; 6])>,
-    coarse_lu: faer::sparse::linalg::solvers::Lu<usize, f64>,
+    pub(super) coarse_lu: faer::sparse::linalg::solvers::Lu<usize, f64>,
     /// Pre- and post-smoothing sweeps.
     pub sweeps: usize,
     /// A V-cycle iteration reducing the residual by less than this hands over to
     /// BiCGStab (default [`STALL_FACTOR`]; 0 forces BiCGStab after the first cycle).
     pub stall_factor: f64,
-    setup_seconds: f64,
-    vcycles: usize,
+    /// Pre- and post-smoothing sweeps of the cycles of [`Hierarchy::fmg`] (default
+    /// [`FMG_SWEEPS`]).
+    pub fmg_sweeps: usize,
+    /// V-cycles per coarse level in [`Hierarchy::fmg`] (default 1; the contraction is
+    /// measured where a level gets two).
+    pub fmg_cycles: usize,
+    /// The fraction `eta` of the stopping rule of [`Hierarchy::fmg`] (default [`FMG_ETA`]).
+    pub fmg_eta: f64,
+    pub(super) setup_seconds: f64,
+    pub(super) vcycles: usize,
+    /// Work units spent since the solve began (see [`Hierarchy::work_units`]).
+    pub(super) wu: f64,
     /// Per coarse level: right-hand side and correction buffers of the V-cycle.
-    work: Vec<(Vec<f64>, Vec<f64>)>,
+    pub(super) work: Vec<(Vec<f64>, Vec<f64>)>,
 }
 
 impl Hierarchy {
@@ -138,8 +157,12 @@ impl Hierarchy {
             coarse_lu,
             sweeps: 2,
             stall_factor: STALL_FACTOR,
+            fmg_sweeps: FMG_SWEEPS,
+            fmg_cycles: 1,
+            fmg_eta: FMG_ETA,
             setup_seconds: t0.elapsed().as_secs_f64(),
             vcycles: 0,
+            wu: 0.0,
             work,
         })
     }
@@ -187,17 +210,40 @@ impl Hierarchy {
         }
     }
 
-    /// One V-cycle for `A z = b` from `z = 0`, at level `l`; `work[0]` holds the
-    /// coarse right-hand side and correction of level `l + 1` (reused by every cycle:
-    /// no allocation, no page faults in the cycle).
-    fn vcycle(&self, l: usize, b: &[f64], z: &mut [f64], work: &mut [(Vec<f64>, Vec<f64>)]) {
+    /// One V-cycle for `A z = b` at level `l`, from `z = 0` when `zero` (the
+    /// preconditioner) or from the given `z` (full multigrid's cycles on an iterate; the
+    /// coarse levels always start from 0); `work[0]` holds the coarse right-hand side and
+    /// correction of level `l + 1` (reused by every cycle: no allocation, no page faults
+    /// in the cycle). Its cost is [`Hierarchy::vcycle_work`]`(l)`.
+    pub(super) fn vcycle(&self, l: usize, b: &[f64], z: &mut [f64], work: &mut [(Vec<f64>, Vec<f64>)], zero: bool) {
         if l + 1 == self.levels.len() {
             z.copy_from_slice(b);
             crate::spot::lu_solve_in_place(&self.coarse_lu, z);
             return;
         }
-        z.par_chunks_mut(CHUNK).for_each(|c| c.fill(0.0));
-        let a = self.levels[l].op();
+        if zero {
+            z.par_chunks_mut(CHUNK).for_each(|c| c.fill(0.0));
+            self.vcycle_with(self.levels[l].op(), l, b, z, work);
+        } else if l == 0 {
+            // cycles on the fine iterate itself (full multigrid) smooth and take residuals
+            // with the f64 operator: the f32 one's own solution differs from it by its
+            // rounding times the conditioning (1e-4 relative at 960 x 480)
+            self.vcycle_with(self.fine.op(), l, b, z, work);
+        } else {
+            self.vcycle_with(self.levels[l].op(), l, b, z, work);
+        }
+    }
+
+    /// The V-cycle of [`Hierarchy::vcycle`] below the coarsest level, with the level's
+    /// operator `a` (its `f32` copy, or the fine `f64` one).
+    fn vcycle_with<T: Coef>(
+        &self,
+        a: Op<'_, T>,
+        l: usize,
+        b: &[f64],
+        z: &mut [f64],
+        work: &mut [(Vec<f64>, Vec<f64>)],
+    ) {
         for _ in 0..self.sweeps {
             a.rbgs(b, z, false);
         }
@@ -208,7 +254,7 @@ impl Hierarchy {
         if let Some(k) = self.pins[l + 1] {
             rc[k] = 0.0; // the coarse cell of the pin carries no correction
         }
-        self.vcycle(l + 1, rc, zc, rest);
+        self.vcycle(l + 1, rc, zc, rest, true);
         // bilinear prolongation, replicated at the boundary (wrapping along a periodic x)
         if self.levels[l].periodic {
             prolong_add::<true>(zc, z, nx, cnx, cny);
@@ -223,8 +269,9 @@ impl Hierarchy {
     /// Applies one V-cycle as a preconditioner: `z ≈ A⁻¹ r`.
     pub fn precondition(&mut self, r: &[f64], z: &mut [f64]) {
         self.vcycles += 1;
+        self.wu += self.vcycle_work(0);
         let mut work = std::mem::take(&mut self.work);
-        self.vcycle(0, r, z, &mut work);
+        self.vcycle(0, r, z, &mut work, true);
         self.work = work;
     }
 
@@ -241,6 +288,7 @@ impl Hierarchy {
         crate::error::all_finite("initial guess", x)?;
         let t0 = std::time::Instant::now();
         self.vcycles = 0;
+        self.wu = 0.0;
         let bn = norm(b);
         let mut stats = MgStats {
             levels: self.levels.len(),
@@ -251,6 +299,9 @@ impl Hierarchy {
             residual: 0.0,
             setup_seconds: self.setup_seconds,
             solve_seconds: 0.0,
+            work_units: 0.0,
+            discretisation_estimate: f64::NAN,
+            algebraic_estimate: f64::NAN,
         };
         if bn == 0.0 {
             x.iter_mut().for_each(|v| *v = 0.0);
@@ -259,6 +310,7 @@ impl Hierarchy {
         let mut r = vec![0.0; n];
         let mut z = vec![0.0; n];
         self.fine.residual(b, x, &mut r);
+        self.wu += 1.0;
         let mut res = norm(&r) / bn;
         // phase 1: x += V(r)
         while res > tol && stats.iterations < max_iter {
@@ -266,6 +318,7 @@ impl Hierarchy {
             self.precondition(&r, &mut z);
             x.par_iter_mut().zip(z.par_iter()).for_each(|(xi, zi)| *xi += zi);
             self.fine.residual(b, x, &mut r);
+            self.wu += 1.0;
             let new = norm(&r) / bn;
             stats.iterations += 1;
             if !new.is_finite() {
@@ -283,8 +336,10 @@ impl Hierarchy {
         }
         let _ = res;
         self.fine.residual(b, x, &mut r);
+        self.wu += 1.0;
         stats.residual = norm(&r) / bn;
         stats.vcycles = self.vcycles;
+        stats.work_units = self.wu;
         stats.solve_seconds = t0.elapsed().as_secs_f64();
         if !(stats.residual <= 10.0 * tol) {
             return Err(SfrError::Solver(format!(
@@ -332,6 +387,7 @@ impl Hierarchy {
                 .for_each(|((pi, ri), vi)| *pi = ri + beta * (*pi - omega * vi));
             self.precondition(&p, &mut ph);
             self.fine.apply(&ph, &mut v);
+            self.wu += 1.0;
             let r0v = dot(&r0, &v);
             if r0v == 0.0 || !r0v.is_finite() {
                 return Err(SfrError::Solver("BiCGStab breakdown (r0·v = 0)".into()));
@@ -345,6 +401,7 @@ impl Hierarchy {
             }
             self.precondition(r, &mut sh);
             self.fine.apply(&sh, &mut t);
+            self.wu += 1.0;
             let tt = dot(&t, &t);
             omega = if tt > 0.0 { dot(&t, r) / tt } else { 0.0 };
             x.par_iter_mut().zip(sh.par_iter()).for_each(|(xi, si)| *xi += omega * si);
@@ -361,7 +418,7 @@ impl Hierarchy {
 /// `z += P zc`: bilinear prolongation of the coarse correction (weights 9/16, 3/16,
 /// 3/16, 1/16), replicated at the boundary, wrapping along `x` when `P` (periodic); a
 /// const parameter so that the closed grids' loop is free of the seam's branches.
-fn prolong_add<const P: bool>(zc: &[f64], z: &mut [f64], nx: usize, cnx: usize, cny: usize) {
+pub(super) fn prolong_add<const P: bool>(zc: &[f64], z: &mut [f64], nx: usize, cnx: usize, cny: usize) {
     z.par_chunks_mut(nx).enumerate().for_each(|(j, row)| {
         let jc = j / 2;
         let jn = if j % 2 == 0 { jc.saturating_sub(1) } else { (jc + 1).min(cny - 1) };

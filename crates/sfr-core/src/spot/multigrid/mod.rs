@@ -26,12 +26,14 @@
 //! the current iterate otherwise. Every reduction is summed in fixed-size chunks in a
 //! fixed order, so the result does not depend on the number of threads.
 
+mod fmg;
 mod hierarchy;
 mod levels;
 mod ops;
 #[cfg(test)]
 mod tests;
 
+pub use fmg::*;
 pub use hierarchy::*;
 pub use levels::*;
 pub use ops::*;

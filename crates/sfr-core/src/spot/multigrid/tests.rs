@@ -109,3 +109,113 @@ fn refuses_grids_it_cannot_coarsen() {
     assert_eq!(plan_levels(1024, 1024, COARSEST_MAX), Some(5));
     assert_eq!(plan_levels(200, 200, COARSEST_MAX), Some(3));
 }
+
+/// A manufactured drift-diffusion solution in `[0, 32] x [0, 16]` (drift `(0, 1)`,
+/// `D = L_s/2 = 1.5`): `rho = g(y) + b cos(k x) f(y)`, `g = 1 - e^{(y - H)/D}` (the 1D
+/// part), `f = e^{l1 (y - H)} - e^{l2 (y - H)}` with `l D = ... ` the roots of
+/// `D l^2 - l - D k^2 = 0`; walls on the sides (`cos(k x)` has no slope there), absorbing
+/// top, and the bottom flux `J_y(x, 0) = d g - D g' + b cos(kx) (f - D f')(0)` injected.
+struct Manufactured {
+    d: f64,
+    k: f64,
+    b: f64,
+    h_top: f64,
+    l1: f64,
+    l2: f64,
+}
+
+impl Manufactured {
+    fn new() -> Self {
+        let (d, w, h_top) = (1.5, 32.0, 16.0);
+        let k = 2.0 * std::f64::consts::PI / w;
+        let disc = (1.0 + 4.0 * d * d * k * k).sqrt();
+        Manufactured { d, k, b: 0.3, h_top, l1: (1.0 + disc) / (2.0 * d), l2: (1.0 - disc) / (2.0 * d) }
+    }
+    fn rho(&self, x: f64, y: f64) -> f64 {
+        let g = 1.0 - ((y - self.h_top) / self.d).exp();
+        let f = (self.l1 * (y - self.h_top)).exp() - (self.l2 * (y - self.h_top)).exp();
+        g + self.b * (self.k * x).cos() * f
+    }
+    /// Upward spot flux `rho - D d(rho)/dy` at the floor.
+    fn floor_flux(&self, x: f64) -> f64 {
+        let y = -self.h_top;
+        let f = (self.l1 * y).exp() - (self.l2 * y).exp();
+        let fp = self.l1 * (self.l1 * y).exp() - self.l2 * (self.l2 * y).exp();
+        1.0 + self.b * (self.k * x).cos() * (f - self.d * fp)
+    }
+}
+
+#[test]
+fn full_multigrid_reaches_the_discretisation_error_of_a_manufactured_solution() {
+    // the error of the full-multigrid answer against the exact solution is that of the
+    // converged discrete solution within 5 %, at three resolutions, and both converge at
+    // second order; the work stays near twenty fine residuals whatever the grid
+    let m = Manufactured::new();
+    let mut errors = Vec::new();
+    for n in [128usize, 256, 512] {
+        let cell = 32.0 / n as f64;
+        let g = Grid::new(n, n / 2, cell, 0.0, 0.0).unwrap();
+        let dx = vec![0.0; g.len()];
+        let dy = vec![1.0; g.len()];
+        let mut bcs = Boundaries::uniform(&g, FaceBc::Wall);
+        bcs.top = vec![FaceBc::Dirichlet(0.0); g.nx];
+        bcs.bottom = (0..g.nx).map(|i| FaceBc::Flux(m.floor_flux(g.xc(i)))).collect();
+        let prob = SpotProblem {
+            grid: &g,
+            dx: &dx,
+            dy: &dy,
+            spot_size: 2.0 * m.d,
+            bcs: &bcs,
+            scheme: Default::default(),
+            mask: None,
+        };
+        let exact: Vec<f64> = (0..g.len()).map(|k| m.rho(g.xc(k % g.nx), g.yc(k / g.nx))).collect();
+        let scale = exact.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let err = |x: &[f64]| x.iter().zip(&exact).fold(0.0f64, |a, (p, q)| a.max((p - q).abs())) / scale;
+        let direct = solve_lu(&prob.assemble().unwrap()).unwrap().x;
+        let mut h = Hierarchy::with_coarsest(&prob, FMG_COARSEST_MAX).unwrap();
+        let b = h.operator().rhs.clone();
+        let mut x = vec![0.0; g.len()];
+        let st = h.fmg(&b, &mut x, FMG_MAX_CYCLES, 1e-10).unwrap();
+        let (e_fmg, e_lu) = (err(&x), err(&direct));
+        eprintln!(
+            "n {n}: error fmg {e_fmg:.4e} lu {e_lu:.4e} ratio {:.4} wu {:.2} cycles {}",
+            e_fmg / e_lu,
+            st.work_units,
+            st.iterations
+        );
+        assert!((e_fmg / e_lu - 1.0).abs() < 0.05, "n {n}: fmg {e_fmg:e} lu {e_lu:e} {st:?}");
+        // stopped by its rule, not by the fallback to the residual tolerance
+        assert!(st.algebraic_estimate <= FMG_ETA * st.discretisation_estimate, "{st:?}");
+        assert!(st.residual > 1e-9 && st.residual < 1e-2, "{st:?}");
+        assert!(st.work_units > 5.0 && st.work_units < 30.0, "{st:?}");
+        errors.push(e_fmg);
+    }
+    for w in errors.windows(2) {
+        let order = (w[0] / w[1]).log2();
+        assert!((1.8..2.3).contains(&order), "{errors:?}");
+    }
+}
+
+#[test]
+fn full_multigrid_work_units_count_the_cycles() {
+    // the count is the sum of its parts: the residual solve's is one residual per
+    // V-cycle iteration plus the cycles, and a V-cycle from level 0 costs (2 sweeps + 2)
+    // per level share plus the coarsest solve
+    let (g, dx, dy, bcs, ls) = silo_problem(128);
+    let prob =
+        SpotProblem { grid: &g, dx: &dx, dy: &dy, spot_size: ls, bcs: &bcs, scheme: Default::default(), mask: None };
+    let mut h = Hierarchy::with_coarsest(&prob, 64).unwrap();
+    let per_cell = 2.0 * h.sweeps as f64 + 2.0;
+    let v0 = per_cell * (1.0 + 0.25 + 0.0625 + 0.015625) + h.coarsest_work();
+    assert!((h.vcycle_work(0) - v0).abs() < 1e-12);
+    let b = h.operator().rhs.clone();
+    let mut x = vec![0.0; g.len()];
+    let st = h.solve(&b, &mut x, 1e-10, 100).unwrap();
+    assert!(!st.krylov);
+    let expect = st.vcycles as f64 * v0 + (st.iterations + 2) as f64;
+    assert!((st.work_units - expect).abs() < 1e-9, "{st:?} {expect}");
+    // a pinned hierarchy is refused by full multigrid
+    let mut pinned = Hierarchy::for_mesh(&prob, 64, Some(0)).unwrap();
+    assert!(matches!(pinned.fmg(&b, &mut x, 5, 1e-10), Err(SfrError::Solver(_))));
+}
