@@ -71,6 +71,7 @@ _OVERRIDES: dict[str, dict[str, tuple[str, str, str]]] = {
         "source": ("", "", "rule at the orifice"),
         "source_strength": ("1", "> 0", "injected spot flux or density (results are independent of it)"),
         "solver": ("", "", "linear solver of the spot equation"),
+        "tol": ("1", "(0, 1)", "multigrid stop: relative residual, or the discretisation error (full multigrid)"),
     },
     "couette": {
         "r_w": ("d", "> 0, beyond the kernel reach", "inner cylinder radius"),
@@ -205,9 +206,11 @@ def parameters(preset: Any) -> list[Param]:
         elif lit:
             choices = tuple(typing.get_args(lit[0]))
         unit, rng, desc = _OVERRIDES[name].get(f.name) or _HELP.get(f.name) or ("", "", f.name)
+        # a number or one of some names (the silo's tol): kind float, with its choices
+        number_or_choice = choices is not None and float in args
         if choices is not None:
-            rng = "one of " + ", ".join(choices)
-        kind: type = str if choices is not None else float
+            rng = ("a number or " if number_or_choice else "one of ") + ", ".join(choices)
+        kind: type = str if choices is not None and not number_or_choice else float
         out.append(Param(f.name, unit, rng, desc, f.default, kind, choices, optional))
     return out
 

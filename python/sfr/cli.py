@@ -86,11 +86,27 @@ def _help(p: _presets.Param) -> str:
     return text.replace("%", "%%")
 
 
+def _number_or(choices: tuple[str, ...]) -> Any:
+    """An argparse type: a float, or one of ``choices`` kept as the string."""
+
+    def parse(v: str) -> float | str:
+        if v in choices:
+            return v
+        try:
+            return float(v)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"invalid value {v!r}: a number or one of {', '.join(choices)}") from None
+
+    return parse
+
+
 def _add_preset_options(sp: argparse.ArgumentParser, name: str) -> None:
     g = sp.add_argument_group("parameters (units: lengths in grain diameters d, angles in degrees)")
     for p in _presets.parameters(name):
         flag = "--" + p.name.replace("_", "-")
-        if p.choices is not None:
+        if p.choices is not None and p.kind is float:
+            g.add_argument(flag, dest=p.name, type=_number_or(p.choices), default=p.default, metavar="X", help=_help(p))
+        elif p.choices is not None:
             g.add_argument(flag, dest=p.name, choices=list(p.choices), default=p.default, help=_help(p))
         else:
             g.add_argument(flag, dest=p.name, type=float, default=p.default, metavar="X", help=_help(p))

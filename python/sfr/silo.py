@@ -9,6 +9,7 @@ equals the orifice width ``w_o``).
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import asdict, dataclass, field
 from typing import TYPE_CHECKING, Any, Literal, Sequence, Union
@@ -63,6 +64,8 @@ Scheme = Union[Literal["sg", "central"], _core.Scheme]
 Top = Union[Literal["absorbing", "outflow"], _core.Top]
 Source = Union[Literal["flux", "density"], _core.SourceRule]
 Solver = Union[Literal["auto", "direct", "multigrid"], _core.Solver]
+#: a relative residual in (0, 1), or "discretisation" (full multigrid, theory §4.7)
+Tol = Union[float, Literal["discretisation"]]
 
 Array = NDArray[np.float64]
 
@@ -115,7 +118,16 @@ class Silo:
         Linear solver of the spot equation: ``"direct"`` (faer sparse LU),
         ``"multigrid"`` (geometric multigrid-preconditioned BiCGStab to a relative
         residual of 1e-10; needs grid sizes that halve down to at most 131072 cells) or
-        ``"auto"`` (multigrid where it applies and the grid has more than 16384 cells).
+        ``"auto"`` (multigrid where it applies and the grid has more than 16384 cells,
+        or on any grid that halves with ``tol="discretisation"``).
+    tol : float or "discretisation", default 1e-10
+        When the multigrid solve stops: a relative residual in ``(0, 1)`` (V-cycles,
+        then BiCGStab), or ``"discretisation"``: full multigrid stopped once the
+        estimated algebraic error is 2 % of the estimated discretisation error (theory
+        §4.7), in about ten work units (``SiloResult.work_units``); its ``residual`` is
+        then larger (1e-5 to 1e-3) and the error against the exact solution that of
+        the converged solve within a few per cent. The direct solver reaches
+        round-off, which meets either.
 
     Raises
     ------
@@ -171,16 +183,20 @@ class Silo:
     source: Source = "flux"
     source_strength: float = 1.0
     solver: Solver = "auto"
+    tol: Tol = 1e-10
 
     def __post_init__(self) -> None:
         # checked once, in the core (sfr._core.SiloParams: types, finiteness, phi,
         # spot_size, cell; the grid rules when the grid is built); the fields are kept
         # as the core read them (floats, lowercase choice names)
+        if self.tol is None:  # the core reads None as "omitted"
+            raise TypeError("tol must be a real number in (0, 1) or 'discretisation', got None")
         p = self._params()
         for name in ("phi", "spot_size", "width", "height", "orifice", "cell", "source_strength"):
             object.__setattr__(self, name, getattr(p, name))
         for name in ("kernel", "scheme", "top", "source", "solver"):
             object.__setattr__(self, name, getattr(p, name).value)
+        object.__setattr__(self, "tol", p.tol)
         check_orifice(self)  # sfr.OrificeWarning below L_s (theory §16)
 
     def _params(self) -> "_core.SiloParams":
@@ -188,7 +204,7 @@ class Silo:
         return _core.SiloParams(
             phi=self.phi, spot_size=self.spot_size, width=self.width, height=self.height, orifice=self.orifice,
             cell=self.cell, kernel=self.kernel, scheme=self.scheme, top=self.top, source=self.source,
-            source_strength=self.source_strength, solver=self.solver,
+            source_strength=self.source_strength, solver=self.solver, tol=self.tol,
         )
 
     @property
@@ -333,6 +349,10 @@ class SiloResult(Result):
         The solver used, ``"direct"`` or ``"multigrid"``.
     iterations : int
         Iterations of the linear solver.
+    work_units : float or None
+        Work of the multigrid solve in work units (one: a residual evaluation on the
+        grid; coarse levels by their share of the cells, theory §4.7); ``None`` for
+        the direct solver.
     scale : float
         Factor applied to the raw solution to normalise it (the raw outflow of ``u*``
         is ``orifice / scale``; it is inversely proportional to ``source_strength``).
@@ -369,6 +389,7 @@ class SiloResult(Result):
     residual: float
     method: str
     iterations: int
+    work_units: float | None
     scale: float
     drift_undefined: int
     timings: dict[str, float] = field(default_factory=dict)
@@ -394,6 +415,7 @@ class SiloResult(Result):
             residual=flow.residual,
             method=flow.method,
             iterations=flow.iterations,
+            work_units=None if math.isnan(flow.work_units) else flow.work_units,
             scale=flow.scale,
             drift_undefined=f.drift_undefined,
             timings=timings,
@@ -633,7 +655,7 @@ class SiloResult(Result):
             "grid": {"nx": len(self.x), "ny": len(self.y), "cell": s.cell, "cells": len(self.x) * len(self.y)},
             "timings_s": {k: round(v, 6) for k, v in self.timings.items()},
             "residual": self.residual,
-            "solver": {"method": self.method, "iterations": self.iterations},
+            "solver": {"method": self.method, "iterations": self.iterations, "work_units": self.work_units},
             "outflow": {
                 "orifice_u_star": float(-self.face_uy[0].sum() * s.cell),
                 "mid_height_u": float(self.section_flux("u")[mid]),
@@ -804,6 +826,8 @@ class SiloResult(Result):
         ((20, 20), 'silo')
         """
         extra: dict[str, Any] = {"solver_method": self.method}
+        if self.work_units is not None:
+            extra["solver_work_units"] = float(self.work_units)
         extra.update({f"timing_{k}_s": float(v) for k, v in self.timings.items()})
         return dataset(flow_variables(self, FLOW_FIELDS),
                        grid_coords(self.x, self.y, self.cell, where=" (0 on the silo axis)"), "silo", self.silo, extra)

@@ -262,6 +262,7 @@ fn flow_params(
         body,
         scheme: scheme.core(),
         solver: solver.core(),
+        tol: Default::default(),
         kernel: kernel.map(Kernel::core),
         gradient: gradient.core(),
         hoop: hoop_force.core(),
@@ -338,6 +339,10 @@ pub struct FlowSolution {
     method: &'static str,
     #[pyo3(get)]
     iterations: usize,
+    /// Work units of the multigrid solve (one: a fine residual evaluation); NaN for
+    /// the direct solver.
+    #[pyo3(get)]
+    work_units: f64,
     #[pyo3(get)]
     scale: f64,
     /// No fluidisation force on any material cell: every field is zero.
@@ -379,6 +384,7 @@ impl FlowSolution {
             residual: s.residual,
             method: s.method,
             iterations: s.iterations,
+            work_units: s.work_units,
             scale: s.scale,
             zero_drift: s.zero_drift,
             boundary_outflow: dom.boundaries.iter().map(|b| b.name.clone()).zip(s.boundary_outflow).collect(),

@@ -9,6 +9,7 @@ use numpy::{PyArray1, PyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use sfr_core::presets::{silo_system, solve_silo, SiloParams};
+use sfr_core::spot::Tolerance;
 
 /// The silo's parameters, checked once, when made (types, finiteness, `phi`,
 /// `spot_size`, `cell`); the grid-dependent rules (multiples of `cell`, the orifice
@@ -24,10 +25,25 @@ pub struct PySiloParams {
     solver: Solver,
 }
 
+/// The `tol` argument: a relative residual in `(0, 1)` or `"discretisation"` (checked
+/// by the core's rule, [`Tolerance::validate`]).
+pub(crate) fn tolerance(v: &Bound<'_, PyAny>) -> PyResult<Tolerance> {
+    if let Ok(s) = v.extract::<String>() {
+        return if s == "discretisation" {
+            Ok(Tolerance::Discretisation)
+        } else {
+            Err(PyValueError::new_err(format!("invalid tol = {s:?}: allowed {}", Tolerance::ALLOWED)))
+        };
+    }
+    let t = Tolerance::Residual(real(v, "tol")?);
+    t.validate().map_err(to_py)?;
+    Ok(t)
+}
+
 #[pymethods]
 impl PySiloParams {
     #[new]
-    #[pyo3(signature = (*, phi, spot_size, width, height, orifice, cell, source_strength, kernel=Kernel::Disk, scheme=Scheme::Sg, top=Top::Absorbing, source=SourceRule::Flux, solver=Solver::Auto))]
+    #[pyo3(signature = (*, phi, spot_size, width, height, orifice, cell, source_strength, kernel=Kernel::Disk, scheme=Scheme::Sg, top=Top::Absorbing, source=SourceRule::Flux, solver=Solver::Auto, tol=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         phi: &Bound<'_, PyAny>,
@@ -42,7 +58,10 @@ impl PySiloParams {
         top: Top,
         source: SourceRule,
         solver: Solver,
+        tol: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
+        // omitted (or None): the default residual tolerance, 1e-10
+        let tol = tol.map(tolerance).transpose()?.unwrap_or_default();
         let phi = real(phi, "phi")?;
         let spot_size = real(spot_size, "spot_size")?;
         let width = finite(width, "width")?;
@@ -81,6 +100,7 @@ impl PySiloParams {
             top: top.core(),
             source: source.core()(source_strength),
             solver: solver.core(),
+            tol,
         };
         Ok(PySiloParams { p, kernel, scheme, top, source, source_strength, solver })
     }
@@ -138,6 +158,15 @@ impl PySiloParams {
     #[getter]
     fn solver(&self) -> Solver {
         self.solver
+    }
+    /// When the multigrid solve stops: a relative residual (float) or
+    /// `"discretisation"`.
+    #[getter]
+    fn tol<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(match self.p.tol {
+            Tolerance::Residual(t) => t.into_pyobject(py)?.into_any(),
+            Tolerance::Discretisation => "discretisation".into_pyobject(py)?.into_any(),
+        })
     }
 }
 
