@@ -145,6 +145,7 @@ PRESET_ARGS: dict[type, dict[str, st.SearchStrategy[Any]]] = {
         "scheme": _choice("sg", "central"), "top": _choice("absorbing", "outflow"),
         "source": _choice("flux", "density"), "source_strength": _num(0, 10),
         "solver": _choice("auto", "direct", "multigrid"),
+        "tol": st.one_of(_num(0, 1, (1e-10, 1e-6)), _choice("discretisation")),
     },
     sfr.Couette: {
         "phi": _num(-10, 100), "spot_size": _num(0.5, 6), "r_w": _num(1, 40), "r_outer": st.one_of(st.none(), _num(1, 60)),
