@@ -123,11 +123,11 @@ class Silo:
     tol : float or "discretisation", default 1e-10
         When the multigrid solve stops: a relative residual in ``(0, 1)`` (V-cycles,
         then BiCGStab), or ``"discretisation"``: full multigrid stopped once the
-        estimated algebraic error is 2 % of the estimated discretisation error (theory
-        §4.7), in about ten work units (``SiloResult.work_units``); its ``residual`` is
-        then larger (1e-5 to 1e-3) and the error against the exact solution that of
-        the converged solve within a few per cent. The direct solver reaches
-        round-off, which meets either.
+        estimated algebraic error is 1 % of the estimated discretisation error (theory
+        §4.7), in about 30 work units (``SiloResult.work_units``; about 110 for 1e-10).
+        Its ``residual`` is then larger (about 1e-5) and its error against the exact
+        finite-orifice solution is the converged solve's within 0.5 %. The direct
+        solver reaches round-off, which meets either.
 
     Raises
     ------

@@ -32,7 +32,7 @@ pub enum Tolerance {
     /// Full multigrid stopped once the estimated algebraic error is a small fraction of
     /// the estimated discretisation error (theory §4.7,
     /// [`crate::spot::multigrid::Hierarchy::fmg`]); the residual is then larger (about
-    /// 1e-5 to 1e-3) and reported.
+    /// 1e-5 on the silo) and reported.
     Discretisation,
 }
 
