@@ -93,19 +93,7 @@ impl Hierarchy {
         let t0 = std::time::Instant::now();
         self.vcycles = 0;
         self.wu = 0.0;
-        let mut stats = MgStats {
-            levels: self.levels.len(),
-            coarsest_cells: self.levels.last().map_or(0, |l| l.len()),
-            iterations: 0,
-            vcycles: 0,
-            krylov: false,
-            residual: 0.0,
-            setup_seconds: self.setup_seconds,
-            solve_seconds: 0.0,
-            work_units: 0.0,
-            discretisation_estimate: f64::NAN,
-            algebraic_estimate: f64::NAN,
-        };
+        let mut stats = self.fresh_stats();
         let bn = norm(b);
         if bn == 0.0 {
             x.iter_mut().for_each(|v| *v = 0.0);

@@ -167,6 +167,24 @@ impl Hierarchy {
         })
     }
 
+    /// The statistics of a solve that has not iterated yet (the estimates of full
+    /// multigrid NaN).
+    pub(super) fn fresh_stats(&self) -> MgStats {
+        MgStats {
+            levels: self.levels.len(),
+            coarsest_cells: self.levels.last().map_or(0, |l| l.len()),
+            iterations: 0,
+            vcycles: 0,
+            krylov: false,
+            residual: 0.0,
+            setup_seconds: self.setup_seconds,
+            solve_seconds: 0.0,
+            work_units: 0.0,
+            discretisation_estimate: f64::NAN,
+            algebraic_estimate: f64::NAN,
+        }
+    }
+
     /// Number of levels.
     pub fn n_levels(&self) -> usize {
         self.levels.len()
@@ -290,19 +308,7 @@ impl Hierarchy {
         self.vcycles = 0;
         self.wu = 0.0;
         let bn = norm(b);
-        let mut stats = MgStats {
-            levels: self.levels.len(),
-            coarsest_cells: self.levels.last().map_or(0, |l| l.len()),
-            iterations: 0,
-            vcycles: 0,
-            krylov: false,
-            residual: 0.0,
-            setup_seconds: self.setup_seconds,
-            solve_seconds: 0.0,
-            work_units: 0.0,
-            discretisation_estimate: f64::NAN,
-            algebraic_estimate: f64::NAN,
-        };
+        let mut stats = self.fresh_stats();
         if bn == 0.0 {
             x.iter_mut().for_each(|v| *v = 0.0);
             return Ok(stats);
