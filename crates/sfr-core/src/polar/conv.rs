@@ -58,6 +58,73 @@ struct TargetRow {
     beyond: (f64, f64),
 }
 
+/// Targets of one row convolved at once (their accumulators stay in registers).
+const LANES: usize = 8;
+
+impl TargetRow {
+    /// The row's targets `(rx, ry)` from the padded node fields `px`, `py` (rows of `wp`
+    /// values, `pad` images on each side). Each target sums over the nodes then the
+    /// columns, in that order whatever the blocking (deterministic).
+    fn apply(&self, px: &[f64], py: &[f64], wp: usize, pad: usize, rx: &mut [f64], ry: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU has AVX2 (checked just above)
+                unsafe { self.apply_avx2(px, py, wp, pad, rx, ry) };
+                return;
+            }
+        }
+        self.apply_generic(px, py, wp, pad, rx, ry);
+    }
+
+    /// [`Self::apply_generic`] compiled for AVX2 (same operations, same order: the same
+    /// result bit for bit; no fused multiply-add).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn apply_avx2(&self, px: &[f64], py: &[f64], wp: usize, pad: usize, rx: &mut [f64], ry: &mut [f64]) {
+        self.apply_generic(px, py, wp, pad, rx, ry);
+    }
+
+    #[inline(always)]
+    fn apply_generic(&self, px: &[f64], py: &[f64], wp: usize, pad: usize, rx: &mut [f64], ry: &mut [f64]) {
+        let nt = rx.len();
+        let nw = 2 * self.m + 1;
+        let off = pad - self.m;
+        let mut j0 = 0;
+        while j0 + LANES <= nt {
+            let (mut ax, mut ay) = ([0.0f64; LANES], [0.0f64; LANES]);
+            for kk in 0..self.nk {
+                let base = (self.k0 + kk) * wp + off + j0;
+                let wr = &self.w[kk * nw..(kk + 1) * nw];
+                for (c, &wv) in wr.iter().enumerate() {
+                    let sx: &[f64; LANES] = px[base + c..base + c + LANES].try_into().expect("LANES values");
+                    let sy: &[f64; LANES] = py[base + c..base + c + LANES].try_into().expect("LANES values");
+                    for q in 0..LANES {
+                        ax[q] += wv * sx[q];
+                        ay[q] += wv * sy[q];
+                    }
+                }
+            }
+            rx[j0..j0 + LANES].copy_from_slice(&ax);
+            ry[j0..j0 + LANES].copy_from_slice(&ay);
+            j0 += LANES;
+        }
+        for j in j0..nt {
+            let (mut ax, mut ay) = (0.0, 0.0);
+            for kk in 0..self.nk {
+                let base = (self.k0 + kk) * wp + off + j;
+                let wr = &self.w[kk * nw..(kk + 1) * nw];
+                for (c, &wv) in wr.iter().enumerate() {
+                    ax += wv * px[base + c];
+                    ay += wv * py[base + c];
+                }
+            }
+            rx[j] = ax;
+            ry[j] = ay;
+        }
+    }
+}
+
 /// A precomputed convolution on a tensor grid.
 #[derive(Debug, Clone)]
 pub struct ConvPlan {
@@ -260,7 +327,10 @@ impl ConvPlan {
         let mut w = vec![0.0; nk * nw];
         let ht = g.ht();
         let inner: Vec<f64> = self.nodes[k0..=k1].iter().copied().filter(|&x| x > lo && x < hi).collect();
-        for (c, dj) in (-(m as isize)..=m as isize).enumerate() {
+        // the kernel is symmetric about the target's column: the columns `dj >= 0` are
+        // integrated, the columns `-dj` copied from them
+        for dj in 0..=m as isize {
+            let c = (dj + m as isize) as usize;
             let (ta, tb) = ((dj as f64 - 0.5) * ht, (dj as f64 + 0.5) * ht);
             let mut bps = vec![lo, hi];
             bps.extend_from_slice(&inner);
@@ -283,6 +353,11 @@ impl ConvPlan {
                     w[(kk - k0) * nw + c] += v * (1.0 - lam);
                     w[(kk + 1 - k0) * nw + c] += v * lam;
                 });
+            }
+        }
+        for kk in 0..nk {
+            for dj in 1..=m {
+                w[kk * nw + m - dj] = w[kk * nw + m + dj];
             }
         }
         // beyond the walls: full chord, rigid motion g_rig(s) e_t
@@ -328,6 +403,26 @@ impl ConvPlan {
         }
         crate::error::all_finite("ux", ux)?;
         crate::error::all_finite("uy", uy)?;
+        // every node row once with `pad` columns on each side (the periodic images, or
+        // zeros beyond t-walls), so that each weight column is one contiguous
+        // multiply-add along the row (vectorised), with no index wrap per weight
+        let pad = self.rows.iter().map(|r| r.m).max().unwrap_or(0);
+        let wp = nt + 2 * pad;
+        let padded = |u: &[f64]| -> Vec<f64> {
+            let mut v = vec![0.0; self.nodes.len() * wp];
+            v.par_chunks_mut(wp).zip(u.par_chunks(nt)).for_each(|(dst, src)| {
+                for (q, d) in dst.iter_mut().enumerate() {
+                    let jj = q as isize - pad as isize;
+                    if g.periodic {
+                        *d = src[jj.rem_euclid(nt as isize) as usize];
+                    } else if jj >= 0 && jj < nt as isize {
+                        *d = src[jj as usize];
+                    }
+                }
+            });
+            v
+        };
+        let (px, py) = (padded(ux), padded(uy));
         let mut ox = vec![0.0; n];
         let mut oy = vec![0.0; n];
         let tok = crate::cancel::current(); // checked per row, on rayon's threads
@@ -335,28 +430,7 @@ impl ConvPlan {
             if tok.is_cancelled() {
                 return; // reported after the loop
             }
-            let nw = 2 * row.m + 1;
-            for j in 0..nt {
-                let (mut ax, mut ay) = (0.0, 0.0);
-                for kk in 0..row.nk {
-                    let base = (row.k0 + kk) * nt;
-                    let wr = &row.w[kk * nw..(kk + 1) * nw];
-                    for (c, &wv) in wr.iter().enumerate() {
-                        let jj = j as isize + c as isize - row.m as isize;
-                        let jj = if g.periodic {
-                            jj.rem_euclid(nt as isize) as usize
-                        } else if jj < 0 || jj >= nt as isize {
-                            continue;
-                        } else {
-                            jj as usize
-                        };
-                        ax += wv * ux[base + jj];
-                        ay += wv * uy[base + jj];
-                    }
-                }
-                rx[j] = ax;
-                ry[j] = ay;
-            }
+            row.apply(&px, &py, wp, pad, rx, ry);
         });
         tok.check()?;
         Ok((ox, oy))

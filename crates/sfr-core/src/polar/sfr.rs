@@ -27,15 +27,18 @@
 //! angular velocity `v/r`).
 
 use super::conv::{nodes, ConvPlan};
+use super::velocity::{column_bases, Basis};
 use super::{
     Boundary, CellVelocity, ExactState, FaceVelocity2d, Spot2d, TensorDomain, TensorGrid, TensorStress, WallVelocity,
 };
+pub use crate::domain::Timings;
 use crate::error::{finite, fmt_f64, positive, Result, SfrError};
 use crate::mesh::{BoundaryKind, WallMotion};
 use crate::oned::{solve2, Normalisation};
 pub use crate::spot::SolverChoice;
 use crate::stress::exact::{CouetteState, PlateDragState};
 use crate::velocity::Kernel;
+use rayon::prelude::*;
 
 /// One of the two `s`-walls.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -137,6 +140,11 @@ pub struct Sfr2dSolution {
     /// Cells where the drift of a gridded stress is undefined (`sigma F_net = 0`:
     /// `d = 0` there); 0 for an exact state.
     pub drift_undefined: usize,
+    /// Wall-clock seconds per stage: `stress` 0 (the state is given), `drift` (cells and
+    /// faces), `assembly` 0 (inside `factor`), `factor` (LU assembly, or the multigrid
+    /// hierarchy's setup), `solve`, `velocity` (fluxes, `u*`, frame, output fields),
+    /// `convolution` (weights and application).
+    pub timings: Timings,
 }
 
 impl Sfr2dSolution {
@@ -155,14 +163,37 @@ fn mean(v: &[f64]) -> f64 {
 }
 
 /// Tangential components of Cartesian node fields per node row (`k * nt + j`).
-fn tangential(g: &TensorGrid, ux: &[f64], uy: &[f64]) -> Vec<f64> {
-    let nt = g.nt;
+fn tangential(bases: &[Basis], ux: &[f64], uy: &[f64]) -> Vec<f64> {
+    let nt = bases.len();
     (0..ux.len())
+        .into_par_iter()
         .map(|p| {
-            let (_, et) = g.basis(p % nt);
+            let (_, et) = bases[p % nt];
             ux[p] * et.0 + uy[p] * et.1
         })
         .collect()
+}
+
+/// `(normal, tangential)` components of the Cartesian node fields `(ux, uy)` times `amp`,
+/// plus `add(k)` (row `k`) on the tangential one.
+fn components(
+    bases: &[Basis],
+    ux: &[f64],
+    uy: &[f64],
+    amp: f64,
+    add: impl Fn(usize) -> f64 + Sync,
+) -> (Vec<f64>, Vec<f64>) {
+    let nt = bases.len();
+    let (mut a, mut b) = (vec![0.0; ux.len()], vec![0.0; ux.len()]);
+    a.par_chunks_mut(nt).zip(b.par_chunks_mut(nt)).enumerate().for_each(|(k, (ra, rb))| {
+        let extra = add(k);
+        for (j, &(es, et)) in bases.iter().enumerate() {
+            let p = k * nt + j;
+            ra[j] = amp * (ux[p] * es.0 + uy[p] * es.1);
+            rb[j] = amp * (ux[p] * et.0 + uy[p] * et.1) + extra;
+        }
+    });
+    (a, b)
 }
 
 impl<'a> Sfr2dProblem<'a> {
@@ -209,7 +240,9 @@ impl<'a> Sfr2dProblem<'a> {
             Wall::Lo => 0,
             Wall::Hi => g.idx(ns - 1, 0),
         };
+        let t_start = std::time::Instant::now();
         let sol = self.spot.solve_with(pin, self.solver)?;
+        let t_spot = t_start.elapsed().as_secs_f64();
         crate::cancel::check()?;
         let fv = FaceVelocity2d::from_fluxes(&sol.fluxes, self.spot.spot_size);
         let raw = fv.cell_centred(&g);
@@ -220,22 +253,15 @@ impl<'a> Sfr2dProblem<'a> {
         let divergence = div.iter().fold(0.0f64, |a, b| a.max(b.abs())) * hmin / umax;
         // node fields of the raw velocity (Cartesian), k * nt + j
         let nn = ns + 2;
+        let bases = column_bases(&g);
         let (mut nx, mut ny) = (vec![0.0; nn * nt], vec![0.0; nn * nt]);
-        for j in 0..nt {
-            let (es, et) = g.basis(j);
+        for (j, &(es, et)) in bases.iter().enumerate() {
             let put = |v: (f64, f64)| (v.0 * es.0 + v.1 * et.0, v.0 * es.1 + v.1 * et.1);
-            let (a, b) = put(wall.lo[j]);
-            nx[j] = a;
-            ny[j] = b;
-            let (a, b) = put(wall.hi[j]);
-            nx[(nn - 1) * nt + j] = a;
-            ny[(nn - 1) * nt + j] = b;
-            for i in 0..ns {
-                let k = g.idx(i, j);
-                nx[(i + 1) * nt + j] = raw.ux[k];
-                ny[(i + 1) * nt + j] = raw.uy[k];
-            }
+            (nx[j], ny[j]) = put(wall.lo[j]);
+            (nx[(nn - 1) * nt + j], ny[(nn - 1) * nt + j]) = put(wall.hi[j]);
         }
+        nx[nt..(nn - 1) * nt].copy_from_slice(&raw.ux);
+        ny[nt..(nn - 1) * nt].copy_from_slice(&raw.uy);
         let s = nodes(&g);
         let grig = |x: f64| g.g(x);
         let (v_lo, v_hi) = self.frame.speeds();
@@ -252,13 +278,16 @@ impl<'a> Sfr2dProblem<'a> {
             }
         };
         let two = matches!(self.frame, Frame2d::TwoWalls { .. });
+        let mut t_conv = 0.0;
         // convolution of the raw field, in tangential/normal node components
         let conv = match self.convolution {
             None => None,
             Some((kernel, norm)) => {
+                let t0 = std::time::Instant::now();
                 let plan = ConvPlan::new(&g, kernel, self.spot.spot_size)?;
                 let (cx, cy) = plan.apply(&nx, &ny)?;
-                let ct = tangential(&g, &cx, &cy);
+                t_conv = t0.elapsed().as_secs_f64();
+                let ct = tangential(&bases, &cx, &cy);
                 if norm == Normalisation::Convolved {
                     let (b0, bl) = (plan.bath(0), plan.bath(nn - 1));
                     let c1_lo = mean(&ct[..nt]);
@@ -282,56 +311,41 @@ impl<'a> Sfr2dProblem<'a> {
         // rigid parameter beyond each wall: the wall's own; in the material: `rig`
         let rigid_t = |x: f64| rig * grig(x);
         let mut u_star = CellVelocity { us: vec![0.0; g.len()], ut: vec![0.0; g.len()], ..Default::default() };
-        for i in 0..ns {
+        u_star.us.par_chunks_mut(nt).zip(u_star.ut.par_chunks_mut(nt)).enumerate().for_each(|(i, (rs, rt))| {
+            let rigid = rigid_t(g.sc(i));
             for j in 0..nt {
-                let k = g.idx(i, j);
-                u_star.us[k] = amp * raw.us[k];
-                u_star.ut[k] = amp * raw.ut[k] + rigid_t(g.sc(i));
+                let k = i * nt + j;
+                rs[j] = amp * raw.us[k];
+                rt[j] = amp * raw.ut[k] + rigid;
             }
-        }
+        });
         u_star.fill_cartesian(&g);
         // node-wise final fields (normal, tangential)
-        let mut node_us = vec![0.0; nn * nt];
-        let mut node_ut = vec![0.0; nn * nt];
-        for p in 0..nn * nt {
-            let (es, et) = g.basis(p % nt);
-            node_us[p] = amp * (nx[p] * es.0 + ny[p] * es.1);
-            node_ut[p] = amp * (nx[p] * et.0 + ny[p] * et.1) + rigid_t(s[p / nt]);
-        }
+        let (node_us, node_ut) = components(&bases, &nx, &ny, amp, |k| rigid_t(s[k]));
         let profile_u_star: Vec<f64> = (0..nn).map(|k| mean(&node_ut[k * nt..(k + 1) * nt])).collect();
         let (conv_us, conv_ut) = match &conv {
             None => (node_us.clone(), node_ut.clone()),
-            Some((plan, cx, cy)) => {
-                let mut a = vec![0.0; nn * nt];
-                let mut b = vec![0.0; nn * nt];
-                for p in 0..nn * nt {
-                    let k = p / nt;
-                    let (es, et) = g.basis(p % nt);
-                    let (bl, bh) = plan.bath(k);
-                    a[p] = amp * (cx[p] * es.0 + cy[p] * es.1);
-                    b[p] = amp * (cx[p] * et.0 + cy[p] * et.1) + rigid_t(s[k]) + (c_lo - rig) * bl + (c_hi - rig) * bh;
-                }
-                (a, b)
-            }
+            Some((plan, cx, cy)) => components(&bases, cx, cy, amp, |k| {
+                let (bl, bh) = plan.bath(k);
+                rigid_t(s[k]) + (c_lo - rig) * bl + (c_hi - rig) * bh
+            }),
         };
         let profile_u: Vec<f64> = (0..nn).map(|k| mean(&conv_ut[k * nt..(k + 1) * nt])).collect();
-        let mut u = CellVelocity { us: vec![0.0; g.len()], ut: vec![0.0; g.len()], ..Default::default() };
-        for i in 0..ns {
-            for j in 0..nt {
-                u.us[g.idx(i, j)] = conv_us[(i + 1) * nt + j];
-                u.ut[g.idx(i, j)] = conv_ut[(i + 1) * nt + j];
-            }
-        }
+        let mut u = CellVelocity {
+            us: conv_us[nt..(nn - 1) * nt].to_vec(),
+            ut: conv_ut[nt..(nn - 1) * nt].to_vec(),
+            ..Default::default()
+        };
         u.fill_cartesian(&g);
         let scale = u.max_abs().max(u_star.max_abs()).max(f64::MIN_POSITIVE);
-        let mut t_variation: f64 = 0.0;
-        for f in [&node_us, &node_ut, &conv_us, &conv_ut] {
-            for k in 0..nn {
-                let row = &f[k * nt..(k + 1) * nt];
+        let t_variation = [&node_us, &node_ut, &conv_us, &conv_ut]
+            .par_iter()
+            .flat_map(|f| f.par_chunks(nt))
+            .map(|row| {
                 let (lo, hi) = row.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
-                t_variation = t_variation.max((hi - lo) / scale);
-            }
-        }
+                (hi - lo) / scale
+            })
+            .reduce(|| 0.0, f64::max);
         let (v_ref, u_ref) = match self.reference {
             Wall::Lo => (v_lo, profile_u[0]),
             Wall::Hi => (v_hi, profile_u[nn - 1]),
@@ -365,6 +379,14 @@ impl<'a> Sfr2dProblem<'a> {
             method: sol.method,
             iterations: sol.iterations,
             drift_undefined: 0,
+            timings: Timings {
+                factor: sol.setup_seconds,
+                solve: sol.solve_seconds,
+                velocity: t_start.elapsed().as_secs_f64() - t_spot - t_conv
+                    + (t_spot - sol.setup_seconds - sol.solve_seconds),
+                convolution: t_conv,
+                ..Default::default()
+            },
         })
     }
 }
@@ -439,12 +461,15 @@ pub fn solve_flow(domain: &TensorDomain, stress: &TensorStress, p: &TensorFlowPa
             Frame2d::OneWall { wall, v }
         }
     };
+    let t0 = std::time::Instant::now();
     let (drift, undefined) = stress.drift(g, p.faces)?;
+    let t_drift = t0.elapsed().as_secs_f64();
     let bcs = domain.bcs();
     let spot = Spot2d { grid: g, drift: &drift, spot_size: p.spot_size, bcs: &bcs };
     let problem = Sfr2dProblem { spot, frame, reference: p.reference, convolution: p.convolution, solver: p.solver };
     let mut sol = problem.solve()?;
     sol.drift_undefined = undefined;
+    sol.timings.drift = t_drift;
     Ok(sol)
 }
 

@@ -2,6 +2,7 @@
 //! the metric, solved by LU or multigrid.
 
 use super::*;
+use rayon::prelude::*;
 
 /// A boundary face: the cell inside, the face length, the outward normal drift, the
 /// distance from the centre to the face, and the condition.
@@ -55,6 +56,12 @@ pub struct Spot2dSolution {
     pub method: &'static str,
     /// Multigrid iterations (0 for the direct solver).
     pub iterations: usize,
+    /// Wall-clock seconds of the operator's assembly (LU: stencil and CSC; multigrid: the
+    /// hierarchy's setup, assembly of every level included).
+    pub setup_seconds: f64,
+    /// Wall-clock seconds of the factorisation and triangular solves, or of the
+    /// multigrid iterations.
+    pub solve_seconds: f64,
 }
 
 impl<'a> Spot2d<'a> {
@@ -147,9 +154,12 @@ impl<'a> Spot2d<'a> {
         let mut st = if g.periodic { Stencil5::zeros_periodic(nt, ns) } else { Stencil5::zeros(nt, ns) };
         let (hs, ht) = (g.hs(), g.ht());
         let tok = crate::cancel::current();
-        for i in 0..ns {
+        // rows in parallel (every coefficient on its own: the same values in any order)
+        let rows = st.diag.par_chunks_mut(nt).zip(st.s.par_chunks_mut(nt)).zip(st.n.par_chunks_mut(nt));
+        let rows = rows.zip(st.w.par_chunks_mut(nt)).zip(st.e.par_chunks_mut(nt));
+        rows.enumerate().for_each(|(i, ((((sd, ss), sn), sw), se))| {
             if tok.is_cancelled() {
-                break; // reported after the loop
+                return; // reported after the loop
             }
             let (len_lo, len_hi) = (g.g(g.sf(i)) * ht, g.g(g.sf(i + 1)) * ht);
             let dist_t = g.g(g.sc(i)) * ht;
@@ -160,28 +170,28 @@ impl<'a> Spot2d<'a> {
                     // face i: minus cell (i - 1, j), plus cell k
                     let (a, b) = self.coeffs(self.drift.on_s_face(g, i, j), hs);
                     dg += b * len_lo;
-                    st.s[k] = -a * len_lo;
+                    ss[j] = -a * len_lo;
                 }
                 if i + 1 < ns {
                     let (a, b) = self.coeffs(self.drift.on_s_face(g, i + 1, j), hs);
                     dg += a * len_hi;
-                    st.n[k] = -b * len_hi;
+                    sn[j] = -b * len_hi;
                 }
                 if j > 0 || g.periodic {
                     let m = g.idx(i, if j == 0 { nt - 1 } else { j - 1 });
                     let (a, b) = self.coeffs(0.5 * (self.drift.dt[m] + self.drift.dt[k]), dist_t);
                     dg += b * hs;
-                    st.w[k] = -a * hs;
+                    sw[j] = -a * hs;
                 }
                 if j + 1 < nt || g.periodic {
                     let p = g.idx(i, (j + 1) % nt);
                     let (a, b) = self.coeffs(0.5 * (self.drift.dt[k] + self.drift.dt[p]), dist_t);
                     dg += a * hs;
-                    st.e[k] = -b * hs;
+                    se[j] = -b * hs;
                 }
-                st.diag[k] = dg;
+                sd[j] = dg;
             }
-        }
+        });
         tok.check()?;
         for e in self.edge_faces() {
             match e.bc {
@@ -253,9 +263,10 @@ impl<'a> Spot2d<'a> {
             }
             pinned = Some(pin);
         }
-        let (rho, residual, method, iterations, dropped) = if use_mg {
+        let t0 = std::time::Instant::now();
+        let (rho, residual, method, iterations, dropped, setup_seconds) = if use_mg {
             let (rho, st, dropped) = mg::solve(self, pinned)?;
-            (rho, st.residual, "multigrid", st.iterations, dropped)
+            (rho, st.residual, "multigrid", st.iterations, dropped, st.setup_seconds)
         } else {
             let st = self.stencil()?;
             // the conversion to CSC is serial: on its own copy it runs where abandoning
@@ -267,16 +278,28 @@ impl<'a> Spot2d<'a> {
                 st.to_csc()
             };
             crate::cancel::check()?;
+            let setup = t0.elapsed().as_secs_f64();
             let mut solve_sys = sys.clone();
             if let Some(k) = pinned {
                 pin_row(&mut solve_sys, k);
             }
             let solved = solve_lu(&solve_sys)?;
             let dropped = pinned.map_or(0.0, |k| row_residual(&sys, &solved.x, k));
-            (solved.x, solved.residual, "direct", 0, dropped)
+            (solved.x, solved.residual, "direct", 0, dropped, setup)
         };
+        let solve_seconds = t0.elapsed().as_secs_f64() - setup_seconds;
         let fluxes = self.fluxes(&rho)?;
-        Ok(Spot2dSolution { rho, fluxes, residual, pinned, dropped_row_residual: dropped, method, iterations })
+        Ok(Spot2dSolution {
+            rho,
+            fluxes,
+            residual,
+            pinned,
+            dropped_row_residual: dropped,
+            method,
+            iterations,
+            setup_seconds,
+            solve_seconds,
+        })
     }
 
     /// Spot flux per unit length on every face for a density `rho`.
@@ -287,24 +310,25 @@ impl<'a> Spot2d<'a> {
         let mut js = vec![0.0; (ns + 1) * nt];
         let mut jt = vec![0.0; ns * ntf];
         let (hs, ht) = (g.hs(), g.ht());
-        for i in 1..ns {
-            for j in 0..nt {
+        // rows in parallel (each face's flux on its own: the same values in any order)
+        js.par_chunks_mut(nt).enumerate().skip(1).take(ns.saturating_sub(1)).for_each(|(i, row)| {
+            for (j, v) in row.iter_mut().enumerate() {
                 let (a, b) = self.coeffs(self.drift.on_s_face(g, i, j), hs);
-                js[i * nt + j] = a * rho[g.idx(i - 1, j)] - b * rho[g.idx(i, j)];
+                *v = a * rho[g.idx(i - 1, j)] - b * rho[g.idx(i, j)];
             }
-        }
-        for i in 0..ns {
+        });
+        jt.par_chunks_mut(ntf).enumerate().for_each(|(i, row)| {
             let dist = g.g(g.sc(i)) * ht;
-            for f in 0..ntf {
+            for (f, v) in row.iter_mut().enumerate() {
                 let interior = g.periodic || (f > 0 && f < nt);
                 if interior {
                     let (jm, jp) = (if f == 0 { nt - 1 } else { f - 1 }, f % nt);
                     let (m, p) = (g.idx(i, jm), g.idx(i, jp));
                     let (a, b) = self.coeffs(0.5 * (self.drift.dt[m] + self.drift.dt[p]), dist);
-                    jt[i * ntf + f] = a * rho[m] - b * rho[p];
+                    *v = a * rho[m] - b * rho[p];
                 }
             }
-        }
+        });
         let out = |e: &EdgeFace| -> f64 {
             match e.bc {
                 FaceBc::Wall => 0.0,

@@ -1,6 +1,15 @@
 //! `u*` on a tensor grid: face and cell velocities, the wall velocity.
 
 use super::*;
+use rayon::prelude::*;
+
+/// The local basis `(e_s, e_t)` of a column, Cartesian components.
+pub(crate) type Basis = ((f64, f64), (f64, f64));
+
+/// The local basis of every column ([`TensorGrid::basis`], once per column).
+pub(crate) fn column_bases(g: &TensorGrid) -> Vec<Basis> {
+    (0..g.nt).map(|j| g.basis(j)).collect()
+}
 
 /// `u* = -L_s J` on the faces of a tensor grid (same layout as [`Fluxes2d`]); velocities
 /// in the units of the flux times `L_s` (normalised by the caller).
@@ -43,14 +52,13 @@ impl FaceVelocity2d {
             ux: vec![0.0; g.len()],
             uy: vec![0.0; g.len()],
         };
-        for i in 0..g.ns {
+        v.us.par_chunks_mut(nt).zip(v.ut.par_chunks_mut(nt)).enumerate().for_each(|(i, (rs, rt))| {
             for j in 0..nt {
-                let k = g.idx(i, j);
-                v.us[k] = 0.5 * (self.us[i * nt + j] + self.us[(i + 1) * nt + j]);
+                rs[j] = 0.5 * (self.us[i * nt + j] + self.us[(i + 1) * nt + j]);
                 let jp = if g.periodic { (j + 1) % nt } else { j + 1 };
-                v.ut[k] = 0.5 * (self.ut[i * ntf + j] + self.ut[i * ntf + jp]);
+                rt[j] = 0.5 * (self.ut[i * ntf + j] + self.ut[i * ntf + jp]);
             }
-        }
+        });
         v.fill_cartesian(g);
         v
     }
@@ -60,15 +68,15 @@ impl FaceVelocity2d {
     pub fn divergence(&self, g: &TensorGrid) -> Vec<f64> {
         let (nt, ntf, hs, ht) = (g.nt, g.nt_faces(), g.hs(), g.ht());
         let mut d = vec![0.0; g.len()];
-        for i in 0..g.ns {
-            let (llo, lhi) = (g.g(g.sf(i)) * ht, g.g(g.sf(i + 1)) * ht);
-            for j in 0..nt {
+        d.par_chunks_mut(nt).enumerate().for_each(|(i, row)| {
+            let (llo, lhi, vol) = (g.g(g.sf(i)) * ht, g.g(g.sf(i + 1)) * ht, g.volume(i));
+            for (j, dv) in row.iter_mut().enumerate() {
                 let jp = if g.periodic { (j + 1) % nt } else { j + 1 };
                 let net = self.us[(i + 1) * nt + j] * lhi - self.us[i * nt + j] * llo
                     + (self.ut[i * ntf + jp] - self.ut[i * ntf + j]) * hs;
-                d[g.idx(i, j)] = net / g.volume(i);
+                *dv = net / vol;
             }
-        }
+        });
         d
     }
 }
@@ -78,19 +86,21 @@ impl CellVelocity {
     pub fn fill_cartesian(&mut self, g: &TensorGrid) {
         self.ux.resize(g.len(), 0.0);
         self.uy.resize(g.len(), 0.0);
-        for i in 0..g.ns {
-            for j in 0..g.nt {
-                let k = g.idx(i, j);
-                let (es, et) = g.basis(j);
-                self.ux[k] = self.us[k] * es.0 + self.ut[k] * et.0;
-                self.uy[k] = self.us[k] * es.1 + self.ut[k] * et.1;
+        let bases = column_bases(g);
+        let nt = g.nt;
+        let (us, ut) = (&self.us, &self.ut);
+        self.ux.par_chunks_mut(nt).zip(self.uy.par_chunks_mut(nt)).enumerate().for_each(|(i, (rx, ry))| {
+            for (j, &(es, et)) in bases.iter().enumerate() {
+                let k = i * nt + j;
+                rx[j] = us[k] * es.0 + ut[k] * et.0;
+                ry[j] = us[k] * es.1 + ut[k] * et.1;
             }
-        }
+        });
     }
 
     /// Largest `|u|` over the cells.
     pub fn max_abs(&self) -> f64 {
-        self.ux.iter().zip(&self.uy).fold(0.0, |a, (x, y)| a.max(x.hypot(*y)))
+        self.ux.par_iter().zip(&self.uy).map(|(x, y)| x.hypot(*y)).reduce(|| 0.0, f64::max)
     }
 }
 
