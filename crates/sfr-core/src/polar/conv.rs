@@ -329,7 +329,42 @@ impl ConvPlan {
         let inner: Vec<f64> = self.nodes[k0..=k1].iter().copied().filter(|&x| x > lo && x < hi).collect();
         // the kernel is symmetric about the target's column: the columns `dj >= 0` are
         // integrated, the columns `-dj` copied from them
-        for dj in 0..=m as isize {
+        if self.kernel == Kernel::Disk {
+            // the disk's line integral is the chord's overlap with the column: one chord
+            // per quadrature point serves every column, on pieces split at the nodes and
+            // at every column edge's chord roots (each column's own breakpoints and more)
+            let mut bps = vec![lo, hi];
+            bps.extend_from_slice(&inner);
+            for e in 0..=m {
+                for x in self.chord_roots(s0, (e as f64 + 0.5) * ht) {
+                    if x > lo && x < hi {
+                        bps.push(x);
+                    }
+                }
+            }
+            bps.sort_by(|a, b| a.total_cmp(b));
+            for p in bps.windows(2) {
+                let (a, b) = (p[0], p[1]);
+                let mid = 0.5 * (a + b);
+                let kk = (self.nodes.partition_point(|&x| x <= mid).saturating_sub(1)).clamp(k0, k1 - 1);
+                let (na, nb) = (self.nodes[kk], self.nodes[kk + 1]);
+                Self::piece(a, b, &q, |s, jac| {
+                    let Some(half) = self.chord(s, s0) else { return };
+                    let v = g.g(s) * self.norm * jac;
+                    let lam = (s - na) / (nb - na);
+                    for dj in 0..=m {
+                        let (ta, tb) = ((dj as f64 - 0.5) * ht, (dj as f64 + 0.5) * ht);
+                        let len = tb.min(half) - ta.max(-half);
+                        if len <= 0.0 {
+                            break; // the columns beyond lie outside the chord
+                        }
+                        w[(kk - k0) * nw + m + dj] += v * len * (1.0 - lam);
+                        w[(kk + 1 - k0) * nw + m + dj] += v * len * lam;
+                    }
+                });
+            }
+        }
+        for dj in (0..=m as isize).filter(|_| self.kernel != Kernel::Disk) {
             let c = (dj + m as isize) as usize;
             let (ta, tb) = ((dj as f64 - 0.5) * ht, (dj as f64 + 0.5) * ht);
             let mut bps = vec![lo, hi];
