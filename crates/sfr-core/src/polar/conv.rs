@@ -312,6 +312,35 @@ impl ConvPlan {
         }
     }
 
+    /// Every quadrature point of `[lo, hi]` (`span = (lo, hi, k0, k1)`, nodes `k0..=k1`)
+    /// split at the `inner` nodes and where the chord around `s0` equals `|te|` for each
+    /// `te` of `edges`: `f(kk, lam, s, jac)` with `kk` the node below the piece and `lam`
+    /// the hat weight of node `kk + 1` at `s`.
+    fn each_point(
+        &self,
+        s0: f64,
+        span: (f64, f64, usize, usize),
+        inner: &[f64],
+        edges: &[f64],
+        q: &(Vec<f64>, Vec<f64>),
+        mut f: impl FnMut(usize, f64, f64, f64),
+    ) {
+        let (lo, hi, k0, k1) = span;
+        let mut bps = vec![lo, hi];
+        bps.extend_from_slice(inner);
+        for &te in edges {
+            bps.extend(self.chord_roots(s0, te).into_iter().filter(|&x| x > lo && x < hi));
+        }
+        bps.sort_by(|a, b| a.total_cmp(b));
+        for p in bps.windows(2) {
+            let (a, b) = (p[0], p[1]);
+            let mid = 0.5 * (a + b);
+            let kk = (self.nodes.partition_point(|&x| x <= mid).saturating_sub(1)).clamp(k0, k1 - 1);
+            let (na, nb) = (self.nodes[kk], self.nodes[kk + 1]);
+            Self::piece(a, b, q, |s, jac| f(kk, (s - na) / (nb - na), s, jac));
+        }
+    }
+
     fn target_row(&self, s0: f64) -> TargetRow {
         let g = &self.grid;
         let q = gauss_legendre(NQ);
@@ -329,62 +358,31 @@ impl ConvPlan {
         let inner: Vec<f64> = self.nodes[k0..=k1].iter().copied().filter(|&x| x > lo && x < hi).collect();
         // the kernel is symmetric about the target's column: the columns `dj >= 0` are
         // integrated, the columns `-dj` copied from them
+        let span = (lo, hi, k0, k1);
         if self.kernel == Kernel::Disk {
             // the disk's line integral is the chord's overlap with the column: one chord
             // per quadrature point serves every column, on pieces split at the nodes and
             // at every column edge's chord roots (each column's own breakpoints and more)
-            let mut bps = vec![lo, hi];
-            bps.extend_from_slice(&inner);
-            for e in 0..=m {
-                for x in self.chord_roots(s0, (e as f64 + 0.5) * ht) {
-                    if x > lo && x < hi {
-                        bps.push(x);
+            let edges: Vec<f64> = (0..=m).map(|e| (e as f64 + 0.5) * ht).collect();
+            self.each_point(s0, span, &inner, &edges, &q, |kk, lam, s, jac| {
+                let Some(half) = self.chord(s, s0) else { return };
+                let v = g.g(s) * self.norm * jac;
+                for dj in 0..=m {
+                    let (ta, tb) = ((dj as f64 - 0.5) * ht, (dj as f64 + 0.5) * ht);
+                    let len = tb.min(half) - ta.max(-half);
+                    if len <= 0.0 {
+                        break; // the columns beyond lie outside the chord
                     }
+                    w[(kk - k0) * nw + m + dj] += v * len * (1.0 - lam);
+                    w[(kk + 1 - k0) * nw + m + dj] += v * len * lam;
                 }
-            }
-            bps.sort_by(|a, b| a.total_cmp(b));
-            for p in bps.windows(2) {
-                let (a, b) = (p[0], p[1]);
-                let mid = 0.5 * (a + b);
-                let kk = (self.nodes.partition_point(|&x| x <= mid).saturating_sub(1)).clamp(k0, k1 - 1);
-                let (na, nb) = (self.nodes[kk], self.nodes[kk + 1]);
-                Self::piece(a, b, &q, |s, jac| {
-                    let Some(half) = self.chord(s, s0) else { return };
-                    let v = g.g(s) * self.norm * jac;
-                    let lam = (s - na) / (nb - na);
-                    for dj in 0..=m {
-                        let (ta, tb) = ((dj as f64 - 0.5) * ht, (dj as f64 + 0.5) * ht);
-                        let len = tb.min(half) - ta.max(-half);
-                        if len <= 0.0 {
-                            break; // the columns beyond lie outside the chord
-                        }
-                        w[(kk - k0) * nw + m + dj] += v * len * (1.0 - lam);
-                        w[(kk + 1 - k0) * nw + m + dj] += v * len * lam;
-                    }
-                });
-            }
-        }
-        for dj in (0..=m as isize).filter(|_| self.kernel != Kernel::Disk) {
-            let c = (dj + m as isize) as usize;
-            let (ta, tb) = ((dj as f64 - 0.5) * ht, (dj as f64 + 0.5) * ht);
-            let mut bps = vec![lo, hi];
-            bps.extend_from_slice(&inner);
-            for te in [ta, tb] {
-                for x in self.chord_roots(s0, te) {
-                    if x > lo && x < hi {
-                        bps.push(x);
-                    }
-                }
-            }
-            bps.sort_by(|a, b| a.total_cmp(b));
-            for p in bps.windows(2) {
-                let (a, b) = (p[0], p[1]);
-                let mid = 0.5 * (a + b);
-                let kk = (self.nodes.partition_point(|&x| x <= mid).saturating_sub(1)).clamp(k0, k1 - 1);
-                let (na, nb) = (self.nodes[kk], self.nodes[kk + 1]);
-                Self::piece(a, b, &q, |s, jac| {
+            });
+        } else {
+            for dj in 0..=m {
+                let c = dj + m;
+                let (ta, tb) = ((dj as f64 - 0.5) * ht, (dj as f64 + 0.5) * ht);
+                self.each_point(s0, span, &inner, &[ta, tb], &q, |kk, lam, s, jac| {
                     let v = g.g(s) * self.line_integral(s, s0, ta, tb, false, &gl) * jac;
-                    let lam = (s - na) / (nb - na);
                     w[(kk - k0) * nw + c] += v * (1.0 - lam);
                     w[(kk + 1 - k0) * nw + c] += v * lam;
                 });
