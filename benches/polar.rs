@@ -104,7 +104,7 @@ fn run(label: &str, c: &Couette2dParams, silo_n: Option<usize>, reps: usize) {
             np / nc,
             if np / nc <= 1.5 { "met" } else { "missed" },
             p[5],
-            if ns * nt >= 1 << 20 {
+            if label == "couette" && ns * nt >= 1 << 20 {
                 format!(" (target < 1 s at 1024²: {})", if p[5] < 1.0 { "met" } else { "missed" })
             } else {
                 String::new()
