@@ -36,6 +36,7 @@ missing flux share is reported (``stalled_fraction``).
 from __future__ import annotations
 
 import math
+import dataclasses
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -1162,63 +1163,18 @@ class DrainComparison(Result):
     y_from: float | None = None
     y_to: float | None = None
 
-    @property
-    def runs(self) -> int:
-        """Number of independent runs.
+    #: number of independent runs (the rows of ``share``)
+    runs: int = dataclasses.field(init=False)
+    #: number of tracers compared, all runs (the length of ``mc_time``)
+    tracers: int = dataclasses.field(init=False)
+    #: number of censored tracers: their time is not known below the horizon (still in
+    #: the silo at the end, or observed only beyond it); they are in the last bin
+    censored: int = dataclasses.field(init=False)
 
-        Returns
-        -------
-        int
-            The rows of ``share``.
-
-        Examples
-        --------
-        >>> import sfr
-        >>> c = sfr.residence.monte_carlo_rtd(sfr.Silo(width=10, height=10), runs=3, tracers=16, spot_volume=0.2,
-        ...                                   substeps=2, steps=60, release=4, bins=2)
-        >>> c.runs
-        3
-        """
-        return int(self.share.shape[0])
-
-    @property
-    def tracers(self) -> int:
-        """Number of tracers compared (all runs).
-
-        Returns
-        -------
-        int
-            The length of ``mc_time``.
-
-        Examples
-        --------
-        >>> import sfr
-        >>> c = sfr.residence.monte_carlo_rtd(sfr.Silo(width=10, height=10), runs=3, tracers=16, spot_volume=0.2,
-        ...                                   substeps=2, steps=60, release=4, bins=2)
-        >>> c.tracers
-        48
-        """
-        return int(len(self.mc_time))
-
-    @property
-    def censored(self) -> int:
-        """Number of censored tracers: their time is not known below the horizon (still
-        in the silo at the end, or observed only beyond it); they are in the last bin.
-
-        Returns
-        -------
-        int
-            The tracers with ``mc_time >= horizon``.
-
-        Examples
-        --------
-        >>> import sfr
-        >>> c = sfr.residence.monte_carlo_rtd(sfr.Silo(width=10, height=10), runs=3, tracers=16, spot_volume=0.2,
-        ...                                   substeps=2, steps=60, release=4, bins=2)
-        >>> 0 <= c.censored <= c.tracers
-        True
-        """
-        return int(np.sum(self.mc_time >= self.horizon))
+    def __post_init__(self) -> None:
+        self.runs = int(self.share.shape[0])
+        self.tracers = int(len(self.mc_time))
+        self.censored = int(np.sum(self.mc_time >= self.horizon))
 
     def per_run(self) -> list[tuple[Array, Array]]:
         """The MC and the continuum travel times of each run.
@@ -1231,11 +1187,8 @@ class DrainComparison(Result):
         Examples
         --------
         >>> import numpy as np, sfr
-        >>> silo = sfr.Silo(width=10, height=10, cell=0.5)
-        >>> sim = sfr.SpotSimulation(silo, substeps=2)
-        >>> tracers = np.stack([np.linspace(-3, 3, 8), np.full(8, 8.0)], axis=1)
-        >>> drains = [sim.drain(300, tracers=tracers, spot_volume=0.2, record_every=2, seed=k) for k in range(3)]
-        >>> c = sfr.residence.compare_drains(silo.solve(), drains, 6.0, 2.0, bins=2)
+        >>> c = sfr.residence.monte_carlo_rtd(sfr.Silo(width=10, height=10), runs=3, tracers=16, spot_volume=0.2,
+        ...                                   substeps=2, steps=60, release=4, bins=2)
         >>> [len(m) for m, _ in c.per_run()] == [int(np.sum(c.run == k)) for k in range(3)]
         True
         """
@@ -1256,11 +1209,9 @@ class DrainComparison(Result):
         Examples
         --------
         >>> import numpy as np, sfr
-        >>> silo = sfr.Silo(width=10, height=10, cell=0.5)
-        >>> sim = sfr.SpotSimulation(silo, substeps=2)
-        >>> tracers = np.stack([np.linspace(-3, 3, 8), np.full(8, 8.0)], axis=1)
-        >>> drains = [sim.drain(300, tracers=tracers, spot_volume=0.2, record_every=2, seed=k) for k in range(3)]
-        >>> ds = sfr.residence.compare_drains(silo.solve(), drains, 6.0, 2.0, bins=2).to_dataset()
+        >>> c = sfr.residence.monte_carlo_rtd(sfr.Silo(width=10, height=10), runs=3, tracers=16, spot_volume=0.2,
+        ...                                   substeps=2, steps=60, release=4, bins=2)
+        >>> ds = c.to_dataset()
         >>> ds.sizes["run"], ds.sizes["bin"], float(ds["p_value"]) <= 1.0
         (3, 2, True)
         """
@@ -1313,13 +1264,11 @@ class DrainComparison(Result):
         Examples
         --------
         >>> import numpy as np, sfr
-        >>> silo = sfr.Silo(width=10, height=10, cell=0.5)
-        >>> sim = sfr.SpotSimulation(silo, substeps=2)
-        >>> tracers = np.stack([np.linspace(-3, 3, 8), np.full(8, 8.0)], axis=1)
-        >>> drains = [sim.drain(300, tracers=tracers, spot_volume=0.2, record_every=2, seed=k) for k in range(3)]
-        >>> s = sfr.residence.compare_drains(silo.solve(), drains, 6.0, 2.0, bins=2).summary()
+        >>> c = sfr.residence.monte_carlo_rtd(sfr.Silo(width=10, height=10), runs=3, tracers=16, spot_volume=0.2,
+        ...                                   substeps=2, steps=60, release=4, bins=2)
+        >>> s = c.summary()
         >>> s["preset"], s["runs"], s["tracers"], sorted(s["values"])[:3]
-        ('drain-comparison', 3, 24, ['f_statistic', 'horizon', 'hotelling_t2'])
+        ('drain-comparison', 3, 48, ['f_statistic', 'horizon', 'hotelling_t2'])
         """
         out = super().summary()
         out.update({"runs": self.runs, "tracers": self.tracers, "censored": self.censored,
