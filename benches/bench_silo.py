@@ -1,7 +1,7 @@
 """Side-by-side benchmark of the silo spot equation: sfr against the best SciPy/PyAMG
 equivalents on the identical matrix, in one run.
 
-    .venv/bin/python benches/bench_silo.py [256 512 1024 2048 4096] [--transient 512 1024]
+    .venv/bin/python benches/bench_silo.py [256 512 1024 2048 4096] [--transient 512 1024] [--equal-accuracy 1024]
 
 Grid: n x n cells of 0.5 d (W = H = n/2 d), L_s = 3 d, orifice 4 d; times are the best
 of 3 below 1024² and single runs above. Columns:
@@ -26,14 +26,30 @@ the first (``Domain.transient``, Peaceman–Rachford ADI) against SciPy's best e
 for a fixed matrix, implicit Euler with the ``splu`` factorisation reused (one
 ``lu.solve`` per step), and against one residual evaluation ``b - A x`` by SciPy's
 sparse matrix-vector product (medians).
+``--equal-accuracy``: the same silo solved to the same error against the exact
+finite-orifice solution (issue 20): sfr's full multigrid ``tol="discretisation"``
+against PyAMG Ruge–Stüben stopped at the loosest relative residual of a ladder
+(1e-2, 1e-2.5, ..., 1e-10) whose error is as close to the fully converged (1e-10)
+solution's as sfr's is: ``|e - e_conv| <= max(|e_sfr - e_conv|, 0.001 e_conv)`` (an
+under-converged solve can land *below* ``e_conv`` by a chance cancellation, PyAMG's at
+1e-2 does; being nearer the exact solution by luck is not the accuracy asked for). The error is the norm of ``tests/test_fmg.py``
+(the largest error of the downward face velocity on the lines z = 4, 8, 12, 20 d within
+|x| <= 15 d, relative to the exact maximum of each line); PyAMG's face velocities are its
+solution's face fluxes, read off the matrix (``F = A[k, k+n] x[k+n] - A[k+n, k] x[k]``
+across the face between cell ``k`` and the one above it) and scaled by the factor
+that maps the converged solution's fluxes onto sfr's own ``face_uy`` (checked to 1e-9).
+Times are spot-solve times (sfr: hierarchy setup + cycles; PyAMG: ``ruge_stuben_solver``
+setup + ``solve``), the minimum of ``--repeats`` runs alternating the two.
 Needs ``pip install pyamg`` for the PyAMG column (a benchmark-only dependency).
 """
 
 from __future__ import annotations
 
+import os
 import resource
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import scipy
@@ -43,6 +59,9 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 import sfr
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+from test_fmg import _face_error  # noqa: E402  (the test's norm, one definition)
 
 
 def best(f, repeats: int = 3):  # type: ignore[no-untyped-def]
@@ -165,6 +184,76 @@ def transient(sizes: list[int], dt: float = 0.5, steps: int = 12) -> None:
               f"{t_step / t_res:>9.2f} {run.setup_seconds:>7.3f} {t_fac:>9.3f}", flush=True)
 
 
+def _face_fluxes(A: sp.csr_matrix, x: np.ndarray, nx: int) -> np.ndarray:
+    """Upward flux across every interior horizontal face, ``(ny - 1, nx)``: the
+    five-point finite-volume operator's row of cell ``k`` holds ``-A[k, k+n]`` ... of
+    the face to the cell above, the row of that cell the other side's coefficient."""
+    k = np.arange(x.size - nx)
+    up = np.asarray(A[k + nx, k]).ravel()
+    down = np.asarray(A[k, k + nx]).ravel()
+    return (down * x[k + nx] - up * x[k]).reshape(-1, nx)
+
+
+def equal_accuracy(sizes: list[int], repeats: int = 3) -> None:
+    import pyamg  # type: ignore[import-not-found]
+
+    print(f"equal accuracy against the exact finite-orifice solution; cells of 0.5 d, L_s = 3 d, orifice 4 d; "
+          f"minimum of {repeats} alternated runs; load average {os.getloadavg()[0]:.2f}")
+    head = (f"{'cells':>9} {'err 1e-10':>10} {'err sfr':>10} {'WU':>5} {'sfr s':>7} | {'amg tol':>8} {'err amg':>10} "
+            f"{'amg it':>6} {'setup s':>8} {'solve s':>8} {'amg s':>7} | {'amg/sfr':>7}")
+    print(head)
+    print("-" * len(head))
+    for n in sizes:
+        kw = dict(width=n * 0.5, height=n * 0.5, cell=0.5)
+        conv = sfr.Silo(**kw, solver="multigrid").solve()  # type: ignore[arg-type]
+        e_conv = _face_error(conv.x, conv.cell, conv.face_uy)
+        silo = sfr.Silo(**kw, tol="discretisation")  # type: ignore[arg-type]
+        indptr, indices, data, rhs = silo.matrix()
+        A = sp.csc_matrix((data, indices, indptr), shape=(n * n, n * n)).tocsr()
+        # the factor from face fluxes of the raw solution to sfr's normalised face_uy
+        x_conv = conv.rho.ravel() / conv.scale
+        f_conv = _face_fluxes(A, x_conv, n)
+        c = float((f_conv * conv.face_uy[1:-1]).sum() / (f_conv * f_conv).sum())
+        misfit = float(np.abs(c * f_conv - conv.face_uy[1:-1]).max() / np.abs(conv.face_uy).max())
+        assert misfit < 1e-9, misfit
+
+        def amg_error(x: np.ndarray) -> float:
+            fy = np.zeros_like(conv.face_uy)
+            fy[1:-1] = c * _face_fluxes(A, x, n)
+            fy[0] = conv.face_uy[0]  # the floor (not on the error's lines)
+            return _face_error(conv.x, conv.cell, fy)
+
+        fmg = silo.solve()
+        e_sfr = _face_error(fmg.x, fmg.cell, fmg.face_uy)
+        band = max(abs(e_sfr - e_conv), 1e-3 * e_conv)
+        # the loosest tolerance of the ladder that reaches the target
+        ml = pyamg.ruge_stuben_solver(A)
+        chosen = None
+        for tol in 10.0 ** -np.arange(2.0, 10.01, 0.5):
+            it: list[float] = []
+            xa = ml.solve(rhs, tol=tol, maxiter=500, residuals=it)
+            e = amg_error(xa)
+            if abs(e - e_conv) <= band:
+                chosen = (tol, e, len(it) - 1)
+                break
+        assert chosen is not None, "PyAMG did not reach sfr's error by 1e-10"
+        tol, e_amg, iters = chosen
+        t_sfr, t_setup, t_solve = [], [], []
+        for _ in range(repeats):
+            r = silo.solve()
+            t_sfr.append(r.timings["factor"] + r.timings["solve"])
+            t0 = time.perf_counter()
+            ml = pyamg.ruge_stuben_solver(A)
+            t1 = time.perf_counter()
+            ml.solve(rhs, tol=tol, maxiter=500)
+            t2 = time.perf_counter()
+            t_setup.append(t1 - t0)
+            t_solve.append(t2 - t1)
+        ts, ta = min(t_sfr), min(a + b for a, b in zip(t_setup, t_solve))
+        print(f"{n * n:>9} {e_conv:>10.4e} {e_sfr:>10.4e} {fmg.work_units:>5.1f} {ts:>7.3f} | {tol:>8.1e} {e_amg:>10.4e} "
+              f"{iters:>6d} {min(t_setup):>8.3f} {min(t_solve):>8.3f} {ta:>7.3f} | {ta / ts:>6.1f}x", flush=True)
+
+
 if __name__ == "__main__":
     argv = sys.argv[1:]
     tsizes: list[int] = []
@@ -172,8 +261,15 @@ if __name__ == "__main__":
         i = argv.index("--transient")
         tsizes = [int(a) for a in argv[i + 1:]] or [512, 1024]
         argv = argv[:i]
-    args = [int(a) for a in argv] or ([] if tsizes else [256, 512, 1024])
+    esizes: list[int] = []
+    if "--equal-accuracy" in argv:
+        i = argv.index("--equal-accuracy")
+        esizes = [int(a) for a in argv[i + 1:]] or [1024]
+        argv = argv[:i]
+    args = [int(a) for a in argv] or ([] if tsizes or esizes else [256, 512, 1024])
     if args:
         main(args)
     if tsizes:
         transient(tsizes)
+    if esizes:
+        equal_accuracy(esizes)

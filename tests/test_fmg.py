@@ -23,12 +23,18 @@ def _error(r: sfr.SiloResult) -> float:
     finite-orifice solution on the face lines at ``HEIGHTS`` within ``|x| <= 15 d``,
     relative to the exact maximum on each line (the norm of
     ``test_silo.test_converges_to_exact_point_source_solution``)."""
+    return _face_error(r.x, r.cell, r.face_uy)
+
+
+def _face_error(x: np.ndarray, cell: float, face_uy: np.ndarray) -> float:
+    """The norm of :func:`_error` for cell centres ``x`` (origin at the orifice's
+    centre) and the faces' ``u_y`` (``(ny + 1, nx)``, the floor first) of any solve."""
     err = 0.0
     for z in HEIGHTS:
-        j = int(round(z / r.cell))
-        sel = np.abs(r.x) <= 15.0
-        ex = _exact_orifice_velocity(r.x[sel], z, W, LS)
-        err = max(err, float(np.abs(-r.face_uy[j][sel] - ex).max() / ex.max()))
+        j = int(round(z / cell))
+        sel = np.abs(x) <= 15.0
+        ex = _exact_orifice_velocity(x[sel], z, W, LS)
+        err = max(err, float(np.abs(-face_uy[j][sel] - ex).max() / ex.max()))
     return err
 
 
@@ -39,8 +45,8 @@ def test_discretisation_tolerance_reaches_the_converged_error(h: float) -> None:
     fmg = sfr.Silo(**kw, tol="discretisation").solve()  # type: ignore[arg-type]
     assert fmg.method == "multigrid" and converged.residual < 1e-9
     e_conv, e_fmg = _error(converged), _error(fmg)
-    # measured: ratios 1.0001, 1.0022, 1.0040, 1.0048 at h = 1, 0.5, 0.25, 0.125 d, in
-    # 3 fine cycles and 30.2-30.9 work units (converged: 110-113)
+    # measured: ratios 0.9998, 1.0197, 0.9794, 0.9879 at h = 1, 0.5, 0.25, 0.125 d, in
+    # one fine cycle and 16.7, 12.9, 11.7, 11.1 work units (converged: 110-113)
     assert abs(e_fmg / e_conv - 1.0) < 0.05, (h, e_fmg, e_conv)
     # the residual is the true one, larger than the converged solve's but reported
     assert 1e-9 < fmg.residual < 1e-2
