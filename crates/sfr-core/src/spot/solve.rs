@@ -29,10 +29,10 @@ pub enum Tolerance {
     /// Relative residual `||b - A rho|| / ||b||` at most this, in `(0, 1)` (default
     /// [`ITERATIVE_TOL`]): V-cycles, then BiCGStab.
     Residual(f64),
-    /// Full multigrid stopped once the estimated algebraic error is a small fraction of
-    /// the estimated discretisation error (theory §4.7,
-    /// [`crate::spot::multigrid::Hierarchy::fmg`]); the residual is then larger (about
-    /// 1e-5 on the silo) and reported.
+    /// Full multigrid stopped once the estimated algebraic error is a fraction of the
+    /// estimated discretisation error (theory §4.7,
+    /// [`crate::spot::multigrid::Hierarchy::fmg`]); the residual is then larger (1e-3
+    /// to 1e-2 on the silo) and reported.
     Discretisation,
 }
 

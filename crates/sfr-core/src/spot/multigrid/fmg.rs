@@ -6,9 +6,15 @@ use super::*;
 /// Default fraction `eta` of the stopping rule of [`Hierarchy::fmg`]: cycling on the
 /// fine level stops once the estimated algebraic error is at most `eta` times the
 /// estimated discretisation error (theory §4.7).
-pub const FMG_ETA: f64 = 0.01;
+pub const FMG_ETA: f64 = 0.3;
 /// Default pre- and post-smoothing sweeps of the full-multigrid cycles.
-pub const FMG_SWEEPS: usize = 2;
+pub const FMG_SWEEPS: usize = 1;
+/// Default half-width (cells, on every level) of the boxes of local relaxation around
+/// the singular points of the right-hand side in the full-multigrid cycles.
+pub const FMG_LOCAL_RADIUS: usize = 16;
+/// Default extra Gauss–Seidel sweeps over each box of local relaxation, on each side
+/// of every level's coarse-grid correction.
+pub const FMG_LOCAL_SWEEPS: usize = 4;
 /// Coarsest level (cells) of a hierarchy built for full multigrid: deeper than
 /// [`COARSEST_MAX`], so that the direct solve the FMG starts from and every cycle ends
 /// in costs a small share of a fine residual even on small grids.
@@ -42,7 +48,9 @@ impl Hierarchy {
     /// Work units of one V-cycle from level `l` (see [`Hierarchy::work_units`]).
     pub fn vcycle_work(&self, l: usize) -> f64 {
         let per_cell = 2.0 * self.sweeps as f64 + 2.0;
-        (l..self.levels.len() - 1).map(|m| per_cell * self.frac(m)).sum::<f64>() + self.coarsest_work()
+        (l..self.levels.len() - 1).map(|m| per_cell * self.frac(m)).sum::<f64>()
+            + self.coarsest_work()
+            + self.local_work(l)
     }
 
     /// Work units spent by the last solve ([`Hierarchy::solve`] or [`Hierarchy::fmg`]).
@@ -63,7 +71,9 @@ impl Hierarchy {
     /// discretisation error: the right-hand side is summed down the levels, the coarsest
     /// level solved directly, and each level starts from the bicubic interpolation of
     /// the next coarser one's solution, improved by in-place V-cycles of
-    /// [`Hierarchy::fmg_sweeps`] sweeps ([`Hierarchy::fmg_cycles`] on each coarse level,
+    /// [`Hierarchy::fmg_sweeps`] sweeps and local relaxation around the singular points
+    /// of `b` ([`Hierarchy::fmg_local_radius`], [`Hierarchy::fmg_local_sweeps`]; see
+    /// [`Hierarchy::local_boxes`]) ([`Hierarchy::fmg_cycles`] on each coarse level,
     /// at least two on the second coarse level, whose last measures the contraction `q`
     /// of a cycle). On the fine level
     /// cycles go on until the algebraic error estimate `delta q / (1 - q)` (`delta` the
@@ -99,12 +109,14 @@ impl Hierarchy {
             x.iter_mut().for_each(|v| *v = 0.0);
             return Ok(stats);
         }
-        let saved = self.sweeps;
+        let saved = (self.sweeps, self.local_sweeps);
         self.sweeps = self.fmg_sweeps;
+        self.local = self.local_boxes(self.fmg_local_radius);
+        self.local_sweeps = self.fmg_local_sweeps;
         let mut work = std::mem::take(&mut self.work);
         let done = self.fmg_cycles_all(b, x, max_cycles, &mut work, &mut stats);
         self.work = work;
-        self.sweeps = saved;
+        (self.sweeps, self.local_sweeps) = saved;
         if !done? {
             let (wu, vc, it) = (self.wu, self.vcycles, stats.iterations);
             let st = self.solve(b, x, fallback_tol, 500)?;

@@ -56,6 +56,17 @@ pub struct Hierarchy {
     pub fmg_cycles: usize,
     /// The fraction `eta` of the stopping rule of [`Hierarchy::fmg`] (default [`FMG_ETA`]).
     pub fmg_eta: f64,
+    /// Half-width (cells, on every level) of the boxes of local relaxation of
+    /// [`Hierarchy::fmg`] (default [`FMG_LOCAL_RADIUS`]).
+    pub fmg_local_radius: usize,
+    /// Lexicographic Gauss–Seidel sweeps over each box of local relaxation after the
+    /// pre- and before the post-smoothing of every level of [`Hierarchy::fmg`]'s cycles
+    /// (default [`FMG_LOCAL_SWEEPS`]; 0: none).
+    pub fmg_local_sweeps: usize,
+    /// Per level: the boxes of local relaxation of the cycles running now.
+    pub(super) local: Vec<Vec<(usize, usize, usize, usize)>>,
+    /// Sweeps over each of them (0 outside full multigrid).
+    pub(super) local_sweeps: usize,
     pub(super) setup_seconds: f64,
     pub(super) vcycles: usize,
     /// Work units spent since the solve began (see [`Hierarchy::work_units`]).
@@ -160,6 +171,10 @@ impl Hierarchy {
             fmg_sweeps: FMG_SWEEPS,
             fmg_cycles: 1,
             fmg_eta: FMG_ETA,
+            fmg_local_radius: FMG_LOCAL_RADIUS,
+            fmg_local_sweeps: FMG_LOCAL_SWEEPS,
+            local: Vec::new(),
+            local_sweeps: 0,
             setup_seconds: t0.elapsed().as_secs_f64(),
             vcycles: 0,
             wu: 0.0,
@@ -265,6 +280,7 @@ impl Hierarchy {
         for _ in 0..self.sweeps {
             a.rbgs(b, z, false);
         }
+        self.relax_locally(a, l, b, z, false);
         let (nx, ny) = (self.levels[l].nx, self.levels[l].ny);
         let (cnx, cny) = (nx / 2, ny / 2);
         let Some(((rc, zc), rest)) = work.split_first_mut() else { return };
@@ -279,9 +295,75 @@ impl Hierarchy {
         } else {
             prolong_add::<false>(zc, z, nx, cnx, cny);
         }
+        self.relax_locally(a, l, b, z, true);
         for _ in 0..self.sweeps {
             a.rbgs(b, z, true);
         }
+    }
+
+    /// The local relaxation of level `l` (none outside full multigrid).
+    fn relax_locally<T: Coef>(&self, a: Op<'_, T>, l: usize, b: &[f64], z: &mut [f64], reverse: bool) {
+        for &bx in self.local.get(l).map_or(&[][..], |v| &v[..]) {
+            for _ in 0..self.local_sweeps {
+                a.gs_box(b, z, bx, reverse);
+            }
+        }
+    }
+
+    /// The boxes of local relaxation on every level (theory §4.7): `radius` cells
+    /// around each singular point of the fine right-hand side — a boundary cell with a
+    /// source whose neighbour along the same boundary has none (an orifice's edges,
+    /// where the injected flux jumps and the solution's gradient is singular). The box
+    /// has the same number of cells on every level, so it covers twice the area on
+    /// the next coarser one.
+    pub fn local_boxes(&self, radius: usize) -> Vec<Vec<(usize, usize, usize, usize)>> {
+        let (nx, ny) = (self.fine.nx, self.fine.ny);
+        let b = &self.fine.rhs;
+        let src = |i: usize, j: usize| b[j * nx + i] != 0.0;
+        let mut points = Vec::new();
+        for j in 0..ny {
+            for i in 0..nx {
+                if !src(i, j) {
+                    continue;
+                }
+                let on_row_edge = j == 0 || j + 1 == ny;
+                let on_col_edge = i == 0 || i + 1 == nx;
+                let end = (on_row_edge && ((i > 0 && !src(i - 1, j)) || (i + 1 < nx && !src(i + 1, j))))
+                    || (on_col_edge && ((j > 0 && !src(i, j - 1)) || (j + 1 < ny && !src(i, j + 1))));
+                if end {
+                    points.push((i, j));
+                }
+            }
+        }
+        self.levels
+            .iter()
+            .enumerate()
+            .map(|(l, lv)| {
+                let mut boxes: Vec<_> = points
+                    .iter()
+                    .map(|&(i, j)| {
+                        let (i, j) = (i >> l, j >> l);
+                        let i_range = (i.saturating_sub(radius), (i + radius + 1).min(lv.nx));
+                        let j_range = (j.saturating_sub(radius), (j + radius + 1).min(lv.ny));
+                        (i_range.0, i_range.1, j_range.0, j_range.1)
+                    })
+                    .collect();
+                boxes.dedup();
+                boxes
+            })
+            .collect()
+    }
+
+    /// Work units of the local relaxation of one V-cycle from level `l`.
+    pub(super) fn local_work(&self, l: usize) -> f64 {
+        if self.local_sweeps == 0 || self.local.len() != self.levels.len() {
+            return 0.0;
+        }
+        let n0 = self.levels[0].len() as f64;
+        // every level the cycle relaxes (not the coarsest, solved directly), both sides
+        let cells: usize =
+            self.local[l..self.levels.len() - 1].iter().flatten().map(|&(i0, i1, j0, j1)| (i1 - i0) * (j1 - j0)).sum();
+        2.0 * self.local_sweeps as f64 * cells as f64 / n0
     }
 
     /// Applies one V-cycle as a preconditioner: `z ≈ A⁻¹ r`.

@@ -220,6 +220,31 @@ impl<'a, T: Coef> Op<'a, T> {
         });
     }
 
+    /// Lexicographic Gauss–Seidel over the cells of the box `[i0, i1) x [j0, j1)`
+    /// (local relaxation near a singular point; backwards when `reverse`).
+    pub(super) fn gs_box(&self, b: &[f64], x: &mut [f64], bx: (usize, usize, usize, usize), reverse: bool) {
+        let (i0, i1, j0, j1) = bx;
+        let nx = self.nx;
+        let mut cell = |i: usize, j: usize| {
+            let k = j * nx + i;
+            let ax = if self.periodic { self.row_dot::<true>(x, i, j) } else { self.row_dot::<false>(x, i, j) };
+            x[k] += (b[k] - ax) / self.diag[k].into();
+        };
+        if reverse {
+            for j in (j0..j1).rev() {
+                for i in (i0..i1).rev() {
+                    cell(i, j);
+                }
+            }
+        } else {
+            for j in j0..j1 {
+                for i in i0..i1 {
+                    cell(i, j);
+                }
+            }
+        }
+    }
+
     /// Reference two-pass red–black sweep (tests only).
     #[cfg(test)]
     pub(super) fn rbgs_two_pass(&self, b: &[f64], x: &mut [f64], reverse: bool) {

@@ -219,3 +219,27 @@ fn full_multigrid_work_units_count_the_cycles() {
     let mut pinned = Hierarchy::for_mesh(&prob, 64, Some(0)).unwrap();
     assert!(matches!(pinned.fmg(&b, &mut x, 5, 1e-10), Err(SfrError::Solver(_))));
 }
+
+#[test]
+fn local_relaxation_boxes_sit_on_the_orifice_edges() {
+    // the 64 x 64 d silo at 0.5 d: the 4 d orifice is floor cells 60..68 of 128; its
+    // two edge cells are the singular points, and each level keeps a box of the same
+    // half-width in cells around the coarsened point
+    let (g, dx, dy, bcs, ls) = silo_problem(128);
+    let prob =
+        SpotProblem { grid: &g, dx: &dx, dy: &dy, spot_size: ls, bcs: &bcs, scheme: Default::default(), mask: None };
+    let h = Hierarchy::with_coarsest(&prob, 64).unwrap();
+    let src: Vec<usize> = (0..g.nx).filter(|&i| h.operator().rhs[i] != 0.0).collect();
+    assert_eq!((src[0], *src.last().unwrap(), src.len()), (60, 67, 8));
+    let boxes = h.local_boxes(4);
+    assert_eq!(boxes.len(), h.n_levels());
+    assert_eq!(boxes[0], vec![(56, 65, 0, 5), (63, 72, 0, 5)]);
+    assert_eq!(boxes[1], vec![(26, 35, 0, 5), (29, 38, 0, 5)]);
+    assert_eq!(boxes[4], vec![(0, 8, 0, 5)]); // the two points merge on the 8 x 8 level
+                                              // the work of one cycle counts both sides of every relaxed level's boxes
+    let mut h = h;
+    h.local = boxes;
+    h.local_sweeps = 3;
+    let cells: usize = h.local[..h.n_levels() - 1].iter().flatten().map(|b| (b.1 - b.0) * (b.3 - b.2)).sum();
+    assert!((h.local_work(0) - 6.0 * cells as f64 / g.len() as f64).abs() < 1e-15);
+}
