@@ -45,8 +45,8 @@ def test_discretisation_tolerance_reaches_the_converged_error(h: float) -> None:
     fmg = sfr.Silo(**kw, tol="discretisation").solve()  # type: ignore[arg-type]
     assert fmg.method == "multigrid" and converged.residual < 1e-9
     e_conv, e_fmg = _error(converged), _error(fmg)
-    # measured: ratios 0.9998, 1.0197, 0.9794, 0.9879 at h = 1, 0.5, 0.25, 0.125 d, in
-    # one fine cycle and 16.7, 12.9, 11.7, 11.1 work units (converged: 110-113)
+    # measured: ratios 0.9998, 1.0172, 0.9976, 0.9962 at h = 1, 0.5, 0.25, 0.125 d, in
+    # 1, 1, 2, 2 fine cycles and 18.4, 14.7, 20.5, 19.7 work units (converged: 110-113)
     assert abs(e_fmg / e_conv - 1.0) < 0.05, (h, e_fmg, e_conv)
     # the residual is the true one, larger than the converged solve's but reported
     assert 1e-9 < fmg.residual < 1e-2

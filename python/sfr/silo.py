@@ -123,11 +123,11 @@ class Silo:
     tol : float or "discretisation", default 1e-10
         When the multigrid solve stops: a relative residual in ``(0, 1)`` (V-cycles,
         then BiCGStab), or ``"discretisation"``: full multigrid stopped once the
-        estimated algebraic error is 0.3 of the estimated discretisation error, with
-        local relaxation at the orifice's edges (theory §4.7), in 11-17 work units
+        estimated algebraic error is 5 % of the estimated discretisation error, with
+        local relaxation at the orifice's edges (theory §4.7), in 13-21 work units
         (``SiloResult.work_units``; about 110 for 1e-10). Its ``residual`` is then
-        larger (1e-3 to 1e-2) and its error against the exact finite-orifice solution
-        is the converged solve's within 2.1 %. The direct
+        larger (1e-5 to 1e-3) and its error against the exact finite-orifice solution
+        is the converged solve's within 2 %. The direct
         solver reaches round-off, which meets either.
 
     Raises

@@ -31,8 +31,8 @@ pub enum Tolerance {
     Residual(f64),
     /// Full multigrid stopped once the estimated algebraic error is a fraction of the
     /// estimated discretisation error (theory §4.7,
-    /// [`crate::spot::multigrid::Hierarchy::fmg`]); the residual is then larger (1e-3
-    /// to 1e-2 on the silo) and reported.
+    /// [`crate::spot::multigrid::Hierarchy::fmg`]); the residual is then larger (1e-5
+    /// to 1e-3 on the silo) and reported.
     Discretisation,
 }
 

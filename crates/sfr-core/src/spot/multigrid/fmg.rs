@@ -6,9 +6,11 @@ use super::*;
 /// Default fraction `eta` of the stopping rule of [`Hierarchy::fmg`]: cycling on the
 /// fine level stops once the estimated algebraic error is at most `eta` times the
 /// estimated discretisation error (theory §4.7).
-pub const FMG_ETA: f64 = 0.3;
-/// Default pre- and post-smoothing sweeps of the full-multigrid cycles.
-pub const FMG_SWEEPS: usize = 1;
+pub const FMG_ETA: f64 = 0.05;
+/// Default pre- and post-smoothing sweeps of the full-multigrid cycles: V(2,1) (V(1,1)
+/// cycles contract by only 0.4–0.6 on the drift-dominated coarse levels of a 4096²
+/// silo, and fall back to the residual solve there).
+pub const FMG_SWEEPS: (usize, usize) = (2, 1);
 /// Default half-width (cells, on every level) of the boxes of local relaxation around
 /// the singular points of the right-hand side in the full-multigrid cycles.
 pub const FMG_LOCAL_RADIUS: usize = 16;
@@ -47,7 +49,7 @@ impl Hierarchy {
 
     /// Work units of one V-cycle from level `l` (see [`Hierarchy::work_units`]).
     pub fn vcycle_work(&self, l: usize) -> f64 {
-        let per_cell = 2.0 * self.sweeps as f64 + 2.0;
+        let per_cell = (self.sweeps + self.post_sweeps.unwrap_or(self.sweeps)) as f64 + 2.0;
         (l..self.levels.len() - 1).map(|m| per_cell * self.frac(m)).sum::<f64>()
             + self.coarsest_work()
             + self.local_work(l)
@@ -109,14 +111,14 @@ impl Hierarchy {
             x.iter_mut().for_each(|v| *v = 0.0);
             return Ok(stats);
         }
-        let saved = (self.sweeps, self.local_sweeps);
-        self.sweeps = self.fmg_sweeps;
+        let saved = self.sweeps;
+        (self.sweeps, self.post_sweeps) = (self.fmg_sweeps.0, Some(self.fmg_sweeps.1));
         self.local = self.local_boxes(self.fmg_local_radius);
         self.local_sweeps = self.fmg_local_sweeps;
         let mut work = std::mem::take(&mut self.work);
         let done = self.fmg_cycles_all(b, x, max_cycles, &mut work, &mut stats);
         self.work = work;
-        (self.sweeps, self.local_sweeps) = saved;
+        (self.sweeps, self.post_sweeps, self.local_sweeps) = (saved, None, 0);
         if !done? {
             let (wu, vc, it) = (self.wu, self.vcycles, stats.iterations);
             let st = self.solve(b, x, fallback_tol, 500)?;

@@ -50,7 +50,7 @@ pub struct Hierarchy {
     pub stall_factor: f64,
     /// Pre- and post-smoothing sweeps of the cycles of [`Hierarchy::fmg`] (default
     /// [`FMG_SWEEPS`]).
-    pub fmg_sweeps: usize,
+    pub fmg_sweeps: (usize, usize),
     /// V-cycles per coarse level in [`Hierarchy::fmg`] (default 1; the contraction is
     /// measured where a level gets two).
     pub fmg_cycles: usize,
@@ -67,6 +67,8 @@ pub struct Hierarchy {
     pub(super) local: Vec<Vec<(usize, usize, usize, usize)>>,
     /// Sweeps over each of them (0 outside full multigrid).
     pub(super) local_sweeps: usize,
+    /// Post-smoothing sweeps of the cycles running now, if not [`Hierarchy::sweeps`].
+    pub(super) post_sweeps: Option<usize>,
     pub(super) setup_seconds: f64,
     pub(super) vcycles: usize,
     /// Work units spent since the solve began (see [`Hierarchy::work_units`]).
@@ -175,6 +177,7 @@ impl Hierarchy {
             fmg_local_sweeps: FMG_LOCAL_SWEEPS,
             local: Vec::new(),
             local_sweeps: 0,
+            post_sweeps: None,
             setup_seconds: t0.elapsed().as_secs_f64(),
             vcycles: 0,
             wu: 0.0,
@@ -296,7 +299,7 @@ impl Hierarchy {
             prolong_add::<false>(zc, z, nx, cnx, cny);
         }
         self.relax_locally(a, l, b, z, true);
-        for _ in 0..self.sweeps {
+        for _ in 0..self.post_sweeps.unwrap_or(self.sweeps) {
             a.rbgs(b, z, true);
         }
     }
