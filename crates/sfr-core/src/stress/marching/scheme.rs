@@ -17,8 +17,9 @@ use crate::stress::HoopClosure;
 use crate::stress::MohrCoulomb;
 use rayon::prelude::*;
 
-/// Rows at least this long evaluate recovery and fluxes in parallel (deterministic:
-/// every value is written by exactly one task, errors reported in cell order).
+/// Rows at least this long run their cells (faces, the Heun stages with the recovery,
+/// the jump indicator) in parallel tasks of [`CHUNK`] cells (deterministic: every value is
+/// written by exactly one task, errors reported in cell order).
 const PAR_MIN: usize = 512;
 
 /// `|sin|` of a slip-line angle below which the slip line counts as horizontal
@@ -107,16 +108,12 @@ pub(crate) struct Rows {
     pub last_u: Vec<[f64; 2]>,
 }
 
-/// Output of one right-hand-side evaluation.
-struct Rhs {
-    dv: Vec<[f64; 2]>,
-    g_left: [f64; 2],
-    g_right: [f64; 2],
+/// Face fluxes of one row.
+struct Fluxes {
+    /// `G` on the `n + 1` faces (the ends included).
+    gf: Vec<[f64; 2]>,
     /// Largest `|dxi/dzeta|` of the characteristics (for the CFL step).
     speed: f64,
-    /// `∑ b w S dxi` and `∑ b H dxi` of this evaluation.
-    body: [f64; 2],
-    hoop: [f64; 2],
 }
 
 impl Problem {
@@ -266,35 +263,28 @@ impl Problem {
         }
     }
 
-    /// Recovers every cell of a row (`V / b`), in cell order for errors.
-    fn recover_row(&self, v: &[[f64; 2]], z: f64, first: bool) -> Result<Vec<(f64, f64)>> {
-        let b = self.b(z);
-        let one = |i: usize| {
-            let bw = b * self.weight(z, self.xi(i));
-            let u = [v[i][0] / bw, v[i][1] / bw];
-            self.recover(u, z, self.x_at(z, self.xi(i)), first)
-        };
-        let res: Vec<Result<(f64, f64)>> = if self.n >= PAR_MIN {
-            (0..self.n).into_par_iter().map(one).collect()
-        } else {
-            (0..self.n).map(one).collect()
-        };
-        res.into_iter().collect()
+    /// `(p, psi)` of cell `i` from its conserved `V = b w U` at depth `z`.
+    fn recover_cell(&self, v: [f64; 2], z: f64, i: usize, first: bool) -> Result<(f64, f64)> {
+        let bw = self.b(z) * self.weight(z, self.xi(i));
+        self.recover([v[0] / bw, v[1] / bw], z, self.x_at(z, self.xi(i)), first)
     }
 
-    /// Limited slopes of `(p, psi)` per cell (zero in wall/open end cells).
-    fn slopes(&self, w: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    /// Recovers every cell of a row (`V / b`), in cell order for errors.
+    fn recover_row(&self, v: &[[f64; 2]], z: f64, first: bool) -> Result<Vec<(f64, f64)>> {
+        let mut w = vec![(0.0, 0.0); self.n];
+        fill(&mut w, |i| self.recover_cell(v[i], z, i, first))?;
+        Ok(w)
+    }
+
+    /// Limited slopes of `(p, psi)` of cell `i` (zero in wall/open end cells).
+    fn slopes_at(&self, w: &[(f64, f64)], i: usize) -> (f64, f64) {
         let n = self.n;
-        (0..n)
-            .map(|i| {
-                let (im, ip) = match self.ends {
-                    Ends::Periodic => ((i + n - 1) % n, (i + 1) % n),
-                    _ if i == 0 || i + 1 == n => return (0.0, 0.0),
-                    _ => (i - 1, i + 1),
-                };
-                (self.slope(w[i].0 - w[im].0, w[ip].0 - w[i].0), self.slope(w[i].1 - w[im].1, w[ip].1 - w[i].1))
-            })
-            .collect()
+        let (im, ip) = match self.ends {
+            Ends::Periodic => ((i + n - 1) % n, (i + 1) % n),
+            _ if i == 0 || i + 1 == n => return (0.0, 0.0),
+            _ => (i - 1, i + 1),
+        };
+        (self.slope(w[i].0 - w[im].0, w[ip].0 - w[i].0), self.slope(w[i].1 - w[im].1, w[ip].1 - w[i].1))
     }
 
     /// Wall flux `G` and the wall stresses `(sigma_n, tau)` from a face state.
@@ -328,20 +318,20 @@ impl Problem {
         }
     }
 
-    /// Right-hand side `dV/dzeta` of the semi-discrete scheme at depth `z`.
-    fn rhs(&self, v: &[[f64; 2]], z: f64, first: bool) -> Result<Rhs> {
+    /// Face fluxes `G` of a recovered row at depth `z` and the largest mapped speed: every
+    /// interior face (between cells `f - 1` and `f`) independent of the others (in
+    /// parallel on long rows), then the two end faces.
+    fn fluxes(&self, w: &[(f64, f64)], z: f64) -> Result<Fluxes> {
         let n = self.n;
-        let dxi = self.dxi();
         let b = self.b(z);
-        let w = self.recover_row(v, z, first)?;
-        let sl = self.slopes(&w);
-        // Interior face f (between cells f-1 and f), f = 1..n-1; periodic adds f = 0 (= n).
+        // Interior face f, f = 1..n-1; periodic adds f = 0 (= n).
         let face = |f: usize| -> Result<([f64; 2], f64)> {
             let (il, ir) = if f == 0 { (n - 1, 0) } else { (f - 1, f) };
             let xi = self.xi_face(f);
             let x = self.x_at(z, xi);
-            let (pl, ql) = (w[il].0 + 0.5 * sl[il].0, w[il].1 + 0.5 * sl[il].1);
-            let (pr, qr) = (w[ir].0 - 0.5 * sl[ir].0, w[ir].1 - 0.5 * sl[ir].1);
+            let (sll, slr) = (self.slopes_at(w, il), self.slopes_at(w, ir));
+            let (pl, ql) = (w[il].0 + 0.5 * sll.0, w[il].1 + 0.5 * sll.1);
+            let (pr, qr) = (w[ir].0 - 0.5 * slr.0, w[ir].1 - 0.5 * slr.1);
             let (ul, fl) = self.u_f(pl, ql);
             let (ur, fr) = self.u_f(pr, qr);
             let (a1, b1) = self.speeds(ql, z, x)?;
@@ -356,15 +346,14 @@ impl Problem {
             ];
             Ok((flux, a / b))
         };
-        let res: Vec<Result<([f64; 2], f64)>> =
-            if n >= PAR_MIN { (1..n).into_par_iter().map(face).collect() } else { (1..n).map(face).collect() };
         let mut gf = vec![[0.0; 2]; n + 1];
-        let mut speed = 0.0f64;
-        for (k, r) in res.into_iter().enumerate() {
-            let (g, a) = r?;
-            gf[k + 1] = g;
-            speed = speed.max(a);
-        }
+        let mut sp = vec![0.0; n + 1];
+        for_cells(&mut gf[1..n], &mut sp[1..n], |k, g, s| {
+            (*g, *s) = face(k + 1)?;
+            Ok(())
+        })?;
+        // max is exact: the same for any split of the row
+        let mut speed = sp.iter().fold(0.0f64, |m, &a| m.max(a));
         match self.ends {
             Ends::Periodic => {
                 let (g, a) = face(0)?;
@@ -395,52 +384,69 @@ impl Problem {
                 speed = speed.max(ar / b);
             }
         }
+        Ok(Fluxes { gf, speed })
+    }
+
+    /// `dV/dzeta` of cell `i` of the semi-discrete scheme at depth `z` from the face
+    /// fluxes and the recovered row.
+    fn cell_rhs(&self, gf: &[[f64; 2]], w: &[(f64, f64)], z: f64, i: usize) -> [f64; 2] {
+        let dxi = self.dxi();
+        let b = self.b(z);
+        match self.frame {
+            Frame::Planar => {
+                let src = [b * self.src.0, b * self.src.1];
+                [-(gf[i + 1][0] - gf[i][0]) / dxi + src[0], -(gf[i + 1][1] - gf[i][1]) / dxi + src[1]]
+            }
+            Frame::Axisymmetric => {
+                let bw = b * self.weight(z, self.xi(i));
+                let src = [bw * self.src.0, bw * self.src.1];
+                // hoop source b H = (-b sigma_theta, 0), regular on the axis
+                let h = -b * self.hoop.hoop_stress(&self.mat, w[i].0);
+                [-(gf[i + 1][0] - gf[i][0]) / dxi + src[0] + h, -(gf[i + 1][1] - gf[i][1]) / dxi + src[1]]
+            }
+        }
+    }
+
+    /// `∑ b w S dxi` and `∑ b H dxi` of the right-hand side at depth `z` (summed in cell
+    /// order: the same on any number of threads).
+    fn sources(&self, w: &[(f64, f64)], z: f64) -> ([f64; 2], [f64; 2]) {
+        let (n, dxi, b) = (self.n, self.dxi(), self.b(z));
         let (mut body, mut hoop) = ([0.0; 2], [0.0; 2]);
-        let dv = match self.frame {
+        match self.frame {
             Frame::Planar => {
                 let src = [b * self.src.0, b * self.src.1];
                 body = [n as f64 * dxi * src[0], n as f64 * dxi * src[1]];
-                (0..n)
-                    .map(|i| [-(gf[i + 1][0] - gf[i][0]) / dxi + src[0], -(gf[i + 1][1] - gf[i][1]) / dxi + src[1]])
-                    .collect()
             }
-            Frame::Axisymmetric => (0..n)
-                .map(|i| {
+            Frame::Axisymmetric => {
+                for (i, c) in w.iter().enumerate() {
                     let bw = b * self.weight(z, self.xi(i));
-                    let src = [bw * self.src.0, bw * self.src.1];
-                    // hoop source b H = (-b sigma_theta, 0), regular on the axis
-                    let h = -b * self.hoop.hoop_stress(&self.mat, w[i].0);
-                    body[0] += src[0] * dxi;
-                    body[1] += src[1] * dxi;
-                    hoop[0] += h * dxi;
-                    [-(gf[i + 1][0] - gf[i][0]) / dxi + src[0] + h, -(gf[i + 1][1] - gf[i][1]) / dxi + src[1]]
-                })
-                .collect(),
-        };
-        Ok(Rhs { dv, g_left: gf[0], g_right: gf[n], speed, body, hoop })
+                    body[0] += bw * self.src.0 * dxi;
+                    body[1] += bw * self.src.1 * dxi;
+                    hoop[0] += -b * self.hoop.hoop_stress(&self.mat, c.0) * dxi;
+                }
+            }
+        }
+        (body, hoop)
     }
 
     /// Per-cell jump indicator of a recovered row: the largest jump of any stress
     /// component across the cell's two faces, divided by the cell's `p`.
-    fn jump_row(&self, w: &[(f64, f64)]) -> Vec<f64> {
+    fn jump_row(&self, w: &[(f64, f64)]) -> Result<Vec<f64>> {
         let n = self.n;
-        let sig: Vec<(f64, f64, f64)> = w.iter().map(|&(p, q)| self.mat.sigma(p, q)).collect();
+        let mut sig = vec![(0.0, 0.0, 0.0); n];
+        fill(&mut sig, |i| Ok(self.mat.sigma(w[i].0, w[i].1)))?;
         let d =
             |a: (f64, f64, f64), b: (f64, f64, f64)| (a.0 - b.0).abs().max((a.1 - b.1).abs()).max((a.2 - b.2).abs());
-        (0..n)
-            .map(|i| {
-                let nb: [Option<usize>; 2] = match self.ends {
-                    Ends::Periodic => [Some((i + n - 1) % n), Some((i + 1) % n)],
-                    _ => [i.checked_sub(1), (i + 1 < n).then_some(i + 1)],
-                };
-                let m = nb.iter().flatten().map(|&k| d(sig[i], sig[k])).fold(0.0, f64::max);
-                if w[i].0 > 0.0 {
-                    m / w[i].0
-                } else {
-                    0.0
-                }
-            })
-            .collect()
+        let mut jump = vec![0.0; n];
+        fill(&mut jump, |i| {
+            let nb: [Option<usize>; 2] = match self.ends {
+                Ends::Periodic => [Some((i + n - 1) % n), Some((i + 1) % n)],
+                _ => [i.checked_sub(1), (i + 1 < n).then_some(i + 1)],
+            };
+            let m = nb.iter().flatten().map(|&k| d(sig[i], sig[k])).fold(0.0, f64::max);
+            Ok(if w[i].0 > 0.0 { m / w[i].0 } else { 0.0 })
+        })?;
+        Ok(jump)
     }
 
     /// Initial conserved row `V = b w U` from `U` at `zeta = z0`.
@@ -468,6 +474,13 @@ impl Problem {
     /// is then identical to interpolation in the full march. Every row is still
     /// recovered and its wall state checked: a march fails exactly where it would
     /// keeping every row.
+    ///
+    /// Within a row the explicit scheme is parallel: each interior face flux needs the
+    /// recovered cells on either side (and their neighbours, for the slopes), each new
+    /// cell only its two faces. Sequential, and cheap: the steps themselves (a row needs
+    /// the one above it, and its step the largest speed of that row), the two end faces
+    /// (one wall state each), and the sums in cell order (`∫ U dx`, the axisymmetric body
+    /// and hoop sources), kept in order so that the bits do not depend on the threads.
     pub fn march_keeping(&self, u0: &[[f64; 2]], keep: Option<&[f64]>) -> Result<Rows> {
         let n = self.n;
         let dxi = self.dxi();
@@ -489,7 +502,7 @@ impl Problem {
         };
         let w0 = self.recover_row(&v, z, true)?;
         let wr0 = self.wall_row(&w0, z)?;
-        self.store(&mut rows, &w0, wr0, z, [0.0; 2]);
+        self.store(&mut rows, &w0, wr0, z, [0.0; 2])?;
         // the previous row (and whether it is stored), kept until the next row says
         // whether a requested depth lies between them
         // (recovered row, wall stresses, stored, balance)
@@ -502,7 +515,9 @@ impl Problem {
                 i < d.len() && d[i] <= b
             }
         };
-        let mut first = true;
+        // `w`: the recovered current row `v` at `z` (the recovery the next step starts from)
+        let mut w = prev.0.clone();
+        let (mut v1, mut w1) = (vec![[0.0; 2]; n], vec![(0.0, 0.0); n]);
         for _ in 0..MAX_STEPS {
             crate::cancel::check()?; // between marched rows
             if z >= self.depth {
@@ -516,8 +531,10 @@ impl Problem {
                     .collect();
                 return Ok(rows);
             }
-            let r1 = self.rhs(&v, z, first)?;
-            let mut dz = self.cfl * dxi / r1.speed.max(f64::MIN_POSITIVE);
+            // Heun's predictor: every cell of the new row depends only on the faces of the
+            // current one, so the cells (and their recovery) run in parallel.
+            let f1 = self.fluxes(&w, z)?;
+            let mut dz = self.cfl * dxi / f1.speed.max(f64::MIN_POSITIVE);
             if !(dz.is_finite() && dz > 1e-14 * (self.depth - self.z0)) {
                 return Err(SfrError::Solver(format!("march: depth step {dz:e} d collapsed at zeta = {z:.6} d")));
             }
@@ -525,19 +542,29 @@ impl Problem {
             if last {
                 dz = self.depth - z;
             }
-            let v1: Vec<[f64; 2]> = (0..n).map(|i| [v[i][0] + dz * r1.dv[i][0], v[i][1] + dz * r1.dv[i][1]]).collect();
             let z1 = if last { self.depth } else { z + dz };
-            let r2 = self.rhs(&v1, z1, false)?;
-            for i in 0..n {
+            for_cells(&mut v1, &mut w1, |i, v1i, w1i| {
+                let d = self.cell_rhs(&f1.gf, &w, z, i);
+                *v1i = [v[i][0] + dz * d[0], v[i][1] + dz * d[1]];
+                *w1i = self.recover_cell(*v1i, z1, i, false)?;
+                Ok(())
+            })?;
+            // the corrector, the same way
+            let f2 = self.fluxes(&w1, z1)?;
+            let (s1, s2) = (self.sources(&w, z), self.sources(&w1, z1));
+            for_cells(&mut v, &mut w, |i, vi, wi| {
+                let d = self.cell_rhs(&f2.gf, &w1, z1, i);
                 for c in 0..2 {
-                    v[i][c] = 0.5 * (v[i][c] + v1[i][c] + dz * r2.dv[i][c]);
+                    vi[c] = 0.5 * (vi[c] + v1[i][c] + dz * d[c]);
                 }
-            }
+                *wi = self.recover_cell(*vi, z1, i, false)?;
+                Ok(())
+            })?;
             for c in 0..2 {
-                rows.wall_force[0][c] -= 0.5 * dz * (r1.g_left[c] + r2.g_left[c]);
-                rows.wall_force[1][c] += 0.5 * dz * (r1.g_right[c] + r2.g_right[c]);
-                rows.body_force[c] += 0.5 * dz * (r1.body[c] + r2.body[c]);
-                rows.hoop_force[c] += 0.5 * dz * (r1.hoop[c] + r2.hoop[c]);
+                rows.wall_force[0][c] -= 0.5 * dz * (f1.gf[0][c] + f2.gf[0][c]);
+                rows.wall_force[1][c] += 0.5 * dz * (f1.gf[n][c] + f2.gf[n][c]);
+                rows.body_force[c] += 0.5 * dz * (s1.0[c] + s2.0[c]);
+                rows.hoop_force[c] += 0.5 * dz * (s1.1[c] + s2.1[c]);
             }
             let now = sum_row(&v, dxi);
             let bal: [f64; 2] = std::array::from_fn(|c| {
@@ -547,29 +574,33 @@ impl Problem {
             });
             let z0 = z;
             z = z1;
-            first = false;
-            let w = self.recover_row(&v, z, false)?;
             let wr = self.wall_row(&w, z)?;
             let need = wanted(z0, z);
             if need && !prev.2 {
-                self.store(&mut rows, &prev.0, prev.1, z0, prev.3);
+                self.store(&mut rows, &prev.0, prev.1, z0, prev.3)?;
             }
             let stored = need || last;
             if stored {
-                self.store(&mut rows, &w, wr, z, bal);
+                self.store(&mut rows, &w, wr, z, bal)?;
             }
-            prev = (w, wr, stored, bal);
+            // the row itself only if it may still be stored (by the next row's depth)
+            prev.0.clear();
+            if !stored {
+                prev.0.extend_from_slice(&w);
+            }
+            (prev.1, prev.2, prev.3) = (wr, stored, bal);
         }
         Err(SfrError::Solver(format!("march: more than {MAX_STEPS} depth steps before zeta = {} d", self.depth)))
     }
 
-    fn store(&self, rows: &mut Rows, w: &[(f64, f64)], wr: [f64; 4], z: f64, balance: [f64; 2]) {
+    fn store(&self, rows: &mut Rows, w: &[(f64, f64)], wr: [f64; 4], z: f64, balance: [f64; 2]) -> Result<()> {
         rows.zeta.push(z);
         rows.balance.push(balance);
         rows.p.extend(w.iter().map(|c| c.0));
         rows.psi.extend(w.iter().map(|c| c.1));
-        rows.jump.extend(self.jump_row(w));
+        rows.jump.extend(self.jump_row(w)?);
         rows.wall.push(wr);
+        Ok(())
     }
 
     /// Rows a march keeping every row would produce, planned from the first depth step
@@ -577,8 +608,8 @@ impl Problem {
     /// guard, [`crate::memory::march_bytes`]).
     pub fn planned_rows(&self, u0: &[[f64; 2]]) -> Result<usize> {
         let v = self.initial(u0);
-        let r1 = self.rhs(&v, self.z0, true)?;
-        let dz = self.cfl * self.dxi() / r1.speed.max(f64::MIN_POSITIVE);
+        let w = self.recover_row(&v, self.z0, true)?;
+        let dz = self.cfl * self.dxi() / self.fluxes(&w, self.z0)?.speed.max(f64::MIN_POSITIVE);
         // the mapped speeds scale like 1 / b(zeta): a narrowing row (hopper) takes
         // steps shrinking with its half-width, int_0^depth b0 / b(z) dz in all
         let (b0, b1) = (self.b(self.z0), self.b(self.depth));
@@ -587,6 +618,41 @@ impl Problem {
         let rows = (depth / dz).ceil() + 2.0;
         Ok(if rows.is_finite() && rows < MAX_STEPS as f64 { rows as usize } else { MAX_STEPS })
     }
+}
+
+/// Cells per parallel task.
+const CHUNK: usize = 256;
+
+/// Calls `f(i, &mut a[i], &mut b[i])` for every cell `i` (`a`, `b` of one length): in
+/// parallel tasks of [`CHUNK`] cells on rows of at least [`PAR_MIN`] cells, else in
+/// order. Every cell is written by one call, so the result does not depend on the
+/// threads; the error returned is the first in cell order.
+fn for_cells<A: Send, B: Send>(
+    a: &mut [A],
+    b: &mut [B],
+    f: impl Fn(usize, &mut A, &mut B) -> Result<()> + Sync,
+) -> Result<()> {
+    let task = |(c, (ca, cb)): (usize, (&mut [A], &mut [B]))| -> Result<()> {
+        for (k, (x, y)) in ca.iter_mut().zip(cb.iter_mut()).enumerate() {
+            f(c * CHUNK + k, x, y)?;
+        }
+        Ok(())
+    };
+    if a.len() >= PAR_MIN {
+        let res: Vec<Result<()>> = a.par_chunks_mut(CHUNK).zip(b.par_chunks_mut(CHUNK)).enumerate().map(task).collect();
+        res.into_iter().collect()
+    } else {
+        a.chunks_mut(CHUNK).zip(b.chunks_mut(CHUNK)).enumerate().try_for_each(task)
+    }
+}
+
+/// `out[i] = f(i)` for every cell (see [`for_cells`]).
+fn fill<T: Send>(out: &mut [T], f: impl Fn(usize) -> Result<T> + Sync) -> Result<()> {
+    let mut none = vec![(); out.len()];
+    for_cells(out, &mut none, |i, o, _| {
+        *o = f(i)?;
+        Ok(())
+    })
 }
 
 /// `∑ V dxi = ∫ U dx` of a row.

@@ -850,3 +850,79 @@ fn open_problem(mat: MohrCoulomb, b0: f64, db: f64) -> scheme::Problem {
         hoop: HoopClosure::Active,
     }
 }
+
+/// Runs `f` on a rayon pool of `threads` threads.
+fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(f)
+}
+
+/// Every stored number of a march as bits (so that `-0.0` vs `0.0` and NaN payloads count).
+fn march_bits(s: &MarchSolution) -> Vec<u64> {
+    let f = &s.forces;
+    let forces = [f.top, f.body_s, f.hoop, f.wall_left, f.wall_right, f.bottom];
+    let walls = s.wall.iter().flat_map(|w| [w.sigma_n_left, w.tau_left, w.sigma_n_right, w.tau_right]);
+    s.p.iter()
+        .chain(&s.psi)
+        .chain(&s.jump)
+        .chain(&s.zeta)
+        .chain(s.row_balance.iter().flatten())
+        .chain(forces.iter().flatten())
+        .copied()
+        .chain(walls)
+        .map(f64::to_bits)
+        .collect()
+}
+
+#[test]
+fn marching_rows_in_parallel_is_bit_identical_to_one_thread() {
+    // rows long enough for parallel tasks (a partial last task: 1100 = 4 x 256 + 76 cells)
+    let nx = 1100;
+    let rough = BinParams {
+        phi_deg: 30.0,
+        phi_w_deg: 20.0,
+        width: 20.0,
+        height: 1.5,
+        surcharge: 0.0,
+        opts: opts(nx),
+        frame: Frame::Planar,
+        closure: HoopClosure::Active,
+    };
+    let cylinder = BinParams { frame: Frame::Axisymmetric, phi_w_deg: 30.0, ..rough };
+    let hopper = HopperParams {
+        phi_deg: 30.0,
+        phi_w_deg: 20.0,
+        theta_w_deg: 20.0,
+        height: 10.0,
+        bottom: 9.5,
+        surcharge: 0.0,
+        opts: opts(nx),
+        frame: Frame::Planar,
+        closure: HoopClosure::Active,
+    };
+    let layer = LayerParams {
+        phi_deg: 30.0,
+        beta_deg: 0.0,
+        length: 10.0,
+        depth: 0.5,
+        surcharge: (0..nx).map(|i| 1.0 + 0.5 * (i as f64 / 50.0).sin()).collect(),
+        opts: opts(nx),
+    };
+    type Run = Box<dyn Fn() -> Result<MarchSolution> + Sync>;
+    let runs: [(&str, Run); 4] = [
+        ("rough bin", Box::new(move || march_bin(&rough))),
+        ("rough cylinder", Box::new(move || march_bin(&cylinder))),
+        ("hopper", Box::new(move || march_hopper(&hopper))),
+        ("periodic layer", Box::new(move || march_layer(&layer))),
+    ];
+    for (name, run) in &runs {
+        let one = on_threads(1, run).unwrap();
+        let two = on_threads(2, run).unwrap();
+        assert!(one.zeta.len() > 10, "{name}: {} rows", one.zeta.len());
+        assert!(march_bits(&one) == march_bits(&two), "{name}: 1 and 2 threads differ");
+    }
+    // rows kept for a grid: the same rows and numbers on either pool
+    let keep = Keep::Depths(vec![0.25, 0.75, 1.25]);
+    let one = on_threads(1, || march_bin_keeping(&rough, &keep)).unwrap();
+    let two = on_threads(2, || march_bin_keeping(&rough, &keep)).unwrap();
+    assert!(one.zeta.len() < 12 && march_bits(&one) == march_bits(&two));
+}
