@@ -4,7 +4,8 @@
 //! one column of one marched row), the growth exponent of time vs cells (the log-log slope
 //! from the previous size; linear cost is 1), the bytes per cell the march stores against
 //! the memory guard's estimate ([`sfr_core::memory::march_bytes`] of the march's plan) and
-//! the peak resident set, and the machine's load average.
+//! the peak resident set, the CPU seconds of the process (all threads) next to the
+//! wall-clock, and the machine's load average.
 //!
 //! Run: `cargo bench -p sfr-core --bench marching` (512, 1024, 2048, 4096 columns);
 //! `-- 512 1024 [--reps 3] [--threads 1,2]` chooses the sizes, the repetitions (medians,
@@ -52,6 +53,17 @@ fn peak_rss() -> f64 {
         .map_or(f64::NAN, |k| k * 1024.0)
 }
 
+/// CPU seconds of the process so far (every thread, user + system), from `/proc/self/stat`
+/// (clock ticks of 10 ms): under load it separates the work from the waiting.
+fn cpu_seconds() -> f64 {
+    let s = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    // the fields after the command name (which ends with the last ')'): utime is the 12th
+    let rest = s.rsplit_once(')').map_or("", |r| r.1);
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let tick = |k: usize| f.get(k).and_then(|x| x.parse::<f64>().ok()).unwrap_or(f64::NAN);
+    (tick(11) + tick(12)) / 100.0
+}
+
 /// Bytes the solution holds per marched cell (`p`, `psi`, jump per cell; depth, balance
 /// and wall stresses per row).
 fn stored_bytes(s: &MarchSolution) -> f64 {
@@ -93,21 +105,23 @@ fn main() {
     println!("rough silo march (phi = 30, phi_w = 20, width 20 d, cfl 0.4, minmod), every row kept");
     println!("load before: {}; medians of {reps} run(s), thread counts alternated", load());
     println!(
-        "{:>4} {:>6} {:>6} {:>10} {:>9} {:>8} {:>7} {:>9} {:>9} {:>9}",
-        "thr", "cols", "rows", "cells", "time (s)", "ns/cell", "growth", "B/cell", "est B/c", "peak B/c"
+        "{:>4} {:>6} {:>6} {:>10} {:>9} {:>8} {:>8} {:>7} {:>7} {:>8} {:>8}",
+        "thr", "cols", "rows", "cells", "time (s)", "cpu (s)", "ns/cell", "growth", "B/cell", "est B/c", "peak B/c"
     );
     let mut prev: Vec<Option<(f64, f64)>> = vec![None; threads.len()];
     for &nx in &sizes {
         let prm = silo(nx, height_for(nx, 2 * nx));
         let plan = march_bin_plan(&prm, &Keep::All).expect("plan");
         let mut times = vec![Vec::new(); threads.len()];
+        let mut cpus = vec![Vec::new(); threads.len()];
         let mut shape = (0, 0.0, 0.0);
         let mut hashes = Vec::new();
         for _ in 0..reps {
             for (k, pool) in pools.iter().enumerate() {
-                let t0 = Instant::now();
+                let (t0, c0) = (Instant::now(), cpu_seconds());
                 let sol = pool.install(|| march_bin_keeping(&prm, &Keep::All)).expect("march");
                 times[k].push(t0.elapsed().as_secs_f64());
+                cpus[k].push(cpu_seconds() - c0);
                 shape = (sol.zeta.len() - 1, stored_bytes(&sol), peak_rss());
                 hashes.push(bits_hash(&sol));
             }
@@ -116,17 +130,18 @@ fn main() {
         let cells = (nx * rows) as f64;
         let est = march_bytes(nx, plan.rows, 0);
         for (k, t) in times.iter_mut().enumerate() {
-            let dt = median(t);
+            let (dt, cpu) = (median(t), median(&mut cpus[k]));
             let growth =
                 prev[k].map_or("-".to_string(), |(c0, t0)| format!("{:.3}", (dt / t0).ln() / (cells / c0).ln()));
             prev[k] = Some((cells, dt));
             println!(
-                "{:>4} {:>6} {:>6} {:>10} {:>9.3} {:>8.1} {:>7} {:>9.1} {:>9.1} {:>9.1}",
+                "{:>4} {:>6} {:>6} {:>10} {:>9.3} {:>8.2} {:>8.1} {:>7} {:>7.1} {:>8.1} {:>8.1}",
                 threads[k],
                 nx,
                 rows,
                 nx * rows,
                 dt,
+                cpu,
                 1e9 * dt / cells,
                 growth,
                 stored / cells,

@@ -12,7 +12,7 @@ use super::Limiter;
 use crate::error::{Result, SfrError};
 use crate::mesh::Frame;
 use crate::stress::characteristics::{unwrap_pi, Branch};
-use crate::stress::tensor::{plane_tractions, unit};
+use crate::stress::tensor::{components, limit_stress, plane_tractions, unit};
 use crate::stress::HoopClosure;
 use crate::stress::MohrCoulomb;
 use rayon::prelude::*;
@@ -162,11 +162,15 @@ impl Problem {
     /// `psi in (eps, pi - eps)`; plus: passive, `psi in (-eps, eps)`).
     /// `U = 0` is accepted only on the first row (`first`), with `psi = psi0`.
     pub fn recover(&self, u: [f64; 2], z: f64, x: f64, first: bool) -> Result<(f64, f64)> {
+        self.recover_s(u, z, x, first, self.s())
+    }
+
+    /// [`Problem::recover`] with `s = sin(phi)` given (computed once per row).
+    fn recover_s(&self, u: [f64; 2], z: f64, x: f64, first: bool, s: f64) -> Result<(f64, f64)> {
         let (sxy, syy) = (u[0], u[1]);
         if first && sxy == 0.0 && syy == 0.0 {
             return Ok((0.0, self.psi0));
         }
-        let s = self.s();
         let c2 = 1.0 - s * s;
         let disc = s * s * syy * syy - c2 * sxy * sxy;
         if !(syy.is_finite() && sxy.is_finite()) || syy <= 0.0 || disc < 0.0 {
@@ -211,9 +215,10 @@ impl Problem {
         Ok((-ca / sa, -cb / sb))
     }
 
-    /// `U = (sigma_xy, sigma_yy)` and `F = (-sigma_xx, -sigma_xy)` of `(p, psi)`.
-    fn u_f(&self, p: f64, psi: f64) -> ([f64; 2], [f64; 2]) {
-        let (sxx, syy, sxy) = self.mat.sigma(p, psi);
+    /// `U = (sigma_xy, sigma_yy)` and `F = (-sigma_xx, -sigma_xy)` of `(p, psi)`, with
+    /// `s = sin(phi)` given (computed once per row: the stress is `mat.sigma(p, psi)`).
+    fn u_f(&self, p: f64, psi: f64, s: f64) -> ([f64; 2], [f64; 2]) {
+        let (sxx, syy, sxy) = components(&limit_stress(p, s, psi));
         ([sxy, syy], [-sxx, -sxy])
     }
 
@@ -264,15 +269,16 @@ impl Problem {
     }
 
     /// `(p, psi)` of cell `i` from its conserved `V = b w U` at depth `z`.
-    fn recover_cell(&self, v: [f64; 2], z: f64, i: usize, first: bool) -> Result<(f64, f64)> {
+    /// `s = sin(phi)`.
+    fn recover_cell(&self, v: [f64; 2], z: f64, i: usize, first: bool, s: f64) -> Result<(f64, f64)> {
         let bw = self.b(z) * self.weight(z, self.xi(i));
-        self.recover([v[0] / bw, v[1] / bw], z, self.x_at(z, self.xi(i)), first)
+        self.recover_s([v[0] / bw, v[1] / bw], z, self.x_at(z, self.xi(i)), first, s)
     }
 
     /// Recovers every cell of a row (`V / b`), in cell order for errors.
     fn recover_row(&self, v: &[[f64; 2]], z: f64, first: bool) -> Result<Vec<(f64, f64)>> {
-        let mut w = vec![(0.0, 0.0); self.n];
-        fill(&mut w, |i| self.recover_cell(v[i], z, i, first))?;
+        let (mut w, s) = (vec![(0.0, 0.0); self.n], self.s());
+        fill(&mut w, |i| self.recover_cell(v[i], z, i, first, s))?;
         Ok(w)
     }
 
@@ -292,7 +298,7 @@ impl Problem {
         let xi = side;
         let x = self.x_at(z, xi);
         let (p_w, psi_w) = self.wall_state(wall, p, psi, side, z, x)?;
-        let (u, f) = self.u_f(p_w, psi_w);
+        let (u, f) = self.u_f(p_w, psi_w, self.s());
         let (la, lb) = self.speeds(psi_w, z, x)?;
         let rel = (la - xi * self.db).abs().max((lb - xi * self.db).abs());
         let (sigma_n, tau) = plane_tractions(p_w, self.s(), psi_w, wall.alpha);
@@ -322,8 +328,7 @@ impl Problem {
     /// interior face (between cells `f - 1` and `f`) independent of the others (in
     /// parallel on long rows), then the two end faces.
     fn fluxes(&self, w: &[(f64, f64)], z: f64) -> Result<Fluxes> {
-        let n = self.n;
-        let b = self.b(z);
+        let (n, b, s) = (self.n, self.b(z), self.s());
         // Interior face f, f = 1..n-1; periodic adds f = 0 (= n).
         let face = |f: usize| -> Result<([f64; 2], f64)> {
             let (il, ir) = if f == 0 { (n - 1, 0) } else { (f - 1, f) };
@@ -332,8 +337,8 @@ impl Problem {
             let (sll, slr) = (self.slopes_at(w, il), self.slopes_at(w, ir));
             let (pl, ql) = (w[il].0 + 0.5 * sll.0, w[il].1 + 0.5 * sll.1);
             let (pr, qr) = (w[ir].0 - 0.5 * slr.0, w[ir].1 - 0.5 * slr.1);
-            let (ul, fl) = self.u_f(pl, ql);
-            let (ur, fr) = self.u_f(pr, qr);
+            let (ul, fl) = self.u_f(pl, ql, s);
+            let (ur, fr) = self.u_f(pr, qr, s);
             let (a1, b1) = self.speeds(ql, z, x)?;
             let (a2, b2) = self.speeds(qr, z, x)?;
             let sh = xi * self.db;
@@ -363,7 +368,7 @@ impl Problem {
             }
             Ends::Open => {
                 for (f, i, xi) in [(0, 0, -1.0), (n, n - 1, 1.0)] {
-                    let (u, fl) = self.u_f(w[i].0, w[i].1);
+                    let (u, fl) = self.u_f(w[i].0, w[i].1, s);
                     gf[f] = self.g(u, fl, xi);
                     let (la, lb) = self.speeds(w[i].1, z, self.x_at(z, xi))?;
                     let sh = xi * self.db;
@@ -432,9 +437,9 @@ impl Problem {
     /// Per-cell jump indicator of a recovered row: the largest jump of any stress
     /// component across the cell's two faces, divided by the cell's `p`.
     fn jump_row(&self, w: &[(f64, f64)]) -> Result<Vec<f64>> {
-        let n = self.n;
+        let (n, s) = (self.n, self.s());
         let mut sig = vec![(0.0, 0.0, 0.0); n];
-        fill(&mut sig, |i| Ok(self.mat.sigma(w[i].0, w[i].1)))?;
+        fill(&mut sig, |i| Ok(components(&limit_stress(w[i].0, s, w[i].1))))?;
         let d =
             |a: (f64, f64, f64), b: (f64, f64, f64)| (a.0 - b.0).abs().max((a.1 - b.1).abs()).max((a.2 - b.2).abs());
         let mut jump = vec![0.0; n];
@@ -518,6 +523,7 @@ impl Problem {
         // `w`: the recovered current row `v` at `z` (the recovery the next step starts from)
         let mut w = prev.0.clone();
         let (mut v1, mut w1) = (vec![[0.0; 2]; n], vec![(0.0, 0.0); n]);
+        let s = self.s();
         for _ in 0..MAX_STEPS {
             crate::cancel::check()?; // between marched rows
             if z >= self.depth {
@@ -546,7 +552,7 @@ impl Problem {
             for_cells(&mut v1, &mut w1, |i, v1i, w1i| {
                 let d = self.cell_rhs(&f1.gf, &w, z, i);
                 *v1i = [v[i][0] + dz * d[0], v[i][1] + dz * d[1]];
-                *w1i = self.recover_cell(*v1i, z1, i, false)?;
+                *w1i = self.recover_cell(*v1i, z1, i, false, s)?;
                 Ok(())
             })?;
             // the corrector, the same way
@@ -557,7 +563,7 @@ impl Problem {
                 for c in 0..2 {
                     vi[c] = 0.5 * (vi[c] + v1[i][c] + dz * d[c]);
                 }
-                *wi = self.recover_cell(*vi, z1, i, false)?;
+                *wi = self.recover_cell(*vi, z1, i, false, s)?;
                 Ok(())
             })?;
             for c in 0..2 {
