@@ -670,3 +670,35 @@ fn sum_row(v: &[[f64; 2]], dxi: f64) -> [f64; 2] {
     }
     s
 }
+
+#[cfg(test)]
+mod par_tests {
+    use super::*;
+
+    #[test]
+    fn the_first_error_in_cell_order_is_returned_on_any_pool() {
+        // errors in three tasks (cells 700, 701 and 1500; tasks of CHUNK cells)
+        let f = |i: usize| {
+            if i == 700 || i == 701 || i == 1500 {
+                Err(SfrError::Solver(format!("cell {i}")))
+            } else {
+                Ok(2 * i)
+            }
+        };
+        for threads in [1, 2, 3] {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            let mut out = vec![0; 2000];
+            let e = pool.install(|| fill(&mut out, f)).unwrap_err();
+            assert!(matches!(&e, SfrError::Solver(m) if m == "cell 700"), "{threads} threads: {e}");
+            // cells before the first failing one, and tasks without errors, are written
+            assert!(out[..700].iter().enumerate().all(|(i, &o)| o == 2 * i) && out[1999] == 3998);
+            let mut ok = vec![0; 2000];
+            pool.install(|| fill(&mut ok, |i| Ok(i + 1))).unwrap();
+            assert!(ok.iter().enumerate().all(|(i, &o)| o == i + 1));
+        }
+        // short rows run in order
+        let mut short = vec![0; PAR_MIN - 1];
+        assert!(fill(&mut short, |i| if i == 3 { Err(SfrError::Solver("three".into())) } else { Ok(1) }).is_err());
+        assert_eq!(short[..4], [1, 1, 1, 0]);
+    }
+}
