@@ -1,11 +1,12 @@
 //! The conservative depth march (`stress::marching`) of a rough silo, the field the
 //! `RoughSilo(stress="march")` preset uses: `nx` columns marched to about `2 nx` rows (depth
-//! steps), every row kept, with 1 and 2 threads. Prints the time, ns per cell (cell =
-//! one column of one marched row), the growth exponent of time vs cells (the log-log slope
-//! from the previous size; linear cost is 1), the bytes per cell the march stores against
-//! the memory guard's estimate ([`sfr_core::memory::march_bytes`] of the march's plan) and
-//! the peak resident set, the CPU seconds of the process (all threads) next to the
-//! wall-clock, and the machine's load average.
+//! steps), every row kept, with 1 and 2 threads. Prints the wall-clock and the CPU seconds
+//! of the process (all threads; under load they differ), ns per cell (cell = one column of
+//! one marched row), the growth exponents of both vs cells (the log-log slope from the
+//! previous size; linear cost is 1), the bytes per cell the march stores against the memory
+//! guard's estimate ([`sfr_core::memory::march_bytes`] of the march's plan) and the peak
+//! resident set, a hash of every stored number (bit-identical pools and builds), and the
+//! machine's load average.
 //!
 //! Run: `cargo bench -p sfr-core --bench marching` (512, 1024, 2048, 4096 columns);
 //! `-- 512 1024 [--reps 3] [--threads 1,2]` chooses the sizes, the repetitions (medians,
@@ -105,10 +106,22 @@ fn main() {
     println!("rough silo march (phi = 30, phi_w = 20, width 20 d, cfl 0.4, minmod), every row kept");
     println!("load before: {}; medians of {reps} run(s), thread counts alternated", load());
     println!(
-        "{:>4} {:>6} {:>6} {:>10} {:>9} {:>8} {:>8} {:>7} {:>7} {:>8} {:>8}",
-        "thr", "cols", "rows", "cells", "time (s)", "cpu (s)", "ns/cell", "growth", "B/cell", "est B/c", "peak B/c"
+        "{:>4} {:>6} {:>6} {:>10} {:>9} {:>8} {:>8} {:>7} {:>7} {:>7} {:>8} {:>8}",
+        "thr",
+        "cols",
+        "rows",
+        "cells",
+        "time (s)",
+        "cpu (s)",
+        "ns/cell",
+        "growth",
+        "cpu gr",
+        "B/cell",
+        "est B/c",
+        "peak B/c"
     );
-    let mut prev: Vec<Option<(f64, f64)>> = vec![None; threads.len()];
+    // (cells, wall-clock, CPU seconds) of the previous size, per pool
+    let mut prev: Vec<Option<(f64, f64, f64)>> = vec![None; threads.len()];
     for &nx in &sizes {
         let prm = silo(nx, height_for(nx, 2 * nx));
         let plan = march_bin_plan(&prm, &Keep::All).expect("plan");
@@ -131,11 +144,12 @@ fn main() {
         let est = march_bytes(nx, plan.rows, 0);
         for (k, t) in times.iter_mut().enumerate() {
             let (dt, cpu) = (median(t), median(&mut cpus[k]));
-            let growth =
-                prev[k].map_or("-".to_string(), |(c0, t0)| format!("{:.3}", (dt / t0).ln() / (cells / c0).ln()));
-            prev[k] = Some((cells, dt));
+            let slope = |a: f64, b: f64, c0: f64| format!("{:.3}", (b / a).ln() / (cells / c0).ln());
+            let (growth, cpu_growth) =
+                prev[k].map_or(("-".into(), "-".into()), |(c0, t0, u0)| (slope(t0, dt, c0), slope(u0, cpu, c0)));
+            prev[k] = Some((cells, dt, cpu));
             println!(
-                "{:>4} {:>6} {:>6} {:>10} {:>9.3} {:>8.2} {:>8.1} {:>7} {:>7.1} {:>8.1} {:>8.1}",
+                "{:>4} {:>6} {:>6} {:>10} {:>9.3} {:>8.2} {:>8.1} {:>7} {:>7} {:>7.1} {:>8.1} {:>8.1}",
                 threads[k],
                 nx,
                 rows,
@@ -144,6 +158,7 @@ fn main() {
                 cpu,
                 1e9 * dt / cells,
                 growth,
+                cpu_growth,
                 stored / cells,
                 est / cells,
                 peak / cells
