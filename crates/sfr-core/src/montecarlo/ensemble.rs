@@ -48,19 +48,20 @@ fn centres_within(
 /// applied exactly along the segment (disk: the chord length inside the disk around
 /// `r_c`; Gaussian: 5-point Gauss–Legendre along the segment). Summed over a walk it
 /// telescopes: its divergence in `r_c` is `w(r_c - start) - w(r_c - end)` exactly.
-fn deposit_kernel(dom: &SpotDomain, s: &Segment, ux: &mut [f64], uy: &mut [f64]) {
+/// Returns the number of cells that received a deposit.
+fn deposit_kernel(dom: &SpotDomain, s: &Segment, ux: &mut [f64], uy: &mut [f64]) -> u64 {
     let g = &dom.grid;
     let (ddx, ddy) = (s.b.0 - s.a.0, s.b.1 - s.a.1);
     let len2 = ddx * ddx + ddy * ddy;
     if len2 == 0.0 {
-        return;
+        return 0;
     }
     let ls = dom.spot_size;
     let (gauss, reach, amp) = kernel_shape(dom);
     let Some((i_lo, i_hi, j_lo, j_hi)) =
         centres_within(g, (s.a.0.min(s.b.0), s.a.0.max(s.b.0)), (s.a.1.min(s.b.1), s.a.1.max(s.b.1)), reach)
     else {
-        return;
+        return 0;
     };
     const GL_X: [f64; 5] =
         [0.046_910_077_030_668, 0.230_765_344_947_158, 0.5, 0.769_234_655_052_842, 0.953_089_922_969_332];
@@ -72,6 +73,7 @@ fn deposit_kernel(dom: &SpotDomain, s: &Segment, ux: &mut [f64], uy: &mut [f64])
         0.118_463_442_528_095,
     ];
     let r2 = reach * reach;
+    let mut touched = 0;
     for j in j_lo..=j_hi {
         let py = s.a.1 - g.yc(j);
         let base = j * g.nx;
@@ -106,27 +108,31 @@ fn deposit_kernel(dom: &SpotDomain, s: &Segment, ux: &mut [f64], uy: &mut [f64])
             };
             ux[base + i] += amp * frac * ddx;
             uy[base + i] += amp * frac * ddy;
+            touched += u64::from(frac != 0.0);
         }
     }
+    touched
 }
 
 /// Influence-function deposit of one segment under a point rule (Itô: at its start,
 /// reverse Itô: at its end, [`InfluenceRule::point`]): `w(r_c - P) ΔX` into `(ux, uy)`
-/// at the cell centres within the kernel's reach of `P`, un-normalised.
-fn deposit_point(dom: &SpotDomain, s: &Segment, rule: InfluenceRule, ux: &mut [f64], uy: &mut [f64]) {
+/// at the cell centres within the kernel's reach of `P`, un-normalised. Returns the
+/// number of cells that received a deposit.
+fn deposit_point(dom: &SpotDomain, s: &Segment, rule: InfluenceRule, ux: &mut [f64], uy: &mut [f64]) -> u64 {
     let g = &dom.grid;
     let (ddx, ddy) = (s.b.0 - s.a.0, s.b.1 - s.a.1);
     if ddx == 0.0 && ddy == 0.0 {
-        return;
+        return 0;
     }
     let (px, py) = rule.point(s);
     let ls = dom.spot_size;
     let (gauss, reach, amp) = kernel_shape(dom);
     let Some((i_lo, i_hi, j_lo, j_hi)) = centres_within(g, (px, px), (py, py), reach) else {
-        return;
+        return 0;
     };
     let r2 = reach * reach;
     let k = 2.0 / (ls * ls);
+    let mut touched = 0;
     for j in j_lo..=j_hi {
         let qy = py - g.yc(j);
         let base = j * g.nx;
@@ -139,8 +145,10 @@ fn deposit_point(dom: &SpotDomain, s: &Segment, rule: InfluenceRule, ux: &mut [f
             let w = if gauss { amp * (-k * d2).exp() } else { amp };
             ux[base + i] += w * ddx;
             uy[base + i] += w * ddy;
+            touched += 1;
         }
     }
+    touched
 }
 
 /// Signed crossings of the grid's face lines by a straight segment (half-open rule: a
@@ -232,6 +240,7 @@ struct Totals {
     substeps: u64,
     truncated: u64,
     absorbed: u64,
+    kernel_cells: u64,
 }
 
 #[inline]
@@ -270,6 +279,9 @@ pub struct EnsembleResult {
     pub absorbed: u64,
     /// Walks stopped at `max_steps`.
     pub truncated: u64,
+    /// Cells that received an influence-function deposit, summed over all substeps (0
+    /// without the velocity estimator): the work of the kernel deposit.
+    pub kernel_cells: u64,
 }
 
 /// `N` independent walks from creation to absorption (module docs: estimators).
@@ -298,6 +310,7 @@ pub fn run_ensemble(
         substeps: 0,
         truncated: 0,
         absorbed: 0,
+        kernel_cells: 0,
     });
     let n_batches = n_spots.div_ceil(BATCH);
     // rayon's threads do not see this thread's token: capture it for the batches
@@ -310,7 +323,7 @@ pub fn run_ensemble(
                 return; // the caller reports the interruption after the loop
             }
             sc.clear();
-            let (mut subs, mut trunc, mut absd) = (0u64, 0u64, 0u64);
+            let (mut subs, mut trunc, mut absd, mut cells) = (0u64, 0u64, 0u64, 0u64);
             let lo = b * BATCH;
             let hi = (lo + BATCH).min(n_spots);
             for id in lo..hi {
@@ -329,10 +342,10 @@ pub fn run_ensemble(
                     let mut on_seg = |s: Segment| {
                         deposit_crossings(&g, &s, sx, sy, dom.periodic_x);
                         if kernel_velocity {
-                            match wp.rule {
+                            cells += match wp.rule {
                                 InfluenceRule::Stratonovich => deposit_kernel(dom, &s, kx, ky),
                                 rule => deposit_point(dom, &s, rule, kx, ky),
-                            }
+                            };
                         }
                     };
                     let mut occ = None;
@@ -364,6 +377,7 @@ pub fn run_ensemble(
             t.substeps += subs;
             t.truncated += trunc;
             t.absorbed += absd;
+            t.kernel_cells += cells;
         },
     );
     crate::cancel::check()?;
@@ -410,6 +424,7 @@ pub fn run_ensemble(
         substeps: t.substeps,
         absorbed: t.absorbed,
         truncated: t.truncated,
+        kernel_cells: t.kernel_cells,
     })
 }
 
@@ -446,6 +461,7 @@ pub fn run_stationary(
         substeps: 0,
         truncated: 0,
         absorbed: 0,
+        kernel_cells: 0,
     });
     let n_batches = n_walkers.div_ceil(BATCH);
     let tok = crate::cancel::current(); // checked on rayon's threads
@@ -518,6 +534,7 @@ pub fn run_stationary(
         substeps: t.substeps,
         absorbed: t.absorbed,
         truncated: 0,
+        kernel_cells: 0,
     })
 }
 
