@@ -35,18 +35,29 @@ use std::time::Instant;
 /// The target: density-only substeps per second per thread.
 const TARGET: f64 = 5e6;
 
-/// CPU time (s) of this process's live threads.
-fn cpu_seconds() -> f64 {
-    let Ok(dir) = std::fs::read_dir("/proc/self/task") else {
-        return f64::NAN;
-    };
-    let mut ns = 0u64;
-    for e in dir.flatten() {
-        if let Ok(s) = std::fs::read_to_string(e.path().join("schedstat")) {
-            ns += s.split_whitespace().next().and_then(|v| v.parse::<u64>().ok()).unwrap_or(0);
+/// CPU time (ns) of each live thread of this process, by thread id.
+fn thread_cpu() -> std::collections::HashMap<String, u64> {
+    let mut m = std::collections::HashMap::new();
+    if let Ok(dir) = std::fs::read_dir("/proc/self/task") {
+        for e in dir.flatten() {
+            if let Ok(s) = std::fs::read_to_string(e.path().join("schedstat")) {
+                if let Some(ns) = s.split_whitespace().next().and_then(|v| v.parse::<u64>().ok()) {
+                    m.insert(e.file_name().to_string_lossy().into_owned(), ns);
+                }
+            }
         }
     }
-    ns as f64 * 1e-9
+    m
+}
+
+/// CPU seconds the threads alive at the end used since `start` (threads of an earlier,
+/// dropped pool that exit meanwhile do not count).
+fn cpu_since(start: &std::collections::HashMap<String, u64>) -> f64 {
+    let end = thread_cpu();
+    if end.is_empty() {
+        return f64::NAN;
+    }
+    end.iter().map(|(k, v)| v - start.get(k).copied().unwrap_or(0)).sum::<u64>() as f64 * 1e-9
 }
 
 fn loadavg() -> String {
@@ -61,9 +72,9 @@ fn timed(
     wp: &WalkParams,
     kernel: bool,
 ) -> (EnsembleResult, f64, f64) {
-    let (t, c) = (Instant::now(), cpu_seconds());
+    let (t, c) = (Instant::now(), thread_cpu());
     let r = pool.install(|| run_ensemble(dom, n, wp, kernel)).expect("run");
-    (r, t.elapsed().as_secs_f64(), cpu_seconds() - c)
+    (r, t.elapsed().as_secs_f64(), cpu_since(&c))
 }
 
 /// FNV-1a hash of a run's fields and counts: equal hashes = the same walks (a change

@@ -4,7 +4,7 @@
 
 use super::rng::Rng;
 use super::spot_domain::SpotDomain;
-use super::walker::{Move, Segment, Stepper, WalkParams};
+use super::walker::{floor, CellMap, Move, Segment, Stepper, WalkParams};
 use super::{InfluenceRule, BATCH, FIXED};
 use crate::error::{Result, SfrError};
 use crate::mesh::Grid;
@@ -154,7 +154,7 @@ fn deposit_point(dom: &SpotDomain, s: &Segment, rule: InfluenceRule, ux: &mut [f
 /// Signed crossings of the grid's face lines by a straight segment (half-open rule: a
 /// line at `L` is crossed when `a < L <= b` or `b < L <= a`), added to the face counts
 /// `fx` (vertical faces, `ny (nx + 1)`) and `fy` (horizontal faces, `(ny + 1) nx`).
-fn deposit_crossings(g: &Grid, s: &Segment, fx: &mut [f64], fy: &mut [f64], periodic: bool) {
+fn deposit_crossings(g: &CellMap, s: &Segment, fx: &mut [f64], fy: &mut [f64], periodic: bool) {
     let width = g.nx as f64 * g.h;
     let wrap = |x: f64| if periodic { g.x0 + (x - g.x0).rem_euclid(width) } else { x };
     let (ax, ay, bx, by) = (s.a.0, s.a.1, s.b.0, s.b.1);
@@ -162,15 +162,15 @@ fn deposit_crossings(g: &Grid, s: &Segment, fx: &mut [f64], fy: &mut [f64], peri
     let (lo, hi, sign) = if bx > ax { (ax, bx, 1.0) } else { (bx, ax, -1.0) };
     if bx != ax {
         // lines L with lo < L <= hi (a point on a line counts as beyond it)
-        let ua = (lo - g.x0) / g.h;
-        let ub = (hi - g.x0) / g.h;
-        let (first, last) = (ua.floor() + 1.0, ub.floor());
+        let ua = g.per_h(lo - g.x0);
+        let ub = g.per_h(hi - g.x0);
+        let (first, last) = (floor(ua) + 1.0, floor(ub));
         let (mut l, end) = if periodic { (first, last) } else { (first.max(0.0), last.min(g.nx as f64)) };
         while l <= end {
             let x = g.x0 + l * g.h;
             let t = (x - ax) / (bx - ax);
             let y = ay + t * (by - ay);
-            let j = (((y - g.y0) / g.h).floor().max(0.0) as usize).min(g.ny - 1);
+            let j = g.row(y);
             if periodic {
                 // faces 0 and nx are the same face
                 let li = (l as i64).rem_euclid(g.nx as i64) as usize;
@@ -186,15 +186,15 @@ fn deposit_crossings(g: &Grid, s: &Segment, fx: &mut [f64], fy: &mut [f64], peri
     }
     let (lo, hi, sign) = if by > ay { (ay, by, 1.0) } else { (by, ay, -1.0) };
     if by != ay {
-        let ua = (lo - g.y0) / g.h;
-        let ub = (hi - g.y0) / g.h;
-        let (first, last) = (ua.floor() + 1.0, ub.floor());
+        let ua = g.per_h(lo - g.y0);
+        let ub = g.per_h(hi - g.y0);
+        let (first, last) = (floor(ua) + 1.0, floor(ub));
         let mut l = first.max(0.0);
         while l <= last.min(g.ny as f64) {
             let y = g.y0 + l * g.h;
             let t = (y - ay) / (by - ay);
             let x = wrap(ax + t * (bx - ax));
-            let i = (((x - g.x0) / g.h).floor().max(0.0) as usize).min(g.nx - 1);
+            let i = g.col(x);
             fy[l as usize * g.nx + i] += sign;
             l += 1.0;
         }
@@ -245,14 +245,26 @@ struct Totals {
 
 #[inline]
 fn fixed(v: f64) -> i128 {
-    (v * FIXED).round() as i128
+    let r = (v * FIXED).round();
+    // through i64 when it fits (the same value; the direct conversion is a library call)
+    if r.abs() < 9.0e18 {
+        r as i64 as i128
+    } else {
+        r as i128
+    }
 }
 
 impl Totals {
+    /// Adds a batch's sums (most cells of a batch are untouched: zeros add nothing).
     fn add(&mut self, s: &Scratch) {
-        self.visits.iter_mut().zip(&s.visits).for_each(|(a, b)| *a += fixed(*b));
-        for (t, v) in [(&mut self.sx, &s.sx), (&mut self.sy, &s.sy), (&mut self.kx, &s.kx), (&mut self.ky, &s.ky)] {
-            t.iter_mut().zip(v.iter()).for_each(|(a, b)| *a += fixed(*b));
+        for (t, v) in [
+            (&mut self.visits, &s.visits),
+            (&mut self.sx, &s.sx),
+            (&mut self.sy, &s.sy),
+            (&mut self.kx, &s.kx),
+            (&mut self.ky, &s.ky),
+        ] {
+            t.iter_mut().zip(v.iter()).filter(|(_, b)| **b != 0.0).for_each(|(a, b)| *a += fixed(*b));
         }
     }
 }
@@ -340,7 +352,7 @@ pub fn run_ensemble(
                     k += 1;
                     let Scratch { sx, sy, kx, ky, .. } = sc;
                     let mut on_seg = |s: Segment| {
-                        deposit_crossings(&g, &s, sx, sy, dom.periodic_x);
+                        deposit_crossings(stepper.cells(), &s, sx, sy, dom.periodic_x);
                         if kernel_velocity {
                             cells += match wp.rule {
                                 InfluenceRule::Stratonovich => deposit_kernel(dom, &s, kx, ky),
@@ -351,7 +363,7 @@ pub fn run_ensemble(
                     let mut occ = None;
                     let mv = stepper.step(&mut rng, x, y, &mut on_seg, &mut occ);
                     if let Some((ox, oy, w)) = occ {
-                        sc.visits[dom.cell_of(ox, oy)] += w;
+                        sc.visits[stepper.cells().cell(ox, oy)] += w;
                     }
                     match mv {
                         Move::Alive(ex, ey) => {
@@ -486,7 +498,7 @@ pub fn run_stationary(
                     let Scratch { sx, sy, .. } = sc;
                     let mut on_seg = |s: Segment| {
                         if acc {
-                            deposit_crossings(&g, &s, sx, sy, dom.periodic_x);
+                            deposit_crossings(stepper.cells(), &s, sx, sy, dom.periodic_x);
                         }
                     };
                     let mut occ = None;
@@ -494,7 +506,7 @@ pub fn run_stationary(
                     subs += 1;
                     if acc {
                         if let Some((ox, oy, w)) = occ {
-                            sc.visits[dom.cell_of(ox, oy)] += w;
+                            sc.visits[stepper.cells().cell(ox, oy)] += w;
                         }
                     }
                     match mv {

@@ -2,7 +2,7 @@
 //! the cell-centred drift and the kernel renormalisation.
 
 use super::rng::Rng;
-use super::walker::inside;
+use super::walker::{blend, inside, CellMap};
 use crate::domain::Domain;
 use crate::drift::DriftField;
 use crate::error::{all_finite, positive, Result, SfrError};
@@ -303,29 +303,21 @@ impl SpotDomain {
     /// Cell containing `(x, y)` (clamped into the grid).
     #[inline]
     pub fn cell_of(&self, x: f64, y: f64) -> usize {
-        let g = &self.grid;
-        let i = (((x - g.x0) / g.h).floor().max(0.0) as usize).min(g.nx - 1);
-        let j = (((y - g.y0) / g.h).floor().max(0.0) as usize).min(g.ny - 1);
-        g.idx(i, j)
+        CellMap::new(&self.grid).cell(x, y)
     }
 
     /// Bilinear interpolation of a cell-centred field (constant beyond the outer centres).
     #[inline]
     pub fn interp(&self, f: &[f64], x: f64, y: f64) -> f64 {
-        let g = &self.grid;
-        let fx = ((x - g.x0) / g.h - 0.5).clamp(0.0, (g.nx - 1) as f64);
-        let fy = ((y - g.y0) / g.h - 0.5).clamp(0.0, (g.ny - 1) as f64);
-        let i0 = (fx.floor() as usize).min(g.nx - 2);
-        let j0 = (fy.floor() as usize).min(g.ny - 2);
-        let (tx, ty) = (fx - i0 as f64, fy - j0 as f64);
-        let k = g.idx(i0, j0);
-        let (a, b, c, d) = (f[k], f[k + 1], f[k + g.nx], f[k + g.nx + 1]);
-        (1.0 - ty) * ((1.0 - tx) * a + tx * b) + ty * ((1.0 - tx) * c + tx * d)
+        let (k, tx, ty) = CellMap::new(&self.grid).bilinear(x, y);
+        let nx = self.grid.nx;
+        blend(tx, ty, f[k], f[k + 1], f[k + nx], f[k + nx + 1])
     }
 
-    #[inline]
-    pub(super) fn drift(&self, x: f64, y: f64) -> (f64, f64) {
-        (self.interp(&self.dx, x, y), self.interp(&self.dy, x, y))
+    /// Whether the (left or right, bottom or top) faces carry a periodic rule.
+    pub(super) fn periodic_rules(&self) -> (bool, bool) {
+        let any = |v: &[WalkerRule]| v.iter().any(|r| matches!(r, WalkerRule::Periodic));
+        (any(&self.rules[0]) || any(&self.rules[1]), any(&self.rules[2]) || any(&self.rules[3]))
     }
 
     /// Rule of the face of `side` at coordinate `s` along it.

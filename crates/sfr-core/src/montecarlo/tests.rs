@@ -1,4 +1,4 @@
-use super::walker::{Move, Stepper};
+use super::walker::{floor, CellMap, Move, Stepper};
 use super::*;
 use crate::domain::{Boundary, Domain, WallMotion};
 use crate::drift::DriftField;
@@ -33,6 +33,29 @@ fn rng_streams_are_uniform_and_normal() {
     assert!(a.iter().all(|&x| x == a[0]));
     assert_ne!(Rng::stream(7, 3).next_u64(), Rng::stream(7, 4).next_u64());
     assert_ne!(Rng::stream(7, 3).next_u64(), Rng::stream(8, 3).next_u64());
+}
+
+/// The walk's own floor and cell lookups are bit-identical to `f64::floor` and the
+/// division by `h` they replace (power-of-two cells multiply, others divide).
+#[test]
+fn fast_floor_and_cell_lookups_are_exact() {
+    let mut r = Rng::stream(5, 1);
+    let mut vals = vec![0.0, -0.0, 0.5, -0.5, 1.0, -1.0, 2.5, -2.5, 1e-300, -1e-300, 4.1e15, -4.1e15, 1e300, -1e300];
+    vals.extend((0..10_000).map(|_| (r.uniform() - 0.5) * 10f64.powi((r.uniform() * 40.0) as i32 - 20)));
+    for v in vals {
+        assert_eq!(floor(v).to_bits(), v.floor().to_bits(), "floor({v:e})");
+    }
+    for h in [0.5, 0.25, 1.0, 0.3, 1.0 / 3.0, 0.7] {
+        let g = Grid::new(40, 30, h, -1.3, 0.7).unwrap();
+        let c = CellMap::new(&g);
+        for _ in 0..2000 {
+            let (x, y) = (-2.0 + 50.0 * h * r.uniform(), -1.0 + 40.0 * h * r.uniform());
+            assert_eq!(c.per_h(x - g.x0).to_bits(), ((x - g.x0) / g.h).to_bits(), "h = {h}, x = {x}");
+            let i = (((x - g.x0) / g.h).floor().max(0.0) as usize).min(g.nx - 1);
+            let j = (((y - g.y0) / g.h).floor().max(0.0) as usize).min(g.ny - 1);
+            assert_eq!(c.cell(x, y), g.idx(i, j));
+        }
+    }
 }
 
 /// Free walk (no boundary reached) has mean L_s d and variance L_s² per axis per step.
