@@ -35,6 +35,54 @@ fn rng_streams_are_uniform_and_normal() {
     assert_ne!(Rng::stream(7, 3).next_u64(), Rng::stream(8, 3).next_u64());
 }
 
+/// The ziggurat's normals against the exact normal law: the shares beyond |z| = a for
+/// a = 0.25, 0.5, ..., 4.5 (through the layers' rectangles, their wedges and the tail
+/// beyond R = 3.654) within 5 binomial standard deviations of erfc(a/sqrt 2), and the
+/// two signs equally likely.
+#[test]
+fn ziggurat_normals_follow_the_normal_law() {
+    // erfc(a / sqrt 2), a = k/4, k = 1..18
+    const TAIL: [f64; 18] = [
+        0.802_587_348_634_152_6,
+        0.617_075_077_451_973_8,
+        0.453_254_704_753_736_4,
+        0.317_310_507_862_914_15,
+        0.211_299_547_333_710_56,
+        0.133_614_402_537_716_17,
+        0.080_118_313_727_634_19,
+        0.045_500_263_896_358_44,
+        0.024_448_945_310_089_41,
+        0.012_419_330_651_552_278,
+        0.005_959_526_470_109_114_5,
+        0.002_699_796_063_260_191_3,
+        0.001_154_050_084_781_534_7,
+        0.000_465_258_158_071_050_1,
+        0.000_176_834_570_401_608_1,
+        6.334_248_366_623_993e-5,
+        2.137_705_154_986_886e-5,
+        6.795_346_249_460_123e-6,
+    ];
+    let n = 4_000_000usize;
+    let mut r = Rng::stream(13, 2);
+    let (mut beyond, mut neg) = ([0usize; 18], 0usize);
+    for _ in 0..n {
+        let z = r.normal();
+        neg += usize::from(z < 0.0);
+        let k = ((z.abs() * 4.0) as usize).min(18);
+        beyond.iter_mut().take(k).for_each(|b| *b += 1);
+    }
+    for (k, (&c, &p)) in beyond.iter().zip(&TAIL).enumerate() {
+        let sd = (n as f64 * p * (1.0 - p)).sqrt();
+        assert!(
+            (c as f64 - n as f64 * p).abs() < 5.0 * sd,
+            "|z| > {}: {c} against {:.1}",
+            (k + 1) as f64 / 4.0,
+            n as f64 * p
+        );
+    }
+    assert!((neg as f64 - 0.5 * n as f64).abs() < 5.0 * (0.25 * n as f64).sqrt(), "{neg} negative of {n}");
+}
+
 /// The walk's own floor and cell lookups are bit-identical to `f64::floor` and the
 /// division by `h` they replace (power-of-two cells multiply, others divide).
 #[test]
