@@ -153,13 +153,15 @@ fn deposit_point(dom: &SpotDomain, s: &Segment, rule: InfluenceRule, ux: &mut [f
 
 /// Signed crossings of the grid's face lines by a straight segment (half-open rule: a
 /// line at `L` is crossed when `a < L <= b` or `b < L <= a`), added to the face counts
-/// `fx` (vertical faces, `ny (nx + 1)`) and `fy` (horizontal faces, `(ny + 1) nx`).
-fn deposit_crossings(g: &CellMap, s: &Segment, fx: &mut [f64], fy: &mut [f64], periodic: bool) {
+/// of the grid's nodes ([`Scratch::faces`]). Returns the number of crossings.
+fn deposit_crossings(g: &CellMap, s: &Segment, faces: &mut [[i32; 2]], periodic: bool) -> u64 {
+    let stride = g.nx + 1;
+    let mut n = 0;
     let width = g.nx as f64 * g.h;
     let wrap = |x: f64| if periodic { g.x0 + (x - g.x0).rem_euclid(width) } else { x };
     let (ax, ay, bx, by) = (s.a.0, s.a.1, s.b.0, s.b.1);
     // vertical lines x = x0 + i h
-    let (lo, hi, sign) = if bx > ax { (ax, bx, 1.0) } else { (bx, ax, -1.0) };
+    let (lo, hi, sign) = if bx > ax { (ax, bx, 1) } else { (bx, ax, -1) };
     if bx != ax {
         // lines L with lo < L <= hi (a point on a line counts as beyond it)
         let ua = g.per_h(lo - g.x0);
@@ -174,17 +176,18 @@ fn deposit_crossings(g: &CellMap, s: &Segment, fx: &mut [f64], fy: &mut [f64], p
             if periodic {
                 // faces 0 and nx are the same face
                 let li = (l as i64).rem_euclid(g.nx as i64) as usize;
-                fx[j * (g.nx + 1) + li] += sign;
+                faces[j * stride + li][0] += sign;
                 if li == 0 {
-                    fx[j * (g.nx + 1) + g.nx] += sign;
+                    faces[j * stride + g.nx][0] += sign;
                 }
             } else {
-                fx[j * (g.nx + 1) + l as usize] += sign;
+                faces[j * stride + l as usize][0] += sign;
             }
+            n += 1;
             l += 1.0;
         }
     }
-    let (lo, hi, sign) = if by > ay { (ay, by, 1.0) } else { (by, ay, -1.0) };
+    let (lo, hi, sign) = if by > ay { (ay, by, 1) } else { (by, ay, -1) };
     if by != ay {
         let ua = g.per_h(lo - g.y0);
         let ub = g.per_h(hi - g.y0);
@@ -195,17 +198,29 @@ fn deposit_crossings(g: &CellMap, s: &Segment, fx: &mut [f64], fy: &mut [f64], p
             let t = (y - ay) / (by - ay);
             let x = wrap(ax + t * (bx - ax));
             let i = g.col(x);
-            fy[l as usize * g.nx + i] += sign;
+            faces[l as usize * stride + i][1] += sign;
+            n += 1;
             l += 1.0;
         }
     }
+    n
 }
+
+/// Crossings a batch deposits before its integer face counts are moved into the totals
+/// (a count changes by at most one per crossing, so it stays far inside `i32`).
+const FLUSH_CROSSINGS: u64 = 1 << 30;
 
 /// Per-batch sums (sequential, deterministic).
 struct Scratch {
     visits: Vec<f64>,
-    sx: Vec<f64>,
-    sy: Vec<f64>,
+    /// Net face crossings per grid node `(i, j)`, flat `j (nx + 1) + i`, `i <= nx`,
+    /// `j <= ny`: `[0]` the vertical face on the line `x = x0 + i h` in row `j`
+    /// (`j < ny`), `[1]` the horizontal face on `y = y0 + j h` in column `i` (`i < nx`).
+    /// Counts are exact integers (as their sums in `f64` were), half the bytes of `f64`,
+    /// and the two faces a crossing neighbourhood touches share cache lines.
+    faces: Vec<[i32; 2]>,
+    /// Crossings deposited since the face counts were last moved into the totals.
+    crossings: u64,
     kx: Vec<f64>,
     ky: Vec<f64>,
 }
@@ -216,22 +231,35 @@ impl Scratch {
         let nk = if kernel { n } else { 0 };
         Scratch {
             visits: vec![0.0; n],
-            sx: vec![0.0; g.ny * (g.nx + 1)],
-            sy: vec![0.0; (g.ny + 1) * g.nx],
+            faces: vec![[0; 2]; (g.ny + 1) * (g.nx + 1)],
+            crossings: 0,
             kx: vec![0.0; nk],
             ky: vec![0.0; nk],
         }
     }
     fn clear(&mut self) {
         self.visits.iter_mut().for_each(|v| *v = 0.0);
-        for v in [&mut self.sx, &mut self.sy, &mut self.kx, &mut self.ky] {
+        self.faces.iter_mut().for_each(|f| *f = [0; 2]);
+        self.crossings = 0;
+        for v in [&mut self.kx, &mut self.ky] {
             v.iter_mut().for_each(|a| *a = 0.0);
+        }
+    }
+
+    /// Adds the flat face index of the face-velocity layout (`vertical`: `ny (nx + 1)`,
+    /// else `(ny + 1) nx`) `count` crossings.
+    fn add_face(&mut self, g: &Grid, vertical: bool, f: usize, count: i32) {
+        if vertical {
+            self.faces[f][0] += count;
+        } else {
+            self.faces[(f / g.nx) * (g.nx + 1) + f % g.nx][1] += count;
         }
     }
 }
 
 /// Global sums (integers: order-independent).
 struct Totals {
+    grid: Grid,
     visits: Vec<i128>,
     sx: Vec<i128>,
     sy: Vec<i128>,
@@ -255,17 +283,47 @@ fn fixed(v: f64) -> i128 {
 }
 
 impl Totals {
+    fn new(g: &Grid, kernel: bool) -> Self {
+        let nk = if kernel { g.len() } else { 0 };
+        Totals {
+            grid: *g,
+            visits: vec![0; g.len()],
+            sx: vec![0; g.ny * (g.nx + 1)],
+            sy: vec![0; (g.ny + 1) * g.nx],
+            kx: vec![0; nk],
+            ky: vec![0; nk],
+            substeps: 0,
+            truncated: 0,
+            absorbed: 0,
+            kernel_cells: 0,
+        }
+    }
+
     /// Adds a batch's sums (most cells of a batch are untouched: zeros add nothing).
-    fn add(&mut self, s: &Scratch) {
-        for (t, v) in [
-            (&mut self.visits, &s.visits),
-            (&mut self.sx, &s.sx),
-            (&mut self.sy, &s.sy),
-            (&mut self.kx, &s.kx),
-            (&mut self.ky, &s.ky),
-        ] {
+    fn add(&mut self, s: &mut Scratch) {
+        for (t, v) in [(&mut self.visits, &s.visits), (&mut self.kx, &s.kx), (&mut self.ky, &s.ky)] {
             t.iter_mut().zip(v.iter()).filter(|(_, b)| **b != 0.0).for_each(|(a, b)| *a += fixed(*b));
         }
+        self.add_faces(s);
+    }
+
+    /// Moves a batch's face counts into the totals (exact integers: any time, any order).
+    fn add_faces(&mut self, s: &mut Scratch) {
+        let (nx, ny) = (self.grid.nx, self.grid.ny);
+        for (k, f) in s.faces.iter_mut().enumerate() {
+            if *f == [0; 2] {
+                continue;
+            }
+            let (j, i) = (k / (nx + 1), k % (nx + 1));
+            if j < ny {
+                self.sx[k] += i128::from(f[0]) * FIXED as i128;
+            }
+            if i < nx {
+                self.sy[j * nx + i] += i128::from(f[1]) * FIXED as i128;
+            }
+            *f = [0; 2];
+        }
+        s.crossings = 0;
     }
 }
 
@@ -305,25 +363,26 @@ pub fn run_ensemble(
     wp: &WalkParams,
     kernel_velocity: bool,
 ) -> Result<EnsembleResult> {
+    run_ensemble_flushing(dom, n_spots, wp, kernel_velocity, FLUSH_CROSSINGS)
+}
+
+/// [`run_ensemble`] moving a batch's face counts into the totals after `flush` crossings
+/// (the results do not depend on it).
+pub(super) fn run_ensemble_flushing(
+    dom: &SpotDomain,
+    n_spots: usize,
+    wp: &WalkParams,
+    kernel_velocity: bool,
+    flush: u64,
+) -> Result<EnsembleResult> {
     wp.validate()?;
     if n_spots == 0 {
         return Err(SfrError::invalid("n_spots", n_spots, "an integer >= 1"));
     }
     let g = dom.grid;
-    let n = g.len();
     let max_sub = wp.max_steps.saturating_mul(wp.substeps);
     let stepper = Stepper::new(dom, wp.substeps);
-    let totals = Mutex::new(Totals {
-        visits: vec![0; n],
-        sx: vec![0; g.ny * (g.nx + 1)],
-        sy: vec![0; (g.ny + 1) * g.nx],
-        kx: vec![0; if kernel_velocity { n } else { 0 }],
-        ky: vec![0; if kernel_velocity { n } else { 0 }],
-        substeps: 0,
-        truncated: 0,
-        absorbed: 0,
-        kernel_cells: 0,
-    });
+    let totals = Mutex::new(Totals::new(&g, kernel_velocity));
     let n_batches = n_spots.div_ceil(BATCH);
     // rayon's threads do not see this thread's token: capture it for the batches
     let tok = crate::cancel::current();
@@ -341,18 +400,14 @@ pub fn run_ensemble(
             for id in lo..hi {
                 let mut rng = Rng::stream(wp.seed, id as u64);
                 let ((mut x, mut y), (vertical, f, sign)) = dom.sample_source_face(&mut rng);
-                if vertical {
-                    sc.sx[f] += sign;
-                } else {
-                    sc.sy[f] += sign;
-                }
+                sc.add_face(&g, vertical, f, sign as i32);
                 let mut alive = true;
                 let mut k = 0usize;
                 while k < max_sub {
                     k += 1;
-                    let Scratch { sx, sy, kx, ky, .. } = sc;
+                    let Scratch { faces, crossings, kx, ky, .. } = sc;
                     let mut on_seg = |s: Segment| {
-                        deposit_crossings(stepper.cells(), &s, sx, sy, dom.periodic_x);
+                        *crossings += deposit_crossings(stepper.cells(), &s, faces, dom.periodic_x);
                         if kernel_velocity {
                             cells += match wp.rule {
                                 InfluenceRule::Stratonovich => deposit_kernel(dom, &s, kx, ky),
@@ -364,6 +419,9 @@ pub fn run_ensemble(
                     let mv = stepper.step(&mut rng, x, y, &mut on_seg, &mut occ);
                     if let Some((ox, oy, w)) = occ {
                         sc.visits[stepper.cells().cell(ox, oy)] += w;
+                    }
+                    if sc.crossings >= flush {
+                        totals.lock().unwrap_or_else(|p| p.into_inner()).add_faces(sc);
                     }
                     match mv {
                         Move::Alive(ex, ey) => {
@@ -462,19 +520,8 @@ pub fn run_stationary(
         return Err(SfrError::invalid("steps", steps, "an integer in [1, 2^32] (burn_in in [0, 2^32])"));
     }
     let g = dom.grid;
-    let n = g.len();
     let stepper = Stepper::new(dom, wp.substeps);
-    let totals = Mutex::new(Totals {
-        visits: vec![0; n],
-        sx: vec![0; g.ny * (g.nx + 1)],
-        sy: vec![0; (g.ny + 1) * g.nx],
-        kx: Vec::new(),
-        ky: Vec::new(),
-        substeps: 0,
-        truncated: 0,
-        absorbed: 0,
-        kernel_cells: 0,
-    });
+    let totals = Mutex::new(Totals::new(&g, false));
     let n_batches = n_walkers.div_ceil(BATCH);
     let tok = crate::cancel::current(); // checked on rayon's threads
     tok.progress_start(n_walkers as u64);
@@ -495,10 +542,10 @@ pub fn run_stationary(
                 let mut y = dom.ymin() + rng.uniform() * (dom.ymax() - dom.ymin());
                 for k in 0..(burn_sub + run_sub) {
                     let acc = k >= burn_sub;
-                    let Scratch { sx, sy, .. } = sc;
+                    let Scratch { faces, crossings, .. } = sc;
                     let mut on_seg = |s: Segment| {
                         if acc {
-                            deposit_crossings(stepper.cells(), &s, sx, sy, dom.periodic_x);
+                            *crossings += deposit_crossings(stepper.cells(), &s, faces, dom.periodic_x);
                         }
                     };
                     let mut occ = None;
@@ -508,6 +555,9 @@ pub fn run_stationary(
                         if let Some((ox, oy, w)) = occ {
                             sc.visits[stepper.cells().cell(ox, oy)] += w;
                         }
+                    }
+                    if sc.crossings >= FLUSH_CROSSINGS {
+                        totals.lock().unwrap_or_else(|p| p.into_inner()).add_faces(sc);
                     }
                     match mv {
                         Move::Alive(ex, ey) => {

@@ -200,6 +200,11 @@ fn deterministic_across_thread_counts() {
     assert_eq!(a.substeps, b.substeps);
     let c = run_ensemble(&dom, 3 * BATCH + 17, &WalkParams { seed: 12, ..wp }, false).unwrap();
     assert_ne!(a.rho, c.rho);
+    // the batches' integer face counts moved into the totals every 50 crossings
+    let f = ensemble::run_ensemble_flushing(&dom, 3 * BATCH + 17, &wp, true, 50).unwrap();
+    assert_eq!(a.u_star, f.u_star);
+    assert_eq!(a.faces.ux, f.faces.ux);
+    assert_eq!(a.rho, f.rho);
 }
 
 /// Mass balance of the walks: the binned mean displacement through every horizontal
