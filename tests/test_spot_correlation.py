@@ -27,14 +27,16 @@ def _correlation(spot_size: float, kernel: str = "disk", substeps: int = 1) -> s
         sim = sfr.SpotSimulation(sfr.Silo(spot_size=spot_size, kernel=kernel, **_SILO), substeps=substeps)
         rng = np.random.default_rng(0)
         tracers = np.column_stack([rng.uniform(-8, 8, 800), rng.uniform(12, 38, 800)])
-        _cache[key] = sim.drain(150, tracers, spot_volume=0.25, seed=1).velocity_correlation()
+        _cache[key] = sim.drain(130, tracers, spot_volume=0.25, seed=1).velocity_correlation()
     return _cache[key]
 
 
 @pytest.mark.parametrize("spot_size", [3.0, 5.0])
 def test_correlation_length_recovers_spot_size(spot_size: float) -> None:
     """Both components' fitted correlation lengths within 10 % of the input L_s
-    (measured: 2.963, 2.960 d at L_s = 3; 4.948, 4.812 d at L_s = 5)."""
+    (measured: 2.907, 2.927 d at L_s = 3; 5.263, 4.880 d at L_s = 5). The drain runs 130
+    steps: by step 150 nearly every tracer has left (at L_s = 5 the last block of frames
+    then held at most a few tracers, none for most seeds)."""
     c = _correlation(spot_size)
     assert c.frames > 100
     assert np.all(np.abs(c.relative_error) < 0.10), (c.length, spot_size)
@@ -75,8 +77,8 @@ def test_gaussian_kernel_recovers_spot_size() -> None:
 
 
 def test_substeps_and_windows() -> None:
-    """Four substeps per step still recover L_s within 10 % (measured 2.93 / 3.02 d); a
-    window of three steps does not (2.70 / 2.64 d): the estimator measures the
+    """Four substeps per step still recover L_s within 10 % (measured 3.02 / 3.19 d); a
+    window of three steps does not (2.80 / 2.63 d): the estimator measures the
     displacements of its window, it does not return its input."""
     c = _correlation(3.0, substeps=4)
     assert np.all(np.abs(c.relative_error) < 0.10), c.length
