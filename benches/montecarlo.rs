@@ -25,6 +25,10 @@
 //! 4. (`-- compare BIN [ROUNDS]`) before/after: `BIN quick` (a bench binary built from
 //!    main) and this binary's `quick` run alternately `ROUNDS` times (default 5) in child
 //!    processes; the medians of each line's substeps/s and their ratios are printed.
+//!    `BIN` is this bench built at main's commit (`cargo bench -p sfr-core --bench
+//!    montecarlo --no-run` there prints its path; copy it before building this one): only
+//!    the lines `threads T kernel_velocity K: ... (X substeps/s)` are read, which every
+//!    version prints.
 //!
 //! Run: `cargo bench -p sfr-core --bench montecarlo` (`-- quick` skips part 2).
 
@@ -104,8 +108,11 @@ fn median(v: &mut [f64]) -> f64 {
     }
 }
 
-/// The `(label, substeps/s)` pairs of a `quick` run's throughput lines.
-fn parse_quick(out: &str) -> Vec<(String, f64)> {
+/// The `(label, substeps/s)` pairs of one `quick` run's throughput lines.
+type Runs = Vec<(String, f64)>;
+
+/// The throughput lines of a `quick` run's output.
+fn parse_quick(out: &str) -> Runs {
     out.lines()
         .filter(|l| l.starts_with("threads "))
         .filter_map(|l| {
@@ -125,14 +132,14 @@ fn compare(other: &str, rounds: usize) {
         parse_quick(&String::from_utf8_lossy(&o.stdout))
     };
     println!("alternated runs: {rounds} x ({other} quick, this binary quick); load before: {}", loadavg());
-    let (mut base, mut new): (Vec<Vec<(String, f64)>>, Vec<Vec<(String, f64)>>) = (Vec::new(), Vec::new());
+    let (mut base, mut new): (Vec<Runs>, Vec<Runs>) = (Vec::new(), Vec::new());
     for _ in 0..rounds {
         base.push(run(std::path::Path::new(other)));
         new.push(run(&me));
     }
     println!("load after: {}", loadavg());
     let labels: Vec<String> = new[0].iter().map(|(l, _)| l.clone()).collect();
-    let med = |runs: &[Vec<(String, f64)>], label: &str| {
+    let med = |runs: &[Runs], label: &str| {
         let mut v: Vec<f64> = runs.iter().filter_map(|r| r.iter().find(|(l, _)| l == label).map(|(_, v)| *v)).collect();
         if v.is_empty() {
             f64::NAN
