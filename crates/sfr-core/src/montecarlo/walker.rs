@@ -155,8 +155,8 @@ impl CellMap {
         let fx = (self.per_h(x - self.x0) - 0.5).clamp(0.0, (self.nx - 1) as f64);
         let fy = (self.per_h(y - self.y0) - 0.5).clamp(0.0, (self.ny - 1) as f64);
         // fx, fy >= 0: truncation is the floor
-        let i0 = (fx as usize).min(self.nx - 2);
-        let j0 = (fy as usize).min(self.ny - 2);
+        let i0 = (fx as i64 as usize).min(self.nx - 2);
+        let j0 = (fy as i64 as usize).min(self.ny - 2);
         (j0 * self.nx + i0, fx - i0 as f64, fy - j0 as f64)
     }
 }
@@ -224,7 +224,7 @@ impl<'a> Stepper<'a> {
 
     /// The bilinearly interpolated drift at `(x, y)` ([`SpotDomain::interp`] of both
     /// components).
-    #[inline]
+    #[inline(always)]
     fn drift_at(&self, x: f64, y: f64) -> (f64, f64) {
         let (k, tx, ty) = self.cells.bilinear(x, y);
         let nx = self.cells.nx;
