@@ -4,7 +4,7 @@
 
 use super::rng::Rng;
 use super::spot_domain::SpotDomain;
-use super::walker::{Move, Segment, Stepper, WalkParams};
+use super::walker::{floor, CellMap, Move, Segment, Stepper, WalkParams};
 use super::{InfluenceRule, BATCH, FIXED};
 use crate::error::{Result, SfrError};
 use crate::mesh::Grid;
@@ -48,19 +48,20 @@ fn centres_within(
 /// applied exactly along the segment (disk: the chord length inside the disk around
 /// `r_c`; Gaussian: 5-point Gauss–Legendre along the segment). Summed over a walk it
 /// telescopes: its divergence in `r_c` is `w(r_c - start) - w(r_c - end)` exactly.
-fn deposit_kernel(dom: &SpotDomain, s: &Segment, ux: &mut [f64], uy: &mut [f64]) {
+/// Returns the number of cells that received a deposit.
+fn deposit_kernel(dom: &SpotDomain, s: &Segment, ux: &mut [f64], uy: &mut [f64]) -> u64 {
     let g = &dom.grid;
     let (ddx, ddy) = (s.b.0 - s.a.0, s.b.1 - s.a.1);
     let len2 = ddx * ddx + ddy * ddy;
     if len2 == 0.0 {
-        return;
+        return 0;
     }
     let ls = dom.spot_size;
     let (gauss, reach, amp) = kernel_shape(dom);
     let Some((i_lo, i_hi, j_lo, j_hi)) =
         centres_within(g, (s.a.0.min(s.b.0), s.a.0.max(s.b.0)), (s.a.1.min(s.b.1), s.a.1.max(s.b.1)), reach)
     else {
-        return;
+        return 0;
     };
     const GL_X: [f64; 5] =
         [0.046_910_077_030_668, 0.230_765_344_947_158, 0.5, 0.769_234_655_052_842, 0.953_089_922_969_332];
@@ -72,6 +73,7 @@ fn deposit_kernel(dom: &SpotDomain, s: &Segment, ux: &mut [f64], uy: &mut [f64])
         0.118_463_442_528_095,
     ];
     let r2 = reach * reach;
+    let mut touched = 0;
     for j in j_lo..=j_hi {
         let py = s.a.1 - g.yc(j);
         let base = j * g.nx;
@@ -106,27 +108,31 @@ fn deposit_kernel(dom: &SpotDomain, s: &Segment, ux: &mut [f64], uy: &mut [f64])
             };
             ux[base + i] += amp * frac * ddx;
             uy[base + i] += amp * frac * ddy;
+            touched += u64::from(frac != 0.0);
         }
     }
+    touched
 }
 
 /// Influence-function deposit of one segment under a point rule (Itô: at its start,
 /// reverse Itô: at its end, [`InfluenceRule::point`]): `w(r_c - P) ΔX` into `(ux, uy)`
-/// at the cell centres within the kernel's reach of `P`, un-normalised.
-fn deposit_point(dom: &SpotDomain, s: &Segment, rule: InfluenceRule, ux: &mut [f64], uy: &mut [f64]) {
+/// at the cell centres within the kernel's reach of `P`, un-normalised. Returns the
+/// number of cells that received a deposit.
+fn deposit_point(dom: &SpotDomain, s: &Segment, rule: InfluenceRule, ux: &mut [f64], uy: &mut [f64]) -> u64 {
     let g = &dom.grid;
     let (ddx, ddy) = (s.b.0 - s.a.0, s.b.1 - s.a.1);
     if ddx == 0.0 && ddy == 0.0 {
-        return;
+        return 0;
     }
     let (px, py) = rule.point(s);
     let ls = dom.spot_size;
     let (gauss, reach, amp) = kernel_shape(dom);
     let Some((i_lo, i_hi, j_lo, j_hi)) = centres_within(g, (px, px), (py, py), reach) else {
-        return;
+        return 0;
     };
     let r2 = reach * reach;
     let k = 2.0 / (ls * ls);
+    let mut touched = 0;
     for j in j_lo..=j_hi {
         let qy = py - g.yc(j);
         let base = j * g.nx;
@@ -139,65 +145,82 @@ fn deposit_point(dom: &SpotDomain, s: &Segment, rule: InfluenceRule, ux: &mut [f
             let w = if gauss { amp * (-k * d2).exp() } else { amp };
             ux[base + i] += w * ddx;
             uy[base + i] += w * ddy;
+            touched += 1;
         }
     }
+    touched
 }
 
 /// Signed crossings of the grid's face lines by a straight segment (half-open rule: a
 /// line at `L` is crossed when `a < L <= b` or `b < L <= a`), added to the face counts
-/// `fx` (vertical faces, `ny (nx + 1)`) and `fy` (horizontal faces, `(ny + 1) nx`).
-fn deposit_crossings(g: &Grid, s: &Segment, fx: &mut [f64], fy: &mut [f64], periodic: bool) {
+/// of the grid's nodes ([`Scratch::faces`]). Returns the number of crossings.
+fn deposit_crossings(g: &CellMap, s: &Segment, faces: &mut [[i32; 2]], periodic: bool) -> u64 {
+    let stride = g.nx + 1;
+    let mut n = 0;
     let width = g.nx as f64 * g.h;
     let wrap = |x: f64| if periodic { g.x0 + (x - g.x0).rem_euclid(width) } else { x };
     let (ax, ay, bx, by) = (s.a.0, s.a.1, s.b.0, s.b.1);
     // vertical lines x = x0 + i h
-    let (lo, hi, sign) = if bx > ax { (ax, bx, 1.0) } else { (bx, ax, -1.0) };
+    let (lo, hi, sign) = if bx > ax { (ax, bx, 1) } else { (bx, ax, -1) };
     if bx != ax {
         // lines L with lo < L <= hi (a point on a line counts as beyond it)
-        let ua = (lo - g.x0) / g.h;
-        let ub = (hi - g.x0) / g.h;
-        let (first, last) = (ua.floor() + 1.0, ub.floor());
+        let ua = g.per_h(lo - g.x0);
+        let ub = g.per_h(hi - g.x0);
+        let (first, last) = (floor(ua) + 1.0, floor(ub));
         let (mut l, end) = if periodic { (first, last) } else { (first.max(0.0), last.min(g.nx as f64)) };
         while l <= end {
             let x = g.x0 + l * g.h;
             let t = (x - ax) / (bx - ax);
             let y = ay + t * (by - ay);
-            let j = (((y - g.y0) / g.h).floor().max(0.0) as usize).min(g.ny - 1);
+            let j = g.row(y);
             if periodic {
                 // faces 0 and nx are the same face
                 let li = (l as i64).rem_euclid(g.nx as i64) as usize;
-                fx[j * (g.nx + 1) + li] += sign;
+                faces[j * stride + li][0] += sign;
                 if li == 0 {
-                    fx[j * (g.nx + 1) + g.nx] += sign;
+                    faces[j * stride + g.nx][0] += sign;
                 }
             } else {
-                fx[j * (g.nx + 1) + l as usize] += sign;
+                faces[j * stride + l as usize][0] += sign;
             }
+            n += 1;
             l += 1.0;
         }
     }
-    let (lo, hi, sign) = if by > ay { (ay, by, 1.0) } else { (by, ay, -1.0) };
+    let (lo, hi, sign) = if by > ay { (ay, by, 1) } else { (by, ay, -1) };
     if by != ay {
-        let ua = (lo - g.y0) / g.h;
-        let ub = (hi - g.y0) / g.h;
-        let (first, last) = (ua.floor() + 1.0, ub.floor());
+        let ua = g.per_h(lo - g.y0);
+        let ub = g.per_h(hi - g.y0);
+        let (first, last) = (floor(ua) + 1.0, floor(ub));
         let mut l = first.max(0.0);
         while l <= last.min(g.ny as f64) {
             let y = g.y0 + l * g.h;
             let t = (y - ay) / (by - ay);
             let x = wrap(ax + t * (bx - ax));
-            let i = (((x - g.x0) / g.h).floor().max(0.0) as usize).min(g.nx - 1);
-            fy[l as usize * g.nx + i] += sign;
+            let i = g.col(x);
+            faces[l as usize * stride + i][1] += sign;
+            n += 1;
             l += 1.0;
         }
     }
+    n
 }
+
+/// Crossings a batch deposits before its integer face counts are moved into the totals
+/// (a count changes by at most one per crossing, so it stays far inside `i32`).
+const FLUSH_CROSSINGS: u64 = 1 << 30;
 
 /// Per-batch sums (sequential, deterministic).
 struct Scratch {
     visits: Vec<f64>,
-    sx: Vec<f64>,
-    sy: Vec<f64>,
+    /// Net face crossings per grid node `(i, j)`, flat `j (nx + 1) + i`, `i <= nx`,
+    /// `j <= ny`: `[0]` the vertical face on the line `x = x0 + i h` in row `j`
+    /// (`j < ny`), `[1]` the horizontal face on `y = y0 + j h` in column `i` (`i < nx`).
+    /// Counts are exact integers (as their sums in `f64` were), half the bytes of `f64`,
+    /// and the two faces a crossing neighbourhood touches share cache lines.
+    faces: Vec<[i32; 2]>,
+    /// Crossings deposited since the face counts were last moved into the totals.
+    crossings: u64,
     kx: Vec<f64>,
     ky: Vec<f64>,
 }
@@ -208,22 +231,35 @@ impl Scratch {
         let nk = if kernel { n } else { 0 };
         Scratch {
             visits: vec![0.0; n],
-            sx: vec![0.0; g.ny * (g.nx + 1)],
-            sy: vec![0.0; (g.ny + 1) * g.nx],
+            faces: vec![[0; 2]; (g.ny + 1) * (g.nx + 1)],
+            crossings: 0,
             kx: vec![0.0; nk],
             ky: vec![0.0; nk],
         }
     }
     fn clear(&mut self) {
         self.visits.iter_mut().for_each(|v| *v = 0.0);
-        for v in [&mut self.sx, &mut self.sy, &mut self.kx, &mut self.ky] {
+        self.faces.iter_mut().for_each(|f| *f = [0; 2]);
+        self.crossings = 0;
+        for v in [&mut self.kx, &mut self.ky] {
             v.iter_mut().for_each(|a| *a = 0.0);
+        }
+    }
+
+    /// Adds the flat face index of the face-velocity layout (`vertical`: `ny (nx + 1)`,
+    /// else `(ny + 1) nx`) `count` crossings.
+    fn add_face(&mut self, g: &Grid, vertical: bool, f: usize, count: i32) {
+        if vertical {
+            self.faces[f][0] += count;
+        } else {
+            self.faces[(f / g.nx) * (g.nx + 1) + f % g.nx][1] += count;
         }
     }
 }
 
 /// Global sums (integers: order-independent).
 struct Totals {
+    grid: Grid,
     visits: Vec<i128>,
     sx: Vec<i128>,
     sy: Vec<i128>,
@@ -232,19 +268,62 @@ struct Totals {
     substeps: u64,
     truncated: u64,
     absorbed: u64,
+    kernel_cells: u64,
 }
 
 #[inline]
 fn fixed(v: f64) -> i128 {
-    (v * FIXED).round() as i128
+    let r = (v * FIXED).round();
+    // through i64 when it fits (the same value; the direct conversion is a library call)
+    if r.abs() < 9.0e18 {
+        r as i64 as i128
+    } else {
+        r as i128
+    }
 }
 
 impl Totals {
-    fn add(&mut self, s: &Scratch) {
-        self.visits.iter_mut().zip(&s.visits).for_each(|(a, b)| *a += fixed(*b));
-        for (t, v) in [(&mut self.sx, &s.sx), (&mut self.sy, &s.sy), (&mut self.kx, &s.kx), (&mut self.ky, &s.ky)] {
-            t.iter_mut().zip(v.iter()).for_each(|(a, b)| *a += fixed(*b));
+    fn new(g: &Grid, kernel: bool) -> Self {
+        let nk = if kernel { g.len() } else { 0 };
+        Totals {
+            grid: *g,
+            visits: vec![0; g.len()],
+            sx: vec![0; g.ny * (g.nx + 1)],
+            sy: vec![0; (g.ny + 1) * g.nx],
+            kx: vec![0; nk],
+            ky: vec![0; nk],
+            substeps: 0,
+            truncated: 0,
+            absorbed: 0,
+            kernel_cells: 0,
         }
+    }
+
+    /// Adds a batch's sums (most cells of a batch are untouched: zeros add nothing).
+    fn add(&mut self, s: &mut Scratch) {
+        for (t, v) in [(&mut self.visits, &s.visits), (&mut self.kx, &s.kx), (&mut self.ky, &s.ky)] {
+            t.iter_mut().zip(v.iter()).filter(|(_, b)| **b != 0.0).for_each(|(a, b)| *a += fixed(*b));
+        }
+        self.add_faces(s);
+    }
+
+    /// Moves a batch's face counts into the totals (exact integers: any time, any order).
+    fn add_faces(&mut self, s: &mut Scratch) {
+        let (nx, ny) = (self.grid.nx, self.grid.ny);
+        for (k, f) in s.faces.iter_mut().enumerate() {
+            if *f == [0; 2] {
+                continue;
+            }
+            let (j, i) = (k / (nx + 1), k % (nx + 1));
+            if j < ny {
+                self.sx[k] += i128::from(f[0]) * FIXED as i128;
+            }
+            if i < nx {
+                self.sy[j * nx + i] += i128::from(f[1]) * FIXED as i128;
+            }
+            *f = [0; 2];
+        }
+        s.crossings = 0;
     }
 }
 
@@ -270,6 +349,9 @@ pub struct EnsembleResult {
     pub absorbed: u64,
     /// Walks stopped at `max_steps`.
     pub truncated: u64,
+    /// Cells that received an influence-function deposit, summed over all substeps (0
+    /// without the velocity estimator): the work of the kernel deposit.
+    pub kernel_cells: u64,
 }
 
 /// `N` independent walks from creation to absorption (module docs: estimators).
@@ -281,24 +363,26 @@ pub fn run_ensemble(
     wp: &WalkParams,
     kernel_velocity: bool,
 ) -> Result<EnsembleResult> {
+    run_ensemble_flushing(dom, n_spots, wp, kernel_velocity, FLUSH_CROSSINGS)
+}
+
+/// [`run_ensemble`] moving a batch's face counts into the totals after `flush` crossings
+/// (the results do not depend on it).
+pub(super) fn run_ensemble_flushing(
+    dom: &SpotDomain,
+    n_spots: usize,
+    wp: &WalkParams,
+    kernel_velocity: bool,
+    flush: u64,
+) -> Result<EnsembleResult> {
     wp.validate()?;
     if n_spots == 0 {
         return Err(SfrError::invalid("n_spots", n_spots, "an integer >= 1"));
     }
     let g = dom.grid;
-    let n = g.len();
     let max_sub = wp.max_steps.saturating_mul(wp.substeps);
     let stepper = Stepper::new(dom, wp.substeps);
-    let totals = Mutex::new(Totals {
-        visits: vec![0; n],
-        sx: vec![0; g.ny * (g.nx + 1)],
-        sy: vec![0; (g.ny + 1) * g.nx],
-        kx: vec![0; if kernel_velocity { n } else { 0 }],
-        ky: vec![0; if kernel_velocity { n } else { 0 }],
-        substeps: 0,
-        truncated: 0,
-        absorbed: 0,
-    });
+    let totals = Mutex::new(Totals::new(&g, kernel_velocity));
     let n_batches = n_spots.div_ceil(BATCH);
     // rayon's threads do not see this thread's token: capture it for the batches
     let tok = crate::cancel::current();
@@ -310,35 +394,34 @@ pub fn run_ensemble(
                 return; // the caller reports the interruption after the loop
             }
             sc.clear();
-            let (mut subs, mut trunc, mut absd) = (0u64, 0u64, 0u64);
+            let (mut subs, mut trunc, mut absd, mut cells) = (0u64, 0u64, 0u64, 0u64);
             let lo = b * BATCH;
             let hi = (lo + BATCH).min(n_spots);
             for id in lo..hi {
                 let mut rng = Rng::stream(wp.seed, id as u64);
                 let ((mut x, mut y), (vertical, f, sign)) = dom.sample_source_face(&mut rng);
-                if vertical {
-                    sc.sx[f] += sign;
-                } else {
-                    sc.sy[f] += sign;
-                }
+                sc.add_face(&g, vertical, f, sign as i32);
                 let mut alive = true;
                 let mut k = 0usize;
                 while k < max_sub {
                     k += 1;
-                    let Scratch { sx, sy, kx, ky, .. } = sc;
+                    let Scratch { faces, crossings, kx, ky, .. } = sc;
                     let mut on_seg = |s: Segment| {
-                        deposit_crossings(&g, &s, sx, sy, dom.periodic_x);
+                        *crossings += deposit_crossings(stepper.cells(), &s, faces, dom.periodic_x);
                         if kernel_velocity {
-                            match wp.rule {
+                            cells += match wp.rule {
                                 InfluenceRule::Stratonovich => deposit_kernel(dom, &s, kx, ky),
                                 rule => deposit_point(dom, &s, rule, kx, ky),
-                            }
+                            };
                         }
                     };
                     let mut occ = None;
                     let mv = stepper.step(&mut rng, x, y, &mut on_seg, &mut occ);
                     if let Some((ox, oy, w)) = occ {
-                        sc.visits[dom.cell_of(ox, oy)] += w;
+                        sc.visits[stepper.cells().cell(ox, oy)] += w;
+                    }
+                    if sc.crossings >= flush {
+                        totals.lock().unwrap_or_else(|p| p.into_inner()).add_faces(sc);
                     }
                     match mv {
                         Move::Alive(ex, ey) => {
@@ -364,6 +447,7 @@ pub fn run_ensemble(
             t.substeps += subs;
             t.truncated += trunc;
             t.absorbed += absd;
+            t.kernel_cells += cells;
         },
     );
     crate::cancel::check()?;
@@ -410,6 +494,7 @@ pub fn run_ensemble(
         substeps: t.substeps,
         absorbed: t.absorbed,
         truncated: t.truncated,
+        kernel_cells: t.kernel_cells,
     })
 }
 
@@ -435,18 +520,8 @@ pub fn run_stationary(
         return Err(SfrError::invalid("steps", steps, "an integer in [1, 2^32] (burn_in in [0, 2^32])"));
     }
     let g = dom.grid;
-    let n = g.len();
     let stepper = Stepper::new(dom, wp.substeps);
-    let totals = Mutex::new(Totals {
-        visits: vec![0; n],
-        sx: vec![0; g.ny * (g.nx + 1)],
-        sy: vec![0; (g.ny + 1) * g.nx],
-        kx: Vec::new(),
-        ky: Vec::new(),
-        substeps: 0,
-        truncated: 0,
-        absorbed: 0,
-    });
+    let totals = Mutex::new(Totals::new(&g, false));
     let n_batches = n_walkers.div_ceil(BATCH);
     let tok = crate::cancel::current(); // checked on rayon's threads
     tok.progress_start(n_walkers as u64);
@@ -467,10 +542,10 @@ pub fn run_stationary(
                 let mut y = dom.ymin() + rng.uniform() * (dom.ymax() - dom.ymin());
                 for k in 0..(burn_sub + run_sub) {
                     let acc = k >= burn_sub;
-                    let Scratch { sx, sy, .. } = sc;
+                    let Scratch { faces, crossings, .. } = sc;
                     let mut on_seg = |s: Segment| {
                         if acc {
-                            deposit_crossings(&g, &s, sx, sy, dom.periodic_x);
+                            *crossings += deposit_crossings(stepper.cells(), &s, faces, dom.periodic_x);
                         }
                     };
                     let mut occ = None;
@@ -478,8 +553,11 @@ pub fn run_stationary(
                     subs += 1;
                     if acc {
                         if let Some((ox, oy, w)) = occ {
-                            sc.visits[dom.cell_of(ox, oy)] += w;
+                            sc.visits[stepper.cells().cell(ox, oy)] += w;
                         }
+                    }
+                    if sc.crossings >= FLUSH_CROSSINGS {
+                        totals.lock().unwrap_or_else(|p| p.into_inner()).add_faces(sc);
                     }
                     match mv {
                         Move::Alive(ex, ey) => {
@@ -518,6 +596,7 @@ pub fn run_stationary(
         substeps: t.substeps,
         absorbed: t.absorbed,
         truncated: 0,
+        kernel_cells: 0,
     })
 }
 

@@ -1,4 +1,4 @@
-use super::walker::{Move, Stepper};
+use super::walker::{floor, CellMap, Move, Stepper};
 use super::*;
 use crate::domain::{Boundary, Domain, WallMotion};
 use crate::drift::DriftField;
@@ -33,6 +33,77 @@ fn rng_streams_are_uniform_and_normal() {
     assert!(a.iter().all(|&x| x == a[0]));
     assert_ne!(Rng::stream(7, 3).next_u64(), Rng::stream(7, 4).next_u64());
     assert_ne!(Rng::stream(7, 3).next_u64(), Rng::stream(8, 3).next_u64());
+}
+
+/// The ziggurat's normals against the exact normal law: the shares beyond |z| = a for
+/// a = 0.25, 0.5, ..., 4.5 (through the layers' rectangles, their wedges and the tail
+/// beyond R = 3.654) within 5 binomial standard deviations of erfc(a/sqrt 2), and the
+/// two signs equally likely.
+#[test]
+fn ziggurat_normals_follow_the_normal_law() {
+    // erfc(a / sqrt 2), a = k/4, k = 1..18
+    const TAIL: [f64; 18] = [
+        0.802_587_348_634_152_6,
+        0.617_075_077_451_973_8,
+        0.453_254_704_753_736_4,
+        0.317_310_507_862_914_15,
+        0.211_299_547_333_710_56,
+        0.133_614_402_537_716_17,
+        0.080_118_313_727_634_19,
+        0.045_500_263_896_358_44,
+        0.024_448_945_310_089_41,
+        0.012_419_330_651_552_278,
+        0.005_959_526_470_109_114_5,
+        0.002_699_796_063_260_191_3,
+        0.001_154_050_084_781_534_7,
+        0.000_465_258_158_071_050_1,
+        0.000_176_834_570_401_608_1,
+        6.334_248_366_623_993e-5,
+        2.137_705_154_986_886e-5,
+        6.795_346_249_460_123e-6,
+    ];
+    let n = 4_000_000usize;
+    let mut r = Rng::stream(13, 2);
+    let (mut beyond, mut neg) = ([0usize; 18], 0usize);
+    for _ in 0..n {
+        let z = r.normal();
+        neg += usize::from(z < 0.0);
+        let k = ((z.abs() * 4.0) as usize).min(18);
+        beyond.iter_mut().take(k).for_each(|b| *b += 1);
+    }
+    for (k, (&c, &p)) in beyond.iter().zip(&TAIL).enumerate() {
+        let sd = (n as f64 * p * (1.0 - p)).sqrt();
+        assert!(
+            (c as f64 - n as f64 * p).abs() < 5.0 * sd,
+            "|z| > {}: {c} against {:.1}",
+            (k + 1) as f64 / 4.0,
+            n as f64 * p
+        );
+    }
+    assert!((neg as f64 - 0.5 * n as f64).abs() < 5.0 * (0.25 * n as f64).sqrt(), "{neg} negative of {n}");
+}
+
+/// The walk's own floor and cell lookups are bit-identical to `f64::floor` and the
+/// division by `h` they replace (power-of-two cells multiply, others divide).
+#[test]
+fn fast_floor_and_cell_lookups_are_exact() {
+    let mut r = Rng::stream(5, 1);
+    let mut vals = vec![0.0, -0.0, 0.5, -0.5, 1.0, -1.0, 2.5, -2.5, 1e-300, -1e-300, 4.1e15, -4.1e15, 1e300, -1e300];
+    vals.extend((0..10_000).map(|_| (r.uniform() - 0.5) * 10f64.powi((r.uniform() * 40.0) as i32 - 20)));
+    for v in vals {
+        assert_eq!(floor(v).to_bits(), v.floor().to_bits(), "floor({v:e})");
+    }
+    for h in [0.5, 0.25, 1.0, 0.3, 1.0 / 3.0, 0.7] {
+        let g = Grid::new(40, 30, h, -1.3, 0.7).unwrap();
+        let c = CellMap::new(&g);
+        for _ in 0..2000 {
+            let (x, y) = (-2.0 + 50.0 * h * r.uniform(), -1.0 + 40.0 * h * r.uniform());
+            assert_eq!(c.per_h(x - g.x0).to_bits(), ((x - g.x0) / g.h).to_bits(), "h = {h}, x = {x}");
+            let i = (((x - g.x0) / g.h).floor().max(0.0) as usize).min(g.nx - 1);
+            let j = (((y - g.y0) / g.h).floor().max(0.0) as usize).min(g.ny - 1);
+            assert_eq!(c.cell(x, y), g.idx(i, j));
+        }
+    }
 }
 
 /// Free walk (no boundary reached) has mean L_s d and variance L_s² per axis per step.
@@ -129,6 +200,11 @@ fn deterministic_across_thread_counts() {
     assert_eq!(a.substeps, b.substeps);
     let c = run_ensemble(&dom, 3 * BATCH + 17, &WalkParams { seed: 12, ..wp }, false).unwrap();
     assert_ne!(a.rho, c.rho);
+    // the batches' integer face counts moved into the totals every 50 crossings
+    let f = ensemble::run_ensemble_flushing(&dom, 3 * BATCH + 17, &wp, true, 50).unwrap();
+    assert_eq!(a.u_star, f.u_star);
+    assert_eq!(a.faces.ux, f.faces.ux);
+    assert_eq!(a.rho, f.rho);
 }
 
 /// Mass balance of the walks: the binned mean displacement through every horizontal
