@@ -1,11 +1,13 @@
 //! Whole silo prediction (stress, drift, assembly, solve, u*, convolution of both
 //! components) at one size per process, with the peak resident memory.
 //!
-//! Run: `cargo bench -p sfr-core --bench pipeline -- 4096` (n x n cells of 0.5 d);
+//! Run: `cargo bench -p sfr-core --bench pipeline -- 4096` (n x n cells of 0.5 d;
+//! `--tol discretisation` for the full-multigrid solve, else the residual 1e-10);
 //! `-- 2048 --threads [--reps 3]` compares 1 and 2 threads on the solve and the
 //! convolution (alternating, best of the repetitions).
 
 use sfr_core::presets::{solve_silo, SiloParams};
+use sfr_core::spot::Tolerance;
 use std::time::Instant;
 
 fn peak_rss_bytes() -> Option<f64> {
@@ -17,12 +19,17 @@ fn peak_rss_bytes() -> Option<f64> {
 
 fn main() {
     let n: usize = std::env::args().skip(1).find_map(|a| a.parse().ok()).unwrap_or(1024);
+    let tol = if std::env::args().skip_while(|a| a != "--tol").nth(1).as_deref() == Some("discretisation") {
+        Tolerance::Discretisation
+    } else {
+        Tolerance::Residual(sfr_core::spot::ITERATIVE_TOL)
+    };
     if std::env::args().any(|a| a == "--threads") {
         // the same prediction in a 1-thread and a 2-thread pool, alternately (so both see
         // the same machine), best of `--reps` (default 3) each
         let reps: usize =
             std::env::args().skip_while(|a| a != "--reps").nth(1).and_then(|v| v.parse().ok()).unwrap_or(3);
-        let p = SiloParams { width: n as f64 * 0.5, height: n as f64 * 0.5, cell: 0.5, ..Default::default() };
+        let p = SiloParams { width: n as f64 * 0.5, height: n as f64 * 0.5, cell: 0.5, tol, ..Default::default() };
         let pools: Vec<rayon::ThreadPool> = [1usize, 2]
             .iter()
             .map(|t| rayon::ThreadPoolBuilder::new().num_threads(*t).build().expect("thread pool"))
@@ -58,7 +65,7 @@ fn main() {
         );
         return;
     }
-    let p = SiloParams { width: n as f64 * 0.5, height: n as f64 * 0.5, cell: 0.5, ..Default::default() };
+    let p = SiloParams { width: n as f64 * 0.5, height: n as f64 * 0.5, cell: 0.5, tol, ..Default::default() };
     let t0 = Instant::now();
     let s = match solve_silo(&p) {
         Ok(s) => s,
@@ -72,12 +79,14 @@ fn main() {
     let cells = (n * n) as f64;
     let rss = peak_rss_bytes().unwrap_or(f64::NAN);
     println!(
-        "threads {}, {n} x {n} = {} cells, solver {} ({} iterations, residual {:.1e})",
+        "threads {}, {n} x {n} = {} cells, tol {tol:?}, solver {} ({} iterations, {:.1} work units, residual {:.1e}); load average {}",
         rayon::current_num_threads(),
         n * n,
         s.flow.method,
         s.flow.iterations,
-        s.flow.residual
+        s.flow.work_units,
+        s.flow.residual,
+        std::fs::read_to_string("/proc/loadavg").unwrap_or_default().split_whitespace().next().unwrap_or("?")
     );
     println!(
         "stress {:.3} s, drift {:.3} s, assembly {:.3} s, setup {:.3} s, solve {:.3} s, u* {:.3} s, convolution {:.3} s; total {:.3} s",

@@ -79,10 +79,7 @@ fn main() {
     println!("parallel copy of {:.2} GB: {copy_bw:.2} GB/s (read + written)", 8.0 * src.len() as f64 / 1e9);
     let bytes = [16.0, 32.0, 165.0, 64.0 * wu, 56.0, 32.0];
     let names = ["stress", "drift", "setup", "solve", "u*", "convolution"];
-    println!(
-        "{:>12} {:>9} {:>10} {:>9} {:>9} {:>10}",
-        "stage", "time s", "ns/cell", "B/cell", "GB/s", "of copy"
-    );
+    println!("{:>12} {:>9} {:>10} {:>9} {:>9} {:>10}", "stage", "time s", "ns/cell", "B/cell", "GB/s", "of copy");
     let mut worst = (f64::INFINITY, "");
     for ((name, t), b) in names.iter().zip(best).zip(bytes) {
         let bw = b * cells / t / 1e9;

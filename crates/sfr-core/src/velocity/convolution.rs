@@ -420,7 +420,6 @@ pub fn convolve_masked_window(
 /// accumulate `w * chi` and `w * chi * f` for every field together, then the ratio is
 /// taken; no intermediate arrays. Fixed summation order (thread-count independent).
 fn masked_rows(nx: usize, ny: usize, fields: &[&[f64]], chi: &[f64], k: &DiscreteKernel, win: Window) -> Vec<Vec<f64>> {
-    const TILE: usize = 512;
     let nf = fields.len();
     let mut outs: Vec<Vec<f64>> = (0..nf).map(|_| vec![0.0; win.nx * win.ny]).collect();
     let mut rows: Vec<Vec<&mut [f64]>> = (0..win.ny).map(|_| Vec::with_capacity(nf)).collect();
@@ -429,21 +428,61 @@ fn masked_rows(nx: usize, ny: usize, fields: &[&[f64]], chi: &[f64], k: &Discret
             rows[j].push(r);
         }
     }
-    let (c0, c1) = (win.i0, win.i0 + win.nx);
+    #[cfg(target_arch = "x86_64")]
+    let avx2 = std::arch::is_x86_feature_detected!("avx2");
     rows.into_par_iter().enumerate().for_each(|(jw, mut out)| {
+        let row = MaskedRow { nx, ny, fields, chi, k, win };
+        #[cfg(target_arch = "x86_64")]
+        if avx2 {
+            // SAFETY: the CPU has AVX2 (checked above)
+            unsafe { row.run_avx2(jw, &mut out) };
+            return;
+        }
+        row.run(jw, &mut out);
+    });
+    outs
+}
+
+/// One output row of [`masked_rows`].
+struct MaskedRow<'a> {
+    nx: usize,
+    ny: usize,
+    fields: &'a [&'a [f64]],
+    chi: &'a [f64],
+    k: &'a DiscreteKernel,
+    win: Window,
+}
+
+impl MaskedRow<'_> {
+    /// [`Self::run`] compiled for AVX2 (the same operations in the same order: the same
+    /// result bit for bit; no fused multiply-add), twice the vector width of the
+    /// baseline target.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn run_avx2(&self, jw: usize, out: &mut [&mut [f64]]) {
+        self.run(jw, out);
+    }
+
+    /// Row `jw` of the window: per column tile, the taps accumulate `w * chi` and
+    /// `w * chi * f` for every field, then the ratio is taken.
+    #[inline(always)]
+    fn run(&self, jw: usize, out: &mut [&mut [f64]]) {
+        const TILE: usize = 512;
+        let (nx, ny, win) = (self.nx, self.ny, self.win);
         let j = win.j0 + jw;
+        let (c0, c1) = (win.i0, win.i0 + win.nx);
         let mut den = [0.0; TILE];
-        let mut acc = vec![[0.0; TILE]; nf];
+        let mut acc = vec![[0.0; TILE]; self.fields.len()];
         for t0 in (c0..c1).step_by(TILE) {
             let t1 = (t0 + TILE).min(c1);
             let w_t = t1 - t0;
             den[..w_t].fill(0.0);
             acc.iter_mut().for_each(|a| a[..w_t].fill(0.0));
-            for (jj, w, lo, hi, s0) in row_taps(k, j, (nx, ny), (t0, t1)) {
+            for (jj, w, lo, hi, s0) in row_taps(self.k, j, (nx, ny), (t0, t1)) {
                 let src = jj * nx + s0..jj * nx + s0 + (hi - lo);
-                let c = &chi[src.clone()];
+                let c = &self.chi[src.clone()];
                 den[lo - t0..hi - t0].iter_mut().zip(c).for_each(|(d, cv)| *d += w * cv);
-                for (acc_f, f) in acc.iter_mut().zip(fields) {
+                for (acc_f, f) in acc.iter_mut().zip(self.fields) {
                     let fv = &f[src.clone()];
                     acc_f[lo - t0..hi - t0]
                         .iter_mut()
@@ -457,8 +496,7 @@ fn masked_rows(nx: usize, ny: usize, fields: &[&[f64]], chi: &[f64], k: &Discret
                 }
             }
         }
-    });
-    outs
+    }
 }
 
 /// Direct (O(N m²)) convolution, for tests and tiny kernels.
