@@ -259,29 +259,56 @@ pub fn hoop_force(mat: &MohrCoulomb, closure: HoopClosure, p: f64, r: f64) -> f6
 /// (units of `f_g`). Returns `None` where the drift is undefined.
 #[inline]
 pub fn drift_at(mat: &MohrCoulomb, psi: f64, gpx: f64, gpy: f64, body: (f64, f64)) -> Option<(f64, f64)> {
-    let c2 = mat.phi.cos().powi(2);
-    let fx = body.0 - c2 * gpx;
-    let fy = body.1 - c2 * gpy;
-    let scale = body.0.hypot(body.1) + c2 * gpx.hypot(gpy);
-    unit_drift(mat, psi, fx, fy, scale)
+    DriftConsts::new(mat, body).at(psi, gpx, gpy)
+}
+
+/// The constants of [`drift_at`] and [`drift_at_hoop`] for one material and body
+/// force, computed once per field instead of once per cell (the same values, so the
+/// same drift bit for bit).
+#[derive(Debug, Clone, Copy)]
+struct DriftConsts {
+    c2: f64,
+    s: f64,
+    body: (f64, f64),
+    body_norm: f64,
+}
+
+impl DriftConsts {
+    fn new(mat: &MohrCoulomb, body: (f64, f64)) -> Self {
+        DriftConsts { c2: mat.phi.cos().powi(2), s: mat.s(), body, body_norm: body.0.hypot(body.1) }
+    }
+
+    /// [`drift_at`].
+    #[inline]
+    fn at(&self, psi: f64, gpx: f64, gpy: f64) -> Option<(f64, f64)> {
+        let fx = self.body.0 - self.c2 * gpx;
+        let fy = self.body.1 - self.c2 * gpy;
+        let scale = self.body_norm + self.c2 * gpx.hypot(gpy);
+        unit_drift(self.s, psi, fx, fy, scale)
+    }
+
+    /// [`drift_at_hoop`].
+    #[inline]
+    fn at_hoop(&self, psi: f64, gpx: f64, gpy: f64, fr: f64) -> Option<(f64, f64)> {
+        let fx = self.body.0 - self.c2 * gpx + fr;
+        let fy = self.body.1 - self.c2 * gpy;
+        let scale = self.body_norm + self.c2 * gpx.hypot(gpy) + fr.abs();
+        unit_drift(self.s, psi, fx, fy, scale)
+    }
 }
 
 /// [`drift_at`] with an extra force `fr` along `x` (the hoop term [`hoop_force`] of an
 /// axisymmetric cell, `x = r`) added to `F_body - cos² phi grad p`.
 #[inline]
 pub fn drift_at_hoop(mat: &MohrCoulomb, psi: f64, gpx: f64, gpy: f64, body: (f64, f64), fr: f64) -> Option<(f64, f64)> {
-    let c2 = mat.phi.cos().powi(2);
-    let fx = body.0 - c2 * gpx + fr;
-    let fy = body.1 - c2 * gpy;
-    let scale = body.0.hypot(body.1) + c2 * gpx.hypot(gpy) + fr.abs();
-    unit_drift(mat, psi, fx, fy, scale)
+    DriftConsts::new(mat, body).at_hoop(psi, gpx, gpy, fr)
 }
 
 /// `-(sigma/p) F` normalised, `None` where it is below [`UNDEFINED_TOL`] times `scale`.
 #[inline]
-fn unit_drift(mat: &MohrCoulomb, psi: f64, fx: f64, fy: f64, scale: f64) -> Option<(f64, f64)> {
-    // -(I + s R(2 psi)) F = -(sigma / p) F
-    let v = -(limit_stress(1.0, mat.s(), psi) * Vec2::new(fx, fy));
+fn unit_drift(s: f64, psi: f64, fx: f64, fy: f64, scale: f64) -> Option<(f64, f64)> {
+    // -(I + s R(2 psi)) F = -(sigma / p) F (s = sin phi)
+    let v = -(limit_stress(1.0, s, psi) * Vec2::new(fx, fy));
     let (vx, vy) = (v.x, v.y);
     let norm = vx.hypot(vy);
     if !(norm > UNDEFINED_TOL * scale) || scale == 0.0 {
@@ -334,13 +361,14 @@ pub fn drift_field_masked(
     let on = |k: usize| mask.is_none_or(|m| m[k]);
     // overwrite the gradient in place with the drift (one monomorphised loop per hoop
     // option: the planar path is the loop it always was)
+    let dc = DriftConsts::new(mat, body);
     let undefined = match hoop {
         HoopForce::Meridional => {
-            overwrite_with_drift(grid, &mut dx, &mut dy, on, |k, _, gx, gy| drift_at(mat, stress.psi[k], gx, gy, body))
+            overwrite_with_drift(grid, &mut dx, &mut dy, on, |k, _, gx, gy| dc.at(stress.psi[k], gx, gy))
         }
         HoopForce::Included(c) => overwrite_with_drift(grid, &mut dx, &mut dy, on, |k, i, gx, gy| {
             let fr = hoop_force(mat, c, stress.p[k], grid.xc(i));
-            drift_at_hoop(mat, stress.psi[k], gx, gy, body, fr)
+            dc.at_hoop(stress.psi[k], gx, gy, fr)
         }),
     };
     Ok(DriftField { dx, dy, undefined })

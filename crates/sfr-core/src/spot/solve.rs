@@ -157,7 +157,7 @@ fn solve_spot_raw(problem: &SpotProblem<'_>, choice: SolverChoice, tol: Toleranc
     let g = problem.grid;
     let coarsest = match tol {
         Tolerance::Residual(_) => crate::spot::multigrid::COARSEST_MAX,
-        Tolerance::Discretisation => crate::spot::multigrid::FMG_COARSEST_MAX,
+        Tolerance::Discretisation => crate::spot::multigrid::fmg_coarsest_max(g.len()),
     };
     let mg_ok = crate::spot::multigrid::plan_levels(g.nx, g.ny, coarsest).is_some();
     let use_mg = match choice {
@@ -180,11 +180,11 @@ fn solve_spot_raw(problem: &SpotProblem<'_>, choice: SolverChoice, tol: Toleranc
         SolverChoice::Auto => mg_ok && (g.len() > AUTO_MULTIGRID_CELLS || tol == Tolerance::Discretisation),
     };
     if use_mg {
-        use crate::spot::multigrid::{Hierarchy, FMG_COARSEST_MAX, FMG_MAX_CYCLES};
+        use crate::spot::multigrid::{Hierarchy, FMG_MAX_CYCLES};
         let t0 = std::time::Instant::now();
         let mut h = match tol {
             Tolerance::Residual(_) => Hierarchy::new(problem)?,
-            Tolerance::Discretisation => Hierarchy::with_coarsest(problem, FMG_COARSEST_MAX)?,
+            Tolerance::Discretisation => Hierarchy::with_coarsest(problem, coarsest)?,
         };
         let assembly = t0.elapsed().as_secs_f64();
         let b = h.operator().rhs.clone();

@@ -21,6 +21,15 @@ pub const FMG_LOCAL_SWEEPS: usize = 4;
 /// [`COARSEST_MAX`], so that the direct solve the FMG starts from and every cycle ends
 /// in costs a small share of a fine residual even on small grids.
 pub const FMG_COARSEST_MAX: usize = 512;
+/// Coarsest level (cells) of the full-multigrid hierarchy of a grid of `cells` cells:
+/// [`FMG_COARSEST_MAX`], or a 4096th of the fine cells on grids above 2²¹ cells. The
+/// direct solve of a level of `n_c` cells then costs about `0.4 sqrt(n_c) / N` work
+/// units (under 0.02 at 8192²), and a huge grid does not descend to levels whose cells
+/// are a hundred spot sizes wide, where the drift dominates and a V-cycle contracts
+/// poorly.
+pub fn fmg_coarsest_max(cells: usize) -> usize {
+    FMG_COARSEST_MAX.max(cells / 4096)
+}
 /// Fine-level cycles after which full multigrid hands over to the residual-tolerance
 /// solve if the stopping rule is not met.
 pub const FMG_MAX_CYCLES: usize = 12;
