@@ -38,8 +38,10 @@ under-converged solve can land *below* ``e_conv`` by a chance cancellation, PyAM
 solution's face fluxes, read off the matrix (``F = A[k, k+n] x[k+n] - A[k+n, k] x[k]``
 across the face between cell ``k`` and the one above it) and scaled by the factor
 that maps the converged solution's fluxes onto sfr's own ``face_uy`` (checked to 1e-9).
-Times are spot-solve times (sfr: hierarchy setup + cycles; PyAMG: ``ruge_stuben_solver``
-setup + ``solve``), the minimum of ``--repeats`` runs alternating the two.
+Times are spot-solve times (sfr: hierarchy setup, which includes assembling the fine
+operator, + cycles, on the Rust thread pool; PyAMG: ``ruge_stuben_solver`` setup +
+``solve`` with plain V-cycles on one thread, its fastest variant here), the minimum of
+``--repeats`` runs alternating the two.
 Needs ``pip install pyamg`` for the PyAMG column (a benchmark-only dependency).
 """
 
@@ -185,9 +187,11 @@ def transient(sizes: list[int], dt: float = 0.5, steps: int = 12) -> None:
 
 
 def _face_fluxes(A: sp.csr_matrix, x: np.ndarray, nx: int) -> np.ndarray:
-    """Upward flux across every interior horizontal face, ``(ny - 1, nx)``: the
-    five-point finite-volume operator's row of cell ``k`` holds ``-A[k, k+n]`` ... of
-    the face to the cell above, the row of that cell the other side's coefficient."""
+    """Upward flux across every interior horizontal face, ``(ny - 1, nx)``. The face
+    between cell ``k`` and the cell ``k + nx`` above it carries ``a x[k] - b x[k+nx]``:
+    row ``k`` of the five-point operator holds ``-b`` at column ``k + nx`` and row
+    ``k + nx`` holds ``-a`` at column ``k`` (the flux leaves one cell and enters the
+    other); a common sign or scale is absorbed by the factor fitted to ``face_uy``."""
     k = np.arange(x.size - nx)
     up = np.asarray(A[k + nx, k]).ravel()
     down = np.asarray(A[k, k + nx]).ravel()

@@ -18,7 +18,10 @@ fn peak_rss_bytes() -> Option<f64> {
 }
 
 fn main() {
-    let n: usize = std::env::args().skip(1).find_map(|a| a.parse().ok()).unwrap_or(1024);
+    // the first number that is not the value of a `--flag`
+    let args: Vec<String> = std::env::args().collect();
+    let n: usize =
+        (1..args.len()).filter(|&i| !args[i - 1].starts_with("--")).find_map(|i| args[i].parse().ok()).unwrap_or(1024);
     let tol = if std::env::args().skip_while(|a| a != "--tol").nth(1).as_deref() == Some("discretisation") {
         Tolerance::Discretisation
     } else {

@@ -41,7 +41,10 @@ fn copy_seconds(src: &[f64], dst: &mut [f64]) -> f64 {
 }
 
 fn main() {
-    let n: usize = std::env::args().skip(1).find_map(|a| a.parse().ok()).unwrap_or(2048);
+    // the first number that is not the value of a `--flag`
+    let args: Vec<String> = std::env::args().collect();
+    let n: usize =
+        (1..args.len()).filter(|&i| !args[i - 1].starts_with("--")).find_map(|i| args[i].parse().ok()).unwrap_or(2048);
     let reps: usize = arg("--reps").unwrap_or(3);
     let tol = match arg::<f64>("--tol") {
         Some(t) => Tolerance::Residual(t),

@@ -23,8 +23,8 @@ pub const FMG_LOCAL_SWEEPS: usize = 4;
 pub const FMG_COARSEST_MAX: usize = 512;
 /// Coarsest level (cells) of the full-multigrid hierarchy of a grid of `cells` cells:
 /// [`FMG_COARSEST_MAX`], or a 4096th of the fine cells on grids above 2²¹ cells. The
-/// direct solve of a level of `n_c` cells then costs about `0.4 sqrt(n_c) / N` work
-/// units (under 0.02 at 8192²), and a huge grid does not descend to levels whose cells
+/// direct solve of a level of `n_c` cells then costs about `0.4 n_c^{3/2} / N` work
+/// units (0.0125 at 8192²), and a huge grid does not descend to levels whose cells
 /// are a hundred spot sizes wide, where the drift dominates and a V-cycle contracts
 /// poorly.
 pub fn fmg_coarsest_max(cells: usize) -> usize {

@@ -317,8 +317,9 @@ impl Hierarchy {
     /// around each singular point of the fine right-hand side — a boundary cell with a
     /// source whose neighbour along the same boundary has none (an orifice's edges,
     /// where the injected flux jumps and the solution's gradient is singular). The box
-    /// has the same number of cells on every level, so it covers twice the area on
-    /// the next coarser one.
+    /// has the same number of cells on every level, so it covers four times the area
+    /// (twice the width) on the next coarser one. Overlapping boxes are relaxed and
+    /// counted once per singular point.
     pub fn local_boxes(&self, radius: usize) -> Vec<Vec<(usize, usize, usize, usize)>> {
         let (nx, ny) = (self.fine.nx, self.fine.ny);
         let b = &self.fine.rhs;
