@@ -760,7 +760,7 @@ def velocity_correlation(out: Path) -> Path:
     tracers = np.column_stack([rng.uniform(-8, 8, 800), rng.uniform(12, 38, 800)])
     for ax, ls in zip(axes, (3.0, 5.0)):
         sim = SpotSimulation(Silo(width=24, height=40, orifice=6, spot_size=ls, cell=0.5), substeps=1)
-        corr = sim.drain(150, tracers, spot_volume=0.25, seed=1).velocity_correlation()
+        corr = sim.drain(130, tracers, spot_volume=0.25, seed=1).velocity_correlation()
         corr.plot(ax)
         ax.set_title(f"$L_s$ = {ls:g} d, $V_s$ = 0.25 d$^2$, 24 x 40 d silo, {corr.frames} frames: "
                      f"fitted {corr.length[0]:.2f} / {corr.length[1]:.2f} d", fontsize=8)
