@@ -10,6 +10,10 @@
 //! Run: `cargo bench -p sfr-core --bench axisymmetric -- 1024 [--reps 5]` (the radial
 //! cell count `nr`; cells of 0.5 d, `L_s = 3 d`, orifice diameter 8 d).
 
+/// Large arrays on huge pages, as in the Python extension (`sfr_core::alloc`).
+#[global_allocator]
+static ALLOC: sfr_core::alloc::LargePages = sfr_core::alloc::LargePages;
+
 use sfr_core::domain::{solve_flow, Boundary, BoundaryKind, Domain, FlowParams, WallMotion};
 use sfr_core::mesh::Grid;
 use sfr_core::stress::{active_silo, MohrCoulomb};

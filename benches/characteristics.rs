@@ -1,6 +1,10 @@
 //! Timing of the method-of-characteristics solver at 1e4–1e6 nodes: time per node
 //! should stay flat (linear cost). Run: `cargo bench -p sfr-core --bench characteristics`.
 
+/// Large arrays on huge pages, as in the Python extension (`sfr_core::alloc`).
+#[global_allocator]
+static ALLOC: sfr_core::alloc::LargePages = sfr_core::alloc::LargePages;
+
 use sfr_core::presets::stress_fields::{half_space, silo};
 use sfr_core::stress::characteristics::Branch;
 use std::time::Instant;

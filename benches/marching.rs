@@ -13,6 +13,10 @@
 //! the thread counts alternated within each repetition) and the pools.
 //! The issue 20 target: a 4096-column rough silo marched to 8192 rows, linear growth.
 
+/// Large arrays on huge pages, as in the Python extension (`sfr_core::alloc`).
+#[global_allocator]
+static ALLOC: sfr_core::alloc::LargePages = sfr_core::alloc::LargePages;
+
 use sfr_core::memory::march_bytes;
 use sfr_core::stress::marching::{march_bin_keeping, march_bin_plan, BinParams, Keep, MarchOptions, MarchSolution};
 use std::time::Instant;

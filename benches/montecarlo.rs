@@ -32,6 +32,10 @@
 //!
 //! Run: `cargo bench -p sfr-core --bench montecarlo` (`-- quick` skips part 2).
 
+/// Large arrays on huge pages, as in the Python extension (`sfr_core::alloc`).
+#[global_allocator]
+static ALLOC: sfr_core::alloc::LargePages = sfr_core::alloc::LargePages;
+
 use sfr_core::montecarlo::{relative_l2, run_ensemble, EnsembleResult, SpotDomain, WalkParams};
 use sfr_core::presets::{solve_silo, SiloParams};
 use std::time::Instant;

@@ -6,6 +6,10 @@
 //! `-- 2048 --threads [--reps 3]` compares 1 and 2 threads on the solve and the
 //! convolution (alternating, best of the repetitions).
 
+/// Large arrays on huge pages, as in the Python extension (`sfr_core::alloc`).
+#[global_allocator]
+static ALLOC: sfr_core::alloc::LargePages = sfr_core::alloc::LargePages;
+
 use sfr_core::presets::{solve_silo, SiloParams};
 use sfr_core::spot::Tolerance;
 use std::time::Instant;

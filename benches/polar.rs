@@ -9,6 +9,10 @@
 //! The issue 20 targets: the whole Couette2D at 1024² < 1 s, its ns per cell within 1.5x
 //! of the silo's.
 
+/// Large arrays on huge pages, as in the Python extension (`sfr_core::alloc`).
+#[global_allocator]
+static ALLOC: sfr_core::alloc::LargePages = sfr_core::alloc::LargePages;
+
 use sfr_core::oned::Normalisation;
 use sfr_core::polar::sfr::{couette_2d, Couette2dParams, FaceDrift, Frame2d, SolverChoice, Timings};
 use sfr_core::presets::{solve_silo, SiloParams};

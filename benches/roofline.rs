@@ -24,6 +24,10 @@
 //! The fraction of the copy's bandwidth each stage reaches shows which is furthest from
 //! its memory bound; a stage far below it is bound by arithmetic or latency instead.
 
+/// Large arrays on huge pages, as in the Python extension (`sfr_core::alloc`).
+#[global_allocator]
+static ALLOC: sfr_core::alloc::LargePages = sfr_core::alloc::LargePages;
+
 use sfr_core::presets::{solve_silo, SiloParams};
 use sfr_core::spot::Tolerance;
 use std::time::Instant;

@@ -4,6 +4,10 @@
 //! Run: `cargo bench -p sfr-core --bench silo` (add `-- 256 512` to pick sizes).
 //! Prints the best of `REPEATS` runs of each stage, in seconds.
 
+/// Large arrays on huge pages, as in the Python extension (`sfr_core::alloc`).
+#[global_allocator]
+static ALLOC: sfr_core::alloc::LargePages = sfr_core::alloc::LargePages;
+
 use sfr_core::presets::{silo_system, SiloParams};
 use sfr_core::spot::solve_lu;
 use sfr_core::velocity::{convolve_masked, DiscreteKernel, Kernel};

@@ -9,6 +9,10 @@
 //! `ns x 4 ns` cells (Couette drift, walls only: pinned) against the LU (up to 2^18 cells,
 //! all with `--lu`).
 
+/// Large arrays on huge pages, as in the Python extension (`sfr_core::alloc`).
+#[global_allocator]
+static ALLOC: sfr_core::alloc::LargePages = sfr_core::alloc::LargePages;
+
 use sfr_core::presets::{silo_problem, SiloParams};
 use sfr_core::spot::multigrid::Hierarchy;
 use sfr_core::spot::transient::{TimeScheme, Transient};

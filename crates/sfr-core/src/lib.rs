@@ -18,8 +18,8 @@
 //! [`presets`] (the silo flow and the slip-line stress fields), [`polar`] (polar and
 //! periodic tensor grids), [`oned`] (the 1D reductions of the shear flows and Bagnold),
 //! [`montecarlo`] (the discrete Spot Model), [`mesh`] (the Cartesian and tensor
-//! meshes and the one boundary vocabulary), and the shared pieces [`cancel`], [`memory`] and
-//! [`error`]. Conventions are those of the project's theory page
+//! meshes and the one boundary vocabulary), and the shared pieces [`alloc`] (the binaries'
+//! huge-page allocator), [`cancel`], [`memory`] and [`error`]. Conventions are those of the project's theory page
 //! (`docs/theory.md`, cited as "theory §N"): lengths in grain diameters, `y` up, gravity
 //! `(0, -1)` in units of the weight density, compression positive. No function panics on
 //! bad input: every fallible call returns [`error::Result`].
@@ -45,6 +45,7 @@ pub mod polar;
 pub mod presets;
 
 // Shared pieces.
+pub mod alloc;
 pub mod cancel;
 pub mod error;
 pub mod memory;

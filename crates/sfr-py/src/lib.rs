@@ -20,6 +20,11 @@ use pyo3::prelude::*;
 use pyo3::types::{PyList, PyTuple};
 use sfr_core::SfrError;
 
+/// Large arrays (4 MiB and up) on transparent huge pages: a 4096² prediction takes a
+/// few thousand page faults instead of a million (`sfr_core::alloc`).
+#[global_allocator]
+static ALLOC: sfr_core::alloc::LargePages = sfr_core::alloc::LargePages;
+
 pub(crate) mod args;
 mod domain;
 pub(crate) mod enums;
