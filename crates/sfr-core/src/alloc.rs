@@ -12,17 +12,76 @@
 //! `madvise` or `always`; where they are `never`, the advice is a no-op and the mapping
 //! behaves like the system allocator's. Growth and shrinkage use `mremap`, which moves
 //! page tables instead of copying. Everything smaller goes to [`std::alloc::System`].
-//! The allocator holds no state: calls from different threads share nothing.
+//!
+//! Freed large blocks are kept (up to [`CACHE_BLOCKS`] of them, [`CACHE_BYTES`] in all)
+//! and handed to the next large allocation, resized by `mremap` if need be, and zeroed by
+//! `memset` when zeroed memory is asked for: a pipeline frees and allocates fields of the
+//! same size stage after stage, and a reused block takes no page faults at all (the
+//! kernel's zeroing of fresh pages was 29 % of the 4096² prediction's CPU time even on
+//! huge pages). An allocation always takes a kept block before it maps a new one, so the
+//! kept blocks never raise the peak by more than what is kept at that moment.
+//! [`release_cache`] returns them to the system. A program that hands its arrays to
+//! others (the Python bindings: numpy frees them whenever the user drops them) calls
+//! [`keep_within_scopes`] once; blocks are then kept only while a [`CacheScope`] is open
+//! (the bindings open one per call), and the last scope to close releases them, so
+//! nothing stays resident between calls. The cache is the only state, a mutex-guarded
+//! list of free blocks: no allocation is shared between threads.
 //!
 //! Install it in a binary (the Python extension and the benches do) with
 //! `#[global_allocator] static ALLOC: sfr_core::alloc::LargePages = sfr_core::alloc::LargePages;`.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::ptr;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+/// Whether freed blocks are kept only while a [`CacheScope`] is open.
+static SCOPED: AtomicBool = AtomicBool::new(false);
+
+/// Open [`CacheScope`]s.
+static SCOPES: AtomicUsize = AtomicUsize::new(0);
+
+/// From now on, keep freed large blocks only while a [`CacheScope`] is open (call once,
+/// before the first scope; without it they are always kept, as a benchmark wants).
+pub fn keep_within_scopes() {
+    SCOPED.store(true, Ordering::SeqCst);
+}
+
+/// While one is alive, freed large blocks are kept for reuse; the last one to drop
+/// releases them ([`release_cache`]). Scopes nest and may be open in several threads.
+#[derive(Debug)]
+pub struct CacheScope(());
+
+impl CacheScope {
+    /// Opens a scope.
+    pub fn enter() -> Self {
+        SCOPES.fetch_add(1, Ordering::SeqCst);
+        CacheScope(())
+    }
+}
+
+impl Drop for CacheScope {
+    fn drop(&mut self) {
+        if SCOPES.fetch_sub(1, Ordering::SeqCst) == 1 {
+            release_cache();
+        }
+    }
+}
+
+/// Whether a freed block may be kept now.
+fn keeping() -> bool {
+    !SCOPED.load(Ordering::Relaxed) || SCOPES.load(Ordering::Relaxed) > 0
+}
 
 /// Allocations of at least this many bytes get their own huge-page mapping (4 MiB: two
 /// huge pages; a 1024-cell row of `f64` and anything smaller stays with the system heap).
 pub const LARGE_BYTES: usize = 4 << 20;
+
+/// At most this many freed large blocks are kept for reuse.
+pub const CACHE_BLOCKS: usize = 16;
+
+/// At most this many bytes of freed large blocks are kept for reuse (2 GiB: fifteen
+/// fields of a 4096² grid, four of an 8192² one).
+pub const CACHE_BYTES: usize = 2 << 30;
 
 /// The huge-page size the mappings are aligned to (x86-64 and aarch64 with 4 KiB pages).
 const HUGE: usize = 2 << 20;
@@ -46,13 +105,106 @@ fn round_up(n: usize, to: usize) -> Option<usize> {
 
 #[cfg(target_os = "linux")]
 mod os {
-    use super::{round_up, HUGE, PAGE};
+    use super::{keeping, round_up, CACHE_BLOCKS, CACHE_BYTES, HUGE, PAGE};
     use std::ptr;
+    use std::sync::Mutex;
 
-    /// A fresh zeroed mapping of `size` bytes (rounded up to pages), its start aligned to
-    /// 2 MiB and advised for huge pages; null if the kernel refuses.
-    pub(super) unsafe fn map(size: usize) -> *mut u8 {
+    /// Freed mappings `(start, length)` kept for reuse.
+    struct Cache {
+        blocks: [(usize, usize); CACHE_BLOCKS],
+        n: usize,
+        bytes: usize,
+    }
+
+    static CACHE: Mutex<Cache> = Mutex::new(Cache { blocks: [(0, 0); CACHE_BLOCKS], n: 0, bytes: 0 });
+
+    fn cache() -> std::sync::MutexGuard<'static, Cache> {
+        // the cache holds plain numbers: a panic elsewhere cannot leave it inconsistent
+        CACHE.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// A kept block for `len` bytes (a multiple of a page), resized to it, with the
+    /// number of its leading bytes that were in use before (and may not be zero); null
+    /// if none is kept or the resize fails.
+    unsafe fn take(len: usize) -> (*mut u8, usize) {
+        let mut c = cache();
+        if c.n == 0 {
+            return (ptr::null_mut(), 0);
+        }
+        // the exact length, else the smallest longer one, else the longest
+        let n = c.n;
+        let pick = (0..n)
+            .min_by_key(|&i| {
+                let l = c.blocks[i].1;
+                if l >= len {
+                    (0, l)
+                } else {
+                    (1, usize::MAX - l)
+                }
+            })
+            .unwrap_or(0);
+        let (p, old) = c.blocks[pick];
+        c.blocks[pick] = c.blocks[n - 1];
+        c.n -= 1;
+        c.bytes -= old;
+        drop(c);
+        if old == len {
+            return (p as *mut u8, len);
+        }
+        let q = remap(p as *mut u8, old, len);
+        if q.is_null() {
+            libc::munmap(p as *mut libc::c_void, old);
+            return (ptr::null_mut(), 0);
+        }
+        (q, old.min(len))
+    }
+
+    /// A block of `size` bytes, zeroed if `zeroed`: a kept one if any, else a new mapping.
+    pub(super) unsafe fn obtain(size: usize, zeroed: bool) -> *mut u8 {
         let Some(len) = round_up(size, PAGE) else { return ptr::null_mut() };
+        let (p, used) = take(len);
+        if p.is_null() {
+            return map(len);
+        }
+        if zeroed {
+            ptr::write_bytes(p, 0, used);
+        }
+        p
+    }
+
+    /// Keeps a freed block for reuse, or unmaps it if the cache is full.
+    pub(super) unsafe fn give_back(p: *mut u8, size: usize) {
+        let Some(len) = round_up(size, PAGE) else { return };
+        if !keeping() {
+            libc::munmap(p as *mut libc::c_void, len);
+            return;
+        }
+        let mut c = cache();
+        if c.n < CACHE_BLOCKS && c.bytes + len <= CACHE_BYTES {
+            let n = c.n;
+            c.blocks[n] = (p as usize, len);
+            c.n += 1;
+            c.bytes += len;
+            return;
+        }
+        drop(c);
+        libc::munmap(p as *mut libc::c_void, len);
+    }
+
+    /// Unmaps every kept block.
+    pub(super) fn release() {
+        let mut c = cache();
+        for &(p, len) in &c.blocks[..c.n] {
+            // SAFETY: kept blocks are mappings of this module that nothing else holds
+            unsafe { libc::munmap(p as *mut libc::c_void, len) };
+        }
+        c.n = 0;
+        c.bytes = 0;
+    }
+
+    /// A fresh zeroed mapping of `len` bytes (a multiple of a page), its start aligned to
+    /// 2 MiB and advised for huge pages; null if the kernel refuses.
+    pub(super) unsafe fn map(len: usize) -> *mut u8 {
         let Some(over) = len.checked_add(HUGE) else { return ptr::null_mut() };
         let raw = libc::mmap(
             ptr::null_mut(),
@@ -86,12 +238,6 @@ mod os {
         libc::madvise(p as *mut libc::c_void, len, libc::MADV_HUGEPAGE);
     }
 
-    pub(super) unsafe fn unmap(p: *mut u8, size: usize) {
-        if let Some(len) = round_up(size, PAGE) {
-            libc::munmap(p as *mut libc::c_void, len);
-        }
-    }
-
     /// `mremap` of a mapping from `old_len` to `new_len` bytes (both multiples of a page),
     /// advised again; null if the kernel refuses.
     pub(super) unsafe fn remap(p: *mut u8, old_len: usize, new_len: usize) -> *mut u8 {
@@ -107,19 +253,27 @@ mod os {
 /// Elsewhere no block is large ([`is_large`] is false), and these are never called.
 #[cfg(not(target_os = "linux"))]
 mod os {
-    pub(super) unsafe fn map(_: usize) -> *mut u8 {
+    pub(super) unsafe fn obtain(_: usize, _: bool) -> *mut u8 {
         std::ptr::null_mut()
     }
-    pub(super) unsafe fn unmap(_: *mut u8, _: usize) {}
+    pub(super) unsafe fn give_back(_: *mut u8, _: usize) {}
+    pub(super) fn release() {}
     pub(super) unsafe fn remap(_: *mut u8, _: usize, _: usize) -> *mut u8 {
         std::ptr::null_mut()
     }
 }
 
+/// Returns the freed large blocks kept for reuse to the system (see the module
+/// documentation); the blocks in use are untouched. Safe to call at any time from any
+/// thread.
+pub fn release_cache() {
+    os::release()
+}
+
 unsafe impl GlobalAlloc for LargePages {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         if is_large(layout.size(), layout.align()) {
-            os::map(layout.size())
+            os::obtain(layout.size(), false)
         } else {
             System.alloc(layout)
         }
@@ -127,7 +281,7 @@ unsafe impl GlobalAlloc for LargePages {
 
     unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
         if is_large(layout.size(), layout.align()) {
-            os::map(layout.size()) // anonymous mappings are zero
+            os::obtain(layout.size(), true)
         } else {
             System.alloc_zeroed(layout)
         }
@@ -135,7 +289,7 @@ unsafe impl GlobalAlloc for LargePages {
 
     unsafe fn dealloc(&self, p: *mut u8, layout: Layout) {
         if is_large(layout.size(), layout.align()) {
-            os::unmap(p, layout.size())
+            os::give_back(p, layout.size())
         } else {
             System.dealloc(p, layout)
         }
@@ -185,7 +339,7 @@ mod tests {
     }
 
     #[test]
-    fn large_blocks_are_aligned_zeroed_and_keep_their_bytes_through_realloc() {
+    fn large_blocks_are_page_aligned_zeroed_and_keep_their_bytes_through_realloc() {
         let a = LargePages;
         // small -> large -> larger -> large -> small, with the contents carried along
         let sizes = [1000, LARGE_BYTES - 1, LARGE_BYTES, 3 * LARGE_BYTES + 17, LARGE_BYTES + 5, 5000, 64];
@@ -204,7 +358,7 @@ mod tests {
                 check(p, keep, 3);
                 layout = Layout::from_size_align(s, 8).unwrap();
                 if fresh && is_large(s, 8) {
-                    assert_eq!(p as usize % HUGE, 0, "a large block starts on a huge page");
+                    assert_eq!(p as usize % PAGE, 0, "a large block starts on a page");
                 }
                 fill(p, s, 3);
             }
@@ -212,7 +366,7 @@ mod tests {
 
             let big = Layout::from_size_align(2 * LARGE_BYTES, 64).unwrap();
             let z = a.alloc_zeroed(big);
-            assert!(!z.is_null() && (!is_large(big.size(), 64) || z as usize % HUGE == 0));
+            assert!(!z.is_null() && z as usize % 64 == 0);
             assert!((0..big.size()).step_by(511).all(|i| *z.add(i) == 0));
             a.dealloc(z, big);
 
@@ -221,6 +375,44 @@ mod tests {
             let q = a.alloc(odd);
             assert!(!q.is_null() && q as usize % (2 * PAGE) == 0);
             a.dealloc(q, odd);
+        }
+    }
+
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn new_mappings_start_on_a_huge_page() {
+        unsafe {
+            let p = os::map(LARGE_BYTES + PAGE);
+            assert!(!p.is_null() && p as usize % HUGE == 0);
+            libc::munmap(p as *mut libc::c_void, LARGE_BYTES + PAGE);
+        }
+    }
+
+    #[test]
+    fn kept_blocks_come_back_zeroed_when_asked_and_resized() {
+        let a = LargePages;
+        unsafe {
+            for (first, second) in
+                [(LARGE_BYTES, LARGE_BYTES), (3 * LARGE_BYTES, LARGE_BYTES + 1), (LARGE_BYTES, 5 * LARGE_BYTES)]
+            {
+                let l1 = Layout::from_size_align(first, 8).unwrap();
+                let p = a.alloc(l1);
+                assert!(!p.is_null());
+                ptr::write_bytes(p, 0xAB, first); // dirty every byte, then free: the block is kept
+                a.dealloc(p, l1);
+                let l2 = Layout::from_size_align(second, 8).unwrap();
+                let q = a.alloc_zeroed(l2);
+                assert!(!q.is_null());
+                assert!((0..second).all(|i| *q.add(i) == 0), "{first} -> {second}: not zeroed");
+                fill(q, second, 9);
+                check(q, second, 9);
+                a.dealloc(q, l2);
+            }
+            release_cache();
+            let l = Layout::from_size_align(LARGE_BYTES, 8).unwrap();
+            let p = a.alloc_zeroed(l);
+            assert!(!p.is_null() && (0..LARGE_BYTES).step_by(97).all(|i| *p.add(i) == 0));
+            a.dealloc(p, l);
         }
     }
 

@@ -20,8 +20,9 @@ use pyo3::prelude::*;
 use pyo3::types::{PyList, PyTuple};
 use sfr_core::SfrError;
 
-/// Large arrays (4 MiB and up) on transparent huge pages: a 4096² prediction takes a
-/// few thousand page faults instead of a million (`sfr_core::alloc`).
+/// Large arrays (4 MiB and up) on transparent huge pages, freed ones reused within a
+/// call: a 4096² prediction takes a few thousand page faults instead of a million
+/// (`sfr_core::alloc`).
 #[global_allocator]
 static ALLOC: sfr_core::alloc::LargePages = sfr_core::alloc::LargePages;
 
@@ -175,6 +176,8 @@ where
     F: FnOnce() -> sfr_core::Result<T> + Send,
 {
     use std::sync::mpsc::RecvTimeoutError;
+    // freed large blocks are reused within the call and released when it ends
+    let _cache = sfr_core::alloc::CacheScope::enter();
     let tok = inherited(py).map_or_else(sfr_core::cancel::Token::new, |p| p.child());
     let out: Result<sfr_core::Result<T>, PyErr> = py.detach(|| {
         std::thread::scope(|s| {
@@ -332,6 +335,9 @@ fn num_threads() -> usize {
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    // numpy frees our arrays whenever the user drops them: keep freed blocks only
+    // during a call (`run_with_progress`)
+    sfr_core::alloc::keep_within_scopes();
     m.add("SingularSystemError", m.py().get_type::<SingularSystemError>())?;
     m.add("SolverError", m.py().get_type::<SolverError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

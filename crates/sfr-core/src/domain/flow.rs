@@ -136,11 +136,15 @@ pub fn domain_drift(
     domain.grid.check_field("p", &stress.p)?;
     // a full rectangle needs no mask (the unmasked gradient is the faster one)
     let mask = (!domain.is_rectangle()).then(|| domain.mask());
-    let on = |k: usize| mask.as_ref().is_none_or(|m| m[k]);
-    if let Some((k, p)) = stress.p.par_iter().enumerate().find_first(|(k, p)| on(*k) && !(**p >= 0.0)) {
+    // position_first, not enumerate().find_first (ten times slower: 0.15 s at 4096²)
+    let tension = match &mask {
+        None => stress.p.par_iter().position_first(|p| !(*p >= 0.0)),
+        Some(m) => stress.p.par_iter().zip(m.par_iter()).position_first(|(p, on)| *on && !(*p >= 0.0)),
+    };
+    if let Some(k) = tension {
         return Err(SfrError::invalid(
             "p",
-            format!("{} at material cell {k}", crate::error::fmt_f64(*p)),
+            format!("{} at material cell {k}", crate::error::fmt_f64(stress.p[k])),
             "a mean stress >= 0 on every material cell (compression positive; no tension)",
         ));
     }
@@ -219,15 +223,15 @@ pub fn solve_flow(
     let scale = reported_scale(scale_normalised, strength, "source strength")?;
     faces.scale(scale_normalised);
     let mut rho = solved.rho;
-    rho.iter_mut().for_each(|r| *r *= scale_normalised);
+    rho.par_iter_mut().for_each(|r| *r *= scale_normalised);
     let mut u_star = faces.cell_centred(g);
     if !all_material {
-        for (k, on) in mask.iter().enumerate() {
+        u_star.0.par_iter_mut().zip(u_star.1.par_iter_mut()).zip(mask.par_iter()).for_each(|((ux, uy), on)| {
             if !on {
-                u_star.0[k] = 0.0;
-                u_star.1[k] = 0.0;
+                *ux = 0.0;
+                *uy = 0.0;
             }
-        }
+        });
     }
     let boundary_outflow = raw.iter().map(|v| v * scale_normalised).collect();
     t.velocity = t2.elapsed().as_secs_f64();

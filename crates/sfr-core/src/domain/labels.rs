@@ -176,7 +176,7 @@ impl Domain {
                 g.len()
             )));
         }
-        if let Some(r) = self.region.iter().find(|r| **r as usize > nb) {
+        if let Some(r) = self.region.par_iter().find_first(|r| **r as usize > nb) {
             return Err(SfrError::invalid(
                 "region",
                 r,

@@ -429,10 +429,10 @@ impl<'a> SpotProblem<'a> {
                 FaceBc::Outflow => dn_out.max(0.0) * r,
             }
         };
-        for j in 0..ny {
-            for i in 0..=nx {
-                let f = j * (nx + 1) + i;
-                jx[f] = if i == 0 {
+        // rows in parallel: each face's flux depends only on its two cells
+        jx.par_chunks_mut(nx + 1).enumerate().for_each(|(j, row)| {
+            for (i, out) in row.iter_mut().enumerate() {
+                *out = if i == 0 {
                     let k = g.idx(0, j);
                     if !self.active(k) || axis {
                         0.0
@@ -456,11 +456,10 @@ impl<'a> SpotProblem<'a> {
                     }
                 };
             }
-        }
-        for j in 0..=ny {
-            for i in 0..nx {
-                let f = j * nx + i;
-                jy[f] = if j == 0 {
+        });
+        jy.par_chunks_mut(nx).enumerate().for_each(|(j, row)| {
+            for (i, out) in row.iter_mut().enumerate() {
+                *out = if j == 0 {
                     let k = g.idx(i, 0);
                     if !self.active(k) {
                         0.0
@@ -484,7 +483,7 @@ impl<'a> SpotProblem<'a> {
                     }
                 };
             }
-        }
+        });
         Ok(FaceFluxes { jx, jy })
     }
 }

@@ -5,6 +5,7 @@
 
 use crate::mesh::Grid;
 use crate::spot::FaceFluxes;
+use rayon::prelude::*;
 
 /// `u*` on the faces: `ux` on vertical faces (`ny * (nx + 1)`), `uy` on horizontal
 /// faces (`(ny + 1) * nx`), same layout as [`FaceFluxes`]. Velocities are in the
@@ -21,28 +22,28 @@ impl FaceVelocity {
     /// `u* = -L_s J`.
     pub fn from_fluxes(f: &FaceFluxes, spot_size: f64) -> Self {
         FaceVelocity {
-            ux: f.jx.iter().map(|j| -spot_size * j).collect(),
-            uy: f.jy.iter().map(|j| -spot_size * j).collect(),
+            ux: f.jx.par_iter().map(|j| -spot_size * j).collect(),
+            uy: f.jy.par_iter().map(|j| -spot_size * j).collect(),
         }
     }
 
     /// Multiplies every component by `a`.
     pub fn scale(&mut self, a: f64) {
-        self.ux.iter_mut().chain(self.uy.iter_mut()).for_each(|v| *v *= a);
+        self.ux.par_iter_mut().chain(self.uy.par_iter_mut()).for_each(|v| *v *= a);
     }
 
     /// Cell-centred components (mean of opposite faces), each `ny * nx`.
     pub fn cell_centred(&self, g: &Grid) -> (Vec<f64>, Vec<f64>) {
-        let (nx, ny) = (g.nx, g.ny);
+        let nx = g.nx;
         let mut cx = vec![0.0; g.len()];
         let mut cy = vec![0.0; g.len()];
-        for j in 0..ny {
+        // rows in parallel (the grid's cells are row-major)
+        cx.par_chunks_mut(nx).zip(cy.par_chunks_mut(nx)).enumerate().for_each(|(j, (rx, ry))| {
             for i in 0..nx {
-                let k = g.idx(i, j);
-                cx[k] = 0.5 * (self.ux[j * (nx + 1) + i] + self.ux[j * (nx + 1) + i + 1]);
-                cy[k] = 0.5 * (self.uy[j * nx + i] + self.uy[(j + 1) * nx + i]);
+                rx[i] = 0.5 * (self.ux[j * (nx + 1) + i] + self.ux[j * (nx + 1) + i + 1]);
+                ry[i] = 0.5 * (self.uy[j * nx + i] + self.uy[(j + 1) * nx + i]);
             }
-        }
+        });
         (cx, cy)
     }
 
