@@ -4,7 +4,10 @@
 //! Run: `cargo bench -p sfr-core --bench pipeline -- 4096` (n x n cells of 0.5 d;
 //! `--tol discretisation` for the full-multigrid solve, else the residual 1e-10);
 //! `-- 2048 --threads [--reps 3]` compares 1 and 2 threads on the solve and the
-//! convolution (alternating, best of the repetitions).
+//! convolution (alternating, best of the repetitions). Without `--threads`, `--reps R`
+//! runs the prediction R times in the process: the first takes fresh memory from the
+//! kernel, the others reuse the allocator's kept blocks (`sfr_core::alloc`); on a VM
+//! whose host reclaims freed guest memory, fresh memory costs a host fault per page.
 
 /// Large arrays on huge pages, as in the Python extension (`sfr_core::alloc`).
 #[global_allocator]
@@ -72,32 +75,45 @@ fn main() {
         );
         return;
     }
+    // `--reps R`: the prediction R times in this process; the first run takes fresh memory
+    // from the kernel, the later ones reuse the allocator's kept blocks (sfr_core::alloc)
+    let reps: usize = std::env::args().skip_while(|a| a != "--reps").nth(1).and_then(|v| v.parse().ok()).unwrap_or(1);
     let p = SiloParams { width: n as f64 * 0.5, height: n as f64 * 0.5, cell: 0.5, tol, ..Default::default() };
-    let t0 = Instant::now();
-    let s = match solve_silo(&p) {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("silo failed: {e}");
-            std::process::exit(1);
-        }
-    };
-    let total = t0.elapsed().as_secs_f64();
-    let t = s.flow.timings;
     let cells = (n * n) as f64;
-    let rss = peak_rss_bytes().unwrap_or(f64::NAN);
-    println!(
-        "threads {}, {n} x {n} = {} cells, tol {tol:?}, solver {} ({} iterations, {:.1} work units, residual {:.1e}); load average {}",
-        rayon::current_num_threads(),
-        n * n,
-        s.flow.method,
-        s.flow.iterations,
-        s.flow.work_units,
-        s.flow.residual,
-        std::fs::read_to_string("/proc/loadavg").unwrap_or_default().split_whitespace().next().unwrap_or("?")
-    );
-    println!(
-        "stress {:.3} s, drift {:.3} s, assembly {:.3} s, setup {:.3} s, solve {:.3} s, u* {:.3} s, convolution {:.3} s; total {:.3} s",
-        t.stress, t.drift, t.assembly, t.factor, t.solve, t.velocity, t.convolution, total
-    );
-    println!("peak resident memory {:.2} GB = {:.0} bytes per cell", rss / 1e9, rss / cells);
+    let mut best = f64::INFINITY;
+    for rep in 0..reps.max(1) {
+        let t0 = Instant::now();
+        let s = match solve_silo(&p) {
+            Ok(s) => s,
+            Err(e) => {
+                eprintln!("silo failed: {e}");
+                std::process::exit(1);
+            }
+        };
+        let total = t0.elapsed().as_secs_f64();
+        best = best.min(total);
+        let t = s.flow.timings;
+        let rss = peak_rss_bytes().unwrap_or(f64::NAN);
+        if rep == 0 {
+            println!(
+                "threads {}, {n} x {n} = {} cells, tol {tol:?}, solver {} ({} iterations, {:.1} work units, residual {:.1e}); load average {}",
+                rayon::current_num_threads(),
+                n * n,
+                s.flow.method,
+                s.flow.iterations,
+                s.flow.work_units,
+                s.flow.residual,
+                std::fs::read_to_string("/proc/loadavg").unwrap_or_default().split_whitespace().next().unwrap_or("?")
+            );
+        }
+        let what = if rep == 0 { "run 1 (fresh memory)" } else { "memory reused" };
+        println!(
+            "{what}: stress {:.3} s, drift {:.3} s, assembly {:.3} s, setup {:.3} s, solve {:.3} s, u* {:.3} s, convolution {:.3} s; total {:.3} s",
+            t.stress, t.drift, t.assembly, t.factor, t.solve, t.velocity, t.convolution, total
+        );
+        println!("peak resident memory {:.2} GB = {:.0} bytes per cell", rss / 1e9, rss / cells);
+    }
+    if reps > 1 {
+        println!("minimum of {reps} runs: {best:.3} s");
+    }
 }

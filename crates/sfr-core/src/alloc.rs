@@ -7,10 +7,10 @@
 //! 3–5 s of its 6–7 s in the kernel (theory §4.8).
 //!
 //! [`LargePages`] serves every allocation of at least [`LARGE_BYTES`] from its own
-//! anonymous mapping, aligned to 2 MiB and advised `MADV_HUGEPAGE`, so the kernel backs
-//! it with 2 MiB pages (512 times fewer faults) wherever transparent huge pages are
-//! `madvise` or `always`; where they are `never`, the advice is a no-op and the mapping
-//! behaves like the system allocator's. Growth and shrinkage use `mremap`, which moves
+//! anonymous mapping; from 2 MiB on it is aligned to 2 MiB and advised `MADV_HUGEPAGE`,
+//! so the kernel backs it with 2 MiB pages (512 times fewer faults) wherever transparent
+//! huge pages are `madvise` or `always`; where they are `never`, the advice is a no-op
+//! and the mapping behaves like the system allocator's. Growth and shrinkage use `mremap`, which moves
 //! page tables instead of copying. Everything smaller goes to [`std::alloc::System`].
 //!
 //! Freed large blocks are kept (up to [`CACHE_BLOCKS`] of them, [`CACHE_BYTES`] in all)
@@ -22,10 +22,14 @@
 //! kept blocks never raise the peak by more than what is kept at that moment.
 //! [`release_cache`] returns them to the system. A program that hands its arrays to
 //! others (the Python bindings: numpy frees them whenever the user drops them) calls
-//! [`keep_within_scopes`] once; blocks are then kept only while a [`CacheScope`] is open
-//! (the bindings open one per call), and the last scope to close releases them, so
-//! nothing stays resident between calls. The cache is the only state, a mutex-guarded
-//! list of free blocks: no allocation is shared between threads.
+//! [`keep_within_scopes`] once; then the full cache is kept only while a [`CacheScope`]
+//! is open (the bindings open one per call), and the last scope to close trims it to
+//! [`IDLE_CACHE_BYTES`], so that little stays resident between calls while the next
+//! call of the same size (a sweep, a repeated solve) still starts from warm memory. On
+//! a virtual machine that reports freed pages to its host (this project's does), a page
+//! given back costs a host fault on its next first touch: 0.56 GiB/s against 5–6 GiB/s
+//! for a page the guest kept. The cache is the only state, a mutex-guarded list of
+//! free blocks: no allocation is shared between threads.
 //!
 //! Install it in a binary (the Python extension and the benches do) with
 //! `#[global_allocator] static ALLOC: sfr_core::alloc::LargePages = sfr_core::alloc::LargePages;`.
@@ -40,14 +44,15 @@ static SCOPED: AtomicBool = AtomicBool::new(false);
 /// Open [`CacheScope`]s.
 static SCOPES: AtomicUsize = AtomicUsize::new(0);
 
-/// From now on, keep freed large blocks only while a [`CacheScope`] is open (call once,
-/// before the first scope; without it they are always kept, as a benchmark wants).
+/// From now on, keep the full cache of freed large blocks only while a [`CacheScope`] is
+/// open, and at most [`IDLE_CACHE_BYTES`] otherwise (call once, before the first scope;
+/// without it the full cache is always kept, as a benchmark wants).
 pub fn keep_within_scopes() {
     SCOPED.store(true, Ordering::SeqCst);
 }
 
 /// While one is alive, freed large blocks are kept for reuse; the last one to drop
-/// releases them ([`release_cache`]). Scopes nest and may be open in several threads.
+/// trims them to [`IDLE_CACHE_BYTES`]. Scopes nest and may be open in several threads.
 #[derive(Debug)]
 pub struct CacheScope(());
 
@@ -62,14 +67,18 @@ impl CacheScope {
 impl Drop for CacheScope {
     fn drop(&mut self) {
         if SCOPES.fetch_sub(1, Ordering::SeqCst) == 1 {
-            release_cache();
+            os::release_to(IDLE_CACHE_BYTES);
         }
     }
 }
 
-/// Whether a freed block may be kept now.
-fn keeping() -> bool {
-    !SCOPED.load(Ordering::Relaxed) || SCOPES.load(Ordering::Relaxed) > 0
+/// The bytes of freed blocks that may be kept now.
+fn keep_limit() -> usize {
+    if !SCOPED.load(Ordering::Relaxed) || SCOPES.load(Ordering::Relaxed) > 0 {
+        CACHE_BYTES
+    } else {
+        IDLE_CACHE_BYTES
+    }
 }
 
 /// Allocations of at least this many bytes get their own huge-page mapping (4 MiB: two
@@ -82,6 +91,10 @@ pub const CACHE_BLOCKS: usize = 16;
 /// At most this many bytes of freed large blocks are kept for reuse (2 GiB: fifteen
 /// fields of a 4096² grid, four of an 8192² one).
 pub const CACHE_BYTES: usize = 2 << 30;
+
+/// Under [`keep_within_scopes`], at most this many bytes are kept while no scope is open
+/// (256 MiB: the fields of a 1024² prediction).
+pub const IDLE_CACHE_BYTES: usize = 256 << 20;
 
 /// The huge-page size the mappings are aligned to (x86-64 and aarch64 with 4 KiB pages).
 const HUGE: usize = 2 << 20;
@@ -105,7 +118,7 @@ fn round_up(n: usize, to: usize) -> Option<usize> {
 
 #[cfg(target_os = "linux")]
 mod os {
-    use super::{keeping, round_up, CACHE_BLOCKS, CACHE_BYTES, HUGE, PAGE};
+    use super::{keep_limit, round_up, CACHE_BLOCKS, HUGE, PAGE};
     use std::ptr;
     use std::sync::Mutex;
 
@@ -175,12 +188,8 @@ mod os {
     /// Keeps a freed block for reuse, or unmaps it if the cache is full.
     pub(super) unsafe fn give_back(p: *mut u8, size: usize) {
         let Some(len) = round_up(size, PAGE) else { return };
-        if !keeping() {
-            libc::munmap(p as *mut libc::c_void, len);
-            return;
-        }
         let mut c = cache();
-        if c.n < CACHE_BLOCKS && c.bytes + len <= CACHE_BYTES {
+        if c.n < CACHE_BLOCKS && c.bytes + len <= keep_limit() {
             let n = c.n;
             c.blocks[n] = (p as usize, len);
             c.n += 1;
@@ -191,20 +200,33 @@ mod os {
         libc::munmap(p as *mut libc::c_void, len);
     }
 
-    /// Unmaps every kept block.
-    pub(super) fn release() {
+    /// Unmaps kept blocks, the last kept first, until at most `max_bytes` are kept.
+    pub(super) fn release_to(max_bytes: usize) {
         let mut c = cache();
-        for &(p, len) in &c.blocks[..c.n] {
+        while c.n > 0 && c.bytes > max_bytes {
+            let (p, len) = c.blocks[c.n - 1];
             // SAFETY: kept blocks are mappings of this module that nothing else holds
             unsafe { libc::munmap(p as *mut libc::c_void, len) };
+            c.n -= 1;
+            c.bytes -= len;
         }
-        c.n = 0;
-        c.bytes = 0;
     }
 
-    /// A fresh zeroed mapping of `len` bytes (a multiple of a page), its start aligned to
-    /// 2 MiB and advised for huge pages; null if the kernel refuses.
+    /// A fresh zeroed mapping of `len` bytes (a multiple of a page); from 2 MiB on, its
+    /// start aligned to 2 MiB and advised for huge pages; null if the kernel refuses.
     pub(super) unsafe fn map(len: usize) -> *mut u8 {
+        if len < HUGE {
+            // no huge page fits: a plain mapping (kept and reused like the others)
+            let raw = libc::mmap(
+                ptr::null_mut(),
+                len,
+                libc::PROT_READ | libc::PROT_WRITE,
+                libc::MAP_PRIVATE | libc::MAP_ANONYMOUS,
+                -1,
+                0,
+            );
+            return if raw == libc::MAP_FAILED { ptr::null_mut() } else { raw as *mut u8 };
+        }
         let Some(over) = len.checked_add(HUGE) else { return ptr::null_mut() };
         let raw = libc::mmap(
             ptr::null_mut(),
@@ -257,7 +279,7 @@ mod os {
         std::ptr::null_mut()
     }
     pub(super) unsafe fn give_back(_: *mut u8, _: usize) {}
-    pub(super) fn release() {}
+    pub(super) fn release_to(_: usize) {}
     pub(super) unsafe fn remap(_: *mut u8, _: usize, _: usize) -> *mut u8 {
         std::ptr::null_mut()
     }
@@ -267,7 +289,7 @@ mod os {
 /// documentation); the blocks in use are untouched. Safe to call at any time from any
 /// thread.
 pub fn release_cache() {
-    os::release()
+    os::release_to(0)
 }
 
 unsafe impl GlobalAlloc for LargePages {
@@ -382,9 +404,9 @@ mod tests {
     #[test]
     fn new_mappings_start_on_a_huge_page() {
         unsafe {
-            let p = os::map(LARGE_BYTES + PAGE);
+            let p = os::map(2 * HUGE + PAGE);
             assert!(!p.is_null() && p as usize % HUGE == 0);
-            libc::munmap(p as *mut libc::c_void, LARGE_BYTES + PAGE);
+            libc::munmap(p as *mut libc::c_void, 2 * HUGE + PAGE);
         }
     }
 

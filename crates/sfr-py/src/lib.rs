@@ -176,7 +176,7 @@ where
     F: FnOnce() -> sfr_core::Result<T> + Send,
 {
     use std::sync::mpsc::RecvTimeoutError;
-    // freed large blocks are reused within the call and released when it ends
+    // freed large blocks are reused within the call, trimmed to 256 MiB when it ends
     let _cache = sfr_core::alloc::CacheScope::enter();
     let tok = inherited(py).map_or_else(sfr_core::cancel::Token::new, |p| p.child());
     let out: Result<sfr_core::Result<T>, PyErr> = py.detach(|| {
@@ -335,8 +335,8 @@ fn num_threads() -> usize {
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    // numpy frees our arrays whenever the user drops them: keep freed blocks only
-    // during a call (`run_with_progress`)
+    // numpy frees our arrays whenever the user drops them: keep the full cache of freed
+    // blocks only during a call (`run_with_progress`), 256 MiB between calls
     sfr_core::alloc::keep_within_scopes();
     m.add("SingularSystemError", m.py().get_type::<SingularSystemError>())?;
     m.add("SolverError", m.py().get_type::<SolverError>())?;
