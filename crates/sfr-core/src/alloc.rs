@@ -7,10 +7,10 @@
 //! 3–5 s of its 6–7 s in the kernel (theory §4.8).
 //!
 //! [`LargePages`] serves every allocation of at least [`LARGE_BYTES`] from its own
-//! anonymous mapping; from 2 MiB on it is aligned to 2 MiB and advised `MADV_HUGEPAGE`,
-//! so the kernel backs it with 2 MiB pages (512 times fewer faults) wherever transparent
-//! huge pages are `madvise` or `always`; where they are `never`, the advice is a no-op
-//! and the mapping behaves like the system allocator's. Growth and shrinkage use `mremap`, which moves
+//! anonymous mapping, aligned to 2 MiB and advised `MADV_HUGEPAGE`, so the kernel backs
+//! it with 2 MiB pages (512 times fewer faults) wherever transparent huge pages are
+//! `madvise` or `always`; where they are `never`, the advice is a no-op and the mapping
+//! behaves like the system allocator's. Growth and shrinkage use `mremap`, which moves
 //! page tables instead of copying. Everything smaller goes to [`std::alloc::System`].
 //!
 //! Freed large blocks are kept (up to [`CACHE_BLOCKS`] of them, [`CACHE_BYTES`] in all)
@@ -212,21 +212,9 @@ mod os {
         }
     }
 
-    /// A fresh zeroed mapping of `len` bytes (a multiple of a page); from 2 MiB on, its
-    /// start aligned to 2 MiB and advised for huge pages; null if the kernel refuses.
+    /// A fresh zeroed mapping of `len` bytes (a multiple of a page), its start aligned to
+    /// 2 MiB and advised for huge pages; null if the kernel refuses.
     pub(super) unsafe fn map(len: usize) -> *mut u8 {
-        if len < HUGE {
-            // no huge page fits: a plain mapping (kept and reused like the others)
-            let raw = libc::mmap(
-                ptr::null_mut(),
-                len,
-                libc::PROT_READ | libc::PROT_WRITE,
-                libc::MAP_PRIVATE | libc::MAP_ANONYMOUS,
-                -1,
-                0,
-            );
-            return if raw == libc::MAP_FAILED { ptr::null_mut() } else { raw as *mut u8 };
-        }
         let Some(over) = len.checked_add(HUGE) else { return ptr::null_mut() };
         let raw = libc::mmap(
             ptr::null_mut(),
