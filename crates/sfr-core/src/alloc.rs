@@ -6,12 +6,14 @@
 //! costs microseconds. On this project's 2-core VM, the whole 4096² prediction spent
 //! 3–5 s of its 6–7 s in the kernel (theory §4.8).
 //!
-//! [`LargePages`] serves every allocation of at least [`LARGE_BYTES`] from its own
-//! anonymous mapping, aligned to 2 MiB and advised `MADV_HUGEPAGE`, so the kernel backs
-//! it with 2 MiB pages (512 times fewer faults) wherever transparent huge pages are
-//! `madvise` or `always`; where they are `never`, the advice is a no-op and the mapping
-//! behaves like the system allocator's. Growth and shrinkage use `mremap`, which moves
-//! page tables instead of copying. Everything smaller goes to [`std::alloc::System`].
+//! On Linux with 4 KiB pages, [`LargePages`] serves every allocation of at least
+//! [`LARGE_BYTES`] (alignment up to a page) from its own anonymous mapping, created
+//! aligned to 2 MiB (a block moved by `mremap` may lose that) and advised
+//! `MADV_HUGEPAGE`, so the kernel backs it with 2 MiB pages (512 times fewer faults)
+//! wherever transparent huge pages are `madvise` or `always`; where they are `never`, the
+//! advice is a no-op and the mapping behaves like the system allocator's. Growth and
+//! shrinkage use `mremap`, which moves page tables instead of copying. Everything else
+//! goes to [`std::alloc::System`].
 //!
 //! Freed large blocks are kept (up to [`CACHE_BLOCKS`] of them, [`CACHE_BYTES`] in all)
 //! and handed to the next large allocation, resized by `mremap` if need be, and zeroed by
@@ -28,8 +30,9 @@
 //! call of the same size (a sweep, a repeated solve) still starts from warm memory. On
 //! a virtual machine that reports freed pages to its host (this project's does), a page
 //! given back costs a host fault on its next first touch: 0.56 GiB/s against 5–6 GiB/s
-//! for a page the guest kept. The cache is the only state, a mutex-guarded list of
-//! free blocks: no allocation is shared between threads.
+//! for a page the guest kept. The only state is the cache, a mutex-guarded list of free
+//! blocks (no system call is made while it is locked), and the scope counter: no
+//! allocation is shared between threads.
 //!
 //! Install it in a binary (the Python extension and the benches do) with
 //! `#[global_allocator] static ALLOC: sfr_core::alloc::LargePages = sfr_core::alloc::LargePages;`.
@@ -73,6 +76,7 @@ impl Drop for CacheScope {
 }
 
 /// The bytes of freed blocks that may be kept now.
+#[cfg_attr(not(target_os = "linux"), allow(dead_code))]
 fn keep_limit() -> usize {
     if !SCOPED.load(Ordering::Relaxed) || SCOPES.load(Ordering::Relaxed) > 0 {
         CACHE_BYTES
@@ -97,6 +101,7 @@ pub const CACHE_BYTES: usize = 2 << 30;
 pub const IDLE_CACHE_BYTES: usize = 256 << 20;
 
 /// The huge-page size the mappings are aligned to (x86-64 and aarch64 with 4 KiB pages).
+#[cfg_attr(not(target_os = "linux"), allow(dead_code))]
 const HUGE: usize = 2 << 20;
 
 /// The base page size mappings are rounded to; alignments above it go to the system.
@@ -106,10 +111,10 @@ const PAGE: usize = 4096;
 #[derive(Debug, Clone, Copy, Default)]
 pub struct LargePages;
 
-/// Whether a block is served by its own mapping (on Linux only: elsewhere `LargePages`
-/// is the system allocator).
+/// Whether a block is served by its own mapping (on Linux with 4 KiB pages only:
+/// elsewhere `LargePages` is the system allocator).
 fn is_large(size: usize, align: usize) -> bool {
-    cfg!(target_os = "linux") && size >= LARGE_BYTES && align <= PAGE
+    size >= LARGE_BYTES && align <= PAGE && os::pages_are_4k()
 }
 
 fn round_up(n: usize, to: usize) -> Option<usize> {
@@ -120,7 +125,26 @@ fn round_up(n: usize, to: usize) -> Option<usize> {
 mod os {
     use super::{keep_limit, round_up, CACHE_BLOCKS, HUGE, PAGE};
     use std::ptr;
+    use std::sync::atomic::{AtomicU8, Ordering};
     use std::sync::Mutex;
+
+    /// Whether the kernel's pages are 4 KiB, read once: 0 not yet, 1 yes, 2 no (an
+    /// aarch64 kernel with 16 or 64 KiB pages: the rounding and 2 MiB trimming here assume
+    /// 4 KiB, so there every block goes to the system allocator).
+    static PAGES_4K: AtomicU8 = AtomicU8::new(0);
+
+    pub(super) fn pages_are_4k() -> bool {
+        match PAGES_4K.load(Ordering::Relaxed) {
+            1 => true,
+            2 => false,
+            _ => {
+                // SAFETY: sysconf only reads a constant of the system
+                let ok = unsafe { libc::sysconf(libc::_SC_PAGESIZE) } == PAGE as libc::c_long;
+                PAGES_4K.store(if ok { 1 } else { 2 }, Ordering::Relaxed);
+                ok
+            }
+        }
+    }
 
     /// Freed mappings `(start, length)` kept for reuse.
     struct Cache {
@@ -202,13 +226,21 @@ mod os {
 
     /// Unmaps kept blocks, the last kept first, until at most `max_bytes` are kept.
     pub(super) fn release_to(max_bytes: usize) {
-        let mut c = cache();
-        while c.n > 0 && c.bytes > max_bytes {
-            let (p, len) = c.blocks[c.n - 1];
+        // taken out under the lock, unmapped after it (no system call while it is held)
+        let mut out = [(0usize, 0usize); CACHE_BLOCKS];
+        let mut m = 0;
+        {
+            let mut c = cache();
+            while c.n > 0 && c.bytes > max_bytes {
+                out[m] = c.blocks[c.n - 1];
+                m += 1;
+                c.n -= 1;
+                c.bytes -= out[m - 1].1;
+            }
+        }
+        for &(p, len) in &out[..m] {
             // SAFETY: kept blocks are mappings of this module that nothing else holds
             unsafe { libc::munmap(p as *mut libc::c_void, len) };
-            c.n -= 1;
-            c.bytes -= len;
         }
     }
 
@@ -268,6 +300,9 @@ mod os {
     }
     pub(super) unsafe fn give_back(_: *mut u8, _: usize) {}
     pub(super) fn release_to(_: usize) {}
+    pub(super) fn pages_are_4k() -> bool {
+        false
+    }
     pub(super) unsafe fn remap(_: *mut u8, _: usize, _: usize) -> *mut u8 {
         std::ptr::null_mut()
     }
@@ -335,6 +370,14 @@ unsafe impl GlobalAlloc for LargePages {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::sync::Mutex;
+
+    /// The cache is global: these tests run one at a time, so each sees what it did.
+    static SERIAL: Mutex<()> = Mutex::new(());
+
+    fn serial() -> std::sync::MutexGuard<'static, ()> {
+        SERIAL.lock().unwrap_or_else(|e| e.into_inner())
+    }
 
     fn fill(p: *mut u8, n: usize, seed: u8) {
         for i in (0..n).step_by(4093) {
@@ -350,6 +393,7 @@ mod tests {
 
     #[test]
     fn large_blocks_are_page_aligned_zeroed_and_keep_their_bytes_through_realloc() {
+        let _s = serial();
         let a = LargePages;
         // small -> large -> larger -> large -> small, with the contents carried along
         let sizes = [1000, LARGE_BYTES - 1, LARGE_BYTES, 3 * LARGE_BYTES + 17, LARGE_BYTES + 5, 5000, 64];
@@ -391,6 +435,7 @@ mod tests {
     #[cfg(target_os = "linux")]
     #[test]
     fn new_mappings_start_on_a_huge_page() {
+        assert!(os::pages_are_4k(), "the x86-64 CI machine has 4 KiB pages");
         unsafe {
             let p = os::map(2 * HUGE + PAGE);
             assert!(!p.is_null() && p as usize % HUGE == 0);
@@ -400,8 +445,10 @@ mod tests {
 
     #[test]
     fn kept_blocks_come_back_zeroed_when_asked_and_resized() {
+        let _s = serial();
         let a = LargePages;
         unsafe {
+            release_cache();
             for (first, second) in
                 [(LARGE_BYTES, LARGE_BYTES), (3 * LARGE_BYTES, LARGE_BYTES + 1), (LARGE_BYTES, 5 * LARGE_BYTES)]
             {
@@ -413,6 +460,9 @@ mod tests {
                 let l2 = Layout::from_size_align(second, 8).unwrap();
                 let q = a.alloc_zeroed(l2);
                 assert!(!q.is_null());
+                if first == second {
+                    assert_eq!(p, q, "the kept block of the same length is handed back");
+                }
                 assert!((0..second).all(|i| *q.add(i) == 0), "{first} -> {second}: not zeroed");
                 fill(q, second, 9);
                 check(q, second, 9);
@@ -428,19 +478,33 @@ mod tests {
 
     #[test]
     fn vectors_in_many_threads_share_nothing() {
+        let _s = serial();
+        // each thread holds several blocks at once, all threads meet at a barrier, and
+        // only then checks its blocks: a block handed to two threads would be overwritten
+        let barrier = std::sync::Arc::new(std::sync::Barrier::new(4));
         let handles: Vec<_> = (0..4)
             .map(|t| {
+                let barrier = barrier.clone();
                 std::thread::spawn(move || {
                     let a = LargePages;
-                    for round in 0..8usize {
-                        let n = LARGE_BYTES + round * 12345 + t;
-                        unsafe {
-                            let l = Layout::from_size_align(n, 8).unwrap();
-                            let p = a.alloc(l);
-                            assert!(!p.is_null());
-                            fill(p, n, t as u8);
-                            check(p, n, t as u8);
-                            a.dealloc(p, l);
+                    for round in 0..4usize {
+                        let held: Vec<(*mut u8, Layout)> = (0..3)
+                            .map(|b| {
+                                let n = LARGE_BYTES + (round * 3 + b) * 12345 + t;
+                                let l = Layout::from_size_align(n, 8).unwrap();
+                                let p = unsafe { a.alloc(l) };
+                                assert!(!p.is_null());
+                                fill(p, n, (t * 16 + b) as u8);
+                                (p, l)
+                            })
+                            .collect();
+                        barrier.wait();
+                        for (b, &(p, l)) in held.iter().enumerate() {
+                            check(p, l.size(), (t * 16 + b) as u8);
+                        }
+                        barrier.wait();
+                        for (p, l) in held {
+                            unsafe { a.dealloc(p, l) }; // into the cache, taken again next round
                         }
                     }
                 })
