@@ -13,6 +13,10 @@
 #[global_allocator]
 static ALLOC: sfr_core::alloc::LargePages = sfr_core::alloc::LargePages;
 
+#[path = "args.rs"]
+mod args;
+use args::{flag, grid_size};
+
 use sfr_core::presets::{solve_silo, SiloParams};
 use sfr_core::spot::Tolerance;
 use std::time::Instant;
@@ -25,11 +29,8 @@ fn peak_rss_bytes() -> Option<f64> {
 }
 
 fn main() {
-    // the first number that is not the value of a `--flag`
-    let args: Vec<String> = std::env::args().collect();
-    let n: usize =
-        (1..args.len()).filter(|&i| !args[i - 1].starts_with("--")).find_map(|i| args[i].parse().ok()).unwrap_or(1024);
-    let tol = if std::env::args().skip_while(|a| a != "--tol").nth(1).as_deref() == Some("discretisation") {
+    let n = grid_size(1024);
+    let tol = if flag::<String>("--tol").as_deref() == Some("discretisation") {
         Tolerance::Discretisation
     } else {
         Tolerance::Residual(sfr_core::spot::ITERATIVE_TOL)
@@ -37,8 +38,7 @@ fn main() {
     if std::env::args().any(|a| a == "--threads") {
         // the same prediction in a 1-thread and a 2-thread pool, alternately (so both see
         // the same machine), best of `--reps` (default 3) each
-        let reps: usize =
-            std::env::args().skip_while(|a| a != "--reps").nth(1).and_then(|v| v.parse().ok()).unwrap_or(3);
+        let reps: usize = flag("--reps").unwrap_or(3);
         let p = SiloParams { width: n as f64 * 0.5, height: n as f64 * 0.5, cell: 0.5, tol, ..Default::default() };
         let pools: Vec<rayon::ThreadPool> = [1usize, 2]
             .iter()
@@ -77,7 +77,7 @@ fn main() {
     }
     // `--reps R`: the prediction R times in this process; the first run takes fresh memory
     // from the kernel, the later ones reuse the allocator's kept blocks (sfr_core::alloc)
-    let reps: usize = std::env::args().skip_while(|a| a != "--reps").nth(1).and_then(|v| v.parse().ok()).unwrap_or(1);
+    let reps: usize = flag("--reps").unwrap_or(1);
     let p = SiloParams { width: n as f64 * 0.5, height: n as f64 * 0.5, cell: 0.5, tol, ..Default::default() };
     let cells = (n * n) as f64;
     let mut best = f64::INFINITY;

@@ -32,9 +32,9 @@ use sfr_core::presets::{solve_silo, SiloParams};
 use sfr_core::spot::Tolerance;
 use std::time::Instant;
 
-fn arg<T: std::str::FromStr>(name: &str) -> Option<T> {
-    std::env::args().skip_while(|a| a != name).nth(1).and_then(|v| v.parse().ok())
-}
+#[path = "args.rs"]
+mod args;
+use args::{flag, grid_size};
 
 /// Seconds of one parallel copy of `src` into `dst` (chunks of 1 MiB values over the pool).
 fn copy_seconds(src: &[f64], dst: &mut [f64]) -> f64 {
@@ -45,12 +45,9 @@ fn copy_seconds(src: &[f64], dst: &mut [f64]) -> f64 {
 }
 
 fn main() {
-    // the first number that is not the value of a `--flag`
-    let args: Vec<String> = std::env::args().collect();
-    let n: usize =
-        (1..args.len()).filter(|&i| !args[i - 1].starts_with("--")).find_map(|i| args[i].parse().ok()).unwrap_or(2048);
-    let reps: usize = arg("--reps").unwrap_or(3);
-    let tol = match arg::<f64>("--tol") {
+    let n = grid_size(2048);
+    let reps: usize = flag("--reps").unwrap_or(3);
+    let tol = match flag::<f64>("--tol") {
         Some(t) => Tolerance::Residual(t),
         None => Tolerance::Discretisation,
     };
