@@ -46,7 +46,7 @@ def test_discretisation_tolerance_reaches_the_converged_error(h: float) -> None:
     assert fmg.method == "multigrid" and converged.residual < 1e-9
     e_conv, e_fmg = _error(converged), _error(fmg)
     # measured: ratios 0.9998, 1.0172, 0.9976, 0.9962 at h = 1, 0.5, 0.25, 0.125 d, in
-    # 1, 1, 2, 2 fine cycles and 18.4, 14.7, 20.5, 19.7 work units (converged: 110-113)
+    # 1, 1, 2, 2 fine cycles and 17.8, 13.6, 18.6, 17.7 work units (converged: 102-107)
     assert abs(e_fmg / e_conv - 1.0) < 0.05, (h, e_fmg, e_conv)
     # the residual is the true one, larger than the converged solve's but reported
     assert 1e-9 < fmg.residual < 1e-2

@@ -58,7 +58,10 @@ impl Hierarchy {
 
     /// Work units of one V-cycle from level `l` (see [`Hierarchy::work_units`]).
     pub fn vcycle_work(&self, l: usize) -> f64 {
-        let per_cell = (self.sweeps + self.post_sweeps.unwrap_or(self.sweeps)) as f64 + 2.0;
+        // sweeps, the prolongation, and the residual: half of one after a sweep (one
+        // colour, see `Op::restrict_residual`)
+        let residual = if self.sweeps > 0 { 0.5 } else { 1.0 };
+        let per_cell = (self.sweeps + self.post_sweeps.unwrap_or(self.sweeps)) as f64 + 1.0 + residual;
         (l..self.levels.len() - 1).map(|m| per_cell * self.frac(m)).sum::<f64>()
             + self.coarsest_work()
             + self.local_work(l)
@@ -69,8 +72,11 @@ impl Hierarchy {
     /// One work unit is one residual evaluation `b - A x` on the fine level (about ten
     /// flops per cell). A level of `n_l` cells costs `n_l / N` of that per pass: a
     /// red–black Gauss–Seidel sweep counts 1, a residual (with its fused restriction)
-    /// 1, a bilinear prolongation 1, a bicubic one 1.5, a restriction of a right-hand
-    /// side 0.25 (per cell of the finer level); the coarsest direct solve counts
+    /// 1, or 0.5 right after a sweep (only the colour not relaxed last is evaluated:
+    /// the other's residual is zero; plus the full residual on the cells around the
+    /// boxes of local relaxation, counted by [`Hierarchy::local_work`]), a bilinear
+    /// prolongation 1, a bicubic one 1.5, a restriction of a right-hand side 0.25 (per
+    /// cell of the finer level); the coarsest direct solve counts
     /// [`Hierarchy::coarsest_work`]; an operator application of BiCGStab counts 1.
     /// Vector updates, copies and norms are not counted; neither is the setup
     /// (rediscretisation and factorisation, [`MgStats::setup_seconds`]).
@@ -140,10 +146,11 @@ impl Hierarchy {
             };
             return Ok(stats);
         }
-        let mut r = vec![0.0; n];
-        self.fine.residual(b, x, &mut r);
-        self.wu += 1.0;
-        stats.residual = norm(&r) / bn;
+        // the last fine cycle ended with a red–black sweep (colour 1, then 0) unless it
+        // had no post-smoothing: then only colour 1 can have a residual
+        let live = (self.fmg_sweeps.1 > 0).then_some(1);
+        stats.residual = self.fine.op().residual_norm(b, x, live) / bn;
+        self.wu += if live.is_some() { 0.5 } else { 1.0 };
         if !stats.residual.is_finite() {
             return Err(SfrError::Solver("full multigrid produced non-finite values".into()));
         }

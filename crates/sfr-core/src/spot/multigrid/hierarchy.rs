@@ -287,7 +287,16 @@ impl Hierarchy {
         let (nx, ny) = (self.levels[l].nx, self.levels[l].ny);
         let (cnx, cny) = (nx / 2, ny / 2);
         let Some(((rc, zc), rest)) = work.split_first_mut() else { return };
-        a.restrict_residual(b, z, rc);
+        // after a red–black sweep (colours 0 then 1) only colour 0 has a residual,
+        // except in the boxes relaxed since and the ring of cells around them
+        if self.sweeps > 0 {
+            a.restrict_residual(b, z, rc, Some(0));
+            for &bx in self.relaxed_boxes(l) {
+                a.restrict_residual_box(b, z, rc, bx);
+            }
+        } else {
+            a.restrict_residual(b, z, rc, None);
+        }
         if let Some(k) = self.pins[l + 1] {
             rc[k] = 0.0; // the coarse cell of the pin carries no correction
         }
@@ -304,9 +313,18 @@ impl Hierarchy {
         }
     }
 
+    /// The boxes of local relaxation of level `l` in the cycles running now (none
+    /// outside full multigrid).
+    fn relaxed_boxes(&self, l: usize) -> &[(usize, usize, usize, usize)] {
+        if self.local_sweeps == 0 {
+            return &[];
+        }
+        self.local.get(l).map_or(&[][..], |v| &v[..])
+    }
+
     /// The local relaxation of level `l` (none outside full multigrid).
     fn relax_locally<T: Coef>(&self, a: Op<'_, T>, l: usize, b: &[f64], z: &mut [f64], reverse: bool) {
-        for &bx in self.local.get(l).map_or(&[][..], |v| &v[..]) {
+        for &bx in self.relaxed_boxes(l) {
             for _ in 0..self.local_sweeps {
                 a.gs_box(b, z, bx, reverse);
             }
@@ -358,16 +376,32 @@ impl Hierarchy {
             .collect()
     }
 
-    /// Work units of the local relaxation of one V-cycle from level `l`.
+    /// Work units of the local relaxation of one V-cycle from level `l`: its sweeps,
+    /// and the full residual on the blocks around its boxes ([`box_blocks`]) that the
+    /// one-colour restriction after the pre-smoothing leaves out.
     pub(super) fn local_work(&self, l: usize) -> f64 {
         if self.local_sweeps == 0 || self.local.len() != self.levels.len() {
             return 0.0;
         }
         let n0 = self.levels[0].len() as f64;
+        let last = self.levels.len() - 1;
         // every level the cycle relaxes (not the coarsest, solved directly), both sides
-        let cells: usize =
-            self.local[l..self.levels.len() - 1].iter().flatten().map(|&(i0, i1, j0, j1)| (i1 - i0) * (j1 - j0)).sum();
-        2.0 * self.local_sweeps as f64 * cells as f64 / n0
+        let cells: usize = self.local[l..last].iter().flatten().map(|&(i0, i1, j0, j1)| (i1 - i0) * (j1 - j0)).sum();
+        // and the full residual on the blocks around the boxes after the pre-smoothing
+        let fixed: usize = if self.sweeps > 0 {
+            (l..last)
+                .flat_map(|m| {
+                    let lv = &self.levels[m];
+                    self.local[m].iter().map(move |&bx| {
+                        let (ics, jcs) = box_blocks(bx, lv.nx, lv.ny, lv.periodic);
+                        4 * ics.len() * jcs.len()
+                    })
+                })
+                .sum()
+        } else {
+            0
+        };
+        (2.0 * self.local_sweeps as f64 * cells as f64 + fixed as f64) / n0
     }
 
     /// Applies one V-cycle as a preconditioner: `z ≈ A⁻¹ r`.

@@ -12,7 +12,8 @@
 //! walls-only problem, [`Hierarchy::for_mesh`]) is an identity row on the fine level and a
 //! zero-correction cell on the coarse ones.
 //! Restriction sums the four fine residuals (the coarse finite-volume balance; it is
-//! fused with the residual computation); prolongation is bilinear. Smoothing is
+//! fused with the residual computation, and after a red–black sweep evaluates only the
+//! colour relaxed first, the other's residual being zero); prolongation is bilinear. Smoothing is
 //! red–black Gauss–Seidel in one pass over memory, parallel over blocks of rows and
 //! bit-identical for any thread count. The coarsest level (at most [`COARSEST_MAX`]
 //! cells, reached by halving while both sizes are even) is solved by faer's sparse LU.

@@ -113,28 +113,103 @@ impl<'a, T: Coef> Op<'a, T> {
     }
 
     /// Sum of the residual `b - A x` over each 2×2 block: the coarse right-hand side.
-    pub(super) fn restrict_residual(&self, b: &[f64], x: &[f64], rc: &mut [f64]) {
-        if self.periodic {
-            self.restrict_residual_p::<true>(b, x, rc)
-        } else {
-            self.restrict_residual_p::<false>(b, x, rc)
+    ///
+    /// `live`: `Some(c)` when only the cells of colour `c` (`(i + j) % 2 == c`) can have
+    /// a non-zero residual, because the other colour was the last one relaxed by a
+    /// red–black sweep ([`Op::rbgs`] leaves its residual zero up to rounding): only the
+    /// two cells of that colour in each block are evaluated, half the work.
+    pub(super) fn restrict_residual(&self, b: &[f64], x: &[f64], rc: &mut [f64], live: Option<usize>) {
+        // (the blocks need an even row: a periodic one keeps its colouring across the seam)
+        match (self.periodic, live) {
+            (true, None) => self.restrict_residual_p::<true, 2>(b, x, rc),
+            (true, Some(c)) if c % 2 == 0 => self.restrict_residual_p::<true, 0>(b, x, rc),
+            (true, Some(_)) => self.restrict_residual_p::<true, 1>(b, x, rc),
+            (false, None) => self.restrict_residual_p::<false, 2>(b, x, rc),
+            (false, Some(c)) if c % 2 == 0 => self.restrict_residual_p::<false, 0>(b, x, rc),
+            (false, Some(_)) => self.restrict_residual_p::<false, 1>(b, x, rc),
         }
     }
 
-    fn restrict_residual_p<const P: bool>(&self, b: &[f64], x: &[f64], rc: &mut [f64]) {
+    /// [`Op::restrict_residual`] with the live colour `C` (0 or 1; 2: both).
+    fn restrict_residual_p<const P: bool, const C: u8>(&self, b: &[f64], x: &[f64], rc: &mut [f64]) {
         let nx = self.nx;
         let cnx = nx / 2;
         rc.par_chunks_mut(cnx).enumerate().for_each(|(jc, row)| {
             for (ic, v) in row.iter_mut().enumerate() {
                 let (i, j) = (2 * ic, 2 * jc);
                 let k = j * nx + i;
-                *v = b[k] + b[k + 1] + b[k + nx] + b[k + nx + 1]
-                    - self.row_dot::<P>(x, i, j)
-                    - self.row_dot::<P>(x, i + 1, j)
-                    - self.row_dot::<P>(x, i, j + 1)
-                    - self.row_dot::<P>(x, i + 1, j + 1);
+                // colour 0: (i, j) and (i + 1, j + 1); colour 1: the other two
+                let even = || b[k] + b[k + nx + 1] - self.row_dot::<P>(x, i, j) - self.row_dot::<P>(x, i + 1, j + 1);
+                let odd = || b[k + 1] + b[k + nx] - self.row_dot::<P>(x, i + 1, j) - self.row_dot::<P>(x, i, j + 1);
+                *v = match C {
+                    0 => even(),
+                    1 => odd(),
+                    _ => even() + odd(),
+                };
             }
         });
+    }
+
+    /// The coarse right-hand side `rc` of [`Op::restrict_residual`] recomputed from all
+    /// four cells on the 2×2 blocks that meet the box `[i0, i1) x [j0, j1)` grown by one
+    /// cell (the cells a local relaxation of the box changed, and their neighbours):
+    /// after a red–black sweep and a relaxation of the box, `rc` is then exact.
+    /// Overwriting makes overlapping boxes harmless.
+    pub(super) fn restrict_residual_box(&self, b: &[f64], x: &[f64], rc: &mut [f64], bx: (usize, usize, usize, usize)) {
+        let nx = self.nx;
+        let cnx = nx / 2;
+        let (ics, jcs) = box_blocks(bx, nx, self.ny, self.periodic);
+        let row = |i: usize, j: usize| {
+            if self.periodic {
+                self.row_dot::<true>(x, i, j)
+            } else {
+                self.row_dot::<false>(x, i, j)
+            }
+        };
+        for jc in jcs {
+            for ic in ics.clone() {
+                let (i, j) = (2 * ic, 2 * jc);
+                let k = j * nx + i;
+                rc[jc * cnx + ic] = b[k] + b[k + 1] + b[k + nx] + b[k + nx + 1]
+                    - row(i, j)
+                    - row(i + 1, j)
+                    - row(i, j + 1)
+                    - row(i + 1, j + 1);
+            }
+        }
+    }
+
+    /// `||b - A x||₂`, over the cells of colour `c` only when `live` is `Some(c)` (see
+    /// [`Op::restrict_residual`]); rows summed in order (independent of the threads).
+    pub(super) fn residual_norm(&self, b: &[f64], x: &[f64], live: Option<usize>) -> f64 {
+        if self.periodic {
+            self.residual_norm_p::<true>(b, x, live)
+        } else {
+            self.residual_norm_p::<false>(b, x, live)
+        }
+    }
+
+    fn residual_norm_p<const P: bool>(&self, b: &[f64], x: &[f64], live: Option<usize>) -> f64 {
+        let nx = self.nx;
+        // an odd periodic row breaks the colouring at its seam
+        let live = live.filter(|_| !P || nx % 2 == 0);
+        let rows: Vec<f64> = (0..self.ny)
+            .into_par_iter()
+            .map(|j| {
+                let (first, step) = match live {
+                    Some(c) => ((j + c) % 2, 2),
+                    None => (0, 1),
+                };
+                (first..nx)
+                    .step_by(step)
+                    .map(|i| {
+                        let r = b[j * nx + i] - self.row_dot::<P>(x, i, j);
+                        r * r
+                    })
+                    .sum::<f64>()
+            })
+            .collect();
+        rows.iter().sum::<f64>().sqrt()
     }
 
     /// Gauss–Seidel update of the cells of one colour (`(i + j) % 2 == color`) in row `j`
@@ -262,6 +337,22 @@ impl<'a, T: Coef> Op<'a, T> {
             }
         }
     }
+}
+
+/// The coarse blocks (ranges of `ic`, `jc`) that [`Op::restrict_residual_box`]
+/// recomputes for the box `bx` on an `nx x ny` level: those meeting the box grown by one
+/// cell, every block of its rows if it touches a periodic seam (the neighbours across
+/// it change too).
+pub(super) fn box_blocks(
+    bx: (usize, usize, usize, usize),
+    nx: usize,
+    ny: usize,
+    periodic: bool,
+) -> (std::ops::Range<usize>, std::ops::Range<usize>) {
+    let (i0, i1) =
+        if periodic && (bx.0 == 0 || bx.1 >= nx) { (0, nx) } else { (bx.0.saturating_sub(1), (bx.1 + 1).min(nx)) };
+    let (j0, j1) = (bx.2.saturating_sub(1), (bx.3 + 1).min(ny));
+    (i0 / 2..i1.div_ceil(2), j0 / 2..j1.div_ceil(2))
 }
 
 impl Stencil5 {

@@ -72,6 +72,49 @@ fn fused_sweep_equals_two_pass_sweep() {
 }
 
 #[test]
+fn one_colour_residuals_are_the_full_ones_after_a_sweep() {
+    // after a red–black sweep the last colour's residual is zero: the one-colour
+    // restriction, with the blocks around locally relaxed boxes recomputed, and the
+    // one-colour norm equal the full ones (closed and periodic rows; a box on the seam)
+    let (g, dx, dy, bcs, ls) = silo_problem(64);
+    let prob =
+        SpotProblem { grid: &g, dx: &dx, dy: &dy, spot_size: ls, bcs: &bcs, scheme: Default::default(), mask: None };
+    let b: Vec<f64> = (0..g.len()).map(|k| ((k * 31) % 17) as f64 - 8.0).collect();
+    for periodic in [false, true] {
+        let mut a = prob.stencil().unwrap();
+        a.periodic_x = periodic;
+        let op = a.op();
+        let mut x: Vec<f64> = (0..g.len()).map(|k| (k % 7) as f64).collect();
+        op.rbgs(&b, &mut x, false);
+        let boxes = [(0, 5, 0, 4), (20, 29, 7, 12), (25, 33, 9, 20), (59, 64, 60, 64)];
+        for &bx in &boxes {
+            op.gs_box(&b, &mut x, bx, false);
+        }
+        let mut full = vec![0.0; g.len() / 4];
+        op.restrict_residual(&b, &x, &mut full, None);
+        let mut half = vec![f64::NAN; g.len() / 4];
+        op.restrict_residual(&b, &x, &mut half, Some(0));
+        let scale = full.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(scale > 1.0);
+        let far = full.iter().zip(&half).filter(|(f, h)| (*f - *h).abs() > 1e-12 * scale).count();
+        assert!(far > 0, "the boxes leave residuals the one-colour pass misses");
+        for &bx in &boxes {
+            op.restrict_residual_box(&b, &x, &mut half, bx);
+        }
+        for (k, (f, h)) in full.iter().zip(&half).enumerate() {
+            assert!((f - h).abs() <= 1e-12 * scale, "periodic {periodic} block {k}: {f} vs {h}");
+        }
+        // the norm after a reversed sweep (colour 1, then 0): colour 1 only
+        op.rbgs(&b, &mut x, true);
+        let (n1, n) = (op.residual_norm(&b, &x, Some(1)), op.residual_norm(&b, &x, None));
+        let mut r = vec![0.0; g.len()];
+        op.residual(&b, &x, &mut r);
+        assert!((n - norm(&r)).abs() <= 1e-12 * n);
+        assert!((n1 - n).abs() <= 1e-9 * n && n > 0.0, "{n1} vs {n}");
+    }
+}
+
+#[test]
 fn krylov_takes_over_when_cycles_stall() {
     // a zero stall factor hands over to BiCGStab after the first V-cycle; with one
     // sweep of smoothing and strong drift (L_s small against the coarse cells) the
@@ -200,13 +243,13 @@ fn full_multigrid_reaches_the_discretisation_error_of_a_manufactured_solution() 
 #[test]
 fn full_multigrid_work_units_count_the_cycles() {
     // the count is the sum of its parts: the residual solve's is one residual per
-    // V-cycle iteration plus the cycles, and a V-cycle from level 0 costs (2 sweeps + 2)
-    // per level share plus the coarsest solve
+    // V-cycle iteration plus the cycles, and a V-cycle from level 0 costs (2 sweeps + a
+    // prolongation + half a residual) per level share plus the coarsest solve
     let (g, dx, dy, bcs, ls) = silo_problem(128);
     let prob =
         SpotProblem { grid: &g, dx: &dx, dy: &dy, spot_size: ls, bcs: &bcs, scheme: Default::default(), mask: None };
     let mut h = Hierarchy::with_coarsest(&prob, 64).unwrap();
-    let per_cell = 2.0 * h.sweeps as f64 + 2.0;
+    let per_cell = 2.0 * h.sweeps as f64 + 1.5;
     let v0 = per_cell * (1.0 + 0.25 + 0.0625 + 0.015625) + h.coarsest_work();
     assert!((h.vcycle_work(0) - v0).abs() < 1e-12);
     let b = h.operator().rhs.clone();
@@ -232,6 +275,7 @@ fn local_relaxation_boxes_sit_on_the_orifice_edges() {
     let src: Vec<usize> = (0..g.nx).filter(|&i| h.operator().rhs[i] != 0.0).collect();
     assert_eq!((src[0], *src.last().unwrap(), src.len()), (60, 67, 8));
     let boxes = h.local_boxes(4);
+    let boxes_fine = boxes[0].clone();
     assert_eq!(boxes.len(), h.n_levels());
     assert_eq!(boxes[0], vec![(56, 65, 0, 5), (63, 72, 0, 5)]);
     assert_eq!(boxes[1], vec![(26, 35, 0, 5), (29, 38, 0, 5)]);
@@ -241,5 +285,16 @@ fn local_relaxation_boxes_sit_on_the_orifice_edges() {
     h.local = boxes;
     h.local_sweeps = 3;
     let cells: usize = h.local[..h.n_levels() - 1].iter().flatten().map(|b| (b.1 - b.0) * (b.3 - b.2)).sum();
-    assert!((h.local_work(0) - 6.0 * cells as f64 / g.len() as f64).abs() < 1e-15);
+    // and the full residual on the 2x2 blocks meeting each box grown by a cell: the
+    // fine level's (56..65, 0..5) box is cells 55..66 x 0..6, blocks 27..33 x 0..3
+    assert_eq!(box_blocks(boxes_fine[0], g.nx, g.ny, false), (27..33, 0..3));
+    let blocks: usize = (0..h.n_levels() - 1)
+        .flat_map(|l| h.local[l].iter().map(move |&b| (l, b)))
+        .map(|(l, b)| {
+            let (i, j) = box_blocks(b, g.nx >> l, g.ny >> l, false);
+            i.len() * j.len()
+        })
+        .sum();
+    let expect = (6.0 * cells as f64 + 4.0 * blocks as f64) / g.len() as f64;
+    assert!((h.local_work(0) - expect).abs() < 1e-15, "{} {expect}", h.local_work(0));
 }
