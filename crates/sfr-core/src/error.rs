@@ -4,7 +4,6 @@
 //! arguments first and returns an [`SfrError`] that names the offending parameter and
 //! the allowed range, so that the bindings can raise a clear Python exception.
 
-use rayon::prelude::*;
 use std::fmt;
 
 /// Everything that can go wrong in the core.
@@ -128,7 +127,7 @@ pub fn friction_angle(name: &'static str, deg: f64) -> Result<f64> {
 /// Every value of `a` finite, else an error naming the array.
 pub fn all_finite(name: &'static str, a: &[f64]) -> Result<()> {
     // in parallel (the arrays are whole grids); the first offending index is reported
-    match a.par_iter().position_first(|v| !v.is_finite()) {
+    match crate::par::first_index(a, |v| !v.is_finite()) {
         None => Ok(()),
         Some(k) => Err(SfrError::invalid(name, format!("{} at flat index {k}", a[k]), "finite values everywhere")),
     }

@@ -136,10 +136,9 @@ pub fn domain_drift(
     domain.grid.check_field("p", &stress.p)?;
     // a full rectangle needs no mask (the unmasked gradient is the faster one)
     let mask = (!domain.is_rectangle()).then(|| domain.mask());
-    // position_first, not enumerate().find_first (ten times slower: 0.15 s at 4096²)
     let tension = match &mask {
-        None => stress.p.par_iter().position_first(|p| !(*p >= 0.0)),
-        Some(m) => stress.p.par_iter().zip(m.par_iter()).position_first(|(p, on)| *on && !(*p >= 0.0)),
+        None => crate::par::first_index(&stress.p, |p| !(*p >= 0.0)),
+        Some(m) => crate::par::first_index_zip(&stress.p, m, |p, on| *on && !(*p >= 0.0)),
     };
     if let Some(k) = tension {
         return Err(SfrError::invalid(

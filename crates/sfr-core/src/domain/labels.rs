@@ -135,7 +135,7 @@ impl Domain {
 
     /// Whether every cell is material (a full rectangle, no mask).
     pub fn is_rectangle(&self) -> bool {
-        self.region.par_iter().all(|r| *r == 0)
+        crate::par::first_index(&self.region, |r| *r != 0).is_none()
     }
 
     /// Material mask (`true` = material).
@@ -176,7 +176,7 @@ impl Domain {
                 g.len()
             )));
         }
-        if let Some(r) = self.region.par_iter().find_first(|r| **r as usize > nb) {
+        if let Some(r) = crate::par::first_index(&self.region, |r| *r as usize > nb).map(|k| self.region[k]) {
             return Err(SfrError::invalid(
                 "region",
                 r,
