@@ -36,7 +36,8 @@ pub struct MgStats {
 pub struct Hierarchy {
     /// The fine operator in `f64` (outer residuals).
     pub(super) fine: Stencil5,
-    /// Preconditioner levels, fine first.
+    /// Preconditioner levels, fine first (the fine one's coefficients made on first use,
+    /// [`Hierarchy::fine_f32`]).
     pub(super) levels: Vec<Stencil32>,
     /// Per level: the pinned (fine) or zero-correction (coarse) cell, if any.
     pub(super) pins: Vec<Option<usize>>,
@@ -136,7 +137,10 @@ impl Hierarchy {
             (k, row)
         });
         let mut pins = vec![pin];
-        let mut levels = vec![Stencil32::new(&fine)];
+        // the fine level's f32 copy only serves the V-cycle as a preconditioner of the
+        // residual-tolerance path: it is made when that path first runs (full
+        // multigrid smooths the fine level with the f64 operator)
+        let mut levels = vec![Stencil32::shape_of(&fine)];
         let mut coarse = None;
         let mut level: Option<L::Coarse> = None;
         for l in 1..nlev {
@@ -404,8 +408,19 @@ impl Hierarchy {
         (2.0 * self.local_sweeps as f64 * cells as f64 + fixed as f64) / n0
     }
 
+    /// Makes the fine level's `f32` copy if it is not there yet, its time counted in
+    /// the setup.
+    fn fine_f32(&mut self) {
+        if !self.levels[0].has_coefficients() {
+            let t0 = std::time::Instant::now();
+            self.levels[0] = Stencil32::new(&self.fine);
+            self.setup_seconds += t0.elapsed().as_secs_f64();
+        }
+    }
+
     /// Applies one V-cycle as a preconditioner: `z ≈ A⁻¹ r`.
     pub fn precondition(&mut self, r: &[f64], z: &mut [f64]) {
+        self.fine_f32();
         self.vcycles += 1;
         self.wu += self.vcycle_work(0);
         let mut work = std::mem::take(&mut self.work);
@@ -424,6 +439,7 @@ impl Hierarchy {
         }
         crate::error::all_finite("rhs", b)?;
         crate::error::all_finite("initial guess", x)?;
+        self.fine_f32();
         let t0 = std::time::Instant::now();
         self.vcycles = 0;
         self.wu = 0.0;

@@ -406,6 +406,15 @@ impl Stencil32 {
             c: [conv(&a.diag), conv(&a.w), conv(&a.e), conv(&a.s), conv(&a.n)],
         }
     }
+    /// The level's shape without coefficients (the fine level until
+    /// [`Hierarchy`]'s residual-tolerance path needs its `f32` copy).
+    pub(super) fn shape_of(a: &Stencil5) -> Self {
+        Stencil32 { nx: a.nx, ny: a.ny, periodic: a.periodic_x, c: Default::default() }
+    }
+    /// Whether the coefficients are there (see [`Stencil32::shape_of`]).
+    pub(super) fn has_coefficients(&self) -> bool {
+        self.c[0].len() == self.len()
+    }
     pub(super) fn op(&self) -> Op<'_, f32> {
         Op {
             nx: self.nx,

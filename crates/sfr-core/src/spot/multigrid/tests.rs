@@ -258,6 +258,13 @@ fn full_multigrid_work_units_count_the_cycles() {
     assert!(!st.krylov);
     let expect = st.vcycles as f64 * v0 + (st.iterations + 2) as f64;
     assert!((st.work_units - expect).abs() < 1e-9, "{st:?} {expect}");
+    // full multigrid never makes the fine level's f32 copy; the residual solve does
+    let mut fresh = Hierarchy::with_coarsest(&prob, 64).unwrap();
+    let mut y = vec![0.0; g.len()];
+    fresh.fmg(&b, &mut y, FMG_MAX_CYCLES, 1e-10).unwrap();
+    assert!(!fresh.levels[0].has_coefficients() && fresh.levels[1].has_coefficients());
+    fresh.solve(&b, &mut y, 1e-10, 100).unwrap();
+    assert!(fresh.levels[0].has_coefficients());
     // a pinned hierarchy is refused by full multigrid
     let mut pinned = Hierarchy::for_mesh(&prob, 64, Some(0)).unwrap();
     assert!(matches!(pinned.fmg(&b, &mut x, 5, 1e-10), Err(SfrError::Solver(_))));
