@@ -13,8 +13,10 @@
 //! - stress: writes `p`, `psi` (2 x 8 B);
 //! - drift: reads `p`, `psi`, writes the two drift components (4 x 8 B);
 //! - setup (hierarchy): reads the drift (16 B), writes the fine `f64` operator and its
-//!   right-hand side (6 x 8 B), reads it to write its `f32` copy (5 x 8 B + 5 x 4 B), and
-//!   the coarse levels a third of that again: (16 + 48 + 60) x 4/3 = 165 B;
+//!   right-hand side (6 x 8 B), and the coarse levels a third of that again plus their
+//!   `f32` copies (5 x 8 B read + 5 x 4 B written): 64 + (64 + 60) / 3 = 105.3 B; with a
+//!   residual tolerance the fine level's `f32` copy too (made at the first V-cycle,
+//!   counted in the setup): (16 + 48 + 60) x 4/3 = 165 B;
 //! - solve: 64 B per work unit (one fine residual: 5 `f64` coefficient arrays, `x` and
 //!   `b` read, `r` written) — an upper bound, since the coarse levels stream `f32`;
 //! - u*: reads the density and the drift, writes the two face components and the two
@@ -81,7 +83,11 @@ fn main() {
         load.split_whitespace().take(3).collect::<Vec<_>>().join(" ")
     );
     println!("parallel copy of {:.2} GB: {copy_bw:.2} GB/s (read + written)", 8.0 * src.len() as f64 / 1e9);
-    let bytes = [16.0, 32.0, 165.0, 64.0 * wu, 56.0, 32.0];
+    let setup = match tol {
+        Tolerance::Discretisation => 64.0 + 124.0 / 3.0,
+        Tolerance::Residual(_) => 124.0 * 4.0 / 3.0,
+    };
+    let bytes = [16.0, 32.0, setup, 64.0 * wu, 56.0, 32.0];
     let names = ["stress", "drift", "setup", "solve", "u*", "convolution"];
     println!("{:>12} {:>9} {:>10} {:>9} {:>9} {:>10}", "stage", "time s", "ns/cell", "B/cell", "GB/s", "of copy");
     let mut worst = (f64::INFINITY, "");
