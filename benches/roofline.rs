@@ -15,8 +15,9 @@
 //! - setup (hierarchy): reads the drift (16 B), writes the fine `f64` operator and its
 //!   right-hand side (6 x 8 B), and the coarse levels a third of that again plus their
 //!   `f32` copies (5 x 8 B read + 5 x 4 B written): 64 + (64 + 60) / 3 = 105.3 B; with a
-//!   residual tolerance the fine level's `f32` copy too (made at the first V-cycle,
-//!   counted in the setup): (16 + 48 + 60) x 4/3 = 165 B;
+//!   residual tolerance the fine level's `f32` copy too (made when the solve starts,
+//!   counted in the setup; also if full multigrid hands over to that solve, which this
+//!   model leaves out): (16 + 48 + 60) x 4/3 = 165 B;
 //! - solve: 64 B per work unit (one fine residual: 5 `f64` coefficient arrays, `x` and
 //!   `b` read, `r` written) — an upper bound, since the coarse levels stream `f32`;
 //! - u*: reads the density and the drift, writes the two face components and the two

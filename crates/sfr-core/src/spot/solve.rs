@@ -187,6 +187,8 @@ fn solve_spot_raw(problem: &SpotProblem<'_>, choice: SolverChoice, tol: Toleranc
             Tolerance::Discretisation => Hierarchy::with_coarsest(problem, coarsest)?,
         };
         let assembly = t0.elapsed().as_secs_f64();
+        // the hierarchy's setup so far (the solve may add the fine f32 copy to it)
+        let built = h.setup_seconds();
         let b = h.operator().rhs.clone();
         let mut x = vec![0.0; g.len()];
         let st = match tol {
@@ -205,7 +207,7 @@ fn solve_spot_raw(problem: &SpotProblem<'_>, choice: SolverChoice, tol: Toleranc
             method: "multigrid",
             iterations: st.iterations,
             work_units: st.work_units,
-            assembly_seconds: assembly - st.setup_seconds.min(assembly),
+            assembly_seconds: assembly - built.min(assembly),
             setup_seconds: st.setup_seconds,
             solve_seconds: st.solve_seconds,
         })

@@ -15,9 +15,11 @@ pub struct MgStats {
     pub vcycles: usize,
     /// Whether BiCGStab took over from the stationary V-cycle iteration.
     pub krylov: bool,
-    /// Final true relative residual `||b - A x|| / ||b||`.
+    /// Final true relative residual `||b - A x|| / ||b||` (after full multigrid's last
+    /// sweep, over the colour not relaxed last: the other's is zero up to rounding).
     pub residual: f64,
-    /// Seconds to build the hierarchy (coarse operators + coarsest LU).
+    /// Seconds to build the hierarchy (coarse operators + coarsest LU, and the fine
+    /// level's `f32` copy when a residual-tolerance solve made it).
     pub setup_seconds: f64,
     /// Seconds in the iterations.
     pub solve_seconds: f64,
@@ -205,6 +207,11 @@ impl Hierarchy {
             discretisation_estimate: f64::NAN,
             algebraic_estimate: f64::NAN,
         }
+    }
+
+    /// Seconds spent building the hierarchy so far ([`MgStats::setup_seconds`]).
+    pub fn setup_seconds(&self) -> f64 {
+        self.setup_seconds
     }
 
     /// Number of levels.

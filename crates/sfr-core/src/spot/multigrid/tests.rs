@@ -82,7 +82,17 @@ fn one_colour_residuals_are_the_full_ones_after_a_sweep() {
     let b: Vec<f64> = (0..g.len()).map(|k| ((k * 31) % 17) as f64 - 8.0).collect();
     for periodic in [false, true] {
         let mut a = prob.stencil().unwrap();
-        a.periodic_x = periodic;
+        if periodic {
+            // couple the seam (the silo's side walls leave those coefficients 0)
+            a.periodic_x = true;
+            for j in 0..g.ny {
+                let (k0, k1) = (j * g.nx, j * g.nx + g.nx - 1);
+                (a.w[k0], a.e[k1]) = (a.w[k0 + 1], a.e[k1 - 1]);
+                a.diag[k0] -= a.w[k0];
+                a.diag[k1] -= a.e[k1];
+            }
+            assert!(a.w[0] < 0.0 && a.e[g.nx - 1] < 0.0);
+        }
         let op = a.op();
         let mut x: Vec<f64> = (0..g.len()).map(|k| (k % 7) as f64).collect();
         op.rbgs(&b, &mut x, false);
