@@ -136,18 +136,25 @@ impl<'a, T: Coef> Op<'a, T> {
         let cnx = nx / 2;
         rc.par_chunks_mut(cnx).enumerate().for_each(|(jc, row)| {
             for (ic, v) in row.iter_mut().enumerate() {
-                let (i, j) = (2 * ic, 2 * jc);
-                let k = j * nx + i;
-                // colour 0: (i, j) and (i + 1, j + 1); colour 1: the other two
-                let even = || b[k] + b[k + nx + 1] - self.row_dot::<P>(x, i, j) - self.row_dot::<P>(x, i + 1, j + 1);
-                let odd = || b[k + 1] + b[k + nx] - self.row_dot::<P>(x, i + 1, j) - self.row_dot::<P>(x, i, j + 1);
-                *v = match C {
-                    0 => even(),
-                    1 => odd(),
-                    _ => even() + odd(),
-                };
+                *v = self.block_residual::<P, C>(b, x, ic, jc);
             }
         });
+    }
+
+    /// The residual `b - A x` summed over the cells of colour `C` (2: all four) of the
+    /// 2×2 block of coarse cell `(ic, jc)`.
+    #[inline(always)]
+    fn block_residual<const P: bool, const C: u8>(&self, b: &[f64], x: &[f64], ic: usize, jc: usize) -> f64 {
+        let nx = self.nx;
+        let (i, j) = (2 * ic, 2 * jc);
+        let k = j * nx + i;
+        let r = |i: usize, j: usize| self.row_dot::<P>(x, i, j);
+        // colour 0: (i, j) and (i + 1, j + 1); colour 1: the other two
+        match C {
+            0 => b[k] + b[k + nx + 1] - r(i, j) - r(i + 1, j + 1),
+            1 => b[k + 1] + b[k + nx] - r(i + 1, j) - r(i, j + 1),
+            _ => b[k] + b[k + 1] + b[k + nx] + b[k + nx + 1] - r(i, j) - r(i + 1, j) - r(i, j + 1) - r(i + 1, j + 1),
+        }
     }
 
     /// The coarse right-hand side `rc` of [`Op::restrict_residual`] recomputed from all
@@ -156,25 +163,25 @@ impl<'a, T: Coef> Op<'a, T> {
     /// after a red–black sweep and a relaxation of the box, `rc` is then exact.
     /// Overwriting makes overlapping boxes harmless.
     pub(super) fn restrict_residual_box(&self, b: &[f64], x: &[f64], rc: &mut [f64], bx: (usize, usize, usize, usize)) {
-        let nx = self.nx;
-        let cnx = nx / 2;
-        let (ics, jcs) = box_blocks(bx, nx, self.ny, self.periodic);
-        let row = |i: usize, j: usize| {
-            if self.periodic {
-                self.row_dot::<true>(x, i, j)
-            } else {
-                self.row_dot::<false>(x, i, j)
-            }
-        };
+        if self.periodic {
+            self.restrict_residual_box_p::<true>(b, x, rc, bx)
+        } else {
+            self.restrict_residual_box_p::<false>(b, x, rc, bx)
+        }
+    }
+
+    fn restrict_residual_box_p<const P: bool>(
+        &self,
+        b: &[f64],
+        x: &[f64],
+        rc: &mut [f64],
+        bx: (usize, usize, usize, usize),
+    ) {
+        let cnx = self.nx / 2;
+        let (ics, jcs) = box_blocks(bx, self.nx, self.ny, P);
         for jc in jcs {
             for ic in ics.clone() {
-                let (i, j) = (2 * ic, 2 * jc);
-                let k = j * nx + i;
-                rc[jc * cnx + ic] = b[k] + b[k + 1] + b[k + nx] + b[k + nx + 1]
-                    - row(i, j)
-                    - row(i + 1, j)
-                    - row(i, j + 1)
-                    - row(i + 1, j + 1);
+                rc[jc * cnx + ic] = self.block_residual::<P, 2>(b, x, ic, jc);
             }
         }
     }
