@@ -89,5 +89,5 @@ pub use transient::Transient2d;
 pub use velocity::*;
 
 use crate::error::{all_finite, positive, Result, SfrError};
-use crate::spot::flux::{face_coefficients, FluxScheme};
+use crate::spot::flux::{face_coefficients, sg_coefficients, FluxScheme};
 use crate::spot::{solve_lu, FaceBc, SolverChoice, SparseSystem, Stencil5};

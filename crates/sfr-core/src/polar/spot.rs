@@ -157,37 +157,48 @@ impl<'a> Spot2d<'a> {
         // rows in parallel (every coefficient on its own: the same values in any order)
         let rows = st.diag.par_chunks_mut(nt).zip(st.s.par_chunks_mut(nt)).zip(st.n.par_chunks_mut(nt));
         let rows = rows.zip(st.w.par_chunks_mut(nt)).zip(st.e.par_chunks_mut(nt));
-        rows.enumerate().for_each(|(i, ((((sd, ss), sn), sw), se))| {
+        let d = self.diffusivity();
+        // per row: the coefficients of its two s-faces and of its t-faces (face `j`
+        // between columns `j` and `j + 1`, wrapping), each face evaluated once, all
+        // faces of a kind at once (`sg_coefficients`)
+        let scratch = || [(); 7].map(|_| vec![0.0; nt]);
+        rows.enumerate().for_each_init(scratch, |buf, (i, ((((sd, ss), sn), sw), se))| {
             if tok.is_cancelled() {
                 return; // reported after the loop
             }
+            let [drift, lo_a, lo_b, hi_a, hi_b, t_a, t_b] = buf;
             let (len_lo, len_hi) = (g.g(g.sf(i)) * ht, g.g(g.sf(i + 1)) * ht);
             let dist_t = g.g(g.sc(i)) * ht;
+            // face i: minus cell (i - 1, j), plus cell k; face i + 1: minus k
+            for (face, a, b) in [(i, &mut *lo_a, &mut *lo_b), (i + 1, &mut *hi_a, &mut *hi_b)] {
+                if face > 0 && face < ns {
+                    drift.iter_mut().enumerate().for_each(|(j, v)| *v = self.drift.on_s_face(g, face, j));
+                    sg_coefficients(drift, d, hs, a, b);
+                }
+            }
+            let dt = &self.drift.dt[g.idx(i, 0)..g.idx(i, 0) + nt];
+            for (j, v) in drift.iter_mut().enumerate() {
+                *v = 0.5 * (dt[j] + dt[(j + 1) % nt]);
+            }
+            sg_coefficients(drift, d, dist_t, t_a, t_b);
             for j in 0..nt {
-                let k = g.idx(i, j);
                 let mut dg = 0.0;
                 if i > 0 {
-                    // face i: minus cell (i - 1, j), plus cell k
-                    let (a, b) = self.coeffs(self.drift.on_s_face(g, i, j), hs);
-                    dg += b * len_lo;
-                    ss[j] = -a * len_lo;
+                    dg += lo_b[j] * len_lo;
+                    ss[j] = -lo_a[j] * len_lo;
                 }
                 if i + 1 < ns {
-                    let (a, b) = self.coeffs(self.drift.on_s_face(g, i + 1, j), hs);
-                    dg += a * len_hi;
-                    sn[j] = -b * len_hi;
+                    dg += hi_a[j] * len_hi;
+                    sn[j] = -hi_b[j] * len_hi;
                 }
                 if j > 0 || g.periodic {
-                    let m = g.idx(i, if j == 0 { nt - 1 } else { j - 1 });
-                    let (a, b) = self.coeffs(0.5 * (self.drift.dt[m] + self.drift.dt[k]), dist_t);
-                    dg += b * hs;
-                    sw[j] = -a * hs;
+                    let f = if j == 0 { nt - 1 } else { j - 1 };
+                    dg += t_b[f] * hs;
+                    sw[j] = -t_a[f] * hs;
                 }
                 if j + 1 < nt || g.periodic {
-                    let p = g.idx(i, (j + 1) % nt);
-                    let (a, b) = self.coeffs(0.5 * (self.drift.dt[k] + self.drift.dt[p]), dist_t);
-                    dg += a * hs;
-                    se[j] = -b * hs;
+                    dg += t_a[j] * hs;
+                    se[j] = -t_b[j] * hs;
                 }
                 sd[j] = dg;
             }
@@ -311,21 +322,31 @@ impl<'a> Spot2d<'a> {
         let mut jt = vec![0.0; ns * ntf];
         let (hs, ht) = (g.hs(), g.ht());
         // rows in parallel (each face's flux on its own: the same values in any order)
-        js.par_chunks_mut(nt).enumerate().skip(1).take(ns.saturating_sub(1)).for_each(|(i, row)| {
+        let d = self.diffusivity();
+        let scratch = || [(); 3].map(|_| vec![0.0; nt]);
+        js.par_chunks_mut(nt).enumerate().skip(1).take(ns.saturating_sub(1)).for_each_init(scratch, |buf, (i, row)| {
+            let [drift, a, b] = buf;
+            drift.iter_mut().enumerate().for_each(|(j, v)| *v = self.drift.on_s_face(g, i, j));
+            sg_coefficients(drift, d, hs, a, b);
             for (j, v) in row.iter_mut().enumerate() {
-                let (a, b) = self.coeffs(self.drift.on_s_face(g, i, j), hs);
-                *v = a * rho[g.idx(i - 1, j)] - b * rho[g.idx(i, j)];
+                *v = a[j] * rho[g.idx(i - 1, j)] - b[j] * rho[g.idx(i, j)];
             }
         });
-        jt.par_chunks_mut(ntf).enumerate().for_each(|(i, row)| {
+        jt.par_chunks_mut(ntf).enumerate().for_each_init(scratch, |buf, (i, row)| {
+            let [drift, a, b] = buf;
             let dist = g.g(g.sc(i)) * ht;
+            // t-face c between columns c and c + 1 (wrapping): face f = c + 1 of the row
+            let dt = &self.drift.dt[g.idx(i, 0)..g.idx(i, 0) + nt];
+            for (c, v) in drift.iter_mut().enumerate() {
+                *v = 0.5 * (dt[c] + dt[(c + 1) % nt]);
+            }
+            sg_coefficients(drift, d, dist, a, b);
             for (f, v) in row.iter_mut().enumerate() {
                 let interior = g.periodic || (f > 0 && f < nt);
                 if interior {
                     let (jm, jp) = (if f == 0 { nt - 1 } else { f - 1 }, f % nt);
                     let (m, p) = (g.idx(i, jm), g.idx(i, jp));
-                    let (a, b) = self.coeffs(0.5 * (self.drift.dt[m] + self.drift.dt[p]), dist);
-                    *v = a * rho[m] - b * rho[p];
+                    *v = a[jm] * rho[m] - b[jm] * rho[p];
                 }
             }
         });

@@ -17,16 +17,103 @@ pub enum FluxScheme {
     Central,
 }
 
-/// Bernoulli function `B(x) = x / (e^x - 1)`, `B(0) = 1`, accurate for every `x`.
-#[inline]
+/// Bernoulli function `B(x) = x / (e^x - 1)`, `B(0) = 1`, accurate for every `x` (to
+/// about 2 ulp; 0 below `e^-708`).
+///
+/// Branch-free, with its own exponential ([`exp_neg`]), so that a loop over many faces
+/// vectorises ([`sg_coefficients`]): with `a = |x|` and `E = e^-a`,
+/// `B(x) = a E / (1 - E)` for `x > 0` and `a / (1 - E)` for `x < 0`, `1 - E = -expm1(-a)`
+/// computed without cancellation; `1 - x/2 + x^2/12` for `|x| < 1e-3`.
+#[inline(always)]
 pub fn bernoulli(x: f64) -> f64 {
-    if x.abs() < 1e-3 {
+    let a = x.abs();
+    let (e, m) = exp_neg(a.min(708.0));
+    let num = if x > 0.0 { a * e } else { a };
+    let b = num / -m;
+    let b = if a > 708.0 && x > 0.0 { 0.0 } else { b };
+    if a < 1e-3 {
         1.0 - 0.5 * x + x * x / 12.0
-    } else if x > 700.0 {
-        x * (-x).exp()
     } else {
-        x / x.exp_m1()
+        b
     }
+}
+
+/// `(e^-a, e^-a - 1)` for `0 <= a <= 708`, both to about 1 ulp: `-a = k ln 2 + r`
+/// (`k` rounded to nearest by the `1.5 * 2^52` shift, `ln 2` in two parts),
+/// `expm1(r)` by its Taylor series to `r^13` (`|r| <= ln 2 / 2`: the remainder is
+/// below `10^-17` relative), `e^-a = 2^k (1 + expm1 r)` and
+/// `e^-a - 1 = 2^k expm1 r + (2^k - 1)`. Plain multiplications and additions only (no
+/// fused multiply-add), so that scalar and vector code give the same bits.
+#[inline(always)]
+fn exp_neg(a: f64) -> (f64, f64) {
+    const SHIFT: f64 = 6755399441055744.0; // 1.5 * 2^52
+                                           // ln 2 = LN2_HI + LN2_LO, LN2_HI with 32 trailing zero bits (k LN2_HI is exact)
+    const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
+    const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
+    // Taylor coefficients 1/n!, n = 2..=13
+    const C: [f64; 12] = [
+        1.0 / 2.0,
+        1.0 / 6.0,
+        1.0 / 24.0,
+        1.0 / 120.0,
+        1.0 / 720.0,
+        1.0 / 5040.0,
+        1.0 / 40320.0,
+        1.0 / 362880.0,
+        1.0 / 3628800.0,
+        1.0 / 39916800.0,
+        1.0 / 479001600.0,
+        1.0 / 6227020800.0,
+    ];
+    let y = -a;
+    let t = y * std::f64::consts::LOG2_E + SHIFT;
+    let kf = t - SHIFT;
+    // k in the low bits of t; 2^k = bits (k + 1023) << 52 (k >= -1022 for a <= 708)
+    let k = t.to_bits().wrapping_sub(SHIFT.to_bits());
+    let scale = f64::from_bits(k.wrapping_add(1023) << 52);
+    let r = (y - kf * LN2_HI) - kf * LN2_LO;
+    let mut q = C[11];
+    for c in C[..11].iter().rev() {
+        q = q * r + c;
+    }
+    let p = r * (1.0 + r * q); // expm1(r)
+    (scale * (1.0 + p), scale * p + (scale - 1.0))
+}
+
+/// Scharfetter–Gummel `(a_up, a_down)` of [`face_coefficients`] for every face of a
+/// row at once: `out_up[i], out_down[i]` for drift `drift_normal[i]` (the same bits as
+/// the one-face function, vectorised: AVX2 where the CPU has it).
+pub fn sg_coefficients(drift_normal: &[f64], diffusivity: f64, spacing: f64, out_up: &mut [f64], out_down: &mut [f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (checked above)
+        unsafe { sg_avx2(drift_normal, diffusivity, spacing, out_up, out_down) };
+        return;
+    }
+    sg_rows(drift_normal, diffusivity, spacing, out_up, out_down);
+}
+
+/// [`sg_rows`] compiled for AVX2 (the same operations: the same bits).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn sg_avx2(dn: &[f64], d: f64, delta: f64, up: &mut [f64], down: &mut [f64]) {
+    sg_rows(dn, d, delta, up, down);
+}
+
+#[inline(always)]
+fn sg_rows(dn: &[f64], d: f64, delta: f64, up: &mut [f64], down: &mut [f64]) {
+    for ((&v, u), w) in dn.iter().zip(up.iter_mut()).zip(down.iter_mut()) {
+        (*u, *w) = sg_pair(v, d, delta);
+    }
+}
+
+/// The Scharfetter–Gummel pair of [`face_coefficients`].
+#[inline(always)]
+fn sg_pair(dn: f64, d: f64, delta: f64) -> (f64, f64) {
+    let pe = dn * delta / d;
+    let bp = bernoulli(pe);
+    // B(-x) = B(x) + x: one exponential per face
+    (d / delta * (bp + pe), d / delta * bp)
 }
 
 /// `(a_up, a_down)`: the flux along up → down per unit face area is
@@ -41,12 +128,7 @@ pub fn bernoulli(x: f64) -> f64 {
 pub fn face_coefficients(drift_normal: f64, diffusivity: f64, spacing: f64, scheme: FluxScheme) -> (f64, f64) {
     let (dn, d, delta) = (drift_normal, diffusivity, spacing);
     match scheme {
-        FluxScheme::ScharfetterGummel => {
-            let pe = dn * delta / d;
-            let bp = bernoulli(pe);
-            // B(-x) = B(x) + x: one exponential per face
-            (d / delta * (bp + pe), d / delta * bp)
-        }
+        FluxScheme::ScharfetterGummel => sg_pair(dn, d, delta),
         FluxScheme::Central => (0.5 * dn + d / delta, -0.5 * dn + d / delta),
     }
 }
@@ -67,6 +149,37 @@ mod tests {
         }
         let x: f64 = 1.0001e-3;
         assert!((bernoulli(x) - x / x.exp_m1()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn bernoulli_matches_the_library_exponential() {
+        // against x / expm1(x) of the platform's libm, over the whole range, and the
+        // row kernel gives the same bits as the one-face function
+        let mut worst: f64 = 0.0;
+        let xs: Vec<f64> = (0..200_001)
+            .map(|k| (k as f64 - 100_000.0) * 7.07e-3)
+            .chain((0..2001).map(|k| (k as f64 - 1000.0) * 1.3e-6))
+            .collect();
+        for &x in &xs {
+            let b = bernoulli(x);
+            let r = if x.abs() < 1e-3 {
+                1.0 - 0.5 * x + x * x / 12.0
+            } else if x > 700.0 {
+                x * (-x).exp()
+            } else {
+                x / x.exp_m1()
+            };
+            if r > 1e-300 {
+                worst = worst.max((b - r).abs() / r);
+            }
+        }
+        assert!(worst < 1e-15, "worst relative difference {worst:e}");
+        let (mut up, mut down) = (vec![0.0; xs.len()], vec![0.0; xs.len()]);
+        sg_coefficients(&xs, 1.5, 0.5, &mut up, &mut down);
+        for ((&x, u), w) in xs.iter().zip(&up).zip(&down) {
+            let (a, b) = face_coefficients(x, 1.5, 0.5, FluxScheme::ScharfetterGummel);
+            assert!(a.to_bits() == u.to_bits() && b.to_bits() == w.to_bits(), "{x}");
+        }
     }
 
     #[test]

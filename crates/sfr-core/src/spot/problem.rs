@@ -258,6 +258,21 @@ impl<'a> SpotProblem<'a> {
         crate::spot::flux::face_coefficients(dn, self.diffusivity(), delta, self.scheme)
     }
 
+    /// [`Self::face_coeffs`] of a row of faces (drift `dn[i]` along each face's
+    /// direction, spacing `h`): `(own[i], other[i])`.
+    fn face_row(&self, dn: &[f64], own: &mut [f64], other: &mut [f64]) {
+        match self.scheme {
+            crate::spot::flux::FluxScheme::ScharfetterGummel => {
+                crate::spot::flux::sg_coefficients(dn, self.diffusivity(), self.grid.h, own, other)
+            }
+            _ => {
+                for ((&d, a), b) in dn.iter().zip(own.iter_mut()).zip(other.iter_mut()) {
+                    (*a, *b) = self.face_coeffs(d, self.grid.h);
+                }
+            }
+        }
+    }
+
     /// `(diagonal, right-hand side)` contributions of one grid-edge face of a material
     /// cell with condition `bc`, outward drift component `dn`, times the face's `area`
     /// (its length `h` in the plane; [`Grid::x_face_area`] / [`Grid::y_face_area`]).
@@ -329,9 +344,12 @@ impl<'a> SpotProblem<'a> {
                 }
                 // north faces of the row below, (own, other) for the direction up
                 let mut below: Vec<Option<(f64, f64)>> = vec![None; nx];
+                // this row's east and north face coefficients, all faces at once
+                let mut rowc = RowFaces::new(nx);
                 for r in 0..diag.len() / nx {
                     let j = blk * ROWS + r;
                     let o = r * nx;
+                    rowc.fill(self, j);
                     // the east face of cell i - 1, (own, other) for the direction i - 1 -> i:
                     // the west face of cell i with the roles swapped (the two cells see
                     // exactly opposite fluxes)
@@ -361,13 +379,13 @@ impl<'a> SpotProblem<'a> {
                             w[o + i] = -other * aw;
                         }
                         if i + 1 < nx && self.active(k + 1) {
-                            let (own, other) = self.face_coeffs(self.face_drift(k, k + 1, 0), h);
+                            let (own, other) = (rowc.e_up[i], rowc.e_down[i]);
                             dg += own * ae;
                             e[o + i] = -other * ae;
                             east = Some((own, other));
                         }
                         if j + 1 < ny && self.active(k + nx) {
-                            let (own, other) = self.face_coeffs(self.face_drift(k, k + nx, 1), h);
+                            let (own, other) = (rowc.n_up[i], rowc.n_down[i]);
                             dg += own * ayi;
                             no[o + i] = -other * ayi;
                             below[i] = Some((own, other));
@@ -430,61 +448,118 @@ impl<'a> SpotProblem<'a> {
             }
         };
         // rows in parallel: each face's flux depends only on its two cells
-        jx.par_chunks_mut(nx + 1).enumerate().for_each(|(j, row)| {
-            for (i, out) in row.iter_mut().enumerate() {
-                *out = if i == 0 {
-                    let k = g.idx(0, j);
-                    if !self.active(k) || axis {
-                        0.0
+        jx.par_chunks_mut(nx + 1).enumerate().for_each_init(
+            || RowFaces::new(nx),
+            |rf, (j, row)| {
+                rf.fill_east(self, j);
+                for (i, out) in row.iter_mut().enumerate() {
+                    *out = if i == 0 {
+                        let k = g.idx(0, j);
+                        if !self.active(k) || axis {
+                            0.0
+                        } else {
+                            -boundary(self.bcs.left[j], -self.dx[k], rho[k])
+                        }
+                    } else if i == nx {
+                        let k = g.idx(nx - 1, j);
+                        if !self.active(k) {
+                            0.0
+                        } else {
+                            boundary(self.bcs.right[j], self.dx[k], rho[k])
+                        }
                     } else {
-                        -boundary(self.bcs.left[j], -self.dx[k], rho[k])
-                    }
-                } else if i == nx {
-                    let k = g.idx(nx - 1, j);
-                    if !self.active(k) {
-                        0.0
+                        let (l, r) = (g.idx(i - 1, j), g.idx(i, j));
+                        if !(self.active(l) && self.active(r)) {
+                            0.0
+                        } else {
+                            rf.e_up[i - 1] * rho[l] - rf.e_down[i - 1] * rho[r]
+                        }
+                    };
+                }
+            },
+        );
+        jy.par_chunks_mut(nx).enumerate().for_each_init(
+            || RowFaces::new(nx),
+            |rf, (j, row)| {
+                if j > 0 && j < ny {
+                    rf.fill_north(self, j - 1);
+                }
+                for (i, out) in row.iter_mut().enumerate() {
+                    *out = if j == 0 {
+                        let k = g.idx(i, 0);
+                        if !self.active(k) {
+                            0.0
+                        } else {
+                            -boundary(self.bcs.bottom[i], -self.dy[k], rho[k])
+                        }
+                    } else if j == ny {
+                        let k = g.idx(i, ny - 1);
+                        if !self.active(k) {
+                            0.0
+                        } else {
+                            boundary(self.bcs.top[i], self.dy[k], rho[k])
+                        }
                     } else {
-                        boundary(self.bcs.right[j], self.dx[k], rho[k])
-                    }
-                } else {
-                    let (l, r) = (g.idx(i - 1, j), g.idx(i, j));
-                    if !(self.active(l) && self.active(r)) {
-                        0.0
-                    } else {
-                        let (a, b) = self.face_coeffs(self.face_drift(l, r, 0), h);
-                        a * rho[l] - b * rho[r]
-                    }
-                };
-            }
-        });
-        jy.par_chunks_mut(nx).enumerate().for_each(|(j, row)| {
-            for (i, out) in row.iter_mut().enumerate() {
-                *out = if j == 0 {
-                    let k = g.idx(i, 0);
-                    if !self.active(k) {
-                        0.0
-                    } else {
-                        -boundary(self.bcs.bottom[i], -self.dy[k], rho[k])
-                    }
-                } else if j == ny {
-                    let k = g.idx(i, ny - 1);
-                    if !self.active(k) {
-                        0.0
-                    } else {
-                        boundary(self.bcs.top[i], self.dy[k], rho[k])
-                    }
-                } else {
-                    let (l, r) = (g.idx(i, j - 1), g.idx(i, j));
-                    if !(self.active(l) && self.active(r)) {
-                        0.0
-                    } else {
-                        let (a, b) = self.face_coeffs(self.face_drift(l, r, 1), h);
-                        a * rho[l] - b * rho[r]
-                    }
-                };
-            }
-        });
+                        let (l, r) = (g.idx(i, j - 1), g.idx(i, j));
+                        if !(self.active(l) && self.active(r)) {
+                            0.0
+                        } else {
+                            rf.n_up[i] * rho[l] - rf.n_down[i] * rho[r]
+                        }
+                    };
+                }
+            },
+        );
         Ok(FaceFluxes { jx, jy })
+    }
+}
+
+/// The east and north face coefficients `(own, other)` of one row of a
+/// [`SpotProblem`], evaluated for every face of the row in one vectorised pass
+/// ([`crate::spot::flux::sg_coefficients`]); faces to cells outside the material are
+/// evaluated too and left unused.
+struct RowFaces {
+    drift: Vec<f64>,
+    e_up: Vec<f64>,
+    e_down: Vec<f64>,
+    n_up: Vec<f64>,
+    n_down: Vec<f64>,
+}
+
+impl RowFaces {
+    fn new(nx: usize) -> Self {
+        let v = || vec![0.0; nx];
+        RowFaces { drift: v(), e_up: v(), e_down: v(), n_up: v(), n_down: v() }
+    }
+
+    /// The faces of row `j`: east faces `i = 0..nx-1` (to `i + 1`), north faces (to row
+    /// `j + 1`, if any).
+    fn fill(&mut self, p: &SpotProblem<'_>, j: usize) {
+        self.fill_east(p, j);
+        if j + 1 < p.grid.ny {
+            self.fill_north(p, j);
+        }
+    }
+
+    /// The east faces of row `j`: `e_*[i]` between cells `i` and `i + 1`.
+    fn fill_east(&mut self, p: &SpotProblem<'_>, j: usize) {
+        let nx = p.grid.nx;
+        let dx = &p.dx[j * nx..(j + 1) * nx];
+        for (d, w) in self.drift[..nx - 1].iter_mut().zip(dx.windows(2)) {
+            *d = 0.5 * (w[0] + w[1]);
+        }
+        p.face_row(&self.drift[..nx - 1], &mut self.e_up[..nx - 1], &mut self.e_down[..nx - 1]);
+    }
+
+    /// The north faces of row `j < ny - 1`: `n_*[i]` between rows `j` and `j + 1`.
+    fn fill_north(&mut self, p: &SpotProblem<'_>, j: usize) {
+        let nx = p.grid.nx;
+        let row = j * nx;
+        let (a, b) = (&p.dy[row..row + nx], &p.dy[row + nx..row + 2 * nx]);
+        for ((d, x), y) in self.drift.iter_mut().zip(a).zip(b) {
+            *d = 0.5 * (x + y);
+        }
+        p.face_row(&self.drift, &mut self.n_up, &mut self.n_down);
     }
 }
 
