@@ -283,7 +283,7 @@ impl DriftConsts {
     fn at(&self, psi: f64, gpx: f64, gpy: f64) -> Option<(f64, f64)> {
         let fx = self.body.0 - self.c2 * gpx;
         let fy = self.body.1 - self.c2 * gpy;
-        let scale = self.body_norm + self.c2 * gpx.hypot(gpy);
+        let scale = self.body_norm + self.c2 * (gpx * gpx + gpy * gpy).sqrt();
         unit_drift(self.s, psi, fx, fy, scale)
     }
 
@@ -292,7 +292,7 @@ impl DriftConsts {
     fn at_hoop(&self, psi: f64, gpx: f64, gpy: f64, fr: f64) -> Option<(f64, f64)> {
         let fx = self.body.0 - self.c2 * gpx + fr;
         let fy = self.body.1 - self.c2 * gpy;
-        let scale = self.body_norm + self.c2 * gpx.hypot(gpy) + fr.abs();
+        let scale = self.body_norm + self.c2 * (gpx * gpx + gpy * gpy).sqrt() + fr.abs();
         unit_drift(self.s, psi, fx, fy, scale)
     }
 }
@@ -310,7 +310,9 @@ fn unit_drift(s: f64, psi: f64, fx: f64, fy: f64, scale: f64) -> Option<(f64, f6
     // -(I + s R(2 psi)) F = -(sigma / p) F (s = sin phi)
     let v = -(limit_stress(1.0, s, psi) * Vec2::new(fx, fy));
     let (vx, vy) = (v.x, v.y);
-    let norm = vx.hypot(vy);
+    // not `hypot`: it guards against an overflow these components cannot reach, at
+    // several times the cost
+    let norm = (vx * vx + vy * vy).sqrt();
     if !(norm > UNDEFINED_TOL * scale) || scale == 0.0 {
         None
     } else {

@@ -38,8 +38,8 @@ impl FaceVelocity2d {
     /// `u* = -L_s J`.
     pub fn from_fluxes(f: &Fluxes2d, spot_size: f64) -> Self {
         FaceVelocity2d {
-            us: f.js.iter().map(|j| -spot_size * j).collect(),
-            ut: f.jt.iter().map(|j| -spot_size * j).collect(),
+            us: f.js.par_iter().map(|j| -spot_size * j).collect(),
+            ut: f.jt.par_iter().map(|j| -spot_size * j).collect(),
         }
     }
 
@@ -100,7 +100,7 @@ impl CellVelocity {
 
     /// Largest `|u|` over the cells.
     pub fn max_abs(&self) -> f64 {
-        self.ux.par_iter().zip(&self.uy).map(|(x, y)| x.hypot(*y)).reduce(|| 0.0, f64::max)
+        self.ux.par_iter().zip(&self.uy).map(|(x, y)| x * x + y * y).reduce(|| 0.0, f64::max).sqrt()
     }
 }
 
