@@ -77,6 +77,28 @@ impl<'a> Spot2d<'a> {
         face_coefficients(dn, self.diffusivity(), delta, FluxScheme::ScharfetterGummel)
     }
 
+    /// `(a, b)` of [`Self::coeffs`] for the s-face `f` (between rows `f - 1` and `f`,
+    /// `0 < f < ns`) of every column, `drift` a scratch row (a row at once, vectorised:
+    /// [`sg_coefficients`]).
+    fn s_face_row(&self, f: usize, drift: &mut [f64], a: &mut [f64], b: &mut [f64]) {
+        let g = self.grid;
+        drift.iter_mut().enumerate().for_each(|(j, v)| *v = self.drift.on_s_face(g, f, j));
+        sg_coefficients(drift, self.diffusivity(), g.hs(), a, b);
+    }
+
+    /// `(a, b)` of [`Self::coeffs`] for the t-faces of row `i`: `a[j], b[j]` for the
+    /// face between columns `j` and `j + 1` (wrapping; face `nt - 1` is the seam of a
+    /// periodic grid, and unused on a closed one), `drift` a scratch row.
+    fn t_face_row(&self, i: usize, drift: &mut [f64], a: &mut [f64], b: &mut [f64]) {
+        let g = self.grid;
+        let nt = g.nt;
+        let dt = &self.drift.dt[g.idx(i, 0)..g.idx(i, 0) + nt];
+        for (j, v) in drift.iter_mut().enumerate() {
+            *v = 0.5 * (dt[j] + dt[(j + 1) % nt]);
+        }
+        sg_coefficients(drift, self.diffusivity(), g.g(g.sc(i)) * g.ht(), a, b);
+    }
+
     /// Validates shapes, finiteness, `L_s > 0` and the resolution rule: `h_s <= L_s/2`
     /// and `g(s_hi) h_t <= L_s/2` (the cell resolves the spot in both directions at the
     /// largest radius).
@@ -157,10 +179,9 @@ impl<'a> Spot2d<'a> {
         // rows in parallel (every coefficient on its own: the same values in any order)
         let rows = st.diag.par_chunks_mut(nt).zip(st.s.par_chunks_mut(nt)).zip(st.n.par_chunks_mut(nt));
         let rows = rows.zip(st.w.par_chunks_mut(nt)).zip(st.e.par_chunks_mut(nt));
-        let d = self.diffusivity();
-        // per row: the coefficients of its two s-faces and of its t-faces (face `j`
-        // between columns `j` and `j + 1`, wrapping), each face evaluated once, all
-        // faces of a kind at once (`sg_coefficients`)
+        // per row: its two s-faces (each s-face is evaluated by both of its rows, with
+        // the same bits: cheaper than a pass over all faces into two more fields) and
+        // its t-faces (face j between columns j and j + 1, wrapping), once
         let scratch = || [(); 7].map(|_| vec![0.0; nt]);
         rows.enumerate().for_each_init(scratch, |buf, (i, ((((sd, ss), sn), sw), se))| {
             if tok.is_cancelled() {
@@ -168,19 +189,14 @@ impl<'a> Spot2d<'a> {
             }
             let [drift, lo_a, lo_b, hi_a, hi_b, t_a, t_b] = buf;
             let (len_lo, len_hi) = (g.g(g.sf(i)) * ht, g.g(g.sf(i + 1)) * ht);
-            let dist_t = g.g(g.sc(i)) * ht;
             // face i: minus cell (i - 1, j), plus cell k; face i + 1: minus k
-            for (face, a, b) in [(i, &mut *lo_a, &mut *lo_b), (i + 1, &mut *hi_a, &mut *hi_b)] {
-                if face > 0 && face < ns {
-                    drift.iter_mut().enumerate().for_each(|(j, v)| *v = self.drift.on_s_face(g, face, j));
-                    sg_coefficients(drift, d, hs, a, b);
-                }
+            if i > 0 {
+                self.s_face_row(i, drift, lo_a, lo_b);
             }
-            let dt = &self.drift.dt[g.idx(i, 0)..g.idx(i, 0) + nt];
-            for (j, v) in drift.iter_mut().enumerate() {
-                *v = 0.5 * (dt[j] + dt[(j + 1) % nt]);
+            if i + 1 < ns {
+                self.s_face_row(i + 1, drift, hi_a, hi_b);
             }
-            sg_coefficients(drift, d, dist_t, t_a, t_b);
+            self.t_face_row(i, drift, t_a, t_b);
             for j in 0..nt {
                 let mut dg = 0.0;
                 if i > 0 {
@@ -320,30 +336,23 @@ impl<'a> Spot2d<'a> {
         let (ns, nt, ntf) = (g.ns, g.nt, g.nt_faces());
         let mut js = vec![0.0; (ns + 1) * nt];
         let mut jt = vec![0.0; ns * ntf];
-        let (hs, ht) = (g.hs(), g.ht());
         // rows in parallel (each face's flux on its own: the same values in any order)
-        let d = self.diffusivity();
         let scratch = || [(); 3].map(|_| vec![0.0; nt]);
         js.par_chunks_mut(nt).enumerate().skip(1).take(ns.saturating_sub(1)).for_each_init(scratch, |buf, (i, row)| {
             let [drift, a, b] = buf;
-            drift.iter_mut().enumerate().for_each(|(j, v)| *v = self.drift.on_s_face(g, i, j));
-            sg_coefficients(drift, d, hs, a, b);
+            self.s_face_row(i, drift, a, b);
             for (j, v) in row.iter_mut().enumerate() {
                 *v = a[j] * rho[g.idx(i - 1, j)] - b[j] * rho[g.idx(i, j)];
             }
         });
+        let scratch = || [(); 3].map(|_| vec![0.0; nt]);
         jt.par_chunks_mut(ntf).enumerate().for_each_init(scratch, |buf, (i, row)| {
             let [drift, a, b] = buf;
-            let dist = g.g(g.sc(i)) * ht;
-            // t-face c between columns c and c + 1 (wrapping): face f = c + 1 of the row
-            let dt = &self.drift.dt[g.idx(i, 0)..g.idx(i, 0) + nt];
-            for (c, v) in drift.iter_mut().enumerate() {
-                *v = 0.5 * (dt[c] + dt[(c + 1) % nt]);
-            }
-            sg_coefficients(drift, d, dist, a, b);
+            self.t_face_row(i, drift, a, b);
             for (f, v) in row.iter_mut().enumerate() {
                 let interior = g.periodic || (f > 0 && f < nt);
                 if interior {
+                    // t-face f of the row is `t_face_row`'s face f - 1 (wrapping)
                     let (jm, jp) = (if f == 0 { nt - 1 } else { f - 1 }, f % nt);
                     let (m, p) = (g.idx(i, jm), g.idx(i, jp));
                     *v = a[jm] * rho[m] - b[jm] * rho[p];

@@ -42,9 +42,10 @@ fn closed_annulus_conserves_spots_and_relaxes_to_the_steady_profile() {
         let leak = reports.iter().fold(0.0f64, |a, r| a.max(r.injected.abs()).max(r.exited.abs()));
         let err = rel_diff(&rho, &target);
         eprintln!("closed annulus ({solver:?}): spot number drift {worst:.1e}, boundary flux {leak:.1e}, steady error {err:.1e}");
-        // LU steps conserve to round-off (7.5e-12 and 1.4e-11 measured with two
-        // evaluations of the Bernoulli function 2 ulp apart); multigrid steps to their
-        // solve tolerance
+        // LU steps conserve to round-off (the operator's columns sum to zero as
+        // computed; the drift was 7.5e-12 with libm's exponential in the Bernoulli
+        // function and 1.4e-11 with the project's own); multigrid steps to their solve
+        // tolerance
         let tol = if solver == SolverChoice::Direct { 5e-11 } else { 1e-9 };
         assert!(worst < tol, "{worst:e}");
         assert!(leak < 1e-9 * n0, "{leak:e}");

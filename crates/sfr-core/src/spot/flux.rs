@@ -17,13 +17,13 @@ pub enum FluxScheme {
     Central,
 }
 
-/// Bernoulli function `B(x) = x / (e^x - 1)`, `B(0) = 1`, accurate for every `x` (to
-/// about 2 ulp; 0 below `e^-708`).
+/// Bernoulli function `B(x) = x / (e^x - 1)`, `B(0) = 1`, to about 2 ulp for every `x`
+/// (set to 0 above `x = 708`, where it is below `2.3e-305`).
 ///
 /// Branch-free, with its own exponential ([`exp_neg`]), so that a loop over many faces
-/// vectorises ([`sg_coefficients`]): with `a = |x|` and `E = e^-a`,
+/// vectorises ([`face_coefficients_row`]): with `a = |x|` and `E = e^-a`,
 /// `B(x) = a E / (1 - E)` for `x > 0` and `a / (1 - E)` for `x < 0`, `1 - E = -expm1(-a)`
-/// computed without cancellation; `1 - x/2 + x^2/12` for `|x| < 1e-3`.
+/// computed without cancellation (down to the smallest `a`; only `x = 0` is set apart).
 #[inline(always)]
 pub fn bernoulli(x: f64) -> f64 {
     let a = x.abs();
@@ -31,8 +31,8 @@ pub fn bernoulli(x: f64) -> f64 {
     let num = if x > 0.0 { a * e } else { a };
     let b = num / -m;
     let b = if a > 708.0 && x > 0.0 { 0.0 } else { b };
-    if a < 1e-3 {
-        1.0 - 0.5 * x + x * x / 12.0
+    if a == 0.0 {
+        1.0
     } else {
         b
     }
@@ -40,14 +40,14 @@ pub fn bernoulli(x: f64) -> f64 {
 
 /// `(e^-a, e^-a - 1)` for `0 <= a <= 708`, both to about 1 ulp: `-a = k ln 2 + r`
 /// (`k` rounded to nearest by the `1.5 * 2^52` shift, `ln 2` in two parts),
-/// `expm1(r)` by its Taylor series to `r^13` (`|r| <= ln 2 / 2`: the remainder is
-/// below `10^-17` relative), `e^-a = 2^k (1 + expm1 r)` and
+/// `expm1(r)` by its Taylor series to `r^13` (`|r| <= ln 2 / 2`: the remainder is at
+/// most `1.4e-17` relative), `e^-a = 2^k (1 + expm1 r)` and
 /// `e^-a - 1 = 2^k expm1 r + (2^k - 1)`. Plain multiplications and additions only (no
 /// fused multiply-add), so that scalar and vector code give the same bits.
 #[inline(always)]
 fn exp_neg(a: f64) -> (f64, f64) {
     const SHIFT: f64 = 6755399441055744.0; // 1.5 * 2^52
-                                           // ln 2 = LN2_HI + LN2_LO, LN2_HI with 32 trailing zero bits (k LN2_HI is exact)
+                                           // ln 2 = LN2_HI + LN2_LO, LN2_HI with 32 significant bits (k LN2_HI is exact)
     const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
     const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
     // Taylor coefficients 1/n!, n = 2..=13
@@ -80,9 +80,29 @@ fn exp_neg(a: f64) -> (f64, f64) {
     (scale * (1.0 + p), scale * p + (scale - 1.0))
 }
 
+/// [`face_coefficients`] for a row of faces at once: `(up[i], down[i])` for drift
+/// `drift_normal[i]`, the same bits as the one-face function. Scharfetter–Gummel rows
+/// vectorise (AVX2 where the CPU has it).
+pub fn face_coefficients_row(
+    drift_normal: &[f64],
+    diffusivity: f64,
+    spacing: f64,
+    scheme: FluxScheme,
+    up: &mut [f64],
+    down: &mut [f64],
+) {
+    match scheme {
+        FluxScheme::ScharfetterGummel => sg_coefficients(drift_normal, diffusivity, spacing, up, down),
+        FluxScheme::Central => {
+            for ((&d, u), w) in drift_normal.iter().zip(up.iter_mut()).zip(down.iter_mut()) {
+                (*u, *w) = face_coefficients(d, diffusivity, spacing, scheme);
+            }
+        }
+    }
+}
+
 /// Scharfetter–Gummel `(a_up, a_down)` of [`face_coefficients`] for every face of a
-/// row at once: `out_up[i], out_down[i]` for drift `drift_normal[i]` (the same bits as
-/// the one-face function, vectorised: AVX2 where the CPU has it).
+/// row at once (see [`face_coefficients_row`]).
 pub fn sg_coefficients(drift_normal: &[f64], diffusivity: f64, spacing: f64, out_up: &mut [f64], out_down: &mut [f64]) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
@@ -153,8 +173,9 @@ mod tests {
 
     #[test]
     fn bernoulli_matches_the_library_exponential() {
-        // against x / expm1(x) of the platform's libm, over the whole range, and the
-        // row kernel gives the same bits as the one-face function
+        // against x / expm1(x) of the platform's libm (and its series near 0) over
+        // the whole range, and the row kernel gives the same bits as the one-face
+        // function
         let mut worst: f64 = 0.0;
         let xs: Vec<f64> = (0..200_001)
             .map(|k| (k as f64 - 100_000.0) * 7.07e-3)
@@ -162,8 +183,9 @@ mod tests {
             .collect();
         for &x in &xs {
             let b = bernoulli(x);
+            // reference: libm, and the series to x^4 near 0 (error below 1e-22 there)
             let r = if x.abs() < 1e-3 {
-                1.0 - 0.5 * x + x * x / 12.0
+                1.0 - 0.5 * x + x * x / 12.0 - x.powi(4) / 720.0
             } else if x > 700.0 {
                 x * (-x).exp()
             } else {
@@ -173,7 +195,7 @@ mod tests {
                 worst = worst.max((b - r).abs() / r);
             }
         }
-        assert!(worst < 1e-15, "worst relative difference {worst:e}");
+        assert!(worst < 8e-16, "worst relative difference {worst:e}");
         let (mut up, mut down) = (vec![0.0; xs.len()], vec![0.0; xs.len()]);
         sg_coefficients(&xs, 1.5, 0.5, &mut up, &mut down);
         for ((&x, u), w) in xs.iter().zip(&up).zip(&down) {

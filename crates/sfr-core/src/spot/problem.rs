@@ -261,16 +261,7 @@ impl<'a> SpotProblem<'a> {
     /// [`Self::face_coeffs`] of a row of faces (drift `dn[i]` along each face's
     /// direction, spacing `h`): `(own[i], other[i])`.
     fn face_row(&self, dn: &[f64], own: &mut [f64], other: &mut [f64]) {
-        match self.scheme {
-            crate::spot::flux::FluxScheme::ScharfetterGummel => {
-                crate::spot::flux::sg_coefficients(dn, self.diffusivity(), self.grid.h, own, other)
-            }
-            _ => {
-                for ((&d, a), b) in dn.iter().zip(own.iter_mut()).zip(other.iter_mut()) {
-                    (*a, *b) = self.face_coeffs(d, self.grid.h);
-                }
-            }
-        }
+        crate::spot::flux::face_coefficients_row(dn, self.diffusivity(), self.grid.h, self.scheme, own, other);
     }
 
     /// `(diagonal, right-hand side)` contributions of one grid-edge face of a material
@@ -287,13 +278,6 @@ impl<'a> SpotProblem<'a> {
             }
             FaceBc::Outflow => (dn.max(0.0) * area, 0.0),
         }
-    }
-
-    /// Drift at the face between cells `k` and `m` (component `comp` 0 = x, 1 = y).
-    #[inline]
-    fn face_drift(&self, k: usize, m: usize, comp: usize) -> f64 {
-        let d = if comp == 0 { self.dx } else { self.dy };
-        0.5 * (d[k] + d[m])
     }
 
     /// Assembles the operator row by row as a five-point stencil (no source check:
@@ -317,7 +301,7 @@ impl<'a> SpotProblem<'a> {
             }
         }
         let g = self.grid;
-        let (nx, ny, h) = (g.nx, g.ny, g.h);
+        let (nx, ny) = (g.nx, g.ny);
         let n = g.len();
         // face areas per column: vertical face i (0..=nx), horizontal faces of column i
         let (ax, ay) = face_areas(g);
@@ -344,8 +328,14 @@ impl<'a> SpotProblem<'a> {
                 }
                 // north faces of the row below, (own, other) for the direction up
                 let mut below: Vec<Option<(f64, f64)>> = vec![None; nx];
-                // this row's east and north face coefficients, all faces at once
+                // this row's east and north face coefficients, all faces at once, and
+                // the north faces of the row below the block (its first row's south
+                // faces: the same bits as in that row, so every column sums exactly)
                 let mut rowc = RowFaces::new(nx);
+                let mut seam = RowFaces::new(nx);
+                if blk > 0 {
+                    seam.fill_north(self, blk * ROWS - 1);
+                }
                 for r in 0..diag.len() / nx {
                     let j = blk * ROWS + r;
                     let o = r * nx;
@@ -370,7 +360,8 @@ impl<'a> SpotProblem<'a> {
                             dg += own * ayi;
                             so[o + i] = -other * ayi;
                         } else if r == 0 && j > 0 && self.active(k - nx) {
-                            let (own, other) = self.face_coeffs(-self.face_drift(k, k - nx, 1), h);
+                            // roles swapped, as for `below`
+                            let (other, own) = (seam.n_up[i], seam.n_down[i]);
                             dg += own * ayi;
                             so[o + i] = -other * ayi;
                         }
