@@ -46,8 +46,9 @@ pub fn bernoulli(x: f64) -> f64 {
 /// fused multiply-add), so that scalar and vector code give the same bits.
 #[inline(always)]
 fn exp_neg(a: f64) -> (f64, f64) {
-    const SHIFT: f64 = 6755399441055744.0; // 1.5 * 2^52
-                                           // ln 2 = LN2_HI + LN2_LO, LN2_HI with 32 significant bits (k LN2_HI is exact)
+    // 1.5 * 2^52: adding it rounds to an integer, held in the low bits
+    const SHIFT: f64 = 6755399441055744.0;
+    // ln 2 = LN2_HI + LN2_LO, LN2_HI with 32 significant bits (k LN2_HI is exact)
     const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
     const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
     // Taylor coefficients 1/n!, n = 2..=13

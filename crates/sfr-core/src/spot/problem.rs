@@ -326,46 +326,38 @@ impl<'a> SpotProblem<'a> {
                 if tok.is_cancelled() {
                     return; // reported after the loop
                 }
-                // north faces of the row below, (own, other) for the direction up
-                let mut below: Vec<Option<(f64, f64)>> = vec![None; nx];
                 // this row's east and north face coefficients, all faces at once, and
-                // the north faces of the row below the block (its first row's south
-                // faces: the same bits as in that row, so every column sums exactly)
+                // the row below's north faces (this row's south faces, roles swapped;
+                // below the block's first row filled once more: the same bits as in
+                // that row, so every column sums exactly)
                 let mut rowc = RowFaces::new(nx);
-                let mut seam = RowFaces::new(nx);
+                let mut prev = RowFaces::new(nx);
                 if blk > 0 {
-                    seam.fill_north(self, blk * ROWS - 1);
+                    prev.fill_north(self, blk * ROWS - 1);
                 }
                 for r in 0..diag.len() / nx {
                     let j = blk * ROWS + r;
                     let o = r * nx;
                     rowc.fill(self, j);
-                    // the east face of cell i - 1, (own, other) for the direction i - 1 -> i:
-                    // the west face of cell i with the roles swapped (the two cells see
-                    // exactly opposite fluxes)
-                    let mut east: Option<(f64, f64)> = None;
                     for i in 0..nx {
                         let k = g.idx(i, j);
-                        let west = east.take();
-                        let south = if r > 0 { below[i].take() } else { None };
                         if !self.active(k) {
                             diag[o + i] = 1.0; // rho = 0 outside the material
                             continue;
                         }
                         let mut dg = 0.0;
-                        // interior faces: (own, other) for the direction k -> neighbour;
-                        // a face to a non-material cell is a wall
+                        // interior faces: (own, other) for the direction k -> neighbour
+                        // (the south and west faces are the neighbours' north and east
+                        // faces with the roles swapped: the two cells see exactly
+                        // opposite fluxes); a face to a non-material cell is a wall
                         let (aw, ae, ayi) = (ax[i], ax[i + 1], ay[i]);
-                        if let Some((other, own)) = south {
-                            dg += own * ayi;
-                            so[o + i] = -other * ayi;
-                        } else if r == 0 && j > 0 && self.active(k - nx) {
-                            // roles swapped, as for `below`
-                            let (other, own) = (seam.n_up[i], seam.n_down[i]);
+                        if j > 0 && self.active(k - nx) {
+                            let (other, own) = (prev.n_up[i], prev.n_down[i]);
                             dg += own * ayi;
                             so[o + i] = -other * ayi;
                         }
-                        if let Some((other, own)) = west {
+                        if i > 0 && self.active(k - 1) {
+                            let (other, own) = (rowc.e_up[i - 1], rowc.e_down[i - 1]);
                             dg += own * aw;
                             w[o + i] = -other * aw;
                         }
@@ -373,13 +365,11 @@ impl<'a> SpotProblem<'a> {
                             let (own, other) = (rowc.e_up[i], rowc.e_down[i]);
                             dg += own * ae;
                             e[o + i] = -other * ae;
-                            east = Some((own, other));
                         }
                         if j + 1 < ny && self.active(k + nx) {
                             let (own, other) = (rowc.n_up[i], rowc.n_down[i]);
                             dg += own * ayi;
                             no[o + i] = -other * ayi;
-                            below[i] = Some((own, other));
                         }
                         let mut b = 0.0;
                         let mut boundary = |bc: FaceBc, dn: f64, area: f64| {
@@ -402,6 +392,7 @@ impl<'a> SpotProblem<'a> {
                         diag[o + i] = dg;
                         rhs[o + i] = b;
                     }
+                    std::mem::swap(&mut prev, &mut rowc);
                 }
             });
         }
